@@ -1,0 +1,114 @@
+//! The `atv` command: everything a vehicle engineer asks of the model, from a shell.
+//!
+//! This crate owns argument parsing, unit conversion at the boundary (mm, degrees in
+//! flags and output; SI inside), and formatting as tables, JSON and CSV. The model lives
+//! in the library crates; `src/main.rs` only calls [`main`].
+//!
+//! Exit codes: 0 success, 2 bad input (message on stderr, nothing on stdout), 1 internal
+//! failure.
+//!
+//! ```
+//! use atv_cli::run_to_string;
+//!
+//! let json = run_to_string(["atv", "mechanism", "--format", "json"]).unwrap();
+//! assert!(json.contains("\"relative_pitch_full_retraction_deg\""));
+//! ```
+
+mod commands;
+mod failure;
+mod render;
+mod source;
+
+use std::ffi::OsString;
+use std::io::Write as _;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+pub use failure::Failure;
+
+const ABOUT: &str = "Pitch attitude, mechanism capacity and obstacle capability of two-unit articulated tracked vehicles";
+
+const LONG_ABOUT: &str = "\
+atv models the pitch motion of a two-unit articulated tracked vehicle: a front and a rear
+tracked unit, each on torsion-bar road wheels, joined by a link whose two hydraulic
+cylinders pitch each unit about its hitch (Li et al., Biomimetics 2026, 11, 121).
+
+Every command reads a vehicle file (--vehicle FILE, JSON; without it, the paper's vehicle)
+and takes --set PATH=VALUE to change one field for a parameter study. Quantities carry their
+unit in their name, in flags and in output: stroke_change_mm, eta1_deg, load_n.";
+
+const AFTER_HELP: &str = "\
+Examples:
+  atv mechanism                          reach and moment capacity of the pitch mechanism
+  atv mechanism --curve --format csv     Figures 11-12 data, one row per mm of stroke
+  atv vehicle --format json              the vehicle and its level geometry
+  atv vehicle check my-vehicle.json      list every problem in a vehicle file
+  atv mechanism --set joints[0].max_pressure_mpa=20
+
+Exit status: 0 success, 2 bad input (message on stderr), 1 internal failure.";
+
+/// The `atv` command line.
+#[derive(Debug, Parser)]
+#[command(name = "atv", version, about = ABOUT, long_about = LONG_ABOUT, after_help = AFTER_HELP)]
+pub struct Cli {
+    #[command(flatten)]
+    source: source::VehicleSource,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Show the validated vehicle and what follows from it standing level; `check` a file.
+    Vehicle(commands::vehicle::VehicleArgs),
+    /// Reach and moment capacity of the pitch mechanism over its stroke range (Section 4.2).
+    Mechanism(commands::mechanism::MechanismArgs),
+}
+
+/// Runs a parsed command line and returns what it prints on stdout.
+pub fn run(cli: &Cli) -> Result<String, Failure> {
+    match &cli.command {
+        Command::Vehicle(args) => commands::vehicle::run(&cli.source, args),
+        Command::Mechanism(args) => commands::mechanism::run(&cli.source, args),
+    }
+}
+
+/// Parses `args` and runs them; for tests and embedding. Usage errors become
+/// [`Failure::BadInput`] with clap's message.
+pub fn run_to_string<I, T>(args: I) -> Result<String, Failure>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    let cli = Cli::try_parse_from(args).map_err(|error| Failure::BadInput(error.into()))?;
+    run(&cli)
+}
+
+/// The `atv` process: parse, run, print, exit.
+pub fn main() -> ExitCode {
+    // clap prints help and version to stdout with exit 0, and usage errors to stderr with
+    // exit 2, which is the convention here too.
+    let cli = Cli::parse();
+    match run(&cli) {
+        Ok(output) => {
+            let mut stdout = std::io::stdout().lock();
+            match stdout
+                .write_all(output.as_bytes())
+                .and_then(|()| stdout.flush())
+            {
+                Ok(()) => ExitCode::SUCCESS,
+                // A closed pipe (`atv ... | head`) is the reader's choice, not a failure.
+                Err(error) if error.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+                Err(error) => {
+                    eprintln!("error: cannot write output: {error}");
+                    ExitCode::from(1)
+                }
+            }
+        }
+        Err(failure) => {
+            eprintln!("{failure}");
+            failure.exit_code()
+        }
+    }
+}

@@ -1,0 +1,77 @@
+//! Where the vehicle comes from: `--vehicle FILE` (or the embedded paper vehicle) and
+//! `--set PATH=VALUE` overrides. Shared by every command.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::anyhow;
+use atv_vehicle::{Override, PAPER_VEHICLE_JSON, RawVehicle, Vehicle, VehicleError};
+use clap::Args;
+
+use crate::failure::Failure;
+
+/// The vehicle options every command takes.
+#[derive(Debug, Clone, Args)]
+pub struct VehicleSource {
+    /// Vehicle file (JSON, see fixtures/vehicles/paper.json). Default: the paper's vehicle.
+    #[arg(long, global = true, value_name = "FILE")]
+    vehicle: Option<PathBuf>,
+
+    /// Override one vehicle-file field, e.g. units[*].suspension.torsion_stiffness_n_m_per_rad=61.5
+    /// (`[*]` = every element). Repeatable; applied in order, then validated like a file.
+    #[arg(long = "set", global = true, value_name = "PATH=VALUE")]
+    overrides: Vec<Override>,
+}
+
+/// A loaded vehicle with the file form it came from (after overrides).
+pub struct Loaded {
+    /// The file as read, with overrides applied.
+    pub raw: RawVehicle,
+    /// The validated vehicle.
+    pub vehicle: Vehicle,
+}
+
+/// Reads a file's text; a missing or unreadable file is bad input naming the path.
+pub fn read_file(path: &Path) -> Result<String, Failure> {
+    std::fs::read_to_string(path).map_err(|error| {
+        Failure::BadInput(anyhow!(
+            "cannot read vehicle file {}: {error}",
+            path.display()
+        ))
+    })
+}
+
+/// The message for a vehicle that cannot be loaded, naming the file.
+pub fn describe(origin: &str, error: &VehicleError) -> String {
+    match error {
+        VehicleError::Override(error) => format!("--set: {error}"),
+        VehicleError::Invalid(errors) => format!("{origin}: {errors}"),
+        other => format!("{origin}: {other}"),
+    }
+}
+
+impl VehicleSource {
+    /// Human name of the source, for messages.
+    pub fn origin(&self) -> String {
+        match &self.vehicle {
+            Some(path) => format!("vehicle file {}", path.display()),
+            None => "embedded paper vehicle".to_string(),
+        }
+    }
+
+    /// Loads `text` (from `origin`) with this source's overrides.
+    pub fn load_text(&self, origin: &str, text: &str) -> Result<Loaded, Failure> {
+        let fail = |error: VehicleError| Failure::BadInput(anyhow!(describe(origin, &error)));
+        let raw = atv_vehicle::parse_raw(text).map_err(fail)?;
+        let raw = atv_vehicle::apply_overrides(&raw, &self.overrides).map_err(fail)?;
+        let vehicle = Vehicle::try_from(&raw).map_err(|errors| fail(errors.into()))?;
+        Ok(Loaded { raw, vehicle })
+    }
+
+    /// Loads the chosen vehicle.
+    pub fn load(&self) -> Result<Loaded, Failure> {
+        match &self.vehicle {
+            Some(path) => self.load_text(&self.origin(), &read_file(path)?),
+            None => self.load_text(&self.origin(), PAPER_VEHICLE_JSON),
+        }
+    }
+}

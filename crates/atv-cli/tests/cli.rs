@@ -1,0 +1,275 @@
+//! The `atv` binary as a user runs it: exit codes, stdout/stderr discipline, real values.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn fixtures() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/vehicles")
+}
+
+fn atv(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_atv"))
+        .args(args)
+        .output()
+        .expect("the atv binary runs")
+}
+
+fn stdout(output: &Output) -> String {
+    String::from_utf8(output.stdout.clone()).expect("utf-8 stdout")
+}
+
+fn stderr(output: &Output) -> String {
+    String::from_utf8(output.stderr.clone()).expect("utf-8 stderr")
+}
+
+/// Runs a command expected to succeed and parses its JSON output.
+fn json(args: &[&str]) -> Value {
+    let output = atv(args);
+    assert_eq!(output.status.code(), Some(0), "stderr: {}", stderr(&output));
+    serde_json::from_str(&stdout(&output)).expect("valid JSON on stdout")
+}
+
+/// Asserts the bad-input contract: exit 2, nothing on stdout, a message on stderr that
+/// names `needle`, and no panic.
+fn assert_bad_input(args: &[&str], needle: &str) {
+    let output = atv(args);
+    let message = stderr(&output);
+    assert_eq!(
+        output.status.code(),
+        Some(2),
+        "args {args:?}, stderr: {message}"
+    );
+    assert!(
+        output.stdout.is_empty(),
+        "stdout must stay empty, got: {}",
+        stdout(&output)
+    );
+    assert!(
+        message.contains(needle),
+        "stderr should name `{needle}`: {message}"
+    );
+    assert!(!message.contains("panicked"), "{message}");
+}
+
+fn number(value: &Value, key: &str) -> f64 {
+    value[key]
+        .as_f64()
+        .unwrap_or_else(|| panic!("{key} is a number in {value}"))
+}
+
+#[test]
+fn mechanism_json_has_the_section_4_2_figures() {
+    let out = json(&["mechanism", "--format", "json"]);
+    for (key, expected) in [
+        ("relative_pitch_full_retraction_deg", 47.515),
+        ("relative_pitch_full_extension_deg", 48.035),
+        ("pitch_up_capacity_min_n_m", 2206.50),
+        ("pitch_up_capacity_max_n_m", 2650.72),
+        ("pitch_down_capacity_min_n_m", 2992.93),
+        ("pitch_down_capacity_max_n_m", 3537.12),
+    ] {
+        let value = number(&out, key);
+        assert!(
+            (value - expected).abs() < 0.01,
+            "{key} = {value}, expected {expected}"
+        );
+    }
+    assert_eq!(out["pitch_up_capacity_min_cylinder"], "rear");
+    assert_eq!(out["pitch_down_capacity_max_cylinder"], "rear");
+    assert!(out.get("curve").is_none());
+}
+
+#[test]
+fn mechanism_curve_csv_has_one_row_per_millimetre() {
+    let output = atv(&["mechanism", "--curve", "--format", "csv"]);
+    assert_eq!(output.status.code(), Some(0));
+    let text = stdout(&output);
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 102, "header + 101 rows");
+    assert!(
+        lines[0]
+            .starts_with("stroke_change_mm,front_stroke_mm,rear_stroke_mm,eta_a1_deg,eta_a2_deg")
+    );
+    assert_eq!(
+        lines[1],
+        "-50.000,205.820,207.510,23.0729,24.4419,47.5148,122.370,104.052,2594.94,2206.50"
+    );
+    let last: Vec<&str> = lines[101].split(',').collect();
+    assert_eq!(last[0], "50.000");
+    // Extended: nose-down mechanism angles, pitch-down (negative) capacity.
+    assert_eq!(last[3], "-24.8530");
+    assert_eq!(last[8], "-2992.93");
+}
+
+#[test]
+fn mechanism_curve_json_rows_carry_units() {
+    let out = json(&[
+        "mechanism",
+        "--curve",
+        "--step-mm",
+        "25",
+        "--format",
+        "json",
+    ]);
+    let rows = out["curve"].as_array().expect("curve rows");
+    assert_eq!(rows.len(), 5);
+    let neutral = &rows[2];
+    assert!(number(neutral, "stroke_change_mm").abs() < 1e-12);
+    assert!(number(neutral, "eta_a1_deg").abs() < 0.01);
+    assert!(number(neutral, "relative_pitch_deg").abs() < 0.01);
+    assert!(number(neutral, "lever_arm_front_mm") > 100.0);
+}
+
+#[test]
+fn vehicle_json_gives_the_level_geometry() {
+    let out = json(&["vehicle", "--format", "json"]);
+    let derived = &out["derived"];
+    assert!((number(derived, "level_sprocket_height_mm") - 263.04).abs() < 0.005);
+    assert!((number(derived, "front_cylinder_neutral_stroke_mm") - 255.82).abs() < 1e-9);
+    assert!((number(derived, "rear_cylinder_neutral_stroke_mm") - 257.51).abs() < 1e-9);
+    let units = derived["units"].as_array().expect("two units");
+    assert_eq!(units.len(), 2);
+    for unit in units {
+        assert!((number(unit, "theta0_deg") - 52.164).abs() < 5e-4);
+        assert!((number(unit, "static_wheel_load_n") - 367.875).abs() < 1e-9);
+    }
+    assert!((number(&units[0], "centre_of_mass_to_hitch_mm") - 765.5).abs() < 0.05);
+    assert!((number(&units[1], "centre_of_mass_to_hitch_mm") - 849.5).abs() < 0.05);
+    // The vehicle itself comes back in file form.
+    assert_eq!(out["vehicle"]["units"][0]["mass_kg"], 450.0);
+}
+
+#[test]
+fn set_overrides_change_the_answer() {
+    let out = json(&[
+        "vehicle",
+        "--format",
+        "json",
+        "--set",
+        "units[*].suspension.torsion_stiffness_n_m_per_rad=61.5",
+    ]);
+    let theta0 = number(&out["derived"]["units"][1], "theta0_deg");
+    assert!(
+        (theta0 - (33.52 + 2.0 * (52.1643 - 33.52))).abs() < 1e-3,
+        "{theta0}"
+    );
+    let stronger = json(&[
+        "mechanism",
+        "--format",
+        "json",
+        "--set",
+        "joints[0].max_pressure_mpa=20",
+    ]);
+    let capacity = number(&stronger, "pitch_up_capacity_max_n_m");
+    assert!(
+        (capacity - 2650.72 * 20.0 / 16.0).abs() < 0.02,
+        "{capacity}"
+    );
+}
+
+#[test]
+fn vehicle_file_flag_reads_a_file() {
+    let paper = fixtures().join("paper.json");
+    let out = json(&[
+        "mechanism",
+        "--vehicle",
+        paper.to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    assert!((number(&out, "pitch_up_capacity_max_n_m") - 2650.72).abs() < 0.01);
+}
+
+#[test]
+fn vehicle_check_accepts_the_paper_vehicle() {
+    let paper = fixtures().join("paper.json");
+    let output = atv(&["vehicle", "check", paper.to_str().unwrap()]);
+    assert_eq!(output.status.code(), Some(0));
+    assert!(stdout(&output).contains("valid vehicle"));
+}
+
+#[test]
+fn vehicle_check_names_every_problem() {
+    let file = fixtures().join("invalid/several-problems.json");
+    let file = file.to_str().unwrap();
+    for field in [
+        "units[0].mass_kg = -450: must be > 0",
+        "units[1].suspension.arm_length_mm = -130.5: must be > 0",
+        "joints[0].rod_mm = 60",
+        "track.width_mm = 0",
+    ] {
+        assert_bad_input(&["vehicle", "check", file], field);
+    }
+}
+
+#[test]
+fn vehicle_check_refuses_bad_files() {
+    let cases = [
+        ("negative-mass.json", "units[0].mass_kg = -450: must be > 0"),
+        (
+            "unknown-field.json",
+            "units[1].suspension.damping_n_s_per_m: unknown field",
+        ),
+        (
+            "broken-triangle.json",
+            "joints[0].front_cylinder.stroke_max_mm = 400: must satisfy the cylinder triangle inequality",
+        ),
+        (
+            "broken-triangle.json",
+            "joints[0].rear_cylinder.stroke_min_mm = 150",
+        ),
+        ("truncated.json", "line 31, column 10"),
+    ];
+    for (name, needle) in cases {
+        let file = fixtures().join("invalid").join(name);
+        assert_bad_input(&["vehicle", "check", file.to_str().unwrap()], needle);
+    }
+}
+
+#[test]
+fn every_command_refuses_an_invalid_vehicle() {
+    let file = fixtures().join("invalid/negative-mass.json");
+    assert_bad_input(
+        &["mechanism", "--vehicle", file.to_str().unwrap()],
+        "units[0].mass_kg",
+    );
+    assert_bad_input(
+        &["vehicle", "--vehicle", "no/such/file.json"],
+        "no/such/file.json",
+    );
+}
+
+#[test]
+fn bad_flags_are_bad_input() {
+    assert_bad_input(
+        &["mechanism", "--set", "units[0].spring=1"],
+        "units[0] has no field `spring`",
+    );
+    assert_bad_input(
+        &["mechanism", "--set", "units[0].mass_kg"],
+        "expected PATH=VALUE",
+    );
+    assert_bad_input(
+        &["mechanism", "--set", "units[0].mass_kg=-1"],
+        "units[0].mass_kg = -1: must be > 0",
+    );
+    assert_bad_input(
+        &["mechanism", "--curve", "--from-mm", "-60"],
+        "outside its range -50.000 to 50.000 mm",
+    );
+    assert_bad_input(&["mechanism", "--curve", "--step-mm", "0"], "--step-mm");
+    assert_bad_input(&["mechanism", "--format", "xml"], "xml");
+    assert_bad_input(&["nonsense"], "nonsense");
+}
+
+#[test]
+fn help_teaches_and_exits_zero() {
+    let output = atv(&["--help"]);
+    assert_eq!(output.status.code(), Some(0));
+    let text = stdout(&output);
+    assert!(text.contains("--vehicle") && text.contains("--set") && text.contains("Examples"));
+    let output = atv(&["mechanism", "--help"]);
+    assert!(stdout(&output).contains("signed nose-up positive"));
+}

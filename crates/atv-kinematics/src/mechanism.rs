@@ -1,0 +1,302 @@
+//! The hydraulic pitch mechanism (paper eq 4–7, MODEL.md §2).
+//!
+//! Each cylinder closes a triangle with two fixed sides `a`, `b` meeting at the hitch; the
+//! stroke `s` is the third side. The angle at the hitch is γ = acos((a² + b² − s²)/2ab),
+//! the mechanism angle η_A = φ − γ (nose-up positive, ≈ 0 at mid-stroke), and the lever arm
+//! of the cylinder force about the hitch is the triangle's altitude onto `s`:
+//! l_c = a b sin γ / s.
+
+use std::fmt;
+
+use atv_vehicle::{Cylinder, Joint};
+
+use crate::KinematicsError;
+
+/// A stroke this close outside the cylinder's range (m) is taken as the range end: stroke
+/// changes arrive as `neutral ± change` and land a few ulps off the ends.
+pub const STROKE_TOLERANCE: f64 = 1e-9;
+
+/// Which of the joint's two cylinders.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum CylinderSide {
+    /// The cylinder that pitches the front unit about its hitch o_A1 (stroke s1).
+    Front,
+    /// The cylinder that pitches the rear unit about its hitch o_A2 (stroke s2).
+    Rear,
+}
+
+impl CylinderSide {
+    /// Both cylinders, front first.
+    pub const BOTH: [CylinderSide; 2] = [CylinderSide::Front, CylinderSide::Rear];
+
+    /// This cylinder of a joint.
+    pub fn of(self, joint: &Joint) -> &Cylinder {
+        match self {
+            CylinderSide::Front => &joint.front_cylinder,
+            CylinderSide::Rear => &joint.rear_cylinder,
+        }
+    }
+}
+
+impl fmt::Display for CylinderSide {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            CylinderSide::Front => "front",
+            CylinderSide::Rear => "rear",
+        })
+    }
+}
+
+/// Which way the mechanism pushes, which decides the cylinder's working area.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum PitchDirection {
+    /// Retracting: pressure on the rod side (annulus area), nose-up moment.
+    Up,
+    /// Extending: pressure on the full bore, nose-down moment.
+    Down,
+}
+
+impl PitchDirection {
+    /// The direction a stroke change from neutral drives: retraction (≤ 0) pitches up.
+    pub fn of_stroke_change(stroke_change: f64) -> PitchDirection {
+        if stroke_change <= 0.0 {
+            PitchDirection::Up
+        } else {
+            PitchDirection::Down
+        }
+    }
+}
+
+/// The stroke (m) for a change from the neutral stroke, checked against the range.
+pub fn stroke_from_change(
+    cylinder: &Cylinder,
+    side: CylinderSide,
+    stroke_change: f64,
+) -> Result<f64, KinematicsError> {
+    let stroke = cylinder.neutral_stroke() + stroke_change;
+    let (min, max) = (cylinder.stroke_min, cylinder.stroke_max);
+    if !stroke.is_finite() || stroke < min - STROKE_TOLERANCE || stroke > max + STROKE_TOLERANCE {
+        return Err(KinematicsError::StrokeOutOfRange {
+            cylinder: side,
+            stroke_change,
+            min_change: min - cylinder.neutral_stroke(),
+            max_change: max - cylinder.neutral_stroke(),
+        });
+    }
+    Ok(stroke.clamp(min, max))
+}
+
+/// The triangle angle γ at the hitch (rad) for a stroke inside the cylinder's range.
+///
+/// Validation guarantees the triangle inequality over the whole range, so the cosine is
+/// in (−1, 1); it is clamped only against round-off.
+fn hitch_angle(cylinder: &Cylinder, stroke: f64) -> f64 {
+    let Cylinder { a, b, .. } = *cylinder;
+    ((a * a + b * b - stroke * stroke) / (2.0 * a * b))
+        .clamp(-1.0, 1.0)
+        .acos()
+}
+
+/// Mechanism angle η_A = φ − γ (rad) at a stroke (m) within range.
+pub fn mechanism_angle(cylinder: &Cylinder, stroke: f64) -> f64 {
+    cylinder.phi - hitch_angle(cylinder, stroke)
+}
+
+/// Lever arm of the cylinder force about the hitch (m) at a stroke (m) within range.
+pub fn lever_arm(cylinder: &Cylinder, stroke: f64) -> f64 {
+    cylinder.a * cylinder.b * hitch_angle(cylinder, stroke).sin() / stroke
+}
+
+/// Largest cylinder force (N) in a direction: pressure × working area × efficiency.
+pub fn cylinder_force(joint: &Joint, direction: PitchDirection) -> f64 {
+    let area = match direction {
+        PitchDirection::Up => {
+            std::f64::consts::FRAC_PI_4 * (joint.bore.powi(2) - joint.rod.powi(2))
+        }
+        PitchDirection::Down => std::f64::consts::FRAC_PI_4 * joint.bore.powi(2),
+    };
+    area * joint.max_pressure * joint.efficiency
+}
+
+/// Largest pitch moment (N·m, magnitude) one cylinder can hold at a stroke (m).
+pub fn moment_capacity(
+    joint: &Joint,
+    cylinder: &Cylinder,
+    stroke: f64,
+    direction: PitchDirection,
+) -> f64 {
+    cylinder_force(joint, direction) * lever_arm(cylinder, stroke)
+}
+
+/// One cylinder at one stroke.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CylinderState {
+    /// Change from the neutral stroke, m (> 0 extends).
+    pub stroke_change: f64,
+    /// Eye-to-eye length, m.
+    pub stroke: f64,
+    /// Mechanism angle η_A1 or η_A2, rad.
+    pub mechanism_angle: f64,
+    /// Lever arm of the cylinder force about the hitch, m.
+    pub lever_arm: f64,
+    /// Largest nose-up moment it can hold here (retracting), N·m.
+    pub pitch_up_capacity: f64,
+    /// Largest nose-down moment magnitude it can hold here (extending), N·m.
+    pub pitch_down_capacity: f64,
+}
+
+impl CylinderState {
+    /// Evaluates a cylinder at a stroke change from neutral.
+    pub fn at(
+        joint: &Joint,
+        side: CylinderSide,
+        stroke_change: f64,
+    ) -> Result<Self, KinematicsError> {
+        let cylinder = side.of(joint);
+        let stroke = stroke_from_change(cylinder, side, stroke_change)?;
+        Ok(CylinderState {
+            stroke_change,
+            stroke,
+            mechanism_angle: mechanism_angle(cylinder, stroke),
+            lever_arm: lever_arm(cylinder, stroke),
+            pitch_up_capacity: moment_capacity(joint, cylinder, stroke, PitchDirection::Up),
+            pitch_down_capacity: moment_capacity(joint, cylinder, stroke, PitchDirection::Down),
+        })
+    }
+
+    /// Capacity in the direction the stroke change drives, signed nose-up positive (the
+    /// paper's Figure 12): pitch-up capacity when retracted, minus pitch-down when extended.
+    pub fn driven_capacity(&self) -> f64 {
+        match PitchDirection::of_stroke_change(self.stroke_change) {
+            PitchDirection::Up => self.pitch_up_capacity,
+            PitchDirection::Down => -self.pitch_down_capacity,
+        }
+    }
+}
+
+/// Both cylinders of the joint at given stroke changes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MechanismState {
+    /// Front cylinder (η_A1).
+    pub front: CylinderState,
+    /// Rear cylinder (η_A2).
+    pub rear: CylinderState,
+}
+
+impl MechanismState {
+    /// Evaluates both cylinders; either stroke out of range is an error.
+    pub fn at(joint: &Joint, front_change: f64, rear_change: f64) -> Result<Self, KinematicsError> {
+        Ok(MechanismState {
+            front: CylinderState::at(joint, CylinderSide::Front, front_change)?,
+            rear: CylinderState::at(joint, CylinderSide::Rear, rear_change)?,
+        })
+    }
+
+    /// Relative pitch between the units, η1 − η2 = η_A1 + η_A2 (rad, nose-up positive).
+    pub fn relative_pitch(&self) -> f64 {
+        self.front.mechanism_angle + self.rear.mechanism_angle
+    }
+}
+
+/// Where a capacity extreme is reached.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CapacityExtreme {
+    /// The moment, N·m (magnitude).
+    pub moment: f64,
+    /// The cylinder that gives it.
+    pub cylinder: CylinderSide,
+    /// Its stroke change from neutral, m.
+    pub stroke_change: f64,
+}
+
+/// Smallest and largest capacity over a set of strokes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CapacityRange {
+    /// Smallest capacity.
+    pub min: CapacityExtreme,
+    /// Largest capacity.
+    pub max: CapacityExtreme,
+}
+
+/// What the mechanism can do over its whole stroke range (the paper's Section 4.2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MechanismRange {
+    /// Relative pitch η_A1 + η_A2 with both cylinders fully retracted, rad (nose-up).
+    pub relative_pitch_full_retraction: f64,
+    /// Magnitude of the relative pitch with both cylinders fully extended, rad (nose-down).
+    pub relative_pitch_full_extension: f64,
+    /// Pitch-up capacity over both cylinders' retraction halves (stroke ≤ neutral).
+    pub pitch_up: CapacityRange,
+    /// Pitch-down capacity over both cylinders' extension halves (stroke ≥ neutral).
+    pub pitch_down: CapacityRange,
+}
+
+/// Strokes where the lever arm of `cylinder` can be extreme on [low, high]: the ends, and
+/// the stroke that makes the cylinder perpendicular to the longer fixed side, where the
+/// altitude (lever arm) peaks at the shorter side's length.
+fn lever_candidates(cylinder: &Cylinder, low: f64, high: f64) -> impl Iterator<Item = f64> {
+    let perpendicular = (cylinder.a * cylinder.a - cylinder.b * cylinder.b)
+        .abs()
+        .sqrt();
+    [low, high, perpendicular]
+        .into_iter()
+        .filter(move |s| (low..=high).contains(s))
+}
+
+fn capacity_range(joint: &Joint, direction: PitchDirection) -> CapacityRange {
+    let mut extremes: Option<CapacityRange> = None;
+    for side in CylinderSide::BOTH {
+        let cylinder = side.of(joint);
+        let neutral = cylinder.neutral_stroke();
+        let (low, high) = match direction {
+            PitchDirection::Up => (cylinder.stroke_min, neutral),
+            PitchDirection::Down => (neutral, cylinder.stroke_max),
+        };
+        for stroke in lever_candidates(cylinder, low, high) {
+            let here = CapacityExtreme {
+                moment: moment_capacity(joint, cylinder, stroke, direction),
+                cylinder: side,
+                stroke_change: stroke - neutral,
+            };
+            extremes = Some(match extremes {
+                None => CapacityRange {
+                    min: here,
+                    max: here,
+                },
+                Some(range) => CapacityRange {
+                    min: if here.moment < range.min.moment {
+                        here
+                    } else {
+                        range.min
+                    },
+                    max: if here.moment > range.max.moment {
+                        here
+                    } else {
+                        range.max
+                    },
+                },
+            });
+        }
+    }
+    // Both range ends are always candidates, so at least two strokes were looked at.
+    extremes.expect("every stroke half has two ends")
+}
+
+/// The mechanism's reach and capacity over the full stroke range.
+pub fn mechanism_range(joint: &Joint) -> MechanismRange {
+    let relative = |pick: fn(&Cylinder) -> f64| {
+        CylinderSide::BOTH
+            .iter()
+            .map(|side| {
+                let cylinder = side.of(joint);
+                mechanism_angle(cylinder, pick(cylinder))
+            })
+            .sum::<f64>()
+    };
+    MechanismRange {
+        relative_pitch_full_retraction: relative(|c| c.stroke_min),
+        relative_pitch_full_extension: -relative(|c| c.stroke_max),
+        pitch_up: capacity_range(joint, PitchDirection::Up),
+        pitch_down: capacity_range(joint, PitchDirection::Down),
+    }
+}

@@ -1,0 +1,313 @@
+//! Values from MODEL.md §2–4 and §9–10 for the paper vehicle, and geometric identities
+//! that hold for any vehicle.
+
+use approx::assert_relative_eq;
+use atv_vehicle::{Override, PAPER_VEHICLE_JSON, Vehicle, load};
+use nalgebra::{Rotation2, Vector2};
+
+use super::*;
+use crate::mechanism::{lever_arm, mechanism_angle, mechanism_range, stroke_from_change};
+
+const MM: f64 = 1e-3;
+
+fn paper() -> Vehicle {
+    Vehicle::paper()
+}
+
+#[test]
+fn relative_pitch_at_both_stroke_ends() {
+    let range = mechanism_range(paper().joint());
+    assert_relative_eq!(
+        range.relative_pitch_full_retraction.to_degrees(),
+        47.515,
+        epsilon = 5e-4
+    );
+    assert_relative_eq!(
+        range.relative_pitch_full_extension.to_degrees(),
+        48.035,
+        epsilon = 5e-4
+    );
+}
+
+#[test]
+fn capacity_ranges_and_where_they_occur() {
+    let range = mechanism_range(paper().joint());
+    assert_relative_eq!(range.pitch_up.min.moment, 2206.50, epsilon = 0.005);
+    assert_relative_eq!(range.pitch_up.max.moment, 2650.72, epsilon = 0.005);
+    assert_relative_eq!(range.pitch_down.min.moment, 2992.93, epsilon = 0.005);
+    assert_relative_eq!(range.pitch_down.max.moment, 3537.12, epsilon = 0.005);
+    // Pitch-up: smallest from the rear cylinder fully retracted, largest where the front
+    // cylinder stands perpendicular to its 261.7 mm side (s = √(b² − a²) = 229.917 mm).
+    assert_eq!(range.pitch_up.min.cylinder, CylinderSide::Rear);
+    assert_relative_eq!(
+        range.pitch_up.min.stroke_change,
+        -50.0 * MM,
+        epsilon = 1e-12
+    );
+    assert_eq!(range.pitch_up.max.cylinder, CylinderSide::Front);
+    assert_relative_eq!(
+        range.pitch_up.max.stroke_change,
+        (229.917_137 - 255.82) * MM,
+        epsilon = 1e-6
+    );
+    // Pitch-down: smallest from the front cylinder fully extended, largest at the rear
+    // cylinder's perpendicular stroke √(295.86² − 125.1²) = 268.110 mm.
+    assert_eq!(range.pitch_down.min.cylinder, CylinderSide::Front);
+    assert_relative_eq!(
+        range.pitch_down.min.stroke_change,
+        50.0 * MM,
+        epsilon = 1e-12
+    );
+    assert_eq!(range.pitch_down.max.cylinder, CylinderSide::Rear);
+    assert_relative_eq!(
+        range.pitch_down.max.stroke_change,
+        (268.110_1 - 257.51) * MM,
+        epsilon = 1e-6
+    );
+}
+
+#[test]
+fn lever_arm_peaks_at_the_shorter_side_when_perpendicular() {
+    let cylinder = paper().joint().front_cylinder;
+    let perpendicular = (cylinder.b.powi(2) - cylinder.a.powi(2)).sqrt();
+    assert_relative_eq!(
+        lever_arm(&cylinder, perpendicular),
+        cylinder.a,
+        max_relative = 1e-12
+    );
+    for offset in [-1e-3, 1e-3] {
+        assert!(lever_arm(&cylinder, perpendicular + offset) < cylinder.a);
+    }
+}
+
+#[test]
+fn cylinder_forces_use_annulus_to_retract_and_bore_to_extend() {
+    let joint = *paper().joint();
+    // π/4 (50² − 25²) mm² × 16 MPa × 0.9 and π/4 50² mm² × 16 MPa × 0.9.
+    assert_relative_eq!(
+        mechanism::cylinder_force(&joint, PitchDirection::Up),
+        21205.750,
+        epsilon = 1e-3
+    );
+    assert_relative_eq!(
+        mechanism::cylinder_force(&joint, PitchDirection::Down),
+        28274.334,
+        epsilon = 1e-3
+    );
+}
+
+#[test]
+fn mechanism_angles_vanish_near_mid_stroke_and_grow_with_retraction() {
+    let joint = *paper().joint();
+    let neutral = MechanismState::at(&joint, 0.0, 0.0).unwrap();
+    assert!(neutral.front.mechanism_angle.to_degrees().abs() < 0.01);
+    assert!(neutral.rear.mechanism_angle.to_degrees().abs() < 0.01);
+    let retracted = MechanismState::at(&joint, -50.0 * MM, -50.0 * MM).unwrap();
+    assert_relative_eq!(
+        retracted.front.mechanism_angle.to_degrees(),
+        23.0729,
+        epsilon = 1e-4
+    );
+    assert_relative_eq!(
+        retracted.rear.mechanism_angle.to_degrees(),
+        24.4419,
+        epsilon = 1e-4
+    );
+    assert_relative_eq!(
+        retracted.relative_pitch().to_degrees(),
+        47.5148,
+        epsilon = 1e-4
+    );
+    // Retraction drives pitch-up: the signed capacity is the rod-side one, positive.
+    assert!(retracted.front.driven_capacity() > 0.0);
+    let extended = MechanismState::at(&joint, 50.0 * MM, 50.0 * MM).unwrap();
+    assert!(extended.front.driven_capacity() < 0.0);
+    assert_relative_eq!(-extended.front.driven_capacity(), 2992.93, epsilon = 0.005);
+}
+
+#[test]
+fn strokes_outside_the_range_are_errors_naming_the_limit() {
+    let joint = *paper().joint();
+    let error = MechanismState::at(&joint, -50.001 * MM, 0.0).unwrap_err();
+    assert!(matches!(
+        error,
+        KinematicsError::StrokeOutOfRange {
+            cylinder: CylinderSide::Front,
+            ..
+        }
+    ));
+    assert_eq!(
+        error.to_string(),
+        "front cylinder stroke change -50.001 mm is outside its range -50.000 to 50.000 mm"
+    );
+    assert!(MechanismState::at(&joint, 0.0, f64::NAN).is_err());
+    // The ends themselves are inside, whatever the round-off of neutral ± 50 mm.
+    let end = stroke_from_change(&joint.rear_cylinder, CylinderSide::Rear, 50.0 * MM).unwrap();
+    assert!(end <= joint.rear_cylinder.stroke_max);
+    assert_relative_eq!(
+        mechanism_angle(&joint.rear_cylinder, end).to_degrees(),
+        -23.1822,
+        epsilon = 1e-4
+    );
+}
+
+#[test]
+fn free_arm_angle_and_level_wheel_load() {
+    let vehicle = paper();
+    for role in UnitRole::BOTH {
+        let unit = role.of(&vehicle);
+        let bar = TorsionBar::of(unit);
+        assert_relative_eq!(bar.free_angle.to_degrees(), 52.164, epsilon = 5e-4);
+        // Level (η = 0), every arm at θs: each wheel carries m g / 2n = 367.875 N.
+        let load = bar.load(0.0, unit.suspension.static_arm_angle);
+        assert_relative_eq!(load, 367.875, epsilon = 1e-9);
+        assert_relative_eq!(
+            suspension::static_wheel_load(unit, vehicle.gravity()),
+            367.875,
+            epsilon = 1e-9
+        );
+    }
+}
+
+#[test]
+fn arm_state_free_loaded_and_past_stop() {
+    let vehicle = paper();
+    let bar = TorsionBar::of(vehicle.front());
+    let arm = bar.arm_length;
+    let pitch = 5_f64.to_radians();
+    // Pivot higher than the free arm can reach: the wheel hangs at θ0 + η.
+    let high = arm * (bar.free_angle + pitch).sin() + 1e-3;
+    let ArmState::Free { arm_angle } = bar.arm_state(pitch, high).unwrap() else {
+        panic!("expected a free wheel")
+    };
+    assert_relative_eq!(arm_angle, bar.free_angle + pitch);
+    // In between: θ = asin(lift / r_b) and the bar's load.
+    let lift = arm * 0.5;
+    let ArmState::Loaded { arm_angle, load } = bar.arm_state(pitch, lift).unwrap() else {
+        panic!("expected a loaded wheel")
+    };
+    assert_relative_eq!(arm_angle, 30_f64.to_radians(), epsilon = 1e-12);
+    let expected = bar.stiffness * (bar.free_angle + pitch - arm_angle) / (arm * arm_angle.cos());
+    assert_relative_eq!(load, expected);
+    // Below the stop: the arm would have to pass θx + η.
+    let low = arm * (bar.stop_angle + pitch).sin() - 1e-3;
+    let state = bar.arm_state(pitch, low).unwrap();
+    assert!(matches!(state, ArmState::PastStop { .. }));
+    assert_relative_eq!(state.arm_angle(), bar.stop_angle + pitch);
+    // Pitched so far that the free arm would pass the vertical: refused.
+    assert!(matches!(
+        bar.arm_state(40_f64.to_radians(), 0.0),
+        Err(KinematicsError::ArmOutOfReach { .. })
+    ));
+}
+
+#[test]
+fn level_attitude_of_the_paper_vehicle() {
+    let level = level_attitude(&paper());
+    let [front, rear] = &level.units;
+    assert_relative_eq!(front.sprocket_height / MM, 263.04, epsilon = 0.005);
+    assert_relative_eq!(front.centre_of_mass_to_hitch / MM, 765.5, epsilon = 0.05);
+    assert_relative_eq!(rear.centre_of_mass_to_hitch / MM, 849.5, epsilon = 0.05);
+    assert_relative_eq!(front.hitch_height / MM, 196.1, epsilon = 0.05);
+    assert_relative_eq!(rear.hitch_height / MM, 196.1, epsilon = 0.05);
+    for unit in [front, rear] {
+        assert_relative_eq!(unit.contact_length / MM, 1080.0, epsilon = 1e-9);
+        assert_relative_eq!(unit.wheel_load, 367.875, epsilon = 1e-9);
+        assert_relative_eq!(unit.free_arm_angle.to_degrees(), 52.164, epsilon = 5e-4);
+    }
+    assert_relative_eq!(level.neutral_strokes[0] / MM, 255.82, epsilon = 1e-9);
+    assert_relative_eq!(level.neutral_strokes[1] / MM, 257.51, epsilon = 1e-9);
+}
+
+#[test]
+fn pitching_rotates_the_body_rigidly_about_the_first_pivot() {
+    let vehicle = paper();
+    let unit = vehicle.rear();
+    let hitch = vehicle.joint().rear_unit_hitch;
+    let pivot = Point::new(0.3, 0.2);
+    let level = UnitBody::new(unit, pivot, 0.0);
+    let pitch = 17_f64.to_radians();
+    let pitched = UnitBody::new(unit, pivot, pitch);
+    let rotate = Rotation2::new(pitch);
+    let pairs = [
+        (level.sprocket(), pitched.sprocket()),
+        (level.idler(), pitched.idler()),
+        (level.centre_of_mass(), pitched.centre_of_mass()),
+        (level.front_hitch(&hitch), pitched.front_hitch(&hitch)),
+        (level.rear_hitch(&hitch), pitched.rear_hitch(&hitch)),
+        (level.pivot(3), pitched.pivot(3)),
+    ];
+    for (at_level, at_pitch) in pairs {
+        let expected = pivot + rotate * (at_level - pivot);
+        assert_relative_eq!(at_pitch, expected, epsilon = 1e-12);
+    }
+}
+
+#[test]
+fn body_points_follow_the_table_2_directions() {
+    let vehicle = paper();
+    let unit = vehicle.front();
+    let body = UnitBody::new(unit, Point::origin(), 0.0);
+    // Level: the sprocket is ahead of and above the first pivot, the idler behind and above
+    // the last one, the centre of mass behind the first one.
+    let s = unit.sprocket;
+    assert_relative_eq!(
+        body.sprocket().coords,
+        s.distance * Vector2::new(s.angle.cos(), s.angle.sin())
+    );
+    let i = unit.idler;
+    let expected = body.last_pivot() + i.distance * Vector2::new(-i.angle.cos(), i.angle.sin());
+    assert_relative_eq!(body.idler(), expected);
+    assert_relative_eq!(body.last_pivot().x, -unit.pivot_span);
+    let o = unit.centre_of_mass;
+    assert_relative_eq!(body.centre_of_mass().x, -o.distance * o.angle.cos());
+}
+
+#[test]
+fn key_points_put_free_wheels_off_the_ground() {
+    let vehicle = paper();
+    let unit = vehicle.front();
+    let bar = TorsionBar::of(unit);
+    let pitch = 5_f64.to_radians();
+    // Rest the last wheel on the ground with its arm at 10° and let the bars decide the
+    // others: nose-up, the front pivots stand high enough for the first wheel to hang.
+    let body = UnitBody::new(unit, Point::origin(), pitch);
+    let ground_centre = body.wheel_centre(5, 10_f64.to_radians()).y;
+    let states: Vec<ArmState> = (0..6)
+        .map(|index| {
+            bar.arm_state(pitch, body.pivot(index).y - ground_centre)
+                .unwrap()
+        })
+        .collect();
+    let arm_angles: Vec<f64> = states.iter().map(ArmState::arm_angle).collect();
+    let points = UnitKeyPoints::new(&vehicle, UnitRole::Front, pitch, &arm_angles);
+    let track = vehicle.track();
+    let grounded: Vec<bool> = (0..6).map(|i| points.is_grounded(i, track)).collect();
+    assert_eq!(grounded, [false, true, true, true, true, true]);
+    assert!(matches!(states[0], ArmState::Free { .. }));
+    assert_relative_eq!(arm_angles[5], 10_f64.to_radians(), epsilon = 1e-12);
+    let expected = points.wheel_centres[1].x - points.wheel_centres[5].x;
+    assert_relative_eq!(points.contact_length(track), expected);
+    assert_relative_eq!(
+        expected,
+        4.0 * unit.pivot_pitch() * pitch.cos()
+            + unit.suspension.arm_length * (arm_angles[5].cos() - arm_angles[1].cos()),
+        epsilon = 1e-12
+    );
+    assert!(points.height(&points.sprocket) > 263.04 * MM);
+}
+
+#[test]
+fn softer_bars_raise_the_free_angle() {
+    let softer: Override = "units[*].suspension.torsion_stiffness_n_m_per_rad=61.5"
+        .parse()
+        .unwrap();
+    let vehicle = load(PAPER_VEHICLE_JSON, &[softer]).unwrap();
+    let bar = TorsionBar::of(vehicle.front());
+    // θ0 − θs doubles: 2 × 18.644° on top of 33.52°.
+    assert_relative_eq!(
+        bar.free_angle.to_degrees(),
+        33.52 + 2.0 * (52.1643 - 33.52),
+        epsilon = 1e-3
+    );
+}

@@ -1,0 +1,162 @@
+//! Vehicle files for `atv`: what an articulated tracked vehicle is made of.
+//!
+//! A vehicle file is JSON: a chain of tracked `units` joined by pitch `joints`, with the
+//! unit of every quantity in its field name (`mass_kg`, `arm_length_mm`). This crate reads
+//! such a file into a [`RawVehicle`] (serde, unknown fields refused), applies `PATH=VALUE`
+//! [`Override`]s for parameter studies, and validates the result into a [`Vehicle`] in SI
+//! units, reporting *every* problem with its field path. Every [`Vehicle`] in memory is
+//! valid; nothing downstream re-checks it.
+//!
+//! The paper's vehicle (Li et al., *Biomimetics* 2026, Tables 3–4) is embedded as the
+//! default, [`Vehicle::paper`].
+//!
+//! This crate knows no mechanics beyond what validation needs (the torsion bar's unloaded
+//! angle, the cylinder triangle) and does no file or terminal I/O: callers pass text.
+//!
+//! ```
+//! use atv_vehicle::{load, Override, PAPER_VEHICLE_JSON};
+//!
+//! let softer: Override = "units[*].suspension.torsion_stiffness_n_m_per_rad=61.5".parse()?;
+//! let vehicle = load(PAPER_VEHICLE_JSON, &[softer])?;
+//! assert_eq!(vehicle.front().suspension.torsion_stiffness, 61.5);
+//! assert!((vehicle.front().mass - 450.0).abs() < 1e-12);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+mod model;
+mod overrides;
+mod raw;
+mod validate;
+
+pub use model::{BodyOffset, Cylinder, Ground, Joint, Suspension, Track, Unit, Vehicle};
+pub use overrides::{Override, OverrideError};
+pub use raw::{
+    RawCylinder, RawGround, RawJoint, RawOffset, RawSuspension, RawTrack, RawUnit, RawVehicle,
+};
+pub use validate::{MAX_LENGTH_MM, MAX_MASS_KG, MAX_ROAD_WHEELS, Problem, ValidationErrors};
+
+use thiserror::Error;
+
+/// The paper's vehicle file, as shipped in `fixtures/vehicles/paper.json`.
+pub const PAPER_VEHICLE_JSON: &str = include_str!("../../../fixtures/vehicles/paper.json");
+
+/// Why a vehicle could not be loaded.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum VehicleError {
+    /// The text is not JSON (or ends early).
+    #[error("line {line}, column {column}: {message}")]
+    Syntax {
+        /// 1-based line of the error.
+        line: usize,
+        /// 1-based column of the error.
+        column: usize,
+        /// serde_json's description.
+        message: String,
+    },
+    /// The JSON does not fit the schema: unknown or missing field, wrong type.
+    #[error("{path}: {message}{}", position.map(|(l, c)| format!(" (line {l}, column {c})")).unwrap_or_default())]
+    Schema {
+        /// Field path where it went wrong, e.g. `units[1].suspension`.
+        path: String,
+        /// Line and column in the file, when the error comes from file text.
+        position: Option<(usize, usize)>,
+        /// serde's description.
+        message: String,
+    },
+    /// The file fits the schema but describes an impossible vehicle.
+    #[error(transparent)]
+    Invalid(#[from] ValidationErrors),
+    /// An override could not be applied.
+    #[error(transparent)]
+    Override(#[from] OverrideError),
+}
+
+fn schema_error(
+    error: serde_path_to_error::Error<serde_json::Error>,
+    from_text: bool,
+) -> VehicleError {
+    let path = error.path().to_string();
+    let inner = error.into_inner();
+    let position = from_text.then(|| (inner.line(), inner.column()));
+    // serde_json appends " at line L column C" to its messages; the position is kept
+    // separately, so strip it to avoid saying it twice.
+    let message = inner.to_string();
+    let message = match message.rfind(" at line ") {
+        Some(cut) if from_text => message[..cut].to_string(),
+        _ => message,
+    };
+    VehicleError::Schema {
+        path: if path == "." {
+            "(top level)".to_string()
+        } else {
+            path
+        },
+        position,
+        message,
+    }
+}
+
+/// Reads vehicle-file text into its raw form: JSON syntax and schema only.
+pub fn parse_raw(text: &str) -> Result<RawVehicle, VehicleError> {
+    let mut deserializer = serde_json::Deserializer::from_str(text);
+    let raw: RawVehicle = serde_path_to_error::deserialize(&mut deserializer).map_err(|error| {
+        match error.inner().classify() {
+            serde_json::error::Category::Data => schema_error(error, true),
+            _ => {
+                let inner = error.into_inner();
+                let message = inner.to_string();
+                let message = match message.rfind(" at line ") {
+                    Some(cut) => message[..cut].to_string(),
+                    None => message,
+                };
+                VehicleError::Syntax {
+                    line: inner.line(),
+                    column: inner.column(),
+                    message,
+                }
+            }
+        }
+    })?;
+    deserializer.end().map_err(|inner| VehicleError::Syntax {
+        line: inner.line(),
+        column: inner.column(),
+        message: "trailing characters after the vehicle object".to_string(),
+    })?;
+    Ok(raw)
+}
+
+/// Applies overrides in order to a raw vehicle; the result still needs validation.
+pub fn apply_overrides(
+    raw: &RawVehicle,
+    overrides: &[Override],
+) -> Result<RawVehicle, VehicleError> {
+    if overrides.is_empty() {
+        return Ok(raw.clone());
+    }
+    let mut tree = serde_json::to_value(raw).map_err(|error| VehicleError::Schema {
+        path: "(top level)".to_string(),
+        position: None,
+        message: error.to_string(),
+    })?;
+    for item in overrides {
+        item.apply(&mut tree)?;
+    }
+    serde_path_to_error::deserialize(tree).map_err(|error| schema_error(error, false))
+}
+
+/// Reads, overrides and validates a vehicle file.
+pub fn load(text: &str, overrides: &[Override]) -> Result<Vehicle, VehicleError> {
+    let raw = apply_overrides(&parse_raw(text)?, overrides)?;
+    Ok(Vehicle::try_from(&raw)?)
+}
+
+impl Vehicle {
+    /// The paper's vehicle (Tables 3–4, with MODEL.md §9 for what the paper leaves out).
+    pub fn paper() -> Vehicle {
+        load(PAPER_VEHICLE_JSON, &[]).expect("the embedded paper vehicle is valid (tested)")
+    }
+}
+
+#[cfg(test)]
+mod tests;
