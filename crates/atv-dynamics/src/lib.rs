@@ -1,16 +1,39 @@
-//! Whole-vehicle equilibrium: where the articulated vehicle comes to rest, and how it
-//! drives.
+//! Whole-vehicle equilibrium: where the articulated vehicle comes to rest, and what the
+//! pitch mechanism must hold.
 //!
-//! This crate will own:
+//! - [`statics`]: the static pitch attitude for given cylinder strokes (the paper's
+//!   Section 4.3): the rigid two-unit body on its torsion-bar wheels, with the active-set
+//!   search for wheels on their bump stops and the free-wheel rule, Newton steps solved
+//!   with faer, a bracketed fallback; [`StaticSolver`], [`StaticAttitude`].
+//! - [`sweep`]: many strokes in parallel (rayon), results in order.
 //!
-//! - the static pitch attitude for given cylinder strokes (the paper's Section 4.3): the
-//!   rigid two-unit body on twelve torsion-bar wheels per side, with the active-set search
-//!   for wheels on their bump stops and the free-wheel rule, Newton steps solved with faer;
-//! - the inter-unit coupling force and pitch moments that the pitch mechanism must hold;
-//! - the driving equilibrium of eq 50–51 at a steady speed and acceleration, in the
-//!   locked, compliant and active modes.
+//! This is the only layer below the planner that solves systems, so it is the only one
+//! that depends on faer; faer types never appear in its public API. No file or terminal
+//! I/O. SI units throughout.
 //!
-//! It is the only layer below the planner that solves systems, so it is the only one that
-//! depends on faer, and faer types never appear in its public API. No file or terminal I/O.
+//! ```
+//! use atv_dynamics::StaticSolver;
+//! use atv_vehicle::Vehicle;
 //!
-//! Nothing is implemented yet; see the project's issue on the static attitude solver.
+//! let vehicle = Vehicle::paper();
+//! let attitude = StaticSolver::new(&vehicle).solve(-0.026, -0.026)?;
+//! // Pitch-up: the front unit noses up, the rear one down.
+//! assert!(attitude.front_pitch() > 0.0 && attitude.rear_pitch() < 0.0);
+//! assert!(attitude.link_balance(&vehicle).abs() < 1e-6);
+//! # Ok::<(), atv_dynamics::SolveError>(())
+//! ```
+
+mod assembly;
+mod linear;
+pub mod statics;
+pub mod sweep;
+
+pub use assembly::WheelId;
+pub use statics::{
+    Hint, Residuals, SolveError, SolveMethod, StaticAttitude, StaticSolver, StopSet, UnitAttitude,
+    WheelAttitude, WheelState,
+};
+pub use sweep::sweep_strokes;
+
+#[cfg(test)]
+mod tests;

@@ -85,6 +85,24 @@ impl<'a> UnitBody<'a> {
         UnitBody::new(unit, pivot, pitch)
     }
 
+    /// The body of `role`'s unit placed so that its joint hitch (at `offset`) is at
+    /// `hitch`, pitched `pitch`: how the assembled vehicle hangs each unit on the link.
+    pub fn with_hitch_at(
+        unit: &'a Unit,
+        role: UnitRole,
+        offset: &BodyOffset,
+        hitch: Point,
+        pitch: f64,
+    ) -> Self {
+        let at_origin = UnitBody::new(unit, Point::origin(), pitch).hitch(role, offset);
+        UnitBody::new(unit, hitch - at_origin.coords, pitch)
+    }
+
+    /// The first pivot p_i1.
+    pub fn first_pivot(&self) -> Point {
+        self.first_pivot
+    }
+
     /// The unit.
     pub fn unit(&self) -> &'a Unit {
         self.unit

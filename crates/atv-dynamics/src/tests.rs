@@ -1,0 +1,352 @@
+//! The seven rows of MODEL.md §10 and the invariants every attitude must satisfy.
+
+use approx::assert_relative_eq;
+use atv_vehicle::{Override, PAPER_VEHICLE_JSON, Vehicle, load};
+
+use super::*;
+
+const MM: f64 = 1e-3;
+
+/// One row of MODEL.md §10: what the model gives for the paper vehicle.
+struct Row {
+    stroke_change_mm: f64,
+    eta_deg: [f64; 3],
+    unloaded: [usize; 2],
+    /// 1-based (unit, wheel) on stop.
+    on_stop: &'static [(usize, usize)],
+    contact_mm: [f64; 2],
+    /// h_s1, h_I1, h_s2, h_I2, h_Amin.
+    heights_mm: [f64; 5],
+    coupling_n: f64,
+    moments_n_m: [f64; 2],
+}
+
+const ROWS: [Row; 7] = [
+    Row {
+        stroke_change_mm: -50.0,
+        eta_deg: [26.875, -20.640, 3.802],
+        unloaded: [5, 4],
+        on_stop: &[(1, 6), (2, 1)],
+        contact_mm: [0.0, 206.98],
+        heights_mm: [754.44, 160.61, 119.97, 592.81, 5.95],
+        coupling_n: 132.0,
+        moments_n_m: [1787.1, 1738.2],
+    },
+    Row {
+        stroke_change_mm: -26.0,
+        eta_deg: [13.772, -10.411, 1.776],
+        unloaded: [4, 3],
+        on_stop: &[(1, 6), (2, 1)],
+        contact_mm: [235.42, 415.12],
+        heights_mm: [490.05, 180.32, 155.94, 401.36, 63.74],
+        coupling_n: 389.2,
+        moments_n_m: [1854.1, 1709.9],
+    },
+    Row {
+        stroke_change_mm: -19.0,
+        eta_deg: [9.726, -7.903, 0.940],
+        unloaded: [3, 2],
+        on_stop: &[(1, 6)],
+        contact_mm: [464.97, 617.78],
+        heights_mm: [403.70, 185.69, 169.78, 357.98, 83.42],
+        coupling_n: 382.4,
+        moments_n_m: [1589.3, 1447.5],
+    },
+    Row {
+        stroke_change_mm: 0.0,
+        eta_deg: [0.000, -0.003, 0.001],
+        unloaded: [0, 0],
+        on_stop: &[],
+        contact_mm: [1080.00, 1079.96],
+        heights_mm: [263.01, 269.00, 263.03, 269.10, 196.04],
+        coupling_n: 3.1,
+        moments_n_m: [1.2, 0.0],
+    },
+    Row {
+        stroke_change_mm: 10.0,
+        eta_deg: [-4.987, 4.309, -0.272],
+        unloaded: [1, 1],
+        on_stop: &[],
+        contact_mm: [830.11, 905.80],
+        heights_mm: [195.08, 316.28, 313.70, 220.08, 256.11],
+        coupling_n: 44.3,
+        moments_n_m: [-963.3, -979.7],
+    },
+    Row {
+        stroke_change_mm: 26.0,
+        eta_deg: [-12.752, 11.644, -0.282],
+        unloaded: [3, 3],
+        on_stop: &[(1, 1), (2, 6)],
+        contact_mm: [406.32, 486.57],
+        heights_mm: [147.80, 446.23, 444.85, 183.20, 406.83],
+        coupling_n: 62.4,
+        moments_n_m: [-1753.5, -1776.7],
+    },
+    Row {
+        stroke_change_mm: 50.0,
+        eta_deg: [-25.194, 22.841, -0.341],
+        unloaded: [4, 5],
+        on_stop: &[(1, 1), (2, 6)],
+        contact_mm: [202.69, 0.0],
+        heights_mm: [103.77, 673.43, 676.02, 167.02, 668.65],
+        coupling_n: 116.8,
+        moments_n_m: [-1747.7, -1791.0],
+    },
+];
+
+#[test]
+fn the_seven_rows_of_model_section_10() {
+    let vehicle = Vehicle::paper();
+    let solver = StaticSolver::new(&vehicle);
+    for row in &ROWS {
+        let change = row.stroke_change_mm * MM;
+        let a = solver.solve(change, change).unwrap();
+        let at = row.stroke_change_mm;
+        let angles = [a.front_pitch(), a.rear_pitch(), a.link_angle].map(f64::to_degrees);
+        for (got, want) in angles.iter().zip(row.eta_deg) {
+            assert!(
+                (got - want).abs() <= 0.0005 + 1e-9,
+                "Δs {at}: angle {got:.4} vs {want}"
+            );
+        }
+        assert_eq!(
+            [a.units[0].unloaded_wheels, a.units[1].unloaded_wheels],
+            row.unloaded,
+            "Δs {at}"
+        );
+        let on_stop: Vec<(usize, usize)> = (0..2)
+            .flat_map(|u| {
+                a.units[u]
+                    .wheels_on_stop
+                    .iter()
+                    .map(move |&w| (u + 1, w + 1))
+            })
+            .collect();
+        assert_eq!(on_stop, row.on_stop, "Δs {at}");
+        for (unit, want) in row.contact_mm.iter().enumerate() {
+            let got = a.units[unit].contact_length / MM;
+            assert!(
+                (got - want).abs() <= 0.005 + 1e-9,
+                "Δs {at}: L{} {got:.3} vs {want}",
+                unit + 1
+            );
+        }
+        let heights = [
+            a.units[0].sprocket_height(),
+            a.units[0].idler_height(),
+            a.units[1].sprocket_height(),
+            a.units[1].idler_height(),
+            a.lowest_hitch_height(),
+        ];
+        for (got, want) in heights.iter().zip(row.heights_mm) {
+            assert!(
+                (got / MM - want).abs() <= 0.005 + 1e-9,
+                "Δs {at}: height {:.3} vs {want}",
+                got / MM
+            );
+        }
+        assert!(
+            (a.coupling_force_z - row.coupling_n).abs() <= 0.05 + 1e-9,
+            "Δs {at}: F_Az {:.2}",
+            a.coupling_force_z
+        );
+        let moments = [a.pitch_moment_front, a.pitch_moment_rear];
+        for (got, want) in moments.iter().zip(row.moments_n_m) {
+            assert!(
+                (got - want).abs() <= 0.05 + 1e-9,
+                "Δs {at}: moment {got:.2} vs {want}"
+            );
+        }
+        assert!(
+            a.link_balance(&vehicle).abs() < 1e-6,
+            "Δs {at}: link balance {}",
+            a.link_balance(&vehicle)
+        );
+    }
+}
+
+/// Every wheel load is non-negative, none is past its stop, free wheels carry nothing,
+/// the loads carry the weight, and the residuals are tiny.
+fn assert_physical(vehicle: &Vehicle, a: &StaticAttitude) {
+    let weight = vehicle.mass() * vehicle.gravity();
+    let total: f64 = a.units.iter().map(|u| 2.0 * u.track_load).sum();
+    assert_relative_eq!(total, weight, max_relative = 1e-12);
+    for (unit, attitude) in a.units.iter().enumerate() {
+        let s = vehicle.units()[unit].suspension;
+        for wheel in &attitude.wheels {
+            assert!(wheel.load >= 0.0, "negative load {wheel:?}");
+            assert!(
+                wheel.arm_angle >= s.bump_stop_angle + attitude.pitch - 1e-12,
+                "arm past its stop {wheel:?}"
+            );
+            assert!(wheel.arm_angle <= s.free_arm_angle + attitude.pitch + 1e-12);
+            match wheel.state {
+                WheelState::Free => assert!(
+                    wheel.load == 0.0
+                        && wheel.centre.y >= vehicle.track().wheel_centre_height() - 1e-12
+                ),
+                _ => assert_relative_eq!(
+                    wheel.centre.y,
+                    vehicle.track().wheel_centre_height(),
+                    epsilon = 1e-9
+                ),
+            }
+        }
+    }
+    assert!(
+        a.residuals.force < 1e-8 && a.residuals.moment < 1e-8 && a.residuals.contact < 1e-12,
+        "{}",
+        a.residuals
+    );
+    assert!(a.link_balance(vehicle).abs() < 1e-6);
+}
+
+#[test]
+fn a_fine_sweep_converges_everywhere_and_balances_the_link() {
+    let vehicle = Vehicle::paper();
+    let changes: Vec<(f64, f64)> = (0..=10_000)
+        .map(|i| (-50.0 + 0.01 * i as f64) * MM)
+        .map(|d| (d, d))
+        .collect();
+    let results = sweep_strokes(&vehicle, &changes);
+    assert_eq!(results.len(), changes.len());
+    let mut previous: Option<f64> = None;
+    for (result, (change, _)) in results.iter().zip(&changes) {
+        let a = result
+            .as_ref()
+            .unwrap_or_else(|e| panic!("Δs {change}: {e}"));
+        assert_physical(&vehicle, a);
+        // The front pitch falls steadily as the cylinders extend.
+        if let Some(p) = previous {
+            assert!(a.front_pitch() < p, "η1 not monotone at Δs {change}");
+            assert!(
+                p - a.front_pitch() < 0.01_f64.to_radians() * 1.5,
+                "η1 jumps at Δs {change}"
+            );
+        }
+        previous = Some(a.front_pitch());
+    }
+}
+
+#[test]
+fn cold_and_warm_starts_agree() {
+    let vehicle = Vehicle::paper();
+    let solver = StaticSolver::new(&vehicle);
+    let mut hint = None;
+    for i in 0..=100 {
+        let change = (-50.0 + i as f64) * MM;
+        let warm = solver.solve_from(change, change, hint.as_ref()).unwrap();
+        let cold = solver.solve(change, change).unwrap();
+        assert_relative_eq!(warm.link_angle, cold.link_angle, epsilon = 1e-12);
+        assert_eq!(warm.units[0].wheels_on_stop, cold.units[0].wheels_on_stop);
+        hint = Some(warm.hint());
+    }
+}
+
+#[test]
+fn different_front_and_rear_strokes() {
+    let vehicle = Vehicle::paper();
+    let solver = StaticSolver::new(&vehicle);
+    let a = solver.solve(-30.0 * MM, 20.0 * MM).unwrap();
+    assert_physical(&vehicle, &a);
+    assert_relative_eq!(
+        a.relative_pitch(),
+        a.mechanism.relative_pitch(),
+        epsilon = 1e-12
+    );
+}
+
+#[test]
+fn other_vehicles_are_solved_too() {
+    let heavier: Override = "units[1].mass_kg=540".parse().unwrap();
+    let soft: Override = "units[*].suspension.torsion_stiffness_n_m_per_rad=61.5"
+        .parse()
+        .unwrap();
+    let stiff: Override = "units[*].suspension.torsion_stiffness_n_m_per_rad=184.5"
+        .parse()
+        .unwrap();
+    let longer: Override = "joints[0].link_length_mm=450".parse().unwrap();
+    let five: Override = "units[0].road_wheels_per_side=5".parse().unwrap();
+    for overrides in [
+        vec![heavier],
+        vec![soft.clone()],
+        vec![stiff],
+        vec![longer],
+        vec![five],
+    ] {
+        // Half-stiffness bars hang at θ0 = 70.8°: past ±19° of unit pitch the free arm
+        // would pass the vertical, outside the trailing-arm model (tested below).
+        let limit = if overrides[0] == soft { 30.0 } else { 50.0 };
+        let vehicle = load(PAPER_VEHICLE_JSON, &overrides).unwrap();
+        let solver = StaticSolver::new(&vehicle);
+        for change in [-50.0, -35.0, -20.0, -5.0, 0.0, 5.0, 20.0, 35.0, 50.0]
+            .into_iter()
+            .filter(|c: &f64| c.abs() <= limit)
+        {
+            let a = solver
+                .solve(change * MM, change * MM)
+                .unwrap_or_else(|e| panic!("{overrides:?} Δs {change}: {e}"));
+            assert_physical(&vehicle, &a);
+        }
+    }
+}
+
+#[test]
+fn strokes_outside_the_range_are_typed_errors() {
+    let vehicle = Vehicle::paper();
+    let error = StaticSolver::new(&vehicle)
+        .solve(-51.0 * MM, 0.0)
+        .unwrap_err();
+    assert!(matches!(error, SolveError::Stroke(_)));
+    assert!(
+        error
+            .to_string()
+            .contains("front cylinder stroke change -51.000 mm")
+    );
+}
+
+#[test]
+fn arms_past_the_vertical_are_a_typed_error_with_the_reason() {
+    let soft: Override = "units[*].suspension.torsion_stiffness_n_m_per_rad=61.5"
+        .parse()
+        .unwrap();
+    let vehicle = load(PAPER_VEHICLE_JSON, &[soft]).unwrap();
+    let error = StaticSolver::new(&vehicle)
+        .solve(-50.0 * MM, -50.0 * MM)
+        .unwrap_err();
+    let SolveError::NoEquilibrium { reason, .. } = &error else {
+        panic!("{error:?}")
+    };
+    assert!(reason.contains("past the vertical"), "{reason}");
+}
+
+#[test]
+fn the_bracketed_fallback_finds_the_newton_answer() {
+    let vehicle = Vehicle::paper();
+    let solver = StaticSolver::new(&vehicle);
+    // One point per stop set of the paper vehicle's sweep: two stops, one, none.
+    for change in [-50.0, -40.0, -19.0, -10.0, 0.0, 3.0, 10.0, 20.0, 26.0, 50.0] {
+        let d = change * MM;
+        let newton = solver.solve(d, d).unwrap();
+        let mechanism = newton.mechanism;
+        let mut best = Residuals::default();
+        let done = solver
+            .bracketed(&mechanism, &mut best)
+            .unwrap_or_else(|| panic!("Δs {change}"));
+        let bracketed = solver.attitude(&mechanism, &done, SolveMethod::Bracketed);
+        assert_relative_eq!(bracketed.link_angle, newton.link_angle, epsilon = 1e-11);
+        assert_relative_eq!(
+            bracketed.units[0].hitch.y,
+            newton.units[0].hitch.y,
+            epsilon = 1e-12
+        );
+        assert_eq!(
+            bracketed.units[0].wheels_on_stop, newton.units[0].wheels_on_stop,
+            "Δs {change}"
+        );
+        assert_eq!(
+            bracketed.units[1].wheels_on_stop, newton.units[1].wheels_on_stop,
+            "Δs {change}"
+        );
+    }
+}
