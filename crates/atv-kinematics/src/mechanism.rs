@@ -128,6 +128,20 @@ pub fn moment_capacity(
     cylinder_force(joint, direction) * lever_arm(cylinder, stroke)
 }
 
+/// The stroke changes (m) both cylinders can take, (full retraction, full extension):
+/// the intersection of their ranges about their neutral strokes. The paper applies the
+/// same change to both cylinders.
+pub fn common_stroke_change_range(joint: &Joint) -> (f64, f64) {
+    let change = |side: CylinderSide, end: f64| end - side.of(joint).neutral_stroke();
+    let (front, rear) = (&joint.front_cylinder, &joint.rear_cylinder);
+    (
+        change(CylinderSide::Front, front.stroke_min)
+            .max(change(CylinderSide::Rear, rear.stroke_min)),
+        change(CylinderSide::Front, front.stroke_max)
+            .min(change(CylinderSide::Rear, rear.stroke_max)),
+    )
+}
+
 /// One cylinder at one stroke.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CylinderState {

@@ -1,13 +1,28 @@
-//! Obstacle-crossing plans: how to drive the cylinders and sprockets over a vertical wall.
+//! Obstacle crossing: which walls the vehicle can climb, and how.
 //!
-//! This crate will own the five-phase vertical-wall crossing of the paper's Section 5.3:
-//! the key attitude of each phase and the smallest stroke change that clears the wall, the
-//! phase timing from the geometry of sprocket and idler envelopes, the sprocket speeds at
-//! the key moments, monotone PCHIP trajectories through them, and the feasibility checks
-//! (stroke range, stroke rate, pitch moment against mechanism capacity, sprocket
-//! acceleration) along the sampled plan.
+//! - [`capability`]: the highest vertical wall the vehicle can climb with pitch
+//!   adjustment (the paper's Section 4.3.4), the best height of each crossing phase's
+//!   governing point, and the smallest stroke change with which each phase clears a given
+//!   wall.
 //!
-//! It builds on `atv-dynamics` for every attitude and traction balance it needs and does no
-//! file or terminal I/O.
+//! To come (the wall-crossing issue): the five-phase plan of Section 5.3 — phase timing
+//! from the sprocket and idler envelopes, sprocket speeds at the key moments, monotone
+//! PCHIP trajectories and their feasibility checks.
 //!
-//! Nothing is implemented yet; see the project's issue on the wall-crossing planner.
+//! Builds on `atv-dynamics` for every attitude; no file or terminal I/O; SI units.
+//!
+//! ```
+//! use atv_planning::capability::capability;
+//! use atv_vehicle::Vehicle;
+//!
+//! let vehicle = Vehicle::paper();
+//! let reach = capability(&vehicle, 0.002)?;
+//! assert!((reach.wall_height() - 0.59281).abs() < 5e-5);
+//! assert!(reach.improvement() > 1.25);
+//! # Ok::<(), atv_planning::capability::CapabilityError>(())
+//! ```
+
+pub mod capability;
+
+#[cfg(test)]
+mod tests;

@@ -1,7 +1,7 @@
 //! `atv mechanism`: what the pitch mechanism can reach and hold (paper Section 4.2).
 
-use atv_kinematics::mechanism::{CapacityExtreme, mechanism_range};
-use atv_kinematics::{CylinderSide, MechanismState};
+use atv_kinematics::MechanismState;
+use atv_kinematics::mechanism::{CapacityExtreme, common_stroke_change_range, mechanism_range};
 use atv_vehicle::Joint;
 use clap::Args;
 use serde::Serialize;
@@ -162,20 +162,6 @@ fn summary(joint: &Joint) -> Summary {
     }
 }
 
-/// The stroke changes both cylinders can take, m: the intersection of their ranges.
-fn common_range(joint: &Joint) -> (f64, f64) {
-    let change = |side: CylinderSide, pick: fn(&atv_vehicle::Cylinder) -> f64| {
-        let cylinder = side.of(joint);
-        pick(cylinder) - cylinder.neutral_stroke()
-    };
-    (
-        change(CylinderSide::Front, |c| c.stroke_min)
-            .max(change(CylinderSide::Rear, |c| c.stroke_min)),
-        change(CylinderSide::Front, |c| c.stroke_max)
-            .min(change(CylinderSide::Rear, |c| c.stroke_max)),
-    )
-}
-
 /// Evenly spaced values from `from` to `to` (both mm) by `step`, computed as
 /// from + i·step so that round-off does not accumulate.
 fn stroke_changes_mm(from: f64, to: f64, step: f64) -> Result<Vec<f64>, Failure> {
@@ -202,7 +188,7 @@ fn curve(joint: &Joint, args: &MechanismArgs) -> Result<Vec<CurveRow>, Failure> 
     // The range ends come from SI values; round them to a nanometre so that the default
     // curve runs from -50 to 50 mm, not from -50.000000000000014.
     let to_mm = |metres: f64| (metres * MM * 1e6).round() / 1e6;
-    let (low, high) = common_range(joint);
+    let (low, high) = common_stroke_change_range(joint);
     let from = args.from_mm.unwrap_or(to_mm(low));
     let to = args.to_mm.unwrap_or(to_mm(high));
     stroke_changes_mm(from, to, args.step_mm)?

@@ -1,0 +1,104 @@
+//! Section 4.3.4 and Table 7 for the paper vehicle.
+
+use approx::assert_relative_eq;
+use atv_vehicle::Vehicle;
+
+use crate::capability::{CapabilityError, Phase, capability, clearances};
+
+const MM: f64 = 1e-3;
+
+#[test]
+fn the_paper_vehicle_climbs_593_mm() {
+    let vehicle = Vehicle::paper();
+    let reach = capability(&vehicle, 0.5 * MM).unwrap();
+    assert_relative_eq!(reach.level_sprocket_height / MM, 263.04, epsilon = 0.005);
+    let best: Vec<(Phase, f64, f64)> = reach
+        .phases
+        .iter()
+        .map(|p| (p.phase, p.best_height / MM, p.best_stroke_change / MM))
+        .collect();
+    // MODEL.md §10: h_s1 754.44 and h_I2 592.81 at full retraction; h_I1 673.43 and
+    // h_Amin 668.65 at full extension.
+    let expected = [
+        (Phase::FrontSprocket, 754.44, -50.0),
+        (Phase::FrontIdler, 673.43, 50.0),
+        (Phase::Hitch, 668.65, 50.0),
+        (Phase::RearIdler, 592.81, -50.0),
+    ];
+    for ((phase, height, change), (want_phase, want_height, want_change)) in
+        best.iter().zip(expected)
+    {
+        assert_eq!(*phase, want_phase);
+        assert!(
+            (height - want_height).abs() < 0.005,
+            "{phase}: {height:.3} vs {want_height}"
+        );
+        assert!((change - want_change).abs() < 1e-9, "{phase}: at {change}");
+    }
+    assert_eq!(reach.limiting().phase, Phase::RearIdler);
+    assert_relative_eq!(reach.wall_height() / MM, 592.81, epsilon = 0.005);
+    assert_relative_eq!(100.0 * reach.improvement(), 125.4, epsilon = 0.05);
+}
+
+#[test]
+fn a_400_mm_wall_needs_minus_19_22_26_minus_26() {
+    let vehicle = Vehicle::paper();
+    let phases = clearances(&vehicle, 400.0 * MM, 0.5 * MM).unwrap();
+    let whole: Vec<f64> = phases
+        .iter()
+        .map(|p| (p.whole_mm_stroke_change / MM).round())
+        .collect();
+    assert_eq!(whole, [-19.0, 22.0, 26.0, -26.0]);
+    for clearance in &phases {
+        let exact = clearance.stroke_change / MM;
+        // The exact stroke is within the last millimetre, and the whole-mm one clears.
+        assert!(exact.abs() <= clearance.whole_mm_stroke_change.abs() / MM + 1e-9);
+        assert!(exact.abs() > clearance.whole_mm_stroke_change.abs() / MM - 1.0);
+        assert!(clearance.phase.height(&clearance.attitude) >= 400.0 * MM);
+    }
+    // Table 7 attitudes as the model gives them (MODEL.md §10): phase 1 at −19 mm.
+    assert_relative_eq!(
+        phases[0].attitude.front_pitch().to_degrees(),
+        9.726,
+        epsilon = 5e-4
+    );
+    assert_relative_eq!(
+        phases[2].attitude.lowest_hitch_height() / MM,
+        406.83,
+        epsilon = 0.005
+    );
+}
+
+#[test]
+fn a_wall_above_the_limit_names_the_phase() {
+    let vehicle = Vehicle::paper();
+    let error = clearances(&vehicle, 600.0 * MM, 0.5 * MM).unwrap_err();
+    match &error {
+        CapabilityError::NotClimbable {
+            phase, best_height, ..
+        } => {
+            assert_eq!(*phase, Phase::RearIdler);
+            assert!((best_height / MM - 592.81).abs() < 0.005);
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(
+        error
+            .to_string()
+            .contains("phase 4 (rear idler h_I2) reaches at most 592.81 mm"),
+        "{error}"
+    );
+}
+
+#[test]
+fn a_low_wall_needs_no_pitch() {
+    let vehicle = Vehicle::paper();
+    let phases = clearances(&vehicle, 150.0 * MM, 1.0 * MM).unwrap();
+    for clearance in phases {
+        assert!(
+            clearance.stroke_change.abs() < 1e-12,
+            "{:?}",
+            clearance.phase
+        );
+    }
+}
