@@ -16,8 +16,10 @@
 
 mod commands;
 mod failure;
+mod grid;
 mod render;
 mod source;
+mod strokes;
 
 use std::ffi::OsString;
 use std::io::Write as _;
@@ -41,10 +43,13 @@ unit in their name, in flags and in output: stroke_change_mm, eta1_deg, load_n."
 const AFTER_HELP: &str = "\
 Examples:
   atv mechanism                          reach and moment capacity of the pitch mechanism
+  atv attitude --stroke-change-mm -26    attitude, wheel loads and moments at a stroke
+  atv sweep --step-mm 0.5 > sweep.csv    Figures 13-18 and 20 data, one row per stroke
+  atv capability --wall-height-mm 400    highest climbable wall; strokes for a 400 mm wall
   atv mechanism --curve --format csv     Figures 11-12 data, one row per mm of stroke
   atv vehicle --format json              the vehicle and its level geometry
   atv vehicle check my-vehicle.json      list every problem in a vehicle file
-  atv mechanism --set joints[0].max_pressure_mpa=20
+  atv attitude --stroke-change-mm 10 --set units[*].suspension.torsion_stiffness_n_m_per_rad=61.5
 
 Exit status: 0 success, 2 bad input (message on stderr), 1 internal failure.";
 
@@ -64,6 +69,12 @@ enum Command {
     Vehicle(commands::vehicle::VehicleArgs),
     /// Reach and moment capacity of the pitch mechanism over its stroke range (Section 4.2).
     Mechanism(commands::mechanism::MechanismArgs),
+    /// Where the vehicle comes to rest for given cylinder strokes (Section 4.3).
+    Attitude(commands::attitude::AttitudeArgs),
+    /// The static attitude over a range of stroke changes, one row each (Figures 13-18, 20).
+    Sweep(commands::sweep::SweepArgs),
+    /// The highest wall the vehicle can climb by pitching; what a given wall needs (4.3.4).
+    Capability(commands::capability::CapabilityArgs),
 }
 
 /// Runs a parsed command line and returns what it prints on stdout.
@@ -71,6 +82,9 @@ pub fn run(cli: &Cli) -> Result<String, Failure> {
     match &cli.command {
         Command::Vehicle(args) => commands::vehicle::run(&cli.source, args),
         Command::Mechanism(args) => commands::mechanism::run(&cli.source, args),
+        Command::Attitude(args) => commands::attitude::run(&cli.source, args),
+        Command::Sweep(args) => commands::sweep::run(&cli.source, args),
+        Command::Capability(args) => commands::capability::run(&cli.source, args),
     }
 }
 

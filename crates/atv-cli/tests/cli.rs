@@ -273,3 +273,190 @@ fn help_teaches_and_exits_zero() {
     let output = atv(&["mechanism", "--help"]);
     assert!(stdout(&output).contains("signed nose-up positive"));
 }
+
+#[test]
+fn attitude_json_keeps_the_contract_keys() {
+    let out = json(&["attitude", "--stroke-change-mm", "-26", "--format", "json"]);
+    for key in [
+        "front_stroke_change_mm",
+        "rear_stroke_change_mm",
+        "eta1_deg",
+        "eta2_deg",
+        "link_angle_deg",
+        "relative_pitch_deg",
+        "coupling_force_z_n",
+        "pitch_moment_front_n_m",
+        "pitch_moment_rear_n_m",
+        "wall_height_mm",
+    ] {
+        assert!(out[key].is_number(), "{key} missing in {out}");
+    }
+    assert!((number(&out, "eta1_deg") - 13.772).abs() < 0.0005);
+    assert!((number(&out, "eta2_deg") - -10.411).abs() < 0.0005);
+    assert!((number(&out, "link_angle_deg") - 1.776).abs() < 0.0005);
+    assert!((number(&out, "coupling_force_z_n") - 389.2).abs() < 0.05);
+    assert!((number(&out, "pitch_moment_front_n_m") - 1854.1).abs() < 0.05);
+    let units = out["units"].as_array().expect("units");
+    assert_eq!(units.len(), 2);
+    for (unit, (unloaded, on_stop, contact)) in units.iter().zip([(4, 6, 235.42), (3, 1, 415.12)]) {
+        for key in [
+            "pitch_deg",
+            "contact_length_mm",
+            "sprocket_height_mm",
+            "idler_height_mm",
+            "hitch_height_mm",
+        ] {
+            assert!(unit[key].is_number(), "{key} missing in {unit}");
+        }
+        assert_eq!(unit["wheel_loads_n"].as_array().map(Vec::len), Some(6));
+        assert_eq!(unit["arm_angles_deg"].as_array().map(Vec::len), Some(6));
+        assert_eq!(unit["unloaded_wheels"], unloaded);
+        assert_eq!(unit["wheels_on_bump_stop"], serde_json::json!([on_stop]));
+        assert!((number(unit, "contact_length_mm") - contact).abs() < 0.005);
+    }
+    assert!((number(&units[0], "sprocket_height_mm") - 490.05).abs() < 0.005);
+    assert!((number(&units[1], "idler_height_mm") - 401.36).abs() < 0.005);
+}
+
+#[test]
+fn attitude_takes_separate_front_and_rear_strokes() {
+    let out = json(&[
+        "attitude",
+        "--front-stroke-change-mm",
+        "-30",
+        "--rear-stroke-change-mm",
+        "20",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out["front_stroke_change_mm"], -30.0);
+    assert_eq!(out["rear_stroke_change_mm"], 20.0);
+    assert!(number(&out, "link_balance_n_m").abs() < 1e-6);
+}
+
+#[test]
+fn attitude_refuses_strokes_out_of_range() {
+    assert_bad_input(
+        &["attitude", "--stroke-change-mm", "50.5"],
+        "--stroke-change-mm: front cylinder stroke change 50.500 mm is outside its range -50.000 to 50.000 mm",
+    );
+    assert_bad_input(
+        &[
+            "attitude",
+            "--front-stroke-change-mm",
+            "0",
+            "--rear-stroke-change-mm",
+            "-51",
+        ],
+        "rear cylinder stroke change -51.000 mm",
+    );
+    assert_bad_input(&["attitude", "--stroke-change-mm", "NaN"], "finite");
+    assert_bad_input(&["attitude"], "--stroke-change-mm");
+    assert_bad_input(
+        &["attitude", "--front-stroke-change-mm", "3"],
+        "--rear-stroke-change-mm",
+    );
+}
+
+#[test]
+fn sweep_csv_has_flat_columns_in_stroke_order() {
+    let output = atv(&[
+        "sweep",
+        "--from-mm",
+        "-50",
+        "--to-mm",
+        "50",
+        "--step-mm",
+        "0.5",
+    ]);
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    let text = stdout(&output);
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 202);
+    let header: Vec<&str> = lines[0].split(',').collect();
+    for column in [
+        "stroke_change_mm",
+        "eta1_deg",
+        "unit1_wheel3_load_n",
+        "unit2_wheel6_state",
+        "unit2_contact_length_mm",
+    ] {
+        assert!(header.contains(&column), "{column} missing");
+    }
+    let changes: Vec<f64> = lines[1..]
+        .iter()
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert!(changes.windows(2).all(|w| (w[1] - w[0] - 0.5).abs() < 1e-9));
+    let column = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let first: Vec<&str> = lines[1].split(',').collect();
+    assert_eq!(first[column("eta1_deg")], "26.874710");
+    assert_eq!(first[column("unit1_wheel6_state")], "stop");
+    assert_eq!(first[column("unit1_unloaded_wheels")], "5");
+}
+
+#[test]
+fn sweep_jsonl_is_one_object_per_line() {
+    let output = atv(&[
+        "sweep",
+        "--from-mm",
+        "-10",
+        "--to-mm",
+        "10",
+        "--step-mm",
+        "5",
+        "--format",
+        "jsonl",
+    ]);
+    assert_eq!(output.status.code(), Some(0));
+    let rows: Vec<Value> = stdout(&output)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(rows.len(), 5);
+    assert_eq!(rows[4]["stroke_change_mm"], 10.0);
+    assert!((number(&rows[4], "eta1_deg") - -4.987).abs() < 0.0005);
+    assert_bad_input(
+        &["sweep", "--from-mm", "-60"],
+        "--from-mm -60: outside the stroke-change range",
+    );
+}
+
+#[test]
+fn capability_gives_593_mm_and_the_400_mm_strokes() {
+    let out = json(&["capability", "--wall-height-mm", "400", "--format", "json"]);
+    assert!((number(&out, "climbable_wall_height_mm") - 592.81).abs() < 0.005);
+    assert!((number(&out, "level_sprocket_height_mm") - 263.04).abs() < 0.005);
+    assert!((number(&out, "improvement_percent") - 125.4).abs() < 0.05);
+    assert_eq!(out["limiting_phase"], 4);
+    let whole: Vec<f64> = out["clearances"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| number(c, "whole_mm_stroke_change_mm"))
+        .collect();
+    assert_eq!(whole, [-19.0, 22.0, 26.0, -26.0]);
+    assert_bad_input(
+        &["capability", "--wall-height-mm", "600"],
+        "phase 4 (rear idler h_I2) reaches at most 592.81 mm",
+    );
+    assert_bad_input(
+        &["capability", "--wall-height-mm", "-1"],
+        "--wall-height-mm",
+    );
+}
+
+#[test]
+fn table_6_stiffness_study_runs_through_set() {
+    let out = json(&[
+        "attitude",
+        "--stroke-change-mm",
+        "30",
+        "--format",
+        "json",
+        "--set",
+        "units[*].suspension.torsion_stiffness_n_m_per_rad=184.5",
+    ]);
+    // Table 6: at 1.5 k_t and 30 mm, k1 = 4 unloaded wheels.
+    assert_eq!(out["units"][0]["unloaded_wheels"], 4);
+}

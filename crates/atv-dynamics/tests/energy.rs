@@ -126,7 +126,9 @@ impl Energy<'_> {
 
 fn compare(vehicle: &Vehicle, front_mm: f64, rear_mm: f64) {
     let solver = StaticSolver::new(vehicle);
-    let attitude = solver.solve(front_mm * MM, rear_mm * MM).expect("the solver converges");
+    let attitude = solver
+        .solve(front_mm * MM, rear_mm * MM)
+        .expect("the solver converges");
     let energy = Energy {
         vehicle,
         mechanism: attitude.mechanism,

@@ -1,18 +1,16 @@
 //! `atv mechanism`: what the pitch mechanism can reach and hold (paper Section 4.2).
 
 use atv_kinematics::MechanismState;
-use atv_kinematics::mechanism::{CapacityExtreme, common_stroke_change_range, mechanism_range};
+use atv_kinematics::mechanism::{CapacityExtreme, mechanism_range};
 use atv_vehicle::Joint;
 use clap::Args;
 use serde::Serialize;
 
-use crate::failure::{BadInput, Failure, bad_input};
+use crate::failure::{BadInput, Failure};
 use crate::render::{RowsFormat, Table, csv, fixed, json};
 use crate::source::VehicleSource;
 
 const MM: f64 = 1e3;
-/// More curve rows than this is a mistake in the step, not a plot.
-const MAX_ROWS: usize = 1_000_000;
 
 /// `atv mechanism [--curve]`.
 #[derive(Debug, Args)]
@@ -44,7 +42,12 @@ pub struct MechanismArgs {
     to_mm: Option<f64>,
 
     /// Curve step, mm.
-    #[arg(long, value_name = "MM", default_value_t = 1.0)]
+    #[arg(
+        long,
+        value_name = "MM",
+        default_value_t = 1.0,
+        allow_negative_numbers = true
+    )]
     step_mm: f64,
 }
 
@@ -162,36 +165,11 @@ fn summary(joint: &Joint) -> Summary {
     }
 }
 
-/// Evenly spaced values from `from` to `to` (both mm) by `step`, computed as
-/// from + i·step so that round-off does not accumulate.
-fn stroke_changes_mm(from: f64, to: f64, step: f64) -> Result<Vec<f64>, Failure> {
-    if !(step.is_finite() && step > 0.0) {
-        return Err(bad_input(format!("--step-mm {step}: must be a number > 0")));
-    }
-    if !(from.is_finite() && to.is_finite()) || from > to {
-        return Err(bad_input(format!(
-            "--from-mm {from} --to-mm {to}: need finite numbers with from ≤ to"
-        )));
-    }
-    let intervals = ((to - from) / step + 1e-9).floor();
-    if intervals >= MAX_ROWS as f64 {
-        return Err(bad_input(format!(
-            "--step-mm {step}: {intervals} rows from {from} to {to} mm; at most {MAX_ROWS}"
-        )));
-    }
-    Ok((0..=intervals as usize)
-        .map(|i| from + i as f64 * step)
-        .collect())
-}
-
 fn curve(joint: &Joint, args: &MechanismArgs) -> Result<Vec<CurveRow>, Failure> {
-    // The range ends come from SI values; round them to a nanometre so that the default
-    // curve runs from -50 to 50 mm, not from -50.000000000000014.
-    let to_mm = |metres: f64| (metres * MM * 1e6).round() / 1e6;
-    let (low, high) = common_stroke_change_range(joint);
-    let from = args.from_mm.unwrap_or(to_mm(low));
-    let to = args.to_mm.unwrap_or(to_mm(high));
-    stroke_changes_mm(from, to, args.step_mm)?
+    let (low, high) = crate::grid::default_range_mm(joint);
+    let from = args.from_mm.unwrap_or(low);
+    let to = args.to_mm.unwrap_or(high);
+    crate::grid::stroke_changes_mm(from, to, args.step_mm)?
         .into_iter()
         .map(|change_mm| {
             let state = MechanismState::at(joint, change_mm / MM, change_mm / MM)
