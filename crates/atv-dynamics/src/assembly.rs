@@ -39,6 +39,11 @@ pub(crate) struct Pose<'a> {
     pub pitches: [f64; 2],
     pub bodies: [UnitBody<'a>; 2],
     pub hitches: [Point; 2],
+    /// Per unit, what every wheel evaluation needs, computed once per pose: the step
+    /// from one pivot to the next, and sin of the free and stop arm angles.
+    pivot_step: [Vector2<f64>; 2],
+    free_reach: [f64; 2],
+    stop_reach: [f64; 2],
 }
 
 /// How a wheel's arm is treated in one evaluation.
@@ -171,12 +176,19 @@ impl<'a> Assembly<'a> {
                 pitches[1],
             ),
         ];
+        let pivot_step = [0, 1].map(|i| {
+            let unit = &self.vehicle.units()[i];
+            -unit.pivot_pitch() * Vector2::new(pitches[i].cos(), pitches[i].sin())
+        });
         Some(Pose {
             link_angle,
             hitch_height,
             pitches,
             bodies,
             hitches: [front_hitch, rear_hitch],
+            pivot_step,
+            free_reach: [0, 1].map(|i| self.bars[i].free_arm_angle(pitches[i]).sin()),
+            stop_reach: [0, 1].map(|i| self.bars[i].stop_arm_angle(pitches[i]).sin()),
         })
     }
 
@@ -185,14 +197,14 @@ impl<'a> Assembly<'a> {
         let bar = &self.bars[id.unit];
         let pitch = pose.pitches[id.unit];
         let arm = bar.arm_length;
-        let pivot = pose.bodies[id.unit].pivot(id.wheel);
+        let pivot = pose.bodies[id.unit].first_pivot() + id.wheel as f64 * pose.pivot_step[id.unit];
         // Pivot motion: rotation about o_A1 for η_A, translation for Z_A.
         let dpivot_z = [pivot.x, 1.0];
         let dpivot_x = [-(pivot.y - pose.hitch_height), 0.0];
         let reach = (pivot.y - self.centre_height) / arm;
         let free = bar.free_arm_angle(pitch);
         let stop = bar.stop_arm_angle(pitch);
-        let penetration = stop.sin() - reach;
+        let penetration = pose.stop_reach[id.unit] - reach;
 
         let (mode, arm_angle, spring_load, dload, dangle) = if on_stop || penetration > 0.0 {
             // At the stop the arm turns with the body: dθ/dη_A = 1.
@@ -206,7 +218,7 @@ impl<'a> Assembly<'a> {
                 ArmMode::Penetrating
             };
             (mode, angle, load, [dload_deta, 0.0], [1.0, 0.0])
-        } else if reach >= free.sin() {
+        } else if reach >= pose.free_reach[id.unit] {
             (ArmMode::Free, free, 0.0, [0.0, 0.0], [1.0, 0.0])
         } else {
             let angle = reach.asin();

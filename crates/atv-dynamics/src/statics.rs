@@ -698,54 +698,42 @@ impl<'a> StaticSolver<'a> {
             highest_free = highest_free.max(at_free);
         }
         let (stop_id, low) = lowest_stop?;
-        let force = |z: f64| -> Option<f64> {
+        // Total bar force and its slope with the height.
+        let force = |z: f64| -> Option<(f64, f64)> {
             let pose = asm.pose(mechanism, link_angle, z)?;
-            Some(
-                asm.wheels()
-                    .map(|id| 2.0 * asm.wheel(&pose, id, false).spring_load)
-                    .sum(),
-            )
+            Some(asm.wheels().fold((0.0, 0.0), |(f, df), id| {
+                let wheel = asm.wheel(&pose, id, false);
+                (f + 2.0 * wheel.spring_load, df + 2.0 * wheel.dload[1])
+            }))
         };
-        let at_low = force(low)?;
+        let (at_low, slope_low) = force(low)?;
         if at_low <= asm.weight {
             return Some(Support {
                 hitch_height: low,
                 stop: Some((stop_id, 0.5 * (asm.weight - at_low))),
             });
         }
-        // Illinois (modified regula falsi) on g(z) = F(z) − W, g(low) > 0 ≥ g(high).
+        // Newton on g(z) = F(z) − W inside the bracket g(a) > 0 ≥ g(b), bisecting when a
+        // step would leave it (F is only piecewise smooth: wheels lift off).
         let (mut a, mut b) = (low, highest_free);
-        let (mut ga, mut gb) = (at_low - asm.weight, -asm.weight);
-        let mut side = 0;
-        for _ in 0..200 {
-            let z = (a * gb - b * ga) / (gb - ga);
-            let gz = force(z)? - asm.weight;
-            if gz.abs() <= 1e-14 * asm.weight || (b - a).abs() <= 1e-15 {
-                return Some(Support {
-                    hitch_height: z,
-                    stop: None,
-                });
-            }
-            if gz > 0.0 {
+        let (mut z, mut g, mut slope) = (low, at_low - asm.weight, slope_low);
+        for _ in 0..100 {
+            if g > 0.0 {
                 a = z;
-                ga = gz;
-                if side == 1 {
-                    gb *= 0.5;
-                }
-                side = 1;
             } else {
                 b = z;
-                gb = gz;
-                if side == -1 {
-                    ga *= 0.5;
-                }
-                side = -1;
+            }
+            let newton = z - g / slope;
+            let next = if slope < 0.0 && newton > a && newton < b { newton } else { 0.5 * (a + b) };
+            let (f, df) = force(next)?;
+            z = next;
+            g = f - asm.weight;
+            slope = df;
+            if g.abs() <= 1e-14 * asm.weight || b - a <= 1e-15 {
+                break;
             }
         }
-        Some(Support {
-            hitch_height: 0.5 * (a + b),
-            stop: None,
-        })
+        Some(Support { hitch_height: z, stop: None })
     }
 
     /// Pitch-moment imbalance at a link angle with the height from [`Self::support`].
