@@ -36,7 +36,11 @@ fn measure(name: &str, mut run: impl FnMut()) {
         .collect();
     samples.sort_by(f64::total_cmp);
     let show = |seconds: f64| {
-        if seconds < 1e-3 { format!("{:.2} µs", seconds * 1e6) } else { format!("{:.2} ms", seconds * 1e3) }
+        if seconds < 1e-3 {
+            format!("{:.2} µs", seconds * 1e6)
+        } else {
+            format!("{:.2} ms", seconds * 1e3)
+        }
     };
     println!(
         "{name:<44} median {:>10}   (min {}, max {}; {batch} per sample)",
@@ -49,18 +53,35 @@ fn measure(name: &str, mut run: impl FnMut()) {
 fn main() {
     let vehicle = Vehicle::paper();
     let solver = StaticSolver::new(&vehicle);
-    println!("static attitude, paper vehicle, {} threads", rayon::current_num_threads());
-    for (label, change) in [("level (0 mm)", 0.0), ("mid pitch-up (-26 mm, two stops)", -26.0), ("full pitch-down (+50 mm, two stops)", 50.0)] {
+    println!(
+        "static attitude, paper vehicle, {} threads",
+        rayon::current_num_threads()
+    );
+    for (label, change) in [
+        ("level (0 mm)", 0.0),
+        ("mid pitch-up (-26 mm, two stops)", -26.0),
+        ("full pitch-down (+50 mm, two stops)", 50.0),
+    ] {
         let d = change * MM;
         measure(&format!("cold solve, {label}"), || {
             black_box(solver.solve(black_box(d), black_box(d)).ok());
         });
-        let hint = solver.solve(d + 0.01 * MM, d + 0.01 * MM).map(|a| a.hint()).ok();
+        let hint = solver
+            .solve(d + 0.01 * MM, d + 0.01 * MM)
+            .map(|a| a.hint())
+            .ok();
         measure(&format!("warm solve, {label}"), || {
-            black_box(solver.solve_from(black_box(d), black_box(d), hint.as_ref()).ok());
+            black_box(
+                solver
+                    .solve_from(black_box(d), black_box(d), hint.as_ref())
+                    .ok(),
+            );
         });
     }
-    let points: Vec<(f64, f64)> = (0..=10_000).map(|i| (-50.0 + 0.01 * i as f64) * MM).map(|d| (d, d)).collect();
+    let points: Vec<(f64, f64)> = (0..=10_000)
+        .map(|i| (-50.0 + 0.01 * i as f64) * MM)
+        .map(|d| (d, d))
+        .collect();
     measure("10,001-point sweep, rayon", || {
         black_box(sweep_strokes(&vehicle, black_box(&points)));
     });

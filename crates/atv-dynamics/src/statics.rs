@@ -724,7 +724,11 @@ impl<'a> StaticSolver<'a> {
                 b = z;
             }
             let newton = z - g / slope;
-            let next = if slope < 0.0 && newton > a && newton < b { newton } else { 0.5 * (a + b) };
+            let next = if slope < 0.0 && newton > a && newton < b {
+                newton
+            } else {
+                0.5 * (a + b)
+            };
             let (f, df) = force(next)?;
             z = next;
             g = f - asm.weight;
@@ -733,7 +737,10 @@ impl<'a> StaticSolver<'a> {
                 break;
             }
         }
-        Some(Support { hitch_height: z, stop: None })
+        Some(Support {
+            hitch_height: z,
+            stop: None,
+        })
     }
 
     /// Pitch-moment imbalance at a link angle with the height from [`Self::support`].
