@@ -1,16 +1,253 @@
-//! Track–ground contact of one unit side: what the ground does to the track.
+//! Track–ground contact of one track side: what the ground does to the track.
 //!
-//! This crate will own, for one track side with its grounded road wheels:
+//! - [`Pressure`]: the linear and quadratic pressure distributions of the paper's eq 38–41,
+//!   built from the grounded wheels' positions and loads so that they carry the side's
+//!   vertical force and pitch moment exactly, with their minimum and where it is. The
+//!   quadratic one goes negative just before a wheel unloads (MODEL.md §6); nothing here
+//!   clips it.
+//! - [`shear_traction`]: the Janosi–Wong shear stress (eq 42–45) integrated over the
+//!   contact length by Gauss–Legendre quadrature, for either slip sign;
+//!   [`uniform_traction`] is its closed form for uniform pressure.
+//! - [`external_resistance`] and [`sprocket_torque`] (eq 46–47).
 //!
-//! - the linear and quadratic pressure distributions of the paper's eq 38–41, built from
-//!   the wheel loads and positions so that they reproduce the side's vertical force and
-//!   pitch moment exactly, with their minimum reported (the quadratic one can go negative);
-//! - the Janosi–Wong shear stress and the traction it integrates to over the contact
-//!   length (eq 42–45), for either slip sign;
-//! - the internal and external rolling resistance and the sprocket torque (eq 46–47).
+//! Coordinates: x along the contact from its midpoint, positive forward, metres; a track
+//! point enters the contact at x = +L/2. SI units; no I/O; this crate knows nothing of how
+//! the wheel loads were found.
 //!
-//! It knows the vehicle's track and ground parameters (`atv-vehicle`) and the unit
-//! geometry (`atv-kinematics`), and nothing of how a whole vehicle is balanced: wheel loads
-//! come in as values from `atv-dynamics`' callers. No file or terminal I/O.
+//! ```
+//! use atv_contact::{Pressure, PressureModel};
 //!
-//! Nothing is implemented yet; see the project's issue on pressure and traction.
+//! // Three wheels, 0.5 m apart, heavier at the rear.
+//! let wheels = [(0.5, 200.0), (0.0, 300.0), (-0.5, 400.0)];
+//! let p = Pressure::from_wheels(PressureModel::Linear, 0.23, &wheels)?;
+//! assert!((p.force() - 900.0).abs() < 1e-9);
+//! assert!((p.moment() - (100.0 - 200.0)).abs() < 1e-9);
+//! # Ok::<(), atv_contact::ContactError>(())
+//! ```
+
+mod quadrature;
+
+use atv_vehicle::{Ground, Track};
+use thiserror::Error;
+
+pub use quadrature::GaussLegendre;
+
+/// Why a pressure distribution cannot be built.
+#[derive(Debug, Clone, Copy, PartialEq, Error)]
+#[non_exhaustive]
+pub enum ContactError {
+    /// Fewer than two grounded wheels: the contact is a point, not a length.
+    #[error(
+        "a pressure distribution needs two grounded wheels at different positions; got {wheels}"
+    )]
+    PointContact {
+        /// Grounded wheels given.
+        wheels: usize,
+    },
+    /// A wheel position or load that is not a finite number, or a load below zero.
+    #[error("wheel {index}: position {x} m, load {load} N: need finite numbers and a load ≥ 0")]
+    BadWheel {
+        /// 0-based index in the slice given.
+        index: usize,
+        /// Its position, m.
+        x: f64,
+        /// Its load, N.
+        load: f64,
+    },
+}
+
+/// Which pressure law (the paper's eq 38–39 and 40–41).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum PressureModel {
+    /// Classical linear distribution: p = F/(bL) + 12 M x/(bL³).
+    Linear,
+    /// The paper's quadratic distribution: the wheels' excess over the lighter end wheel
+    /// spread as a parabola, the rest uniform.
+    Quadratic,
+}
+
+/// A pressure distribution p(x) = c2 x² + c1 x + c0 over one contact, Pa.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pressure {
+    /// The law it follows.
+    pub model: PressureModel,
+    /// Track width, m.
+    pub width: f64,
+    /// Contact length, m.
+    pub length: f64,
+    /// Coefficients (c0, c1, c2) of p(x) = c0 + c1 x + c2 x², Pa, Pa/m, Pa/m².
+    pub coefficients: [f64; 3],
+    /// Vertical force of the wheels it stands for, N.
+    pub wheel_force: f64,
+    /// Their moment about the midpoint, N·m (nose-up positive: forward wheels heavier).
+    pub wheel_moment: f64,
+}
+
+impl Pressure {
+    /// The distribution under grounded wheels given as (x m, load N) pairs, front to back
+    /// (x decreasing). The contact runs from the first to the last wheel; positions may be
+    /// in any frame along the track and are re-centred on the contact midpoint.
+    pub fn from_wheels(
+        model: PressureModel,
+        width: f64,
+        wheels: &[(f64, f64)],
+    ) -> Result<Pressure, ContactError> {
+        for (index, &(x, load)) in wheels.iter().enumerate() {
+            if !(x.is_finite() && load.is_finite() && load >= 0.0) {
+                return Err(ContactError::BadWheel { index, x, load });
+            }
+        }
+        let (Some(&(front, _)), Some(&(back, _))) = (wheels.first(), wheels.last()) else {
+            return Err(ContactError::PointContact {
+                wheels: wheels.len(),
+            });
+        };
+        let length = front - back;
+        if wheels.len() < 2 || length <= 0.0 {
+            return Err(ContactError::PointContact {
+                wheels: wheels.len(),
+            });
+        }
+        let middle = 0.5 * (front + back);
+        let force: f64 = wheels.iter().map(|&(_, q)| q).sum();
+        let moment: f64 = wheels.iter().map(|&(x, q)| q * (x - middle)).sum();
+        let bl = width * length;
+        let bl3 = bl * length * length;
+        let coefficients = match model {
+            PressureModel::Linear => [force / bl, 12.0 * moment / bl3, 0.0],
+            PressureModel::Quadratic => {
+                let lighter_end = wheels[0].1.min(wheels[wheels.len() - 1].1);
+                let excess: f64 = wheels.iter().map(|&(_, q)| q - lighter_end).sum();
+                [
+                    (force - excess) / bl,
+                    12.0 * moment / bl3,
+                    12.0 * excess / bl3,
+                ]
+            }
+        };
+        Ok(Pressure {
+            model,
+            width,
+            length,
+            coefficients,
+            wheel_force: force,
+            wheel_moment: moment,
+        })
+    }
+
+    /// Pressure at x (m from the midpoint), Pa.
+    pub fn at(&self, x: f64) -> f64 {
+        let [c0, c1, c2] = self.coefficients;
+        c0 + x * (c1 + x * c2)
+    }
+
+    /// ∫ b p dx over the contact, N: equals the wheels' force.
+    pub fn force(&self) -> f64 {
+        let [c0, _, c2] = self.coefficients;
+        let l = self.length;
+        self.width * (c0 * l + c2 * l.powi(3) / 12.0)
+    }
+
+    /// ∫ b p x dx over the contact, N·m: equals the wheels' moment.
+    pub fn moment(&self) -> f64 {
+        self.width * self.coefficients[1] * self.length.powi(3) / 12.0
+    }
+
+    /// Smallest pressure over the contact and where it is: (x m, p Pa).
+    pub fn minimum(&self) -> (f64, f64) {
+        let half = 0.5 * self.length;
+        let [_, c1, c2] = self.coefficients;
+        let mut candidates = vec![-half, half];
+        if c2 > 0.0 {
+            let vertex = -c1 / (2.0 * c2);
+            if vertex.abs() < half {
+                candidates.push(vertex);
+            }
+        }
+        candidates
+            .into_iter()
+            .map(|x| (x, self.at(x)))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap_or((0.0, self.at(0.0)))
+    }
+
+    /// Whether the distribution goes below zero anywhere on the contact (not physical:
+    /// the ground cannot pull). Reported, never clipped.
+    pub fn goes_negative(&self) -> bool {
+        self.minimum().1 < 0.0
+    }
+
+    /// `points` samples (x, p) evenly from front (x = +L/2) to back.
+    pub fn samples(&self, points: usize) -> Vec<(f64, f64)> {
+        let half = 0.5 * self.length;
+        let count = points.max(2);
+        (0..count)
+            .map(|i| {
+                let x = half - self.length * i as f64 / (count - 1) as f64;
+                (x, self.at(x))
+            })
+            .collect()
+    }
+}
+
+/// Janosi–Wong shear stress factor sign(J) (1 − e^{−|J|/K}) for shear displacement J (m).
+fn shear_factor(displacement: f64, shear_modulus: f64) -> f64 {
+    displacement.signum() * -(-displacement.abs() / shear_modulus).exp_m1()
+}
+
+/// Shear traction of one track, N (positive forward): ∫ b μ p(x) sign(J)(1 − e^{−|J|/K}) dx
+/// with J(x) = (L/2 − x)·slip, by Gauss–Legendre quadrature on `rule`. Slip i = 1 −
+/// v/(r_d ω): positive driving, negative braking.
+pub fn shear_traction(
+    pressure: &Pressure,
+    slip: f64,
+    ground: &Ground,
+    rule: &GaussLegendre,
+) -> f64 {
+    let half = 0.5 * pressure.length;
+    let integral = rule.integrate(-half, half, |x| {
+        pressure.at(x) * shear_factor((half - x) * slip, ground.shear_displacement)
+    });
+    pressure.width * ground.friction_coefficient * integral
+}
+
+/// Closed form of [`shear_traction`] for uniform pressure carrying `force` (N) over
+/// `length` (m): μ F sign(i) [1 − K/(L|i|)(1 − e^{−L|i|/K})].
+pub fn uniform_traction(force: f64, length: f64, slip: f64, ground: &Ground) -> f64 {
+    let k = ground.shear_displacement;
+    let reach = length * slip.abs() / k;
+    if reach == 0.0 {
+        return 0.0;
+    }
+    // 1 − (1 − e^{−y})/y, written to stay accurate for small y.
+    let fraction = 1.0 + (-reach).exp_m1() / reach;
+    ground.friction_coefficient * force * slip.signum() * fraction
+}
+
+/// External (ground) rolling resistance of one track, N: f_r F_z.
+pub fn external_resistance(force: f64, track: &Track) -> f64 {
+    track.external_resistance_fr * force
+}
+
+/// Drive-sprocket torque of one track, N·m (eq 46): r_d [F_J + Σq (f0 + fs v)] + I_s ω̇ +
+/// n I_w ω̇_w with ω̇_w = r_d ω̇ / r: the shear traction, the internal rolling resistance
+/// of the loaded wheels, and the inertia of sprocket and road wheels.
+pub fn sprocket_torque(
+    track: &Track,
+    traction: f64,
+    wheel_force: f64,
+    wheels: usize,
+    speed: f64,
+    sprocket_acceleration: f64,
+) -> f64 {
+    let internal =
+        wheel_force * (track.internal_resistance_f0 + track.internal_resistance_fs * speed);
+    let wheel_acceleration =
+        track.sprocket_radius * sprocket_acceleration / track.road_wheel_radius;
+    track.sprocket_radius * (traction + internal)
+        + track.sprocket_inertia * sprocket_acceleration
+        + wheels as f64 * track.road_wheel_inertia * wheel_acceleration
+}
+
+#[cfg(test)]
+mod tests;
