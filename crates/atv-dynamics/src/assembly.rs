@@ -5,8 +5,8 @@
 //! Z_A of the front hitch o_A1 (placed at X = 0). Every body point rotates about o_A1 when
 //! η_A changes, which gives the pose derivatives for free: d(X, Z)/dη_A = (−(Z − Z_A), X).
 
+use atv_kinematics::TorsionBar;
 use atv_kinematics::geometry::{Point, UnitBody, UnitRole};
-use atv_kinematics::{MechanismState, TorsionBar};
 use atv_vehicle::Vehicle;
 use nalgebra::Vector2;
 use std::f64::consts::FRAC_PI_2;
@@ -122,11 +122,8 @@ impl<'a> Assembly<'a> {
 
     /// The link angles (rad) for which every arm's free and stop angle stay within ±90°
     /// of the ground: (low, high), empty when low ≥ high.
-    pub fn reachable_link_angles(&self, mechanism: &MechanismState) -> (f64, f64) {
-        let offsets = [
-            mechanism.front.mechanism_angle,
-            -mechanism.rear.mechanism_angle,
-        ];
+    pub fn reachable_link_angles(&self, angles: [f64; 2]) -> (f64, f64) {
+        let offsets = [angles[0], -angles[1]];
         let mut low = f64::NEG_INFINITY;
         let mut high = f64::INFINITY;
         for (bar, offset) in self.bars.iter().zip(offsets) {
@@ -136,18 +133,11 @@ impl<'a> Assembly<'a> {
         (low, high)
     }
 
-    /// The pose, or `None` where the model does not apply (an arm's free or stop angle
-    /// beyond ±90° from the ground).
-    pub fn pose(
-        &self,
-        mechanism: &MechanismState,
-        link_angle: f64,
-        hitch_height: f64,
-    ) -> Option<Pose<'a>> {
-        let pitches = [
-            link_angle + mechanism.front.mechanism_angle,
-            link_angle - mechanism.rear.mechanism_angle,
-        ];
+    /// The pose for mechanism angles `angles` = (η_A1, η_A2), so that the unit pitches are
+    /// η1 = η_A + η_A1 and η2 = η_A − η_A2; `None` where the model does not apply (an
+    /// arm's free or stop angle beyond ±90° from the ground).
+    pub fn pose(&self, angles: [f64; 2], link_angle: f64, hitch_height: f64) -> Option<Pose<'a>> {
+        let pitches = [link_angle + angles[0], link_angle - angles[1]];
         let reachable = (0..2).all(|i| {
             let bar = &self.bars[i];
             bar.free_arm_angle(pitches[i]) < FRAC_PI_2

@@ -5,6 +5,9 @@
 //!   Section 4.3): the rigid two-unit body on its torsion-bar wheels, with the active-set
 //!   search for wheels on their bump stops and the free-wheel rule, Newton steps solved
 //!   with faer, a bracketed fallback; [`StaticSolver`], [`StaticAttitude`].
+//! - [`drive`]: driving at a steady speed and acceleration (Sections 3 and 5.1–5.2): the
+//!   common sprocket slip from the ground balance, each track's Janosi–Wong traction from
+//!   its pressure distribution, the joint forces; active, locked and compliant modes.
 //! - [`sweep`]: many strokes in parallel (rayon), results in order.
 //!
 //! This is the only layer below the planner that solves systems, so it is the only one
@@ -24,11 +27,13 @@
 //! ```
 
 mod assembly;
+pub mod drive;
 mod linear;
 pub mod statics;
 pub mod sweep;
 
 pub use assembly::WheelId;
+pub use drive::{DriveCondition, DriveError, DriveMode, DriveState, TrackDrive, solve_drive};
 pub use statics::{
     Hint, Residuals, SolveError, SolveMethod, StaticAttitude, StaticSolver, StopSet, UnitAttitude,
     WheelAttitude, WheelState,

@@ -345,16 +345,29 @@ pub(crate) struct Converged {
 pub struct StaticSolver<'a> {
     assembly: Assembly<'a>,
     moment_scale: f64,
+    /// Steady longitudinal acceleration, m/s²: its inertia forces −m a act at the centres
+    /// of mass (zero for the static attitude).
+    acceleration: f64,
 }
 
 impl<'a> StaticSolver<'a> {
     /// Prepares the solver for `vehicle`.
     pub fn new(vehicle: &'a Vehicle) -> Self {
+        Self::with_acceleration(vehicle, 0.0)
+    }
+
+    /// The solver for the vehicle under a steady longitudinal acceleration (m/s², > 0
+    /// forward): the rigid vehicle's wheel loads then also balance the inertia moment
+    /// Σ m_i a h_i. Ground shear forces act at ground level and so do not enter the
+    /// whole-vehicle moment about a ground point; they matter only for the joint forces,
+    /// which the returned attitude leaves out: [`crate::drive`] computes them.
+    pub(crate) fn with_acceleration(vehicle: &'a Vehicle, acceleration: f64) -> Self {
         let assembly = Assembly::new(vehicle);
         let moment_scale = assembly.weight * vehicle.front().pivot_span;
         StaticSolver {
             assembly,
             moment_scale,
+            acceleration,
         }
     }
 
@@ -429,7 +442,7 @@ impl<'a> StaticSolver<'a> {
         match self.bracketed(&mechanism, &mut best) {
             Some(done) => Ok(self.attitude(&mechanism, &done, SolveMethod::Bracketed)),
             None => {
-                let (low, high) = self.assembly.reachable_link_angles(&mechanism);
+                let (low, high) = self.assembly.reachable_link_angles(angles_of(&mechanism));
                 let reason = if best.force.is_finite() {
                     "neither Newton on any stop set nor the bracketed search converged".to_string()
                 } else {
@@ -464,7 +477,7 @@ impl<'a> StaticSolver<'a> {
         x: &[f64; DIM],
     ) -> Option<System> {
         let asm = &self.assembly;
-        let pose = asm.pose(mechanism, x[0], x[1])?;
+        let pose = asm.pose(angles_of(mechanism), x[0], x[1])?;
         let dim = 2 + stops.len();
         let mut residual = [0.0; DIM];
         let mut jacobian = [[0.0; DIM]; DIM];
@@ -474,6 +487,12 @@ impl<'a> StaticSolver<'a> {
             let (centre, dx) = asm.centre_of_mass(&pose, unit);
             residual[1] -= weight * centre.x;
             jacobian[1][0] -= weight * dx;
+            // Inertia −m a at height Z: moment +m a Z about a ground point; the centre of
+            // mass rises X per unit η_A and 1 per unit Z_A.
+            let inertia = asm.vehicle.units()[unit].mass * self.acceleration;
+            residual[1] += inertia * centre.y;
+            jacobian[1][0] += inertia * centre.x;
+            jacobian[1][1] += inertia;
         }
         let mut deepest: Option<(WheelId, f64)> = None;
         for id in asm.wheels() {
@@ -680,7 +699,7 @@ impl<'a> StaticSolver<'a> {
     /// the height, so a bracketed search is safe.
     fn support(&self, mechanism: &MechanismState, link_angle: f64) -> Option<Support> {
         let asm = &self.assembly;
-        let pose = asm.pose(mechanism, link_angle, 0.0)?;
+        let pose = asm.pose(angles_of(mechanism), link_angle, 0.0)?;
         // With Z_A = 0 each pivot's height is its offset from the hitch.
         let mut lowest_stop: Option<(WheelId, f64)> = None;
         let mut highest_free = f64::NEG_INFINITY;
@@ -700,7 +719,7 @@ impl<'a> StaticSolver<'a> {
         let (stop_id, low) = lowest_stop?;
         // Total bar force and its slope with the height.
         let force = |z: f64| -> Option<(f64, f64)> {
-            let pose = asm.pose(mechanism, link_angle, z)?;
+            let pose = asm.pose(angles_of(mechanism), link_angle, z)?;
             Some(asm.wheels().fold((0.0, 0.0), |(f, df), id| {
                 let wheel = asm.wheel(&pose, id, false);
                 (f + 2.0 * wheel.spring_load, df + 2.0 * wheel.dload[1])
@@ -837,72 +856,14 @@ impl<'a> StaticSolver<'a> {
     ) -> StaticAttitude {
         let asm = &self.assembly;
         let pose: Pose<'_> = asm
-            .pose(mechanism, done.x[0], done.x[1])
+            .pose(angles_of(mechanism), done.x[0], done.x[1])
             .expect("a converged state is a valid pose");
         let system = self
             .evaluate(mechanism, done.stops, &done.x)
             .expect("a converged state evaluates");
         let residuals = self.residuals_of(&system);
         let vehicle = asm.vehicle;
-        let units: [UnitAttitude; 2] = [0, 1].map(|unit| {
-            let body = &pose.bodies[unit];
-            let wheels: Vec<WheelAttitude> = (0..asm.wheel_count(unit))
-                .map(|wheel| {
-                    let id = WheelId { unit, wheel };
-                    let slot = done.stops.slot(id);
-                    let eval: WheelEval = asm.wheel(&pose, id, slot.is_some());
-                    let (state, load) = match (slot, eval.mode) {
-                        (Some(s), _) => {
-                            let reaction = done.x[2 + s].max(0.0);
-                            (
-                                WheelState::OnStop {
-                                    stop_reaction: reaction,
-                                },
-                                eval.spring_load + reaction,
-                            )
-                        }
-                        (None, ArmMode::Free) => (WheelState::Free, 0.0),
-                        (None, _) => (WheelState::Spring, eval.spring_load),
-                    };
-                    WheelAttitude {
-                        arm_angle: eval.arm_angle,
-                        load,
-                        state,
-                        pivot: eval.pivot,
-                        centre: eval.centre,
-                    }
-                })
-                .collect();
-            let grounded: Vec<&WheelAttitude> = wheels
-                .iter()
-                .filter(|w| w.state != WheelState::Free)
-                .collect();
-            let contact_length = match (grounded.first(), grounded.last()) {
-                (Some(first), Some(last)) => first.centre.x - last.centre.x,
-                _ => 0.0,
-            };
-            let role_hitch = pose.hitches[unit];
-            UnitAttitude {
-                pitch: pose.pitches[unit],
-                unloaded_wheels: wheels
-                    .iter()
-                    .filter(|w| w.state == WheelState::Free)
-                    .count(),
-                wheels_on_stop: wheels
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, w)| matches!(w.state, WheelState::OnStop { .. }))
-                    .map(|(i, _)| i)
-                    .collect(),
-                contact_length,
-                track_load: wheels.iter().map(|w| w.load).sum(),
-                sprocket: body.sprocket(),
-                idler: body.idler(),
-                centre_of_mass: body.centre_of_mass(),
-                hitch: role_hitch,
-                wheels,
-            }
-        });
+        let units = unit_attitudes(asm, &pose, |id| done.stops.slot(id).map(|s| done.x[2 + s]));
         let gravity = vehicle.gravity();
         let moment_about = |unit: usize, about: f64| -> f64 {
             let attitude = &units[unit];
@@ -927,6 +888,82 @@ impl<'a> StaticSolver<'a> {
             method,
         }
     }
+}
+
+/// Every wheel and key point of both units in a pose; `reaction_of` gives the stop
+/// reaction (N, per side) of each wheel in the stop set, `None` for the others.
+pub(crate) fn unit_attitudes(
+    asm: &Assembly<'_>,
+    pose: &Pose<'_>,
+    reaction_of: impl Fn(WheelId) -> Option<f64>,
+) -> [UnitAttitude; 2] {
+    [0, 1].map(|unit| {
+        let body = &pose.bodies[unit];
+        let wheels: Vec<WheelAttitude> = (0..asm.wheel_count(unit))
+            .map(|wheel| {
+                let id = WheelId { unit, wheel };
+                let reaction = reaction_of(id);
+                let eval: WheelEval = asm.wheel(pose, id, reaction.is_some());
+                let (state, load) = match (reaction, eval.mode) {
+                    (Some(reaction), _) => {
+                        let reaction = reaction.max(0.0);
+                        (
+                            WheelState::OnStop {
+                                stop_reaction: reaction,
+                            },
+                            eval.spring_load + reaction,
+                        )
+                    }
+                    (None, ArmMode::Free) => (WheelState::Free, 0.0),
+                    (None, _) => (WheelState::Spring, eval.spring_load),
+                };
+                WheelAttitude {
+                    arm_angle: eval.arm_angle,
+                    load,
+                    state,
+                    pivot: eval.pivot,
+                    centre: eval.centre,
+                }
+            })
+            .collect();
+        let grounded: Vec<&WheelAttitude> = wheels
+            .iter()
+            .filter(|w| w.state != WheelState::Free)
+            .collect();
+        let contact_length = match (grounded.first(), grounded.last()) {
+            (Some(first), Some(last)) => first.centre.x - last.centre.x,
+            _ => 0.0,
+        };
+        let role_hitch = pose.hitches[unit];
+        UnitAttitude {
+            pitch: pose.pitches[unit],
+            unloaded_wheels: wheels
+                .iter()
+                .filter(|w| w.state == WheelState::Free)
+                .count(),
+            wheels_on_stop: wheels
+                .iter()
+                .enumerate()
+                .filter(|(_, w)| matches!(w.state, WheelState::OnStop { .. }))
+                .map(|(i, _)| i)
+                .collect(),
+            contact_length,
+            track_load: wheels.iter().map(|w| w.load).sum(),
+            sprocket: body.sprocket(),
+            idler: body.idler(),
+            centre_of_mass: body.centre_of_mass(),
+            hitch: role_hitch,
+            wheels,
+        }
+    })
+}
+
+/// The mechanism angles (η_A1, η_A2) of a cylinder state.
+fn angles_of(mechanism: &MechanismState) -> [f64; 2] {
+    [
+        mechanism.front.mechanism_angle,
+        mechanism.rear.mechanism_angle,
+    ]
 }
 
 /// The force balance at a fixed link angle.

@@ -350,3 +350,230 @@ fn the_bracketed_fallback_finds_the_newton_answer() {
         );
     }
 }
+
+/// The driving checks of the drive issue: MODEL.md §7 and the paper's Sections 5.1–5.2.
+mod driving {
+    use approx::assert_relative_eq;
+    use atv_contact::PressureModel;
+    use atv_vehicle::Vehicle;
+
+    use crate::drive::{
+        acceleration_sweep, coupling_sign_changes, stroke_change_for_front_pitch,
+        stroke_change_for_relative_pitch,
+    };
+    use crate::{DriveCondition, DriveMode, StaticSolver, solve_drive};
+
+    fn active(d: f64) -> DriveMode {
+        DriveMode::Active {
+            front_stroke_change: d,
+            rear_stroke_change: d,
+        }
+    }
+
+    fn condition(speed: f64, acceleration: f64, pressure: PressureModel) -> DriveCondition {
+        DriveCondition {
+            speed,
+            acceleration,
+            pressure,
+        }
+    }
+
+    #[test]
+    fn level_ground_at_half_a_metre_per_second() {
+        let vehicle = Vehicle::paper();
+        let state = solve_drive(
+            &vehicle,
+            active(0.0),
+            condition(0.5, 0.0, PressureModel::Quadratic),
+        )
+        .unwrap();
+        assert_relative_eq!(state.sprocket_speed, 7.4700, epsilon = 5e-5);
+        assert_relative_eq!(100.0 * state.slip, 0.838, epsilon = 5e-4);
+    }
+
+    #[test]
+    fn section_5_1_table() {
+        let vehicle = Vehicle::paper();
+        // η1, F_q1, F_q2, F_A1x, F_A1z, Q1, Q2 (forces per track for F_q).
+        let rows = [
+            (-3.0, 38.3, 72.0, 34.0, 13.8, 0.691, -0.679),
+            (0.0, 55.2, 55.1, -0.02, 3.1, 0.000, 0.001),
+            (3.0, 73.6, 36.8, -34.6, 89.6, -0.892, 0.640),
+        ];
+        for (eta, fq1, fq2, fx, fz, q1, q2) in rows {
+            let d = stroke_change_for_front_pitch(&vehicle, f64::to_radians(eta)).unwrap();
+            let s = solve_drive(
+                &vehicle,
+                active(d),
+                condition(3.0, 0.0, PressureModel::Quadratic),
+            )
+            .unwrap();
+            assert_relative_eq!(s.front_pitch().to_degrees(), eta, epsilon = 1e-9);
+            for (got, want) in [
+                (s.tracks[0].traction, fq1),
+                (s.tracks[1].traction, fq2),
+                (s.coupling_force_x, fx),
+                (s.coupling_force_z, fz),
+            ] {
+                assert!((got - want).abs() <= 0.2, "η1 {eta}: {got:.3} vs {want}");
+            }
+            for (got, want) in [
+                (s.tracks[0].load_nonuniformity, q1),
+                (s.tracks[1].load_nonuniformity, q2),
+            ] {
+                let got = got.unwrap();
+                assert!(
+                    (got - want).abs() <= 0.005,
+                    "η1 {eta}: Q {got:.4} vs {want}"
+                );
+            }
+            assert!(s.link_balance.abs() < 1e-6 && s.ground_balance.abs() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn at_rest_the_drive_loads_are_the_static_ones() {
+        let vehicle = Vehicle::paper();
+        let d = -0.012;
+        let s = solve_drive(
+            &vehicle,
+            active(d),
+            condition(3.0, 0.0, PressureModel::Linear),
+        )
+        .unwrap();
+        let rest = StaticSolver::new(&vehicle).solve(d, d).unwrap();
+        assert_relative_eq!(s.coupling_force_z, rest.coupling_force_z, epsilon = 1e-9);
+        for (a, b) in s.units[0].wheels.iter().zip(&rest.units[0].wheels) {
+            assert_relative_eq!(a.load, b.load, epsilon = 1e-9);
+        }
+    }
+
+    #[test]
+    fn vertical_coupling_force_is_negative_only_in_a_narrow_band() {
+        // MODEL.md §7/§11: F_A1z < 0 exactly for about −2.26° < η1 < −0.27°.
+        let vehicle = Vehicle::paper();
+        let solver = StaticSolver::new(&vehicle);
+        let force = |eta: f64| {
+            let d = stroke_change_for_front_pitch(&vehicle, eta.to_radians()).unwrap();
+            solver.solve(d, d).unwrap().coupling_force_z
+        };
+        let root = |mut low: f64, mut high: f64| {
+            let low_negative = force(low) < 0.0;
+            while high - low > 1e-4 {
+                let mid = 0.5 * (low + high);
+                if (force(mid) < 0.0) == low_negative {
+                    low = mid
+                } else {
+                    high = mid
+                }
+            }
+            0.5 * (low + high)
+        };
+        assert!(force(-1.0) < 0.0 && force(-3.0) > 0.0 && force(0.0) > 0.0);
+        assert!((root(-3.0, -1.0) - -2.26).abs() < 0.01);
+        assert!((root(-1.0, 0.0) - -0.27).abs() < 0.01);
+    }
+
+    fn thresholds(mode: DriveMode, pressure: PressureModel) -> Vec<f64> {
+        let vehicle = Vehicle::paper();
+        let accelerations: Vec<f64> = (0..=200).map(|i| -5.0 + 0.05 * i as f64).collect();
+        let sweep: Vec<_> = accelerations
+            .iter()
+            .copied()
+            .zip(acceleration_sweep(
+                &vehicle,
+                mode,
+                3.0,
+                pressure,
+                &accelerations,
+            ))
+            .collect();
+        assert!(
+            sweep.iter().all(|(_, s)| s.is_ok()),
+            "every acceleration solves"
+        );
+        coupling_sign_changes(&vehicle, mode, 3.0, pressure, &sweep, 1e-4)
+    }
+
+    #[test]
+    fn section_5_2_active_thresholds() {
+        let vehicle = Vehicle::paper();
+        let up = stroke_change_for_relative_pitch(&vehicle, 3_f64.to_radians()).unwrap();
+        let down = stroke_change_for_relative_pitch(&vehicle, (-3_f64).to_radians()).unwrap();
+        let cases = [
+            (up, PressureModel::Quadratic, [-0.224, 3.664]),
+            (up, PressureModel::Linear, [-0.224, 3.994]),
+            (down, PressureModel::Quadratic, [-3.286, -0.258]),
+        ];
+        for (d, pressure, expected) in cases {
+            let changes = thresholds(active(d), pressure);
+            assert_eq!(changes.len(), 2, "{pressure:?} at {d}: {changes:?}");
+            for (got, want) in changes.iter().zip(expected) {
+                assert!(
+                    (got - want).abs() <= 0.01,
+                    "{pressure:?}: threshold {got:.4} vs {want}"
+                );
+            }
+            // Between the thresholds the front unit pulls (F_A1x < 0).
+            let mid = 0.5 * (changes[0] + changes[1]);
+            let s = solve_drive(&vehicle, active(d), condition(3.0, mid, pressure)).unwrap();
+            assert!(s.coupling_force_x < 0.0);
+        }
+    }
+
+    #[test]
+    fn section_5_2_locked_and_compliant() {
+        let vehicle = Vehicle::paper();
+        let at = |mode, a| {
+            solve_drive(&vehicle, mode, condition(3.0, a, PressureModel::Quadratic)).unwrap()
+        };
+        assert!((at(DriveMode::Locked, -5.0).coupling_force_x - 418.0).abs() < 1.0);
+        assert!((at(DriveMode::Locked, 5.0).coupling_force_x - 381.0).abs() < 1.0);
+        assert!(at(DriveMode::Locked, 0.0).coupling_force_x.abs() < 0.05);
+        for a in [-5.0, -2.0, 0.0, 2.0, 5.0] {
+            let locked = at(DriveMode::Locked, a);
+            assert!(
+                locked.coupling_force_x >= -0.05,
+                "locked a {a}: {}",
+                locked.coupling_force_x
+            );
+            assert_relative_eq!(locked.front_pitch(), locked.rear_pitch(), epsilon = 1e-12);
+            let compliant = at(DriveMode::Compliant, a);
+            assert!(compliant.coupling_force_x.abs() < 1e-6, "compliant a {a}");
+            assert!(
+                compliant.pitch_moment_front.abs() < 1e-6
+                    && compliant.pitch_moment_rear.abs() < 1e-6
+            );
+            assert!(compliant.link_balance.abs() < 1e-6);
+        }
+        // Acceleration pitches the units up, braking down, more so when compliant.
+        assert!(
+            at(DriveMode::Compliant, 5.0).front_pitch() > at(DriveMode::Locked, 5.0).front_pitch()
+        );
+        assert!(at(DriveMode::Locked, 5.0).front_pitch() > 0.0);
+        assert!(
+            at(DriveMode::Compliant, -5.0).front_pitch()
+                < at(DriveMode::Locked, -5.0).front_pitch()
+        );
+    }
+
+    #[test]
+    fn impossible_conditions_are_typed_errors() {
+        let vehicle = Vehicle::paper();
+        let error = solve_drive(
+            &vehicle,
+            DriveMode::Locked,
+            condition(3.0, 9.0, PressureModel::Quadratic),
+        )
+        .unwrap_err();
+        assert!(error.to_string().contains("traction"), "{error}");
+        let error = solve_drive(
+            &vehicle,
+            DriveMode::Locked,
+            condition(-1.0, 0.0, PressureModel::Quadratic),
+        )
+        .unwrap_err();
+        assert!(error.to_string().contains("speed -1 m/s"), "{error}");
+        assert!(stroke_change_for_front_pitch(&vehicle, 40_f64.to_radians()).is_err());
+    }
+}

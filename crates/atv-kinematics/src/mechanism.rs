@@ -102,6 +102,15 @@ pub fn mechanism_angle(cylinder: &Cylinder, stroke: f64) -> f64 {
     cylinder.phi - hitch_angle(cylinder, stroke)
 }
 
+/// The stroke (m) that gives mechanism angle `angle` (rad): the inverse of
+/// [`mechanism_angle`], s² = a² + b² − 2ab cos(φ − η_A). Not range-checked.
+pub fn stroke_for_mechanism_angle(cylinder: &Cylinder, angle: f64) -> f64 {
+    let Cylinder { a, b, phi, .. } = *cylinder;
+    (a * a + b * b - 2.0 * a * b * (phi - angle).cos())
+        .max(0.0)
+        .sqrt()
+}
+
 /// Lever arm of the cylinder force about the hitch (m) at a stroke (m) within range.
 pub fn lever_arm(cylinder: &Cylinder, stroke: f64) -> f64 {
     cylinder.a * cylinder.b * hitch_angle(cylinder, stroke).sin() / stroke

@@ -311,3 +311,23 @@ fn softer_bars_raise_the_free_angle() {
         epsilon = 1e-3
     );
 }
+
+#[test]
+fn stroke_for_an_angle_inverts_the_mechanism_angle() {
+    let joint = *paper().joint();
+    for side in CylinderSide::BOTH {
+        let cylinder = side.of(&joint);
+        for stroke in [
+            cylinder.stroke_min,
+            cylinder.neutral_stroke(),
+            cylinder.stroke_max,
+        ] {
+            let angle = mechanism_angle(cylinder, stroke);
+            assert_relative_eq!(
+                mechanism::stroke_for_mechanism_angle(cylinder, angle),
+                stroke,
+                epsilon = 1e-12
+            );
+        }
+    }
+}
