@@ -46,6 +46,9 @@ Examples:
   atv attitude --stroke-change-mm -26    attitude, wheel loads and moments at a stroke
   atv sweep --step-mm 0.5 > sweep.csv    Figures 13-18 and 20 data, one row per stroke
   atv capability --wall-height-mm 400    highest climbable wall; strokes for a 400 mm wall
+  atv pressure --stroke-change-mm 10     track pressure, linear and quadratic
+  atv drive --eta1-deg 3                 traction split and joint forces at 3 m/s
+  atv drive --relative-pitch-deg 3 --accel-from -5 --accel-to 5 --accel-step 0.05 --format csv
   atv mechanism --curve --format csv     Figures 11-12 data, one row per mm of stroke
   atv vehicle --format json              the vehicle and its level geometry
   atv vehicle check my-vehicle.json      list every problem in a vehicle file
@@ -75,6 +78,10 @@ enum Command {
     Sweep(commands::sweep::SweepArgs),
     /// The highest wall the vehicle can climb by pitching; what a given wall needs (4.3.4).
     Capability(commands::capability::CapabilityArgs),
+    /// Track-ground pressure under each unit at rest, linear and quadratic (Figures 7, 21).
+    Pressure(commands::pressure::PressureArgs),
+    /// Traction split and joint forces at a steady speed and acceleration (5.1-5.2).
+    Drive(commands::drive::DriveArgs),
 }
 
 /// Runs a parsed command line and returns what it prints on stdout.
@@ -85,6 +92,8 @@ pub fn run(cli: &Cli) -> Result<String, Failure> {
         Command::Attitude(args) => commands::attitude::run(&cli.source, args),
         Command::Sweep(args) => commands::sweep::run(&cli.source, args),
         Command::Capability(args) => commands::capability::run(&cli.source, args),
+        Command::Pressure(args) => commands::pressure::run(&cli.source, args),
+        Command::Drive(args) => commands::drive::run(&cli.source, args),
     }
 }
 

@@ -460,3 +460,155 @@ fn table_6_stiffness_study_runs_through_set() {
     // Table 6: at 1.5 k_t and 30 mm, k1 = 4 unloaded wheels.
     assert_eq!(out["units"][0]["unloaded_wheels"], 4);
 }
+
+#[test]
+fn drive_json_keeps_the_contract_keys_and_section_5_1_values() {
+    let out = json(&[
+        "drive",
+        "--speed-m-s",
+        "3",
+        "--eta1-deg",
+        "-3",
+        "--format",
+        "json",
+    ]);
+    for key in [
+        "slip",
+        "sprocket_speed_rad_s",
+        "coupling_force_x_n",
+        "coupling_force_z_n",
+        "pitch_moment_front_n_m",
+        "pitch_moment_rear_n_m",
+        "eta1_deg",
+        "eta2_deg",
+    ] {
+        assert!(out[key].is_number(), "{key} missing");
+    }
+    for key in ["traction_n", "external_resistance_n", "sprocket_torque_n_m"] {
+        assert!(
+            out[key]["front"].is_number() && out[key]["rear"].is_number(),
+            "{key} per track"
+        );
+    }
+    assert!((number(&out["traction_n"], "front") - 38.3).abs() < 0.2);
+    assert!((number(&out["traction_n"], "rear") - 72.0).abs() < 0.2);
+    assert!((number(&out, "coupling_force_x_n") - 34.0).abs() < 0.2);
+    assert!((number(&out["load_nonuniformity"], "front_log10") - 0.691).abs() < 0.005);
+    assert!((number(&out["load_nonuniformity"], "rear_log10") - -0.679).abs() < 0.005);
+}
+
+#[test]
+fn drive_at_half_a_metre_per_second_on_level_ground() {
+    let out = json(&["drive", "--speed-m-s", "0.5", "--format", "json"]);
+    assert!((number(&out, "sprocket_speed_rad_s") - 7.4700).abs() < 5e-5);
+    assert!((number(&out, "slip_percent") - 0.838).abs() < 5e-4);
+}
+
+#[test]
+fn drive_sweep_reports_the_sign_changes() {
+    let out = json(&[
+        "drive",
+        "--relative-pitch-deg",
+        "3",
+        "--accel-from",
+        "-5",
+        "--accel-to",
+        "5",
+        "--accel-step",
+        "0.05",
+        "--format",
+        "json",
+    ]);
+    let changes: Vec<f64> = out["coupling_force_x_sign_changes_m_s2"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    assert_eq!(changes.len(), 2);
+    assert!(
+        (changes[0] - -0.224).abs() < 0.01 && (changes[1] - 3.664).abs() < 0.01,
+        "{changes:?}"
+    );
+    assert_eq!(out["rows"].as_array().map(Vec::len), Some(201));
+    let csv = atv(&[
+        "drive",
+        "--mode",
+        "locked",
+        "--accel-from",
+        "-5",
+        "--accel-to",
+        "5",
+        "--accel-step",
+        "1",
+        "--format",
+        "csv",
+    ]);
+    assert_eq!(csv.status.code(), Some(0));
+    assert_eq!(stdout(&csv).lines().count(), 12);
+    assert!(stderr(&csv).contains("F_A1x"), "{}", stderr(&csv));
+}
+
+#[test]
+fn drive_refuses_impossible_conditions() {
+    assert_bad_input(&["drive", "--speed-m-s", "-1"], "speed -1 m/s");
+    assert_bad_input(
+        &["drive", "--accel-m-s2", "12", "--mode", "locked"],
+        "traction",
+    );
+    assert_bad_input(&["drive", "--eta1-deg", "40"], "--eta1-deg");
+    assert_bad_input(
+        &["drive", "--mode", "locked", "--stroke-change-mm", "5"],
+        "--mode active",
+    );
+    assert_bad_input(&["drive", "--stroke-change-mm", "70"], "outside its range");
+    assert_bad_input(
+        &[
+            "drive",
+            "--accel-from",
+            "1",
+            "--accel-to",
+            "0",
+            "--accel-step",
+            "0.1",
+        ],
+        "from ≤ to",
+    );
+}
+
+#[test]
+fn pressure_shows_both_laws_and_the_wheel_loads() {
+    let out = json(&[
+        "pressure",
+        "--stroke-change-mm",
+        "10",
+        "--points",
+        "11",
+        "--format",
+        "json",
+    ]);
+    let front = &out["units"][0];
+    assert_eq!(front["wheels"].as_array().map(Vec::len), Some(6));
+    let laws = front["distributions"].as_array().unwrap();
+    assert_eq!(laws.len(), 2);
+    for law in laws {
+        assert!((number(law, "force_n") - number(front, "wheel_force_n")).abs() < 1e-6);
+        assert_eq!(law["samples"].as_array().map(Vec::len), Some(11));
+        assert_eq!(law["goes_negative"], false);
+    }
+    let csv = atv(&[
+        "pressure",
+        "--stroke-change-mm",
+        "-50",
+        "--model",
+        "quadratic",
+        "--format",
+        "csv",
+    ]);
+    assert_eq!(csv.status.code(), Some(0));
+    assert!(stdout(&csv).starts_with("unit,series,x_mm,pressure_kpa,load_n\n"));
+    assert_bad_input(
+        &["pressure", "--stroke-change-mm", "0", "--points", "1"],
+        "--points",
+    );
+}

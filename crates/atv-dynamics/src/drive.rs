@@ -516,7 +516,7 @@ fn compliant(
                     })?;
             let units = unit_attitudes(&asm, &pose, |_: WheelId| None);
             let tracks = Tracks::of(vehicle, &units, condition.pressure);
-            return Ok(finish(
+            let state = finish(
                 vehicle,
                 DriveMode::Compliant,
                 condition,
@@ -526,7 +526,14 @@ fn compliant(
                 &tracks,
                 rule,
                 x[4],
-            ));
+            );
+            // The floating cylinders must still be inside their stroke range.
+            MechanismState::at(
+                vehicle.joint(),
+                state.stroke_changes[0],
+                state.stroke_changes[1],
+            )?;
+            return Ok(state);
         }
         let mut jacobian = Mat::<f64>::zeros(5, 5);
         for j in 0..5 {

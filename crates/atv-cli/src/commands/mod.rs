@@ -2,6 +2,8 @@
 
 pub mod attitude;
 pub mod capability;
+pub mod drive;
 pub mod mechanism;
+pub mod pressure;
 pub mod sweep;
 pub mod vehicle;
