@@ -49,6 +49,7 @@ Examples:
   atv pressure --stroke-change-mm 10     track pressure, linear and quadratic
   atv drive --eta1-deg 3                 traction split and joint forces at 3 m/s
   atv drive --relative-pitch-deg 3 --accel-from -5 --accel-to 5 --accel-step 0.05 --format csv
+  atv plan --wall-height-mm 400          five-phase plan to climb a 400 mm wall
   atv mechanism --curve --format csv     Figures 11-12 data, one row per mm of stroke
   atv vehicle --format json              the vehicle and its level geometry
   atv vehicle check my-vehicle.json      list every problem in a vehicle file
@@ -82,6 +83,8 @@ enum Command {
     Pressure(commands::pressure::PressureArgs),
     /// Traction split and joint forces at a steady speed and acceleration (5.1-5.2).
     Drive(commands::drive::DriveArgs),
+    /// A feasible cylinder and sprocket plan for climbing a vertical wall (5.3).
+    Plan(commands::plan::PlanArgs),
 }
 
 /// Runs a parsed command line and returns what it prints on stdout.
@@ -94,6 +97,7 @@ pub fn run(cli: &Cli) -> Result<String, Failure> {
         Command::Capability(args) => commands::capability::run(&cli.source, args),
         Command::Pressure(args) => commands::pressure::run(&cli.source, args),
         Command::Drive(args) => commands::drive::run(&cli.source, args),
+        Command::Plan(args) => commands::plan::run(&cli.source, args),
     }
 }
 

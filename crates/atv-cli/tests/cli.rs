@@ -612,3 +612,90 @@ fn pressure_shows_both_laws_and_the_wheel_loads() {
         "--points",
     );
 }
+
+#[test]
+fn plan_json_for_the_400_mm_wall() {
+    let out = json(&["plan", "--wall-height-mm", "400", "--format", "json"]);
+    let phases = out["phases"].as_array().expect("phases");
+    assert_eq!(phases.len(), 5);
+    for key in [
+        "name",
+        "governing_point",
+        "stroke_change_mm",
+        "eta1_deg",
+        "eta2_deg",
+        "governing_height_mm",
+        "start_s",
+        "end_s",
+        "duration_s",
+    ] {
+        assert!(phases[0].get(key).is_some(), "{key} missing");
+    }
+    let strokes: Vec<f64> = phases
+        .iter()
+        .map(|p| number(p, "stroke_change_mm"))
+        .collect();
+    assert_eq!(strokes, [-19.0, 22.0, 26.0, -26.0, 0.0]);
+    let durations: Vec<f64> = phases.iter().map(|p| number(p, "duration_s")).collect();
+    for (got, want) in durations.iter().zip([2.000, 3.175, 0.731, 3.170, 1.0]) {
+        assert!((got - want).abs() < 5e-4, "{got} vs {want}");
+    }
+    assert!((number(&out, "total_duration_s") - 10.076).abs() < 1e-3);
+    let speeds = out["key_sprocket_speeds_rad_s"].as_array().unwrap();
+    assert_eq!(speeds.len(), 6);
+    let row = &out["trajectory"][0];
+    for key in [
+        "t_s",
+        "stroke_change_mm",
+        "stroke_rate_mm_s",
+        "sprocket_speed_rad_s",
+        "eta1_deg",
+        "eta2_deg",
+        "pitch_moment_front_n_m",
+        "pitch_moment_rear_n_m",
+        "capacity_ratio",
+    ] {
+        assert!(row[key].is_number(), "trajectory {key} missing");
+    }
+    assert_eq!(out["feasible"], true);
+    assert!(
+        out["checks"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|c| c["passed"] == true)
+    );
+}
+
+#[test]
+fn plan_csv_and_refusals() {
+    let output = atv(&[
+        "plan",
+        "--wall-height-mm",
+        "300",
+        "--sample-s",
+        "0.1",
+        "--end-slopes",
+        "zero",
+        "--format",
+        "csv",
+    ]);
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    let text = stdout(&output);
+    assert!(text.starts_with("t_s,stroke_change_mm,stroke_rate_mm_s"));
+    let second: Vec<&str> = text.lines().nth(1).unwrap().split(',').collect();
+    assert_eq!(second[2], "0.000000", "zero end slopes start at rest");
+    assert_bad_input(
+        &["plan", "--wall-height-mm", "650"],
+        "phase 4 (rear idler h_I2) reaches at most 592.81 mm",
+    );
+    assert_bad_input(
+        &["plan", "--wall-height-mm", "400", "--speed-m-s", "-0.5"],
+        "--speed-m-s",
+    );
+    assert_bad_input(
+        &["plan", "--wall-height-mm", "400", "--sample-s", "0"],
+        "--sample-s",
+    );
+    assert_bad_input(&["plan"], "--wall-height-mm");
+}

@@ -5,9 +5,10 @@
 //!   governing point, and the smallest stroke change with which each phase clears a given
 //!   wall.
 //!
-//! To come (the wall-crossing issue): the five-phase plan of Section 5.3 — phase timing
-//! from the sprocket and idler envelopes, sprocket speeds at the key moments, monotone
-//! PCHIP trajectories and their feasibility checks.
+//! - [`plan`]: the five-phase crossing of Section 5.3 — key states, phase timing from the
+//!   sprocket and idler envelopes, sprocket speeds at the key moments, PCHIP trajectories
+//!   for the stroke and the sprocket speed, and feasibility checks along them.
+//! - [`pchip`]: monotone piecewise cubic Hermite interpolation (Fritsch–Carlson).
 //!
 //! Builds on `atv-dynamics` for every attitude; no file or terminal I/O; SI units.
 //!
@@ -23,6 +24,8 @@
 //! ```
 
 pub mod capability;
+pub mod pchip;
+pub mod plan;
 
 #[cfg(test)]
 mod tests;

@@ -4,6 +4,7 @@ pub mod attitude;
 pub mod capability;
 pub mod drive;
 pub mod mechanism;
+pub mod plan;
 pub mod pressure;
 pub mod sweep;
 pub mod vehicle;

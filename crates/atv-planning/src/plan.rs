@@ -1,0 +1,510 @@
+//! The five-phase vertical-wall crossing of the paper's Section 5.3.
+//!
+//! 1. **Key states.** For each of phases 1–4 the smallest whole-millimetre stroke change
+//!    (same on both cylinders) that lifts the phase's governing point above the wall top
+//!    ([`crate::capability::clearances`]); phase 5 recovers to level (stroke change 0).
+//! 2. **Timing.** The front unit's first suspension pivot p_11 moves at the reference
+//!    speed. Sprocket and idler are wrapped by envelopes of radius r + h_t (the track
+//!    around the wheel); an envelope meets the wall where it crosses the wall-top height,
+//!    dx = √((r + h_t)² − (h − h_w)²) ahead of (or behind) its centre at height h. Each
+//!    phase ends at an event evaluated in that phase's end-state attitude:
+//!    phase 1 when the front sprocket envelope reaches the wall face (it starts
+//!    `start_distance` away); phase 2 when the front idler envelope leaves the far edge
+//!    (face + wall width); phase 3 when the rear sprocket envelope reaches the face;
+//!    phase 4 when the rear idler envelope leaves the far edge; phase 5 lasts
+//!    `recovery_duration`.
+//! 3. **Sprocket speeds** at the six key moments from the ground traction balance at the
+//!    key attitude (common ω, v = reference speed, a = 0).
+//! 4. **Trajectories.** PCHIP through the key (time, stroke) and (time, ω) points.
+//! 5. **Checks** along the sampled trajectory, each solving the static attitude: stroke
+//!    range, stroke rate, pitch moment against mechanism capacity, sprocket acceleration.
+
+use atv_contact::PressureModel;
+use atv_dynamics::drive::solve_drive;
+use atv_dynamics::{
+    DriveCondition, DriveError, DriveMode, StaticAttitude, StaticSolver, sweep_strokes,
+};
+use atv_kinematics::mechanism::common_stroke_change_range;
+use atv_vehicle::Vehicle;
+use thiserror::Error;
+
+use crate::capability::{CapabilityError, Phase, clearances};
+use crate::pchip::{EndSlopes, Pchip, PchipError};
+
+/// The timing rule, as reported with every plan.
+pub const TIMING_RULE: &str = "the front unit's first pivot p_11 moves at the reference speed; sprocket and idler \
+envelopes of radius r + h_t meet the wall where they cross the wall-top height; phase 1 ends when the front sprocket \
+envelope reaches the wall face (start_distance after the start), phase 2 when the front idler envelope leaves the far \
+edge, phase 3 when the rear sprocket envelope reaches the face, phase 4 when the rear idler envelope leaves the far \
+edge, each in that phase's end-state attitude; phase 5 (recovery to level) lasts recovery_duration";
+
+/// What to plan for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlanRequest {
+    /// Wall height, m.
+    pub wall_height: f64,
+    /// Wall width (top, along the travel), m.
+    pub wall_width: f64,
+    /// Gap from the front sprocket envelope to the wall face at the start, m.
+    pub start_distance: f64,
+    /// Reference speed of the front unit, m/s.
+    pub speed: f64,
+    /// Duration of phase 5, the recovery to level, s.
+    pub recovery_duration: f64,
+    /// Trajectory sample spacing, s.
+    pub sample_step: f64,
+    /// End slopes of the PCHIP trajectories.
+    pub end_slopes: EndSlopes,
+    /// Largest allowed |stroke rate|, m/s (None: not checked against a limit).
+    pub max_stroke_rate: Option<f64>,
+    /// Largest allowed |sprocket acceleration|, rad/s² (None: not checked).
+    pub max_sprocket_acceleration: Option<f64>,
+    /// Pressure law for the traction balance.
+    pub pressure: PressureModel,
+    /// Stroke grid for the key-state search, m.
+    pub search_step: f64,
+}
+
+impl PlanRequest {
+    /// The paper's case for a wall of `wall_height` (m): 100 mm wide, 1 m away, 0.5 m/s,
+    /// 1 s recovery, 10 ms samples, plain PCHIP, quadratic pressure.
+    pub fn paper(wall_height: f64) -> PlanRequest {
+        PlanRequest {
+            wall_height,
+            wall_width: 0.1,
+            start_distance: 1.0,
+            speed: 0.5,
+            recovery_duration: 1.0,
+            sample_step: 0.01,
+            end_slopes: EndSlopes::Pchip,
+            max_stroke_rate: None,
+            max_sprocket_acceleration: None,
+            pressure: PressureModel::Quadratic,
+            search_step: 0.5e-3,
+        }
+    }
+}
+
+/// Why no plan can be given.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum PlanError {
+    /// A request value out of its range.
+    #[error("{what}")]
+    BadRequest {
+        /// What is wrong, naming the value.
+        what: String,
+    },
+    /// The wall cannot be climbed, or an attitude failed.
+    #[error(transparent)]
+    Capability(#[from] CapabilityError),
+    /// A traction balance failed.
+    #[error(transparent)]
+    Drive(#[from] DriveError),
+    /// A trajectory sample could not be solved.
+    #[error("trajectory sample at t = {time:.3} s: {source}")]
+    Sample {
+        /// Sample time, s.
+        time: f64,
+        /// The solver's error.
+        source: atv_dynamics::SolveError,
+    },
+    /// The key times do not increase (a phase would end before it starts).
+    #[error("phase {phase} would end {:.1} mm before it starts: {why}", -distance * 1e3)]
+    PhaseOrder {
+        /// The phase.
+        phase: usize,
+        /// Its (negative) travel, m.
+        distance: f64,
+        /// Hint.
+        why: &'static str,
+    },
+    /// Internal: the interpolant could not be built.
+    #[error(transparent)]
+    Interpolation(#[from] PchipError),
+}
+
+/// One phase of the plan.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanPhase {
+    /// 1–5.
+    pub number: usize,
+    /// What happens.
+    pub name: &'static str,
+    /// The point that must clear the wall (None for the recovery).
+    pub governing: Option<Phase>,
+    /// The stroke change held at the phase's end, m.
+    pub stroke_change: f64,
+    /// The attitude at the phase's end.
+    pub attitude: StaticAttitude,
+    /// The governing point's height at the phase's end, m (None for the recovery).
+    pub governing_height: Option<f64>,
+    /// Start and end time, s.
+    pub start: f64,
+    /// End time, s.
+    pub end: f64,
+    /// Distance p_11 travels in the phase, m.
+    pub distance: f64,
+}
+
+/// One trajectory sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Time, s.
+    pub time: f64,
+    /// Stroke change (both cylinders), m.
+    pub stroke_change: f64,
+    /// Its rate, m/s.
+    pub stroke_rate: f64,
+    /// Sprocket speed, rad/s.
+    pub sprocket_speed: f64,
+    /// Its rate, rad/s².
+    pub sprocket_acceleration: f64,
+    /// Front-unit pitch, rad.
+    pub front_pitch: f64,
+    /// Rear-unit pitch, rad.
+    pub rear_pitch: f64,
+    /// M_A1, N·m.
+    pub pitch_moment_front: f64,
+    /// M_A2, N·m.
+    pub pitch_moment_rear: f64,
+    /// max(|M_A1| / capacity, |M_A2| / capacity) in the demanded directions.
+    pub capacity_ratio: f64,
+}
+
+/// One feasibility check over the sampled trajectory.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Check {
+    /// Short identifier.
+    pub name: &'static str,
+    /// What it checks.
+    pub description: &'static str,
+    /// The worst value over the samples (SI: m, m/s, rad/s², ratio).
+    pub value: f64,
+    /// The limit it is held to, if any.
+    pub limit: Option<f64>,
+    /// Whether every sample is within the limit (true without a limit).
+    pub passed: bool,
+    /// Time of the worst sample, s.
+    pub worst_time: f64,
+}
+
+/// A complete wall-crossing plan.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    /// The request.
+    pub request: PlanRequest,
+    /// Phases 1–5.
+    pub phases: Vec<PlanPhase>,
+    /// Key moments t0 … t5, s.
+    pub key_times: [f64; 6],
+    /// Stroke changes at the key moments, m.
+    pub key_stroke_changes: [f64; 6],
+    /// Sprocket speeds at the key moments, rad/s.
+    pub key_sprocket_speeds: [f64; 6],
+    /// The sampled trajectory.
+    pub trajectory: Vec<Sample>,
+    /// Feasibility checks.
+    pub checks: Vec<Check>,
+}
+
+impl Plan {
+    /// Total duration, s.
+    pub fn total_duration(&self) -> f64 {
+        self.key_times[5]
+    }
+    /// Whether every check passed.
+    pub fn feasible(&self) -> bool {
+        self.checks.iter().all(|c| c.passed)
+    }
+}
+
+fn positive(name: &str, value: f64) -> Result<f64, PlanError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(PlanError::BadRequest {
+            what: format!("{name} {value}: must be a number > 0"),
+        })
+    }
+}
+
+/// Horizontal reach of an envelope of radius `radius` around a centre at `height` where
+/// it crosses the wall-top height (0 when it does not reach it).
+fn envelope_reach(radius: f64, height: f64, wall: f64) -> f64 {
+    (radius * radius - (height - wall).powi(2)).max(0.0).sqrt()
+}
+
+/// X of p_11 when an event point meets the wall, in the attitude `a` (X from the wall
+/// face): `point` picks the event's centre from the attitude, `ahead` says whether the
+/// envelope leads (meets the face) or trails (leaves the far edge).
+fn p11_at_event(
+    a: &StaticAttitude,
+    point: atv_kinematics::Point,
+    ahead: bool,
+    request: &PlanRequest,
+    radius: f64,
+) -> f64 {
+    let p11 = a.units[0].wheels[0].pivot.x;
+    let reach = envelope_reach(radius, point.y, request.wall_height);
+    let relative = point.x - p11;
+    if ahead {
+        -reach - relative
+    } else {
+        request.wall_width + reach - relative
+    }
+}
+
+fn validate(request: &PlanRequest) -> Result<(), PlanError> {
+    positive("wall height (m)", request.wall_height)?;
+    positive("wall width (m)", request.wall_width)?;
+    positive("speed (m/s)", request.speed)?;
+    positive("sample step (s)", request.sample_step)?;
+    positive("search step (m)", request.search_step)?;
+    if !(request.start_distance.is_finite() && request.start_distance >= 0.0) {
+        return Err(PlanError::BadRequest {
+            what: format!(
+                "start distance {} m: must be a number ≥ 0",
+                request.start_distance
+            ),
+        });
+    }
+    // The stroke must return to level in some time: zero would be an infinite rate.
+    positive("recovery duration (s)", request.recovery_duration)?;
+    for (name, limit) in [
+        ("stroke-rate limit (m/s)", request.max_stroke_rate),
+        (
+            "sprocket-acceleration limit (rad/s²)",
+            request.max_sprocket_acceleration,
+        ),
+    ] {
+        if let Some(limit) = limit {
+            positive(name, limit)?;
+        }
+    }
+    Ok(())
+}
+
+/// Plans the crossing of a vertical wall.
+pub fn plan_wall_crossing(vehicle: &Vehicle, request: &PlanRequest) -> Result<Plan, PlanError> {
+    validate(request)?;
+    let radius = vehicle.track().wheel_centre_height();
+    let key = clearances(vehicle, request.wall_height, request.search_step)?;
+    let solver = StaticSolver::new(vehicle);
+    let level = solver.solve(0.0, 0.0).map_err(CapabilityError::from)?;
+
+    // Where p_11 is at the end of each phase, from the wall face.
+    let events = [
+        p11_at_event(
+            &key[0].attitude,
+            key[0].attitude.units[0].sprocket,
+            true,
+            request,
+            radius,
+        ),
+        p11_at_event(
+            &key[1].attitude,
+            key[1].attitude.units[0].idler,
+            false,
+            request,
+            radius,
+        ),
+        p11_at_event(
+            &key[2].attitude,
+            key[2].attitude.units[1].sprocket,
+            true,
+            request,
+            radius,
+        ),
+        p11_at_event(
+            &key[3].attitude,
+            key[3].attitude.units[1].idler,
+            false,
+            request,
+            radius,
+        ),
+    ];
+    let mut distances = [request.start_distance, 0.0, 0.0, 0.0];
+    for phase in 1..4 {
+        distances[phase] = events[phase] - events[phase - 1];
+        if distances[phase] < 0.0 {
+            return Err(PlanError::PhaseOrder {
+                phase: phase + 1,
+                distance: distances[phase],
+                why: "the event that ends it comes before the one that ends the phase before (an unusually narrow or \
+                      tall unit geometry)",
+            });
+        }
+    }
+    let mut key_times = [0.0; 6];
+    for phase in 0..4 {
+        key_times[phase + 1] = key_times[phase] + distances[phase] / request.speed;
+    }
+    key_times[5] = key_times[4] + request.recovery_duration;
+    let key_stroke_changes = [
+        0.0,
+        key[0].whole_mm_stroke_change,
+        key[1].whole_mm_stroke_change,
+        key[2].whole_mm_stroke_change,
+        key[3].whole_mm_stroke_change,
+        0.0,
+    ];
+
+    // Sprocket speeds from the traction balance at each key attitude.
+    let mut key_sprocket_speeds = [0.0; 6];
+    for (speed, &change) in key_sprocket_speeds.iter_mut().zip(&key_stroke_changes) {
+        let state = solve_drive(
+            vehicle,
+            DriveMode::Active {
+                front_stroke_change: change,
+                rear_stroke_change: change,
+            },
+            DriveCondition {
+                speed: request.speed,
+                acceleration: 0.0,
+                pressure: request.pressure,
+            },
+        )?;
+        *speed = state.sprocket_speed;
+    }
+
+    let stroke = Pchip::new(&key_times, &key_stroke_changes, request.end_slopes)?;
+    let omega = Pchip::new(&key_times, &key_sprocket_speeds, request.end_slopes)?;
+    let count = (key_times[5] / request.sample_step).floor() as usize;
+    let mut times: Vec<f64> = (0..=count)
+        .map(|i| i as f64 * request.sample_step)
+        .collect();
+    if key_times[5] - times[times.len() - 1] > 1e-9 {
+        times.push(key_times[5]);
+    }
+    // PCHIP never leaves the range of its knots, but clamp against round-off at the ends.
+    let (low, high) = common_stroke_change_range(vehicle.joint());
+    let strokes: Vec<f64> = times
+        .iter()
+        .map(|&t| stroke.value(t).clamp(low, high))
+        .collect();
+    let points: Vec<(f64, f64)> = strokes.iter().map(|&d| (d, d)).collect();
+    let attitudes = sweep_strokes(vehicle, &points);
+    let mut trajectory = Vec::with_capacity(times.len());
+    for ((&time, &change), attitude) in times.iter().zip(&strokes).zip(attitudes) {
+        let a = attitude.map_err(|source| PlanError::Sample { time, source })?;
+        let capacities = a.capacities();
+        trajectory.push(Sample {
+            time,
+            stroke_change: change,
+            stroke_rate: stroke.derivative(time),
+            sprocket_speed: omega.value(time),
+            sprocket_acceleration: omega.derivative(time),
+            front_pitch: a.front_pitch(),
+            rear_pitch: a.rear_pitch(),
+            pitch_moment_front: a.pitch_moment_front,
+            pitch_moment_rear: a.pitch_moment_rear,
+            capacity_ratio: (a.pitch_moment_front.abs() / capacities[0])
+                .max(a.pitch_moment_rear.abs() / capacities[1]),
+        });
+    }
+    let checks = checks(&trajectory, &stroke, request, (low, high));
+
+    let names = [
+        "front sprocket onto the wall",
+        "front idler over the edge",
+        "joint over the edge",
+        "rear idler over the edge",
+        "recovery to level",
+    ];
+    let mut phases = Vec::with_capacity(5);
+    for (index, name) in names.into_iter().enumerate() {
+        let (governing, change, attitude) = match key.get(index) {
+            Some(k) => (Some(k.phase), k.whole_mm_stroke_change, k.attitude.clone()),
+            None => (None, 0.0, level.clone()),
+        };
+        phases.push(PlanPhase {
+            number: index + 1,
+            name,
+            governing,
+            governing_height: governing.map(|p| p.height(&attitude)),
+            stroke_change: change,
+            attitude,
+            start: key_times[index],
+            end: key_times[index + 1],
+            distance: if index < 4 {
+                distances[index]
+            } else {
+                request.speed * request.recovery_duration
+            },
+        });
+    }
+    Ok(Plan {
+        request: *request,
+        phases,
+        key_times,
+        key_stroke_changes,
+        key_sprocket_speeds,
+        trajectory,
+        checks,
+    })
+}
+
+fn checks(
+    samples: &[Sample],
+    stroke: &Pchip,
+    request: &PlanRequest,
+    (low, high): (f64, f64),
+) -> Vec<Check> {
+    let worst = |value: &dyn Fn(&Sample) -> f64| -> (f64, f64) {
+        samples
+            .iter()
+            .map(|s| (value(s), s.time))
+            .max_by(|a, b| a.0.total_cmp(&b.0))
+            .unwrap_or((0.0, 0.0))
+    };
+    // The stroke check looks at the interpolant itself, before any clamping.
+    let (excursion, excursion_time) = samples
+        .iter()
+        .map(|s| {
+            let v = stroke.value(s.time);
+            (if v < 0.0 { v / low } else { v / high }, s.time)
+        })
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .unwrap_or((0.0, 0.0));
+    let raw = stroke.value(excursion_time);
+    let (rate, rate_time) = worst(&|s| s.stroke_rate.abs());
+    let (ratio, ratio_time) = worst(&|s| s.capacity_ratio);
+    let (accel, accel_time) = worst(&|s| s.sprocket_acceleration.abs());
+    vec![
+        Check {
+            name: "stroke_range",
+            description: "stroke change within the cylinders' common range",
+            value: raw,
+            limit: Some(if raw < 0.0 { low } else { high }),
+            passed: excursion <= 1.0 + 1e-12,
+            worst_time: excursion_time,
+        },
+        Check {
+            name: "stroke_rate",
+            description: "peak |stroke rate|",
+            value: rate,
+            limit: request.max_stroke_rate,
+            passed: request.max_stroke_rate.is_none_or(|limit| rate <= limit),
+            worst_time: rate_time,
+        },
+        Check {
+            name: "pitch_moment",
+            description: "peak pitch moment over mechanism capacity (each cylinder, demanded direction)",
+            value: ratio,
+            limit: Some(1.0),
+            passed: ratio <= 1.0,
+            worst_time: ratio_time,
+        },
+        Check {
+            name: "sprocket_acceleration",
+            description: "peak |sprocket acceleration|",
+            value: accel,
+            limit: request.max_sprocket_acceleration,
+            passed: request
+                .max_sprocket_acceleration
+                .is_none_or(|limit| accel <= limit),
+            worst_time: accel_time,
+        },
+    ]
+}
