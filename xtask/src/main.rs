@@ -3,21 +3,41 @@
 //! A thin dispatcher: each task runs cargo or writes generated files; none of them holds
 //! model code. Tasks:
 //!
+//! - `tables`: regenerate `docs/reproduction.md` (paper against model, from
+//!   `fixtures/paper/`) and refresh the insta snapshots of `atv-report`;
+//! - `figures`: write the paper's curves as SVG to `docs/figures/`;
 //! - `ci`: the checks `.ci/run` makes on a clean clone (fmt, clippy, tests with
 //!   `INSTA_UPDATE=no`), for running locally before a commit.
 
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use anyhow::{Context, Result, bail};
+use atv_vehicle::Vehicle;
 
-const USAGE: &str = "usage: cargo xtask <task>\n\ntasks:\n  ci    run the checks CI runs: fmt, clippy, tests (INSTA_UPDATE=no)";
+const USAGE: &str = "usage: cargo xtask <task>
 
-fn cargo(args: &[&str]) -> Result<()> {
+tasks:
+  tables    regenerate docs/reproduction.md and the atv-report snapshots
+  figures   write the paper's figures as SVG to docs/figures/
+  ci        run the checks CI runs: fmt, clippy, tests (INSTA_UPDATE=no)";
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn cargo(args: &[&str], env: &[(&str, &str)], remove: &[&str]) -> Result<()> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
     eprintln!("$ cargo {}", args.join(" "));
-    let status = Command::new(&cargo)
-        .args(args)
-        .env("INSTA_UPDATE", "no")
+    let mut command = Command::new(&cargo);
+    command.args(args).current_dir(root());
+    for (key, value) in env {
+        command.env(key, value);
+    }
+    for key in remove {
+        command.env_remove(key);
+    }
+    let status = command
         .status()
         .with_context(|| format!("cannot run {cargo}"))?;
     if !status.success() {
@@ -26,22 +46,73 @@ fn cargo(args: &[&str]) -> Result<()> {
     Ok(())
 }
 
+/// Writes `text` to `path` through a temporary file, so a failure leaves the old file.
+fn write(path: &Path, text: &str) -> Result<()> {
+    let temporary = path.with_extension("tmp");
+    std::fs::write(&temporary, text)
+        .with_context(|| format!("cannot write {}", temporary.display()))?;
+    std::fs::rename(&temporary, path)
+        .with_context(|| format!("cannot replace {}", path.display()))?;
+    Ok(())
+}
+
+fn tables() -> Result<()> {
+    let rows = atv_report::paper_comparison(&Vehicle::paper())?;
+    let path = root().join("docs/reproduction.md");
+    write(&path, &atv_report::markdown(&rows))?;
+    let (reproduced, close, off) = atv_report::rows::tally(&rows);
+    eprintln!(
+        "wrote {}: {reproduced} reproduced, {close} close, {off} not reproduced",
+        path.display()
+    );
+    // Accept the snapshots the current model renders (review them with git diff).
+    cargo(
+        &["test", "-p", "atv-report", "--test", "reproduction"],
+        &[("INSTA_UPDATE", "always"), ("INSTA_FORCE_PASS", "1")],
+        &["CI"],
+    )
+}
+
+fn figures() -> Result<()> {
+    let directory = root().join("docs/figures");
+    std::fs::create_dir_all(&directory)
+        .with_context(|| format!("cannot create {}", directory.display()))?;
+    let figures = atv_report::figures::vehicle_figures(&Vehicle::paper())?;
+    // Draw all before writing any, so a drawing failure leaves the old set whole.
+    let drawn = figures
+        .iter()
+        .map(|figure| atv_report::figures::svg(figure).map(|svg| (figure.name.clone(), svg)))
+        .collect::<Result<Vec<_>, _>>()?;
+    for (name, svg) in &drawn {
+        write(&directory.join(format!("{name}.svg")), svg)?;
+    }
+    eprintln!("wrote {} figures to {}", drawn.len(), directory.display());
+    Ok(())
+}
+
 fn ci() -> Result<()> {
-    cargo(&["fmt", "--all", "--check"])?;
-    cargo(&[
-        "clippy",
-        "--workspace",
-        "--all-targets",
-        "--",
-        "-D",
-        "warnings",
-    ])?;
-    cargo(&["test", "--workspace"])
+    let frozen = [("INSTA_UPDATE", "no"), ("CI", "true")];
+    cargo(&["fmt", "--all", "--check"], &frozen, &[])?;
+    cargo(
+        &[
+            "clippy",
+            "--workspace",
+            "--all-targets",
+            "--",
+            "-D",
+            "warnings",
+        ],
+        &frozen,
+        &[],
+    )?;
+    cargo(&["test", "--workspace"], &frozen, &[])
 }
 
 fn main() -> Result<()> {
     let task = std::env::args().nth(1);
     match task.as_deref() {
+        Some("tables") => tables(),
+        Some("figures") => figures(),
         Some("ci") => ci(),
         Some("-h" | "--help") | None => {
             println!("{USAGE}");

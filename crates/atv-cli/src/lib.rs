@@ -42,6 +42,8 @@ unit in their name, in flags and in output: stroke_change_mm, eta1_deg, load_n."
 
 const AFTER_HELP: &str = "\
 Examples:
+  atv report                             what the vehicle can do, and the paper comparison
+  atv report --out results               ... plus tables (Markdown, CSV) and figures (SVG)
   atv mechanism                          reach and moment capacity of the pitch mechanism
   atv attitude --stroke-change-mm -26    attitude, wheel loads and moments at a stroke
   atv sweep --step-mm 0.5 > sweep.csv    Figures 13-18 and 20 data, one row per stroke
@@ -85,6 +87,8 @@ enum Command {
     Drive(commands::drive::DriveArgs),
     /// A feasible cylinder and sprocket plan for climbing a vertical wall (5.3).
     Plan(commands::plan::PlanArgs),
+    /// The main job: one screen on what the vehicle can do; tables and figures with --out.
+    Report(commands::report::ReportArgs),
 }
 
 /// Runs a parsed command line and returns what it prints on stdout.
@@ -98,6 +102,7 @@ pub fn run(cli: &Cli) -> Result<String, Failure> {
         Command::Pressure(args) => commands::pressure::run(&cli.source, args),
         Command::Drive(args) => commands::drive::run(&cli.source, args),
         Command::Plan(args) => commands::plan::run(&cli.source, args),
+        Command::Report(args) => commands::report::run(&cli.source, args),
     }
 }
 

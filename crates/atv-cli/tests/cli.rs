@@ -699,3 +699,42 @@ fn plan_csv_and_refusals() {
     );
     assert_bad_input(&["plan"], "--wall-height-mm");
 }
+
+#[test]
+fn report_summarises_the_paper_vehicle() {
+    let output = atv(&["report"]);
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    let text = stdout(&output);
+    assert!(text.contains("capacity pitch-up 2206.50–2650.72 N·m, pitch-down 2992.93–3537.12 N·m"), "{text}");
+    assert!(text.contains("climbable wall: 592.81 mm by pitching vs 263.04 mm standing level (+125.4 %)"), "{text}");
+    assert!(text.contains("400 mm wall: strokes -19 / +22 / +26 / -26 mm"), "{text}");
+    assert!(text.contains("paper comparison: 94 printed numbers and claims"), "{text}");
+}
+
+#[test]
+fn report_out_writes_tables_and_figures_and_omits_the_paper_for_other_vehicles() {
+    let directory = std::env::temp_dir().join(format!("atv-report-test-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&directory);
+    let out = directory.to_str().unwrap();
+    let output = atv(&["report", "--out", out, "--set", "units[1].mass_kg=540"]);
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    assert!(!stdout(&output).contains("paper comparison"));
+    for file in ["summary.md", "mechanism.csv", "capability.csv", "plan-phases.csv", "plan-trajectory.csv", "figures/fig13-unit-pitch.svg"] {
+        assert!(directory.join(file).is_file(), "{file} missing");
+    }
+    assert!(!directory.join("reproduction.md").exists());
+    let svg = std::fs::read_to_string(directory.join("figures/fig29-plan-stroke.svg")).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("Figure 29"));
+    let leftovers: Vec<_> = std::fs::read_dir(&directory)
+        .unwrap()
+        .filter_map(Result::ok)
+        .filter(|e| e.path().extension().is_some_and(|x| x == "partial"))
+        .collect();
+    assert!(leftovers.is_empty());
+    // A file where the directory should be: refused, nothing written.
+    let blocker = directory.join("blocker");
+    std::fs::write(&blocker, "x").unwrap();
+    assert_bad_input(&["report", "--out", blocker.to_str().unwrap()], "not a directory");
+    assert_eq!(std::fs::read_to_string(&blocker).unwrap(), "x");
+    let _ = std::fs::remove_dir_all(&directory);
+}

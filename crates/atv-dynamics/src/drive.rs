@@ -28,6 +28,9 @@ use crate::assembly::{ArmMode, Assembly, WheelId};
 use crate::linear::solve_dense;
 use crate::statics::{SolveError, StaticSolver, UnitAttitude, WheelState, unit_attitudes};
 
+/// A joint force this small (N) is round-off, not a push or a pull.
+const NEGLIGIBLE_FORCE: f64 = 1e-6;
+
 /// Gauss–Legendre nodes over each contact: the integrand is smooth (a quadratic times an
 /// exponential), so 24 nodes are exact to round-off.
 const QUADRATURE_POINTS: usize = 24;
@@ -437,7 +440,43 @@ pub fn solve_drive(
         DriveMode::Compliant => {
             let (front, rear) = locked_stroke_changes(vehicle);
             let start = rigid(front, rear)?;
-            compliant(vehicle, condition, &rule, &start)
+            let locked_start = [
+                start.link_angle,
+                start.units[0].hitch.y,
+                0.0,
+                0.0,
+                start.slip,
+            ];
+            match compliant(vehicle, condition, &rule, locked_start) {
+                Ok(state) => Ok(state),
+                // From the locked attitude the floating units may have far to go (the
+                // link tilts ~4° per m/s²); walk the acceleration up from zero instead.
+                Err(first) => {
+                    let mut x = locked_start;
+                    let steps = 8;
+                    let mut last = None;
+                    for k in 0..=steps {
+                        let step = DriveCondition {
+                            acceleration: condition.acceleration * k as f64 / steps as f64,
+                            ..condition
+                        };
+                        match compliant(vehicle, step, &rule, x) {
+                            Ok(state) => {
+                                x = [
+                                    state.link_angle,
+                                    state.units[0].hitch.y,
+                                    state.mechanism_angles[0],
+                                    state.mechanism_angles[1],
+                                    state.slip,
+                                ];
+                                last = Some(state);
+                            }
+                            Err(_) => return Err(first),
+                        }
+                    }
+                    last.ok_or(first)
+                }
+            }
         }
     }
 }
@@ -459,7 +498,7 @@ fn compliant(
     vehicle: &Vehicle,
     condition: DriveCondition,
     rule: &GaussLegendre,
-    start: &DriveState,
+    start: [f64; 5],
 ) -> Result<DriveState, DriveError> {
     let asm = Assembly::new(vehicle);
     let weight = asm.weight;
@@ -493,13 +532,10 @@ fn compliant(
         ])
     };
     let norm = |r: &[f64; 5]| (0..5).map(|i| (r[i] / scales[i]).abs()).fold(0.0, f64::max);
-    let mut x = [
-        start.link_angle,
-        start.units[0].hitch.y,
-        0.0,
-        0.0,
-        start.slip,
-    ];
+    // The line search asks for a smaller sum of squares, which a Newton step always
+    // reduces for a small enough step (the max-norm need not).
+    let merit = |r: &[f64; 5]| (0..5).map(|i| (r[i] / scales[i]).powi(2)).sum::<f64>();
+    let mut x = start;
     let mut r = residual(&x).map_err(|reason| DriveError::NoEquilibrium {
         reason,
         residual: f64::NAN,
@@ -564,7 +600,7 @@ fn compliant(
         for _ in 0..30 {
             let trial: [f64; 5] = std::array::from_fn(|i| x[i] + alpha * step[i]);
             match residual(&trial) {
-                Ok(candidate) if norm(&candidate) < norm(&r) => {
+                Ok(candidate) if merit(&candidate) < merit(&r) => {
                     x = trial;
                     r = candidate;
                     accepted = true;
@@ -680,7 +716,7 @@ pub fn acceleration_sweep(
 
 /// Where the longitudinal joint force F_A1x changes sign along a sweep: between
 /// neighbouring solved points of opposite sign, refined by bisection on the acceleration
-/// to `tolerance` (m/s²). Exact zeros on the grid are returned as they are.
+/// to `tolerance` (m/s²). Forces within round-off of zero have no sign and are skipped.
 pub fn coupling_sign_changes(
     vehicle: &Vehicle,
     mode: DriveMode,
@@ -707,11 +743,9 @@ pub fn coupling_sign_changes(
             continue;
         };
         let (f0, f1) = (s0.coupling_force_x, s1.coupling_force_x);
-        if f0 == 0.0 {
-            changes.push(*a0);
-            continue;
-        }
-        if (f0 < 0.0) == (f1 < 0.0) || f1 == 0.0 {
+        // Forces within round-off of zero (compliant mode carries none) have no sign.
+        if f0.abs() <= NEGLIGIBLE_FORCE || f1.abs() <= NEGLIGIBLE_FORCE || (f0 < 0.0) == (f1 < 0.0)
+        {
             continue;
         }
         let (mut low, mut high, mut f_low) = (*a0, *a1, f0);
@@ -726,11 +760,6 @@ pub fn coupling_sign_changes(
             }
         }
         changes.push(0.5 * (low + high));
-    }
-    if let Some((a, Ok(s))) = sweep.last()
-        && s.coupling_force_x == 0.0
-    {
-        changes.push(*a);
     }
     changes
 }

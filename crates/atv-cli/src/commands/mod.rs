@@ -6,5 +6,6 @@ pub mod drive;
 pub mod mechanism;
 pub mod plan;
 pub mod pressure;
+pub mod report;
 pub mod sweep;
 pub mod vehicle;

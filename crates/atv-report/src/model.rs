@@ -1,0 +1,473 @@
+//! What the model gives for each of the paper's numbers, computed from the vehicle.
+
+use std::collections::BTreeMap;
+
+use atv_contact::{Pressure, PressureModel};
+use atv_dynamics::drive::{
+    acceleration_sweep, coupling_sign_changes, stroke_change_for_front_pitch,
+    stroke_change_for_relative_pitch,
+};
+use atv_dynamics::{
+    DriveCondition, DriveMode, StaticAttitude, StaticSolver, WheelState, solve_drive, sweep_strokes,
+};
+use atv_kinematics::mechanism::{common_stroke_change_range, mechanism_range};
+use atv_planning::capability::{capability, clearances};
+use atv_planning::plan::{PlanRequest, plan_wall_crossing};
+use atv_vehicle::{Override, Vehicle};
+
+use crate::ReportError;
+
+const MM: f64 = 1e3;
+
+/// The model's answer to one fact.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ModelValue {
+    /// A number in the fact's unit.
+    Number(f64),
+    /// Whether a claim holds, and the evidence.
+    Claim {
+        /// True when the model agrees with the claim.
+        holds: bool,
+        /// What the model shows.
+        detail: String,
+    },
+}
+
+/// A fine static sweep over the common stroke range.
+struct Sweep {
+    changes: Vec<f64>,
+    attitudes: Vec<StaticAttitude>,
+}
+
+fn sweep(vehicle: &Vehicle, step: f64) -> Result<Sweep, ReportError> {
+    let (low, high) = common_stroke_change_range(vehicle.joint());
+    let count = ((high - low) / step).round() as usize;
+    let changes: Vec<f64> = (0..=count)
+        .map(|i| low + (high - low) * i as f64 / count as f64)
+        .collect();
+    let points: Vec<(f64, f64)> = changes.iter().map(|&d| (d, d)).collect();
+    let attitudes = sweep_strokes(vehicle, &points)
+        .into_iter()
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(Sweep { changes, attitudes })
+}
+
+/// Bisection on the stroke change between `a` and `b` for where `test` flips.
+fn boundary(
+    solver: &StaticSolver<'_>,
+    mut a: f64,
+    mut b: f64,
+    test: impl Fn(&StaticAttitude) -> bool,
+) -> Result<StaticAttitude, ReportError> {
+    let at_a = test(&solver.solve(a, a)?);
+    while (b - a).abs() > 1e-10 {
+        let mid = 0.5 * (a + b);
+        if test(&solver.solve(mid, mid)?) == at_a {
+            a = mid
+        } else {
+            b = mid
+        }
+    }
+    Ok(solver.solve(b, b)?)
+}
+
+/// Golden-section maximum of `value` on [a, b].
+fn maximise(
+    solver: &StaticSolver<'_>,
+    mut a: f64,
+    mut b: f64,
+    value: impl Fn(&StaticAttitude) -> f64,
+) -> Result<StaticAttitude, ReportError> {
+    const GOLDEN: f64 = 0.618_033_988_749_894_9;
+    let f = |d: f64| solver.solve(d, d).map(|s| value(&s));
+    let mut c = b - GOLDEN * (b - a);
+    let mut d = a + GOLDEN * (b - a);
+    let (mut fc, mut fd) = (f(c)?, f(d)?);
+    while b - a > 1e-10 {
+        if fc > fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - GOLDEN * (b - a);
+            fc = f(c)?;
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + GOLDEN * (b - a);
+            fd = f(d)?;
+        }
+    }
+    let mid = 0.5 * (a + b);
+    Ok(solver.solve(mid, mid)?)
+}
+
+/// The maximum of `value` over the sweep, refined between grid neighbours.
+fn sweep_max(
+    s: &Sweep,
+    solver: &StaticSolver<'_>,
+    value: impl Fn(&StaticAttitude) -> f64 + Copy,
+) -> Result<StaticAttitude, ReportError> {
+    let last = s.changes.len() - 1;
+    let best = (0..=last)
+        .max_by(|&i, &j| value(&s.attitudes[i]).total_cmp(&value(&s.attitudes[j])))
+        .unwrap_or(0);
+    if best == 0 || best == last {
+        return Ok(s.attitudes[best].clone());
+    }
+    maximise(solver, s.changes[best - 1], s.changes[best + 1], value)
+}
+
+/// η1 (deg) where `test` first flips going out from neutral towards `direction` (−1 pitch
+/// up, +1 pitch down), or NaN if it never does.
+fn first_flip(
+    s: &Sweep,
+    solver: &StaticSolver<'_>,
+    direction: f64,
+    test: impl Fn(&StaticAttitude) -> bool + Copy,
+) -> Result<f64, ReportError> {
+    let mut order: Vec<usize> = (0..s.changes.len())
+        .filter(|&i| s.changes[i] * direction >= 0.0)
+        .collect();
+    order.sort_by(|&i, &j| s.changes[i].abs().total_cmp(&s.changes[j].abs()));
+    for pair in order.windows(2) {
+        let (i, j) = (pair[0], pair[1]);
+        if test(&s.attitudes[i]) != test(&s.attitudes[j]) {
+            let at = boundary(solver, s.changes[i], s.changes[j], test)?;
+            return Ok(at.front_pitch().to_degrees());
+        }
+    }
+    Ok(f64::NAN)
+}
+
+fn on_stop(a: &StaticAttitude, unit: usize, wheel: usize) -> bool {
+    a.units[unit].wheels_on_stop.contains(&wheel)
+}
+
+/// The model value of every fact id, for `vehicle` (meant for the paper's vehicle).
+pub fn model_values(vehicle: &Vehicle) -> Result<BTreeMap<String, ModelValue>, ReportError> {
+    let mut out = BTreeMap::new();
+    let mut number = |id: &str, value: f64| {
+        out.insert(id.to_string(), ModelValue::Number(value));
+    };
+    let solver = StaticSolver::new(vehicle);
+    let (low, high) = common_stroke_change_range(vehicle.joint());
+
+    // 4.2 mechanism.
+    let range = mechanism_range(vehicle.joint());
+    number(
+        "mech.relative_pitch_retraction",
+        range.relative_pitch_full_retraction.to_degrees(),
+    );
+    number(
+        "mech.relative_pitch_extension",
+        range.relative_pitch_full_extension.to_degrees(),
+    );
+    number("mech.pitch_up_min", range.pitch_up.min.moment);
+    number("mech.pitch_up_max", range.pitch_up.max.moment);
+    number("mech.pitch_down_min", range.pitch_down.min.moment);
+    number("mech.pitch_down_max", range.pitch_down.max.moment);
+
+    // 4.3.1-4.3.3 from a fine sweep.
+    let up = solver.solve(low, low)?;
+    let down = solver.solve(high, high)?;
+    number("att.eta1_up", up.front_pitch().to_degrees());
+    number("att.eta2_up", up.rear_pitch().to_degrees());
+    number("att.eta1_down", down.front_pitch().to_degrees());
+    number("att.eta2_down", down.rear_pitch().to_degrees());
+    let s = sweep(vehicle, 0.05 / MM)?;
+    number(
+        "att.link_angle_max",
+        sweep_max(&s, &solver, |a| a.link_angle)?
+            .link_angle
+            .to_degrees(),
+    );
+    let moment = |a: &StaticAttitude| a.pitch_moment_front.abs().max(a.pitch_moment_rear.abs());
+    let strongest = sweep_max(&s, &solver, moment)?;
+    number("moment.max", moment(&strongest));
+    number("moment.max_at_eta1", strongest.front_pitch().to_degrees());
+    let all_loaded =
+        |a: &StaticAttitude| a.units[0].unloaded_wheels == 0 && a.units[1].unloaded_wheels == 0;
+    number(
+        "unloaded.none_low",
+        first_flip(&s, &solver, 1.0, all_loaded)?,
+    );
+    number(
+        "unloaded.none_high",
+        first_flip(&s, &solver, -1.0, all_loaded)?,
+    );
+    let (last_front, last_rear) = (
+        vehicle.front().road_wheels - 1,
+        vehicle.rear().road_wheels - 1,
+    );
+    number(
+        "stop.rear_first_up",
+        first_flip(&s, &solver, -1.0, |a| on_stop(a, 1, 0))?,
+    );
+    number(
+        "stop.front_last_up",
+        first_flip(&s, &solver, -1.0, |a| on_stop(a, 0, last_front))?,
+    );
+    number(
+        "stop.front_first_down",
+        first_flip(&s, &solver, 1.0, |a| on_stop(a, 0, 0))?,
+    );
+    number(
+        "stop.rear_last_down",
+        first_flip(&s, &solver, 1.0, |a| on_stop(a, 1, last_rear))?,
+    );
+
+    // 4.3.4 heights and capability.
+    let reach = capability(vehicle, 0.5 / MM)?;
+    number(
+        "height.front_sprocket_max",
+        reach.phases[0].best_height * MM,
+    );
+    number("height.front_idler_max", reach.phases[1].best_height * MM);
+    number("height.hitch_max", reach.phases[2].best_height * MM);
+    number("height.rear_idler_max", reach.phases[3].best_height * MM);
+    number(
+        "height.rear_sprocket_max",
+        sweep_max(&s, &solver, |a| a.units[1].sprocket_height())?.units[1].sprocket_height() * MM,
+    );
+    number(
+        "capability.level_sprocket",
+        reach.level_sprocket_height * MM,
+    );
+    number("capability.wall", reach.wall_height() * MM);
+    number("capability.improvement", 100.0 * reach.improvement());
+
+    // Table 6.
+    let nominal = vehicle.front().suspension.torsion_stiffness;
+    for scale in ["0.5", "1.0", "1.5"] {
+        let factor: f64 = scale.parse().unwrap_or(1.0);
+        let stiffness: Override = format!(
+            "units[*].suspension.torsion_stiffness_n_m_per_rad={}",
+            factor * nominal
+        )
+        .parse()
+        .map_err(|e: atv_vehicle::OverrideError| ReportError::Model(e.to_string()))?;
+        let raw = atv_vehicle::apply_overrides(&vehicle_raw(vehicle)?, &[stiffness])?;
+        let varied = Vehicle::try_from(&raw).map_err(atv_vehicle::VehicleError::from)?;
+        let varied_solver = StaticSolver::new(&varied);
+        for stroke in [10, 20, 30] {
+            let d = f64::from(stroke) / MM;
+            let a = varied_solver.solve(d, d)?;
+            number(
+                &format!("t6.{scale}kt.{stroke}mm.eta1"),
+                a.front_pitch().to_degrees(),
+            );
+            number(
+                &format!("t6.{scale}kt.{stroke}mm.contact_length"),
+                a.units[0].contact_length * MM,
+            );
+            number(
+                &format!("t6.{scale}kt.{stroke}mm.unloaded"),
+                a.units[0].unloaded_wheels as f64,
+            );
+        }
+    }
+
+    // Section 5.1.
+    let fz_negative = |a: &StaticAttitude| a.coupling_force_z < 0.0;
+    let flips: Vec<f64> = s
+        .changes
+        .windows(2)
+        .zip(s.attitudes.windows(2))
+        .filter(|(_, a)| fz_negative(&a[0]) != fz_negative(&a[1]))
+        .map(|(d, _)| {
+            boundary(&solver, d[0], d[1], fz_negative).map(|a| a.front_pitch().to_degrees())
+        })
+        .collect::<Result<_, _>>()?;
+    let mut band = flips.clone();
+    band.sort_by(f64::total_cmp);
+    number(
+        "s51.fa1z_negative_low",
+        band.first().copied().unwrap_or(f64::NAN),
+    );
+    number(
+        "s51.fa1z_negative_high",
+        band.last().copied().unwrap_or(f64::NAN),
+    );
+    let drive_at_eta = |eta: f64| -> Result<atv_dynamics::DriveState, ReportError> {
+        let d = stroke_change_for_front_pitch(vehicle, eta.to_radians())?;
+        Ok(solve_drive(
+            vehicle,
+            DriveMode::Active {
+                front_stroke_change: d,
+                rear_stroke_change: d,
+            },
+            DriveCondition {
+                speed: 3.0,
+                acceleration: 0.0,
+                pressure: PressureModel::Quadratic,
+            },
+        )?)
+    };
+    let (pitch_up, pitch_down) = (drive_at_eta(3.0)?, drive_at_eta(-3.0)?);
+    let mut claim = |id: &str, holds: bool, detail: String| {
+        out.insert(id.to_string(), ModelValue::Claim { holds, detail });
+    };
+    claim(
+        "s51.claim.pitch_up_front_pulls",
+        pitch_up.coupling_force_x < 0.0,
+        format!("F_A1x = {:+.1} N", pitch_up.coupling_force_x),
+    );
+    claim(
+        "s51.claim.pitch_down_rear_pushes",
+        pitch_down.coupling_force_x > 0.0,
+        format!("F_A1x = {:+.1} N", pitch_down.coupling_force_x),
+    );
+    claim(
+        "s51.claim.pitch_up_load_to_front",
+        pitch_up.coupling_force_z > 0.0,
+        format!("F_A1z = {:+.1} N", pitch_up.coupling_force_z),
+    );
+
+    // Section 5.2: thresholds with η = ±3° inter-unit angle, quadratic pressure.
+    let accelerations: Vec<f64> = (0..=200).map(|i| -5.0 + 0.05 * i as f64).collect();
+    let thresholds = |mode: DriveMode| -> Vec<f64> {
+        let results =
+            acceleration_sweep(vehicle, mode, 3.0, PressureModel::Quadratic, &accelerations);
+        let sweep: Vec<_> = accelerations.iter().copied().zip(results).collect();
+        coupling_sign_changes(vehicle, mode, 3.0, PressureModel::Quadratic, &sweep, 1e-5)
+    };
+    for (name, angle) in [("up", 3.0_f64), ("down", -3.0)] {
+        let d = stroke_change_for_relative_pitch(vehicle, angle.to_radians())?;
+        let changes = thresholds(DriveMode::Active {
+            front_stroke_change: d,
+            rear_stroke_change: d,
+        });
+        out.insert(
+            format!("s52.{name}.low"),
+            ModelValue::Number(changes.first().copied().unwrap_or(f64::NAN)),
+        );
+        out.insert(
+            format!("s52.{name}.high"),
+            ModelValue::Number(changes.last().copied().unwrap_or(f64::NAN)),
+        );
+    }
+    let locked: Vec<f64> = acceleration_sweep(
+        vehicle,
+        DriveMode::Locked,
+        3.0,
+        PressureModel::Quadratic,
+        &accelerations,
+    )
+    .into_iter()
+    .map(|r| r.map(|s| s.coupling_force_x))
+    .collect::<Result<_, _>>()?;
+    let compliant: Vec<f64> = acceleration_sweep(
+        vehicle,
+        DriveMode::Compliant,
+        3.0,
+        PressureModel::Quadratic,
+        &accelerations,
+    )
+    .into_iter()
+    .map(|r| r.map(|s| s.coupling_force_x))
+    .collect::<Result<_, _>>()?;
+    let locked_min = locked.iter().copied().fold(f64::INFINITY, f64::min);
+    let at_zero = locked[100];
+    out.insert(
+        "s52.claim.locked_rear_pushes".to_string(),
+        ModelValue::Claim {
+            holds: locked_min >= -0.05 && at_zero.abs() < 0.05,
+            detail: format!(
+                "F_A1x from {:+.1} N (a = −5) to {:+.1} N (a = +5), {:+.3} N at a = 0",
+                locked[0], locked[200], at_zero
+            ),
+        },
+    );
+    let compliant_max = compliant.iter().map(|f| f.abs()).fold(0.0, f64::max);
+    out.insert(
+        "s52.claim.compliant_no_force".to_string(),
+        ModelValue::Claim {
+            holds: compliant_max < 1.0,
+            detail: format!("|F_A1x| ≤ {compliant_max:.1e} N"),
+        },
+    );
+
+    // Section 5.3 and Tables 7-8.
+    let plan = plan_wall_crossing(vehicle, &PlanRequest::paper(0.4))?;
+    for (i, phase) in plan.phases.iter().enumerate() {
+        out.insert(
+            format!("s53.t{}", i + 1),
+            ModelValue::Number(phase.end - phase.start),
+        );
+    }
+    out.insert(
+        "s53.total".to_string(),
+        ModelValue::Number(plan.total_duration()),
+    );
+    for (i, w) in plan.key_sprocket_speeds.iter().enumerate() {
+        out.insert(format!("t8.t{i}"), ModelValue::Number(*w));
+    }
+    for (i, key) in clearances(vehicle, 0.4, 0.5 / MM)?.iter().enumerate() {
+        let p = i + 1;
+        out.insert(
+            format!("t7.phase{p}.stroke_change"),
+            ModelValue::Number((key.whole_mm_stroke_change * MM).round()),
+        );
+        out.insert(
+            format!("t7.phase{p}.height"),
+            ModelValue::Number(key.phase.height(&key.attitude) * MM),
+        );
+        out.insert(
+            format!("t7.phase{p}.eta1"),
+            ModelValue::Number(key.attitude.front_pitch().to_degrees()),
+        );
+        out.insert(
+            format!("t7.phase{p}.eta2"),
+            ModelValue::Number(key.attitude.rear_pitch().to_degrees()),
+        );
+    }
+
+    // Figure 7: is the quadratic pressure ever negative over the stroke range?
+    let fine = sweep(vehicle, 0.02 / MM)?;
+    let mut worst: Option<(f64, f64, usize)> = None;
+    for (d, a) in fine.changes.iter().zip(&fine.attitudes) {
+        for (unit, attitude) in a.units.iter().enumerate() {
+            let grounded: Vec<(f64, f64)> = attitude
+                .wheels
+                .iter()
+                .filter(|w| w.state != WheelState::Free)
+                .map(|w| (w.centre.x, w.load))
+                .collect();
+            if let Ok(p) =
+                Pressure::from_wheels(PressureModel::Quadratic, vehicle.track().width, &grounded)
+            {
+                let minimum = p.minimum().1;
+                if worst.is_none_or(|(m, _, _)| minimum < m) {
+                    worst = Some((minimum, *d, unit));
+                }
+            }
+        }
+    }
+    let (minimum, at, unit) = worst.unwrap_or((0.0, 0.0, 0));
+    out.insert(
+        "fig7.claim.quadratic_non_negative".to_string(),
+        ModelValue::Claim {
+            holds: minimum >= 0.0,
+            detail: format!(
+                "lowest quadratic pressure over the stroke range {:.2} kPa ({} unit, Δs = {:+.2} mm)",
+                minimum * 1e-3,
+                if unit == 0 { "front" } else { "rear" },
+                at * MM
+            ),
+        },
+    );
+    Ok(out)
+}
+
+/// The vehicle's file form, for overrides: the paper file when it is the paper vehicle.
+fn vehicle_raw(vehicle: &Vehicle) -> Result<atv_vehicle::RawVehicle, ReportError> {
+    let raw = atv_vehicle::parse_raw(atv_vehicle::PAPER_VEHICLE_JSON)?;
+    if Vehicle::try_from(&raw).ok().as_ref() == Some(vehicle) {
+        Ok(raw)
+    } else {
+        Err(ReportError::Model(
+            "the paper comparison is computed for the paper vehicle only".to_string(),
+        ))
+    }
+}
