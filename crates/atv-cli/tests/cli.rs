@@ -705,10 +705,24 @@ fn report_summarises_the_paper_vehicle() {
     let output = atv(&["report"]);
     assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
     let text = stdout(&output);
-    assert!(text.contains("capacity pitch-up 2206.50–2650.72 N·m, pitch-down 2992.93–3537.12 N·m"), "{text}");
-    assert!(text.contains("climbable wall: 592.81 mm by pitching vs 263.04 mm standing level (+125.4 %)"), "{text}");
-    assert!(text.contains("400 mm wall: strokes -19 / +22 / +26 / -26 mm"), "{text}");
-    assert!(text.contains("paper comparison: 94 printed numbers and claims"), "{text}");
+    assert!(
+        text.contains("capacity pitch-up 2206.50–2650.72 N·m, pitch-down 2992.93–3537.12 N·m"),
+        "{text}"
+    );
+    assert!(
+        text.contains(
+            "climbable wall: 592.81 mm by pitching vs 263.04 mm standing level (+125.4 %)"
+        ),
+        "{text}"
+    );
+    assert!(
+        text.contains("400 mm wall: strokes -19 / +22 / +26 / -26 mm"),
+        "{text}"
+    );
+    assert!(
+        text.contains("paper comparison: 94 printed numbers and claims"),
+        "{text}"
+    );
 }
 
 #[test]
@@ -719,7 +733,14 @@ fn report_out_writes_tables_and_figures_and_omits_the_paper_for_other_vehicles()
     let output = atv(&["report", "--out", out, "--set", "units[1].mass_kg=540"]);
     assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
     assert!(!stdout(&output).contains("paper comparison"));
-    for file in ["summary.md", "mechanism.csv", "capability.csv", "plan-phases.csv", "plan-trajectory.csv", "figures/fig13-unit-pitch.svg"] {
+    for file in [
+        "summary.md",
+        "mechanism.csv",
+        "capability.csv",
+        "plan-phases.csv",
+        "plan-trajectory.csv",
+        "figures/fig13-unit-pitch.svg",
+    ] {
         assert!(directory.join(file).is_file(), "{file} missing");
     }
     assert!(!directory.join("reproduction.md").exists());
@@ -734,7 +755,78 @@ fn report_out_writes_tables_and_figures_and_omits_the_paper_for_other_vehicles()
     // A file where the directory should be: refused, nothing written.
     let blocker = directory.join("blocker");
     std::fs::write(&blocker, "x").unwrap();
-    assert_bad_input(&["report", "--out", blocker.to_str().unwrap()], "not a directory");
+    assert_bad_input(
+        &["report", "--out", blocker.to_str().unwrap()],
+        "not a directory",
+    );
     assert_eq!(std::fs::read_to_string(&blocker).unwrap(), "x");
     let _ = std::fs::remove_dir_all(&directory);
+}
+
+#[test]
+fn design_sweeps_over_one_and_two_parameters() {
+    let output = atv(&[
+        "sweep",
+        "--over",
+        "units[*].suspension.torsion_stiffness_n_m_per_rad=61.5:184.5:61.5",
+        "--stroke-change-mm",
+        "10",
+        "--compact",
+    ]);
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    let text = stdout(&output);
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 4);
+    assert!(
+        lines[0].starts_with("units[*].suspension.torsion_stiffness_n_m_per_rad,stroke_change_mm,")
+    );
+    assert!(!lines[0].contains("_wheel1_"));
+    let header: Vec<&str> = lines[0].split(',').collect();
+    let eta = header.iter().position(|h| *h == "eta1_deg").unwrap();
+    // Table 6 at 10 mm: η1 −5.117 / −4.987 / −4.950 for 0.5 / 1 / 1.5 k_t.
+    let etas: Vec<f64> = lines[1..]
+        .iter()
+        .map(|l| l.split(',').nth(eta).unwrap().parse().unwrap())
+        .collect();
+    for (got, want) in etas.iter().zip([-5.1166, -4.9871, -4.9498]) {
+        assert!((got - want).abs() < 1e-3, "{got} vs {want}");
+    }
+    let grid = atv(&[
+        "sweep",
+        "--over",
+        "units[0].mass_kg=400:500:50",
+        "--over",
+        "joints[0].link_length_mm=350:400:50",
+        "--from-mm",
+        "-1",
+        "--to-mm",
+        "1",
+        "--step-mm",
+        "1",
+        "--compact",
+        "--format",
+        "jsonl",
+    ]);
+    let rows: Vec<Value> = stdout(&grid)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(rows.len(), 3 * 2 * 3);
+    assert_eq!(rows[3]["units[0].mass_kg"], 400);
+    assert_eq!(rows[3]["joints[0].link_length_mm"], 400);
+    assert_bad_input(
+        &[
+            "sweep",
+            "--over",
+            "units[0].mass_kg=-10:10:10",
+            "--stroke-change-mm",
+            "0",
+        ],
+        "units[0].mass_kg = -10: must be > 0",
+    );
+    assert_bad_input(
+        &["sweep", "--over", "units[0].mass=1:2:1"],
+        "no field `mass`",
+    );
+    assert_bad_input(&["sweep", "--over", "units[0].mass_kg=1:2"], "FROM:TO:STEP");
 }

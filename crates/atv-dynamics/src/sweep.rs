@@ -32,3 +32,21 @@ pub fn sweep_strokes(
         })
         .collect()
 }
+
+/// Solves every point in order on the calling thread, each warm-started from the one
+/// before: for callers that parallelise over something else (design sweeps).
+pub fn sweep_strokes_serial(
+    vehicle: &Vehicle,
+    changes: &[(f64, f64)],
+) -> Vec<Result<StaticAttitude, SolveError>> {
+    let solver = StaticSolver::new(vehicle);
+    let mut hint: Option<Hint> = None;
+    changes
+        .iter()
+        .map(|&(front, rear)| {
+            let result = solver.solve_from(front, rear, hint.as_ref());
+            hint = result.as_ref().ok().map(StaticAttitude::hint);
+            result
+        })
+        .collect()
+}

@@ -1,7 +1,9 @@
 //! `atv sweep`: the static attitude over a range of stroke changes, one flat row each
 //! (the data of the paper's Figures 13-18 and 20).
 
-use atv_dynamics::{StaticAttitude, WheelState, sweep_strokes};
+use std::fmt::Write as _;
+
+use atv_dynamics::{StaticAttitude, WheelState};
 use clap::{Args, ValueEnum};
 
 use crate::commands::attitude::state_name;
@@ -30,7 +32,13 @@ stroke order. Columns: stroke_change_mm, eta1_deg, eta2_deg, link_angle_deg,
 relative_pitch_deg, coupling_force_z_n, pitch moments and capacities, heights, then per
 unit (unit1 = front, unit2 = rear) pitch, unloaded wheels, contact length, sprocket /
 idler / hitch heights and per wheel (1 = front) load_n, arm_angle_deg and state
-(free / spring / stop). Signs as in `atv attitude --help`.")]
+(free / spring / stop). Signs as in `atv attitude --help`.
+
+Design sweeps: --over PATH=FROM:TO:STEP adds a vehicle-file field as an outer axis (its
+values lead each row, in a column named by the path); give it twice for a 2-D grid. Every
+combination is validated like a file (a value that makes the vehicle impossible exits 2
+naming it), then all solves run in parallel; a progress bar shows on a terminal (stderr)
+for long sweeps. --compact drops the per-wheel columns.")]
 pub struct SweepArgs {
     /// First stroke change, mm. Default: full retraction.
     #[arg(long, value_name = "MM", allow_negative_numbers = true)]
@@ -49,6 +57,19 @@ pub struct SweepArgs {
     )]
     step_mm: f64,
 
+    /// A single stroke change instead of a range, mm (for parameter sweeps).
+    #[arg(long, value_name = "MM", allow_negative_numbers = true, conflicts_with_all = ["from_mm", "to_mm"])]
+    stroke_change_mm: Option<f64>,
+
+    /// Sweep a vehicle-file field too: PATH=FROM:TO:STEP in the field's own unit, e.g.
+    /// units[*].suspension.torsion_stiffness_n_m_per_rad=60:180:10. Twice for a 2-D grid.
+    #[arg(long, value_name = "PATH=FROM:TO:STEP")]
+    over: Vec<String>,
+
+    /// Leave out the per-wheel columns.
+    #[arg(long)]
+    compact: bool,
+
     /// Output format.
     #[arg(long, value_enum, default_value_t)]
     format: SweepFormat,
@@ -60,167 +81,355 @@ enum Cell {
     Word(&'static str),
 }
 
-/// The flat row of an attitude solved at `change_mm` on both cylinders.
-fn row(change_mm: f64, a: &StaticAttitude) -> Vec<(String, Cell)> {
+/// Collects one row's cells, and its column names only when asked (once per sweep: the
+/// names are the same on every row, and building them per row would dominate a
+/// million-row sweep).
+struct Columns<'a> {
+    names: Option<&'a mut Vec<String>>,
+    cells: Vec<Cell>,
+}
+
+impl Columns<'_> {
+    fn push(&mut self, name: impl FnOnce() -> String, cell: Cell) {
+        if let Some(names) = self.names.as_deref_mut() {
+            names.push(name());
+        }
+        self.cells.push(cell);
+    }
+}
+
+/// The flat row of an attitude solved at `change_mm` on both cylinders; with `names`,
+/// also the column names.
+fn row(
+    change_mm: f64,
+    a: &StaticAttitude,
+    compact: bool,
+    names: Option<&mut Vec<String>>,
+) -> Vec<Cell> {
     let capacities = a.capacities();
-    let mut cells = vec![
-        ("stroke_change_mm".to_string(), Cell::Number(change_mm)),
-        (
-            "eta_a1_deg".to_string(),
-            Cell::Number(a.mechanism.front.mechanism_angle.to_degrees()),
-        ),
-        (
-            "eta_a2_deg".to_string(),
-            Cell::Number(a.mechanism.rear.mechanism_angle.to_degrees()),
-        ),
-        (
-            "eta1_deg".to_string(),
-            Cell::Number(a.front_pitch().to_degrees()),
-        ),
-        (
-            "eta2_deg".to_string(),
-            Cell::Number(a.rear_pitch().to_degrees()),
-        ),
-        (
-            "link_angle_deg".to_string(),
-            Cell::Number(a.link_angle.to_degrees()),
-        ),
-        (
-            "relative_pitch_deg".to_string(),
-            Cell::Number(a.relative_pitch().to_degrees()),
-        ),
-        (
-            "coupling_force_z_n".to_string(),
-            Cell::Number(a.coupling_force_z),
-        ),
-        (
-            "pitch_moment_front_n_m".to_string(),
-            Cell::Number(a.pitch_moment_front),
-        ),
-        (
-            "pitch_moment_rear_n_m".to_string(),
-            Cell::Number(a.pitch_moment_rear),
-        ),
-        (
-            "capacity_front_n_m".to_string(),
-            Cell::Number(capacities[0]),
-        ),
-        ("capacity_rear_n_m".to_string(), Cell::Number(capacities[1])),
-        (
-            "lowest_hitch_height_mm".to_string(),
-            Cell::Number(a.lowest_hitch_height() * MM),
-        ),
-        (
-            "wall_height_mm".to_string(),
-            Cell::Number(a.wall_height() * MM),
-        ),
+    let mut c = Columns {
+        names,
+        cells: Vec::with_capacity(128),
+    };
+    let fixed_columns = [
+        ("stroke_change_mm", change_mm),
+        ("eta_a1_deg", a.mechanism.front.mechanism_angle.to_degrees()),
+        ("eta_a2_deg", a.mechanism.rear.mechanism_angle.to_degrees()),
+        ("eta1_deg", a.front_pitch().to_degrees()),
+        ("eta2_deg", a.rear_pitch().to_degrees()),
+        ("link_angle_deg", a.link_angle.to_degrees()),
+        ("relative_pitch_deg", a.relative_pitch().to_degrees()),
+        ("coupling_force_z_n", a.coupling_force_z),
+        ("pitch_moment_front_n_m", a.pitch_moment_front),
+        ("pitch_moment_rear_n_m", a.pitch_moment_rear),
+        ("capacity_front_n_m", capacities[0]),
+        ("capacity_rear_n_m", capacities[1]),
+        ("lowest_hitch_height_mm", a.lowest_hitch_height() * MM),
+        ("wall_height_mm", a.wall_height() * MM),
     ];
+    for (name, value) in fixed_columns {
+        c.push(|| name.to_string(), Cell::Number(value));
+    }
     for (index, unit) in a.units.iter().enumerate() {
-        let prefix = format!("unit{}", index + 1);
-        cells.extend([
-            (
-                format!("{prefix}_pitch_deg"),
-                Cell::Number(unit.pitch.to_degrees()),
-            ),
-            (
-                format!("{prefix}_unloaded_wheels"),
-                Cell::Count(unit.unloaded_wheels),
-            ),
-            (
-                format!("{prefix}_contact_length_mm"),
-                Cell::Number(unit.contact_length * MM),
-            ),
-            (
-                format!("{prefix}_sprocket_height_mm"),
-                Cell::Number(unit.sprocket_height() * MM),
-            ),
-            (
-                format!("{prefix}_idler_height_mm"),
-                Cell::Number(unit.idler_height() * MM),
-            ),
-            (
-                format!("{prefix}_hitch_height_mm"),
-                Cell::Number(unit.hitch_height() * MM),
-            ),
-        ]);
+        let u = index + 1;
+        c.push(
+            || format!("unit{u}_pitch_deg"),
+            Cell::Number(unit.pitch.to_degrees()),
+        );
+        c.push(
+            || format!("unit{u}_unloaded_wheels"),
+            Cell::Count(unit.unloaded_wheels),
+        );
+        c.push(
+            || format!("unit{u}_contact_length_mm"),
+            Cell::Number(unit.contact_length * MM),
+        );
+        c.push(
+            || format!("unit{u}_sprocket_height_mm"),
+            Cell::Number(unit.sprocket_height() * MM),
+        );
+        c.push(
+            || format!("unit{u}_idler_height_mm"),
+            Cell::Number(unit.idler_height() * MM),
+        );
+        c.push(
+            || format!("unit{u}_hitch_height_mm"),
+            Cell::Number(unit.hitch_height() * MM),
+        );
+        if compact {
+            continue;
+        }
         for (wheel, w) in unit.wheels.iter().enumerate() {
-            let name = format!("{prefix}_wheel{}", wheel + 1);
+            let k = wheel + 1;
             let reaction = match w.state {
                 WheelState::OnStop { stop_reaction } => stop_reaction,
                 _ => 0.0,
             };
-            cells.extend([
-                (format!("{name}_load_n"), Cell::Number(w.load)),
-                (
-                    format!("{name}_arm_angle_deg"),
-                    Cell::Number(w.arm_angle.to_degrees()),
-                ),
-                (format!("{name}_state"), Cell::Word(state_name(w.state))),
-                (format!("{name}_stop_reaction_n"), Cell::Number(reaction)),
-            ]);
+            c.push(|| format!("unit{u}_wheel{k}_load_n"), Cell::Number(w.load));
+            c.push(
+                || format!("unit{u}_wheel{k}_arm_angle_deg"),
+                Cell::Number(w.arm_angle.to_degrees()),
+            );
+            c.push(
+                || format!("unit{u}_wheel{k}_state"),
+                Cell::Word(state_name(w.state)),
+            );
+            c.push(
+                || format!("unit{u}_wheel{k}_stop_reaction_n"),
+                Cell::Number(reaction),
+            );
         }
     }
-    cells
+    c.cells
 }
 
-fn csv_cell(cell: &Cell) -> String {
-    match cell {
-        Cell::Number(value) => format!("{value:.6}"),
-        Cell::Count(count) => count.to_string(),
-        Cell::Word(word) => (*word).to_string(),
-    }
+fn write_csv_cell(out: &mut String, cell: &Cell) {
+    let _ = match cell {
+        Cell::Number(value) => write!(out, "{value:.6}"),
+        Cell::Count(count) => write!(out, "{count}"),
+        Cell::Word(word) => write!(out, "{word}"),
+    };
 }
 
-fn json_cell(cell: &Cell) -> String {
-    match cell {
-        Cell::Number(value) => serde_json::Value::from(*value).to_string(),
-        Cell::Count(count) => count.to_string(),
-        Cell::Word(word) => format!("\"{word}\""),
+fn write_json_cell(out: &mut String, cell: &Cell) {
+    let _ = match cell {
+        Cell::Number(value) if value.is_finite() => write!(out, "{value}"),
+        Cell::Number(_) => write!(out, "null"),
+        Cell::Count(count) => write!(out, "{count}"),
+        Cell::Word(word) => write!(out, "\"{word}\""),
+    };
+}
+
+/// One `--over PATH=FROM:TO:STEP` axis: the values it takes, as override texts.
+struct Axis {
+    path: String,
+    values: Vec<String>,
+}
+
+fn axis(spec: &str) -> Result<Axis, Failure> {
+    let bad = |why: &str| {
+        bad_input(format!(
+            "--over {spec}: {why} (expected PATH=FROM:TO:STEP, e.g. units[*].mass_kg=400:500:25)"
+        ))
+    };
+    let (path, range) = spec.split_once('=').ok_or_else(|| bad("no `=`"))?;
+    let parts: Vec<&str> = range.split(':').collect();
+    let [from, to, step] = parts.as_slice() else {
+        return Err(bad("need three numbers FROM:TO:STEP"));
+    };
+    let number = |text: &str| text.trim().parse::<f64>().ok().filter(|v| v.is_finite());
+    let (Some(from), Some(to), Some(step)) = (number(from), number(to), number(step)) else {
+        return Err(bad("FROM, TO and STEP must be finite numbers"));
+    };
+    if step <= 0.0 || from > to {
+        return Err(bad("need STEP > 0 and FROM ≤ TO"));
     }
+    let intervals = ((to - from) / step + 1e-9).floor();
+    if intervals >= 1e7 {
+        return Err(bad("more than 10 million values"));
+    }
+    let values = (0..=intervals as usize)
+        .map(|i| format!("{}", ((from + i as f64 * step) * 1e9).round() / 1e9))
+        .collect();
+    Ok(Axis {
+        path: path.trim().to_string(),
+        values,
+    })
+}
+
+/// The column names and the formatted rows (one text, newline-terminated) of one
+/// vehicle's stroke sweep.
+type Block = (Vec<String>, String);
+
+/// One vehicle's stroke sweep, formatted.
+fn lines(
+    vehicle: &atv_vehicle::Vehicle,
+    prefix: &str,
+    changes: &[f64],
+    format: SweepFormat,
+    compact: bool,
+    progress: &indicatif::ProgressBar,
+) -> Result<Block, Failure> {
+    let points: Vec<(f64, f64)> = changes.iter().map(|&d| (d / MM, d / MM)).collect();
+    let results = atv_dynamics::sweep::sweep_strokes_serial(vehicle, &points);
+    let mut header = Vec::new();
+    let mut out = String::with_capacity(changes.len() * if compact { 400 } else { 1600 });
+    for (index, (result, change_mm)) in results.into_iter().zip(changes).enumerate() {
+        let attitude = result.map_err(|error| solve_failure(error, "--from-mm/--to-mm"))?;
+        let cells = row(
+            *change_mm,
+            &attitude,
+            compact,
+            (index == 0).then_some(&mut header),
+        );
+        match format {
+            SweepFormat::Csv => {
+                out.push_str(prefix);
+                for (i, cell) in cells.iter().enumerate() {
+                    if i > 0 {
+                        out.push(',');
+                    }
+                    write_csv_cell(&mut out, cell);
+                }
+            }
+            SweepFormat::Jsonl => {
+                out.push('{');
+                out.push_str(prefix);
+                for (i, cell) in cells.iter().enumerate() {
+                    if i > 0 {
+                        out.push(',');
+                    }
+                    let _ = write!(out, "\"{}\":", header.get(i).map_or("", String::as_str));
+                    write_json_cell(&mut out, cell);
+                }
+                out.push('}');
+            }
+        }
+        out.push('\n');
+    }
+    progress.inc(changes.len() as u64);
+    Ok((header, out))
 }
 
 /// Runs `atv sweep`.
 pub fn run(source: &VehicleSource, args: &SweepArgs) -> Result<String, Failure> {
-    let loaded = source.load()?;
-    let vehicle = &loaded.vehicle;
-    let (low, high) = default_range_mm(vehicle.joint());
-    let from = args.from_mm.unwrap_or(low);
-    let to = args.to_mm.unwrap_or(high);
-    let changes = stroke_changes_mm(from, to, args.step_mm)?;
-    for (flag, value) in [("--from-mm", from), ("--to-mm", to)] {
-        if value < low - 1e-9 || value > high + 1e-9 {
-            return Err(bad_input(format!(
-                "{flag} {value}: outside the stroke-change range both cylinders take, {low} to {high} mm"
-            )));
+    use rayon::prelude::*;
+
+    let axes = args
+        .over
+        .iter()
+        .map(|spec| axis(spec))
+        .collect::<Result<Vec<_>, _>>()?;
+    if axes.len() > 2 {
+        return Err(bad_input(
+            "--over: at most two parameters (a two-dimensional design sweep)",
+        ));
+    }
+    // Every combination of the axes' values, first axis slowest.
+    let mut combinations: Vec<Vec<(String, String)>> = vec![Vec::new()];
+    for axis in &axes {
+        combinations = combinations
+            .into_iter()
+            .flat_map(|done| {
+                axis.values.iter().map(move |value| {
+                    let mut next = done.clone();
+                    next.push((axis.path.clone(), value.clone()));
+                    next
+                })
+            })
+            .collect();
+    }
+    let vehicles = combinations
+        .iter()
+        .map(|combination| {
+            let extra = combination
+                .iter()
+                .map(|(path, value)| {
+                    format!("{path}={value}")
+                        .parse::<atv_vehicle::Override>()
+                        .map_err(|error| bad_input(format!("--over: {error}")))
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            let named = combination
+                .iter()
+                .map(|(path, value)| format!("{path}={value}"))
+                .collect::<Vec<_>>()
+                .join(" ");
+            source
+                .load_with(&extra)
+                .map(|loaded| loaded.vehicle)
+                .map_err(|failure| match failure {
+                    Failure::BadInput(error) => bad_input(format!("--over {named}: {error:#}")),
+                    other => other,
+                })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut changes_mm: Option<Vec<f64>> = None;
+    for vehicle in &vehicles {
+        let (low, high) = default_range_mm(vehicle.joint());
+        let from = args.stroke_change_mm.or(args.from_mm).unwrap_or(low);
+        let to = args.stroke_change_mm.or(args.to_mm).unwrap_or(high);
+        for (flag, value) in [("--from-mm", from), ("--to-mm", to)] {
+            if value < low - 1e-9 || value > high + 1e-9 {
+                return Err(bad_input(format!(
+                    "{flag} {value}: outside the stroke-change range both cylinders take, {low} to {high} mm"
+                )));
+            }
+        }
+        if changes_mm.is_none() {
+            changes_mm = Some(stroke_changes_mm(from, to, args.step_mm)?);
         }
     }
-    let points: Vec<(f64, f64)> = changes.iter().map(|&d| (d / MM, d / MM)).collect();
-    let results = sweep_strokes(vehicle, &points);
+    let changes = changes_mm.unwrap_or_default();
+    let total = (changes.len() * vehicles.len()) as u64;
+    // A progress bar on a terminal only (indicatif hides it otherwise); stdout stays data.
+    let progress = if total >= 20_000 {
+        indicatif::ProgressBar::new(total).with_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} solves, {per_sec}, {eta} left",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        )
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    // What leads each row: the design values (CSV cells or JSON fields).
+    let prefixes: Vec<String> = combinations
+        .iter()
+        .map(|combination| match args.format {
+            SweepFormat::Csv => combination
+                .iter()
+                .map(|(_, value)| format!("{value},"))
+                .collect(),
+            SweepFormat::Jsonl => combination
+                .iter()
+                .map(|(path, value)| format!("\"{path}\":{value},"))
+                .collect(),
+        })
+        .collect();
+    let blocks: Vec<Result<Block, Failure>> = if vehicles.len() == 1 {
+        // One vehicle: parallel over chunks of the stroke grid.
+        let chunks: Vec<&[f64]> = changes.chunks(256).collect();
+        chunks
+            .par_iter()
+            .map(|chunk| {
+                lines(
+                    &vehicles[0],
+                    &prefixes[0],
+                    chunk,
+                    args.format,
+                    args.compact,
+                    &progress,
+                )
+            })
+            .collect()
+    } else {
+        vehicles
+            .par_iter()
+            .zip(prefixes.par_iter())
+            .map(|(vehicle, prefix)| {
+                lines(
+                    vehicle,
+                    prefix,
+                    &changes,
+                    args.format,
+                    args.compact,
+                    &progress,
+                )
+            })
+            .collect()
+    };
+    progress.finish_and_clear();
     let mut out = String::new();
-    for (index, (result, change_mm)) in results.into_iter().zip(&changes).enumerate() {
-        let attitude = result.map_err(|error| solve_failure(error, "--from-mm/--to-mm"))?;
-        let cells = row(*change_mm, &attitude);
-        match args.format {
-            SweepFormat::Csv => {
-                if index == 0 {
-                    let header: Vec<&str> = cells.iter().map(|(name, _)| name.as_str()).collect();
-                    out.push_str(&header.join(","));
-                    out.push('\n');
-                }
-                let values: Vec<String> = cells.iter().map(|(_, cell)| csv_cell(cell)).collect();
-                out.push_str(&values.join(","));
-                out.push('\n');
-            }
-            SweepFormat::Jsonl => {
-                let fields: Vec<String> = cells
-                    .iter()
-                    .map(|(name, cell)| format!("\"{name}\":{}", json_cell(cell)))
-                    .collect();
-                out.push('{');
-                out.push_str(&fields.join(","));
-                out.push_str("}\n");
-            }
+    for (index, block) in blocks.into_iter().enumerate() {
+        let (header, rows) = block?;
+        if index == 0 && args.format == SweepFormat::Csv {
+            let mut names: Vec<String> = axes.iter().map(|a| a.path.clone()).collect();
+            names.extend(header);
+            out.push_str(&names.join(","));
+            out.push('\n');
         }
+        out.push_str(&rows);
     }
     Ok(out)
 }
