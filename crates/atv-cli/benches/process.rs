@@ -47,4 +47,5 @@ fn main() {
         "csv",
     ]);
     measure(&["plan", "--wall-height-mm", "400", "--format", "json"]);
+    measure(&["report"]);
 }

@@ -7,7 +7,8 @@
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-use atv_dynamics::{StaticSolver, sweep_strokes};
+use atv_contact::PressureModel;
+use atv_dynamics::{DriveCondition, DriveMode, StaticSolver, solve_drive, sweep_strokes};
 use atv_vehicle::Vehicle;
 
 const MM: f64 = 1e-3;
@@ -84,6 +85,21 @@ fn main() {
         .collect();
     measure("10,001-point sweep, rayon", || {
         black_box(sweep_strokes(&vehicle, black_box(&points)));
+    });
+    let active = DriveMode::Active {
+        front_stroke_change: -0.006,
+        rear_stroke_change: -0.006,
+    };
+    let condition = DriveCondition {
+        speed: 3.0,
+        acceleration: 1.0,
+        pressure: PressureModel::Quadratic,
+    };
+    measure("drive solve, active, a = 1 m/s² (quadratic)", || {
+        black_box(solve_drive(&vehicle, active, black_box(condition)).ok());
+    });
+    measure("drive solve, compliant, a = 1 m/s²", || {
+        black_box(solve_drive(&vehicle, DriveMode::Compliant, black_box(condition)).ok());
     });
     measure("10,001-point sweep, serial warm starts", || {
         let mut hint = None;

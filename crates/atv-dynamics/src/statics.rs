@@ -11,11 +11,10 @@
 use atv_kinematics::geometry::Point;
 use atv_kinematics::{KinematicsError, MechanismState, PitchDirection};
 use atv_vehicle::Vehicle;
-use faer::{Col, Mat};
 use thiserror::Error;
 
 use crate::assembly::{ArmMode, Assembly, Pose, WheelEval, WheelId};
-use crate::linear::solve_dense;
+use crate::linear::solve_small;
 
 /// Most wheels on their stops at once. A third would make the rigid-stop problem
 /// statically indeterminate.
@@ -552,9 +551,8 @@ impl<'a> StaticSolver<'a> {
                 });
             }
             let dim = system.dim;
-            let jacobian = Mat::from_fn(dim, dim, |i, j| system.jacobian[i][j]);
-            let rhs = Col::from_fn(dim, |i| -system.residual[i]);
-            let Ok(step) = solve_dense(&jacobian, &rhs) else {
+            let rhs: [f64; DIM] = std::array::from_fn(|i| -system.residual[i]);
+            let Ok(step) = solve_small(&system.jacobian, &rhs, dim) else {
                 break;
             };
             // Keep each step local: the equations are only piecewise smooth (wheels lift
