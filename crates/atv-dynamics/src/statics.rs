@@ -443,7 +443,13 @@ impl<'a> StaticSolver<'a> {
             None => {
                 let (low, high) = self.assembly.reachable_link_angles(angles_of(&mechanism));
                 let reason = if best.force.is_finite() {
-                    "neither Newton on any stop set nor the bracketed search converged".to_string()
+                    format!(
+                        "neither Newton on any stop set nor the bracketed search converged (the trailing-arm model, \
+                         θ0 + η < 90° and θx + η > −90°, allows link angles from {:.2}° to {:.2}° here; an \
+                         equilibrium beyond would need an arm past the vertical)",
+                        low.to_degrees(),
+                        high.to_degrees()
+                    )
                 } else {
                     format!(
                         "every attitude tried puts a suspension arm past the vertical (the trailing-arm model needs \
@@ -679,9 +685,23 @@ impl<'a> StaticSolver<'a> {
 
     /// A cold start: the link angle halfway between the two mechanism angles' effects,
     /// the height from the force balance there.
+    /// The first link angle to try: halfway between the mechanism angles' effects, moved
+    /// inside the range where every arm stays within ±90° of the ground (near that edge a
+    /// vehicle with arms hanging almost vertically still has an equilibrium).
+    fn start_angle(&self, mechanism: &MechanismState) -> f64 {
+        let guess = 0.5 * (mechanism.rear.mechanism_angle - mechanism.front.mechanism_angle);
+        let (low, high) = self.assembly.reachable_link_angles(angles_of(mechanism));
+        if low >= high {
+            return guess;
+        }
+        let margin = (0.25 * (high - low)).min(0.01);
+        guess.clamp(low + margin, high - margin)
+    }
+
     fn cold_start(&self, mechanism: &MechanismState) -> Option<([f64; DIM], StopSet)> {
-        let link_angle = 0.5 * (mechanism.rear.mechanism_angle - mechanism.front.mechanism_angle);
-        let support = self.support(mechanism, link_angle)?;
+        let link_angle = self.start_angle(mechanism);
+        // A start for Newton, which polishes it: a loose force balance will do.
+        let support = self.support(mechanism, link_angle, 1e-3)?;
         let mut stops = StopSet::default();
         let mut x = [link_angle, support.hitch_height, 0.0, 0.0];
         if let Some((id, reaction)) = support.stop {
@@ -695,7 +715,12 @@ impl<'a> StaticSolver<'a> {
     /// if they cannot before an arm reaches its stop, the height where the first arm
     /// does, with that stop taking the rest. The total bar force falls monotonically with
     /// the height, so a bracketed search is safe.
-    fn support(&self, mechanism: &MechanismState, link_angle: f64) -> Option<Support> {
+    fn support(
+        &self,
+        mechanism: &MechanismState,
+        link_angle: f64,
+        tolerance: f64,
+    ) -> Option<Support> {
         let asm = &self.assembly;
         let pose = asm.pose(angles_of(mechanism), link_angle, 0.0)?;
         // With Z_A = 0 each pivot's height is its offset from the hitch.
@@ -750,7 +775,7 @@ impl<'a> StaticSolver<'a> {
             z = next;
             g = f - asm.weight;
             slope = df;
-            if g.abs() <= 1e-14 * asm.weight || b - a <= 1e-15 {
+            if g.abs() <= tolerance * asm.weight || b - a <= 1e-15 {
                 break;
             }
         }
@@ -762,7 +787,7 @@ impl<'a> StaticSolver<'a> {
 
     /// Pitch-moment imbalance at a link angle with the height from [`Self::support`].
     fn moment_at(&self, mechanism: &MechanismState, link_angle: f64) -> Option<(f64, Support)> {
-        let support = self.support(mechanism, link_angle)?;
+        let support = self.support(mechanism, link_angle, 1e-14)?;
         let mut stops = StopSet::default();
         let mut x = [link_angle, support.hitch_height, 0.0, 0.0];
         if let Some((id, reaction)) = support.stop {
@@ -780,7 +805,7 @@ impl<'a> StaticSolver<'a> {
         mechanism: &MechanismState,
         best: &mut Residuals,
     ) -> Option<Converged> {
-        let start = 0.5 * (mechanism.rear.mechanism_angle - mechanism.front.mechanism_angle);
+        let start = self.start_angle(mechanism);
         let (m0, _) = self.moment_at(mechanism, start)?;
         // Expand outwards on both sides until the moment changes sign.
         let mut bracket = None;

@@ -6,9 +6,9 @@ use rayon::prelude::*;
 
 use crate::statics::{Hint, SolveError, StaticAttitude, StaticSolver};
 
-/// Points per parallel chunk: long enough for warm starts to pay, short enough to keep
-/// both cores busy on a 101-point sweep.
-const CHUNK: usize = 32;
+/// Fewest points per parallel chunk: every chunk starts cold, so chunks are as long as
+/// keeping every thread busy (four chunks each) allows.
+const MIN_CHUNK: usize = 32;
 
 /// Solves the attitude at every (front, rear) stroke change (m), in parallel; the result
 /// for each point is at its index.
@@ -18,7 +18,7 @@ pub fn sweep_strokes(
 ) -> Vec<Result<StaticAttitude, SolveError>> {
     let solver = StaticSolver::new(vehicle);
     changes
-        .par_chunks(CHUNK)
+        .par_chunks(chunk_size(changes.len()))
         .flat_map_iter(|chunk| {
             let mut hint: Option<Hint> = None;
             chunk
@@ -49,4 +49,11 @@ pub fn sweep_strokes_serial(
             result
         })
         .collect()
+}
+
+/// Chunk length for `points` points: four chunks per thread, at least [`MIN_CHUNK`].
+fn chunk_size(points: usize) -> usize {
+    points
+        .div_ceil(4 * rayon::current_num_threads())
+        .max(MIN_CHUNK)
 }

@@ -78,6 +78,21 @@ fn model_decimals(row: &Row) -> usize {
     }
 }
 
+/// `value` at `decimals`, with anything that rounds to zero printed as zero (so round-off
+/// of either sign renders the same on every platform).
+fn rounded(value: f64, decimals: usize, signed: bool) -> String {
+    let value = if value.abs() < 0.5 * 10f64.powi(-(decimals as i32)) {
+        0.0
+    } else {
+        value
+    };
+    if signed {
+        format!("{value:+.decimals$}")
+    } else {
+        format!("{value:.decimals$}")
+    }
+}
+
 /// The rows of one section as a Markdown table.
 pub fn markdown_table(rows: &[&Row]) -> String {
     let mut out = String::from(
@@ -87,8 +102,8 @@ pub fn markdown_table(rows: &[&Row]) -> String {
         let decimals = model_decimals(row);
         let (model, deviation) = match (row.model, row.deviation, &row.detail) {
             (Some(model), Some(deviation), _) => (
-                format!("{model:.decimals$}"),
-                format!("{deviation:+.decimals$}"),
+                rounded(model, decimals, false),
+                rounded(deviation, decimals, true),
             ),
             (_, _, Some(detail)) => (detail.clone(), "—".to_string()),
             _ => ("—".to_string(), "—".to_string()),

@@ -373,9 +373,12 @@ pub fn model_values(vehicle: &Vehicle) -> Result<BTreeMap<String, ModelValue>, R
         "s52.claim.locked_rear_pushes".to_string(),
         ModelValue::Claim {
             holds: locked_min >= -0.05 && at_zero.abs() < 0.05,
+            // Magnitudes at fixed precision: the value at a = 0 is round-off of either sign.
             detail: format!(
-                "F_A1x from {:+.1} N (a = −5) to {:+.1} N (a = +5), {:+.3} N at a = 0",
-                locked[0], locked[200], at_zero
+                "F_A1x from {:+.1} N (a = −5) to {:+.1} N (a = +5), |F_A1x| = {:.3} N at a = 0",
+                locked[0],
+                locked[200],
+                at_zero.abs()
             ),
         },
     );
@@ -384,7 +387,12 @@ pub fn model_values(vehicle: &Vehicle) -> Result<BTreeMap<String, ModelValue>, R
         "s52.claim.compliant_no_force".to_string(),
         ModelValue::Claim {
             holds: compliant_max < 1.0,
-            detail: format!("|F_A1x| ≤ {compliant_max:.1e} N"),
+            // A bound, not the round-off value itself, so the report is stable.
+            detail: if compliant_max < 1e-6 {
+                "|F_A1x| < 1e-6 N over −5…5 m/s²".to_string()
+            } else {
+                format!("max |F_A1x| = {compliant_max:.3} N")
+            },
         },
     );
 

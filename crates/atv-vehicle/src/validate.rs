@@ -62,9 +62,15 @@ impl fmt::Display for ValidationErrors {
 
 impl std::error::Error for ValidationErrors {}
 
-/// Number formatting for messages: as short as round-trips, so `-130.5` stays `-130.5`.
+/// Number formatting for messages: as short as round-trips, so `-130.5` stays `-130.5`;
+/// huge or tiny magnitudes in exponent form (`1e308`, not 309 digits).
 fn show(value: f64) -> String {
-    format!("{value}")
+    let plain = format!("{value}");
+    if plain.len() > 20 {
+        format!("{value:e}")
+    } else {
+        plain
+    }
 }
 
 /// A value computed from the file (a limit, a mid-stroke), rounded so that round-off

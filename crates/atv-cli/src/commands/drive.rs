@@ -376,6 +376,21 @@ fn failure(error: DriveError, at: &str) -> Failure {
     }
 }
 
+/// The flag behind a drive error, as a message prefix.
+fn flag_of(error: &DriveError, args: &DriveArgs) -> &'static str {
+    match error {
+        DriveError::BadCondition { what } if what.starts_with("speed") => "--speed-m-s: ",
+        DriveError::BadCondition { .. } | DriveError::TractionLimit { .. } => "--accel-m-s2: ",
+        DriveError::Stroke(_) | DriveError::Attitude(SolveError::Stroke(_))
+            if args.stroke_change_mm.is_some() =>
+        {
+            "--stroke-change-mm: "
+        }
+        DriveError::Stroke(_) | DriveError::Attitude(SolveError::Stroke(_)) => "--mode: ",
+        _ => "",
+    }
+}
+
 fn mode(vehicle: &Vehicle, args: &DriveArgs) -> Result<DriveMode, Failure> {
     let set = args.stroke_change_mm.is_some()
         || args.eta1_deg.is_some()
@@ -450,7 +465,10 @@ pub fn run(source: &VehicleSource, args: &DriveArgs) -> Result<String, Failure> 
             acceleration: args.accel_m_s2,
             pressure,
         };
-        let state = solve_drive(vehicle, mode, condition).map_err(|e| failure(e, ""))?;
+        let state = solve_drive(vehicle, mode, condition).map_err(|e| {
+            let flag = flag_of(&e, args);
+            failure(e, flag)
+        })?;
         let report = report(&state);
         return match args.format {
             RowsFormat::Json => json(&report),
