@@ -830,3 +830,17 @@ fn design_sweeps_over_one_and_two_parameters() {
     );
     assert_bad_input(&["sweep", "--over", "units[0].mass_kg=1:2"], "FROM:TO:STEP");
 }
+
+#[test]
+fn report_runs_for_a_vehicle_file_that_is_not_the_paper_one() {
+    let file = fixtures().join("heavier-rear.json");
+    let output = atv(&["report", "--vehicle", file.to_str().unwrap()]);
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    let text = stdout(&output);
+    assert!(text.contains("rear unit 20 % heavier"), "{text}");
+    assert!(
+        text.contains("climbable wall:") && text.contains("400 mm wall:"),
+        "{text}"
+    );
+    assert!(!text.contains("paper comparison"), "{text}");
+}

@@ -707,6 +707,17 @@ impl<'a> StaticSolver<'a> {
         if let Some((id, reaction)) = support.stop {
             stops = stops.with(id);
             x[2] = reaction;
+            // A wheel of the other unit already past its stop here will be on it at the
+            // solution too, as a rule: start with it in the set and save a Newton run
+            // (the active-set search drops it again if its reaction comes out negative).
+            if let Some(system) = self.evaluate(mechanism, stops, &x)
+                && let Some((other, depth)) = system.deepest
+                && depth > PENETRATION_TOLERANCE
+                && other.unit != id.unit
+            {
+                stops = stops.with(other);
+                x = self.remap(x, StopSet::default().with(id), stops);
+            }
         }
         Some((x, stops))
     }
