@@ -26,7 +26,7 @@ use thiserror::Error;
 
 use crate::assembly::{ArmMode, Assembly, WheelId};
 use crate::linear::solve_dense;
-use crate::statics::{SolveError, StaticSolver, UnitAttitude, WheelState, unit_attitudes};
+use crate::statics::{SolveError, StaticSolver, UnitAttitude, unit_attitudes};
 
 /// A joint force this small (N) is round-off, not a push or a pull.
 const NEGLIGIBLE_FORCE: f64 = 1e-6;
@@ -184,12 +184,7 @@ impl Tracks {
     fn of(vehicle: &Vehicle, units: &[UnitAttitude; 2], model: PressureModel) -> Tracks {
         let width = vehicle.track().width;
         let pressures = [0, 1].map(|u| {
-            let grounded: Vec<(f64, f64)> = units[u]
-                .wheels
-                .iter()
-                .filter(|w| w.state != WheelState::Free)
-                .map(|w| (w.centre.x, w.load))
-                .collect();
+            let grounded = units[u].grounded_wheels();
             Pressure::from_wheels(model, width, &grounded).ok()
         });
         Tracks {
@@ -621,6 +616,40 @@ fn compliant(
     })
 }
 
+/// The common stroke change (m) at which `quantity` — falling as the cylinders extend —
+/// equals `target`, by bisection over the stroke range to `tolerance` (m); `what` names
+/// the quantity in the error when the range does not reach the target.
+fn stroke_change_for(
+    vehicle: &Vehicle,
+    target: f64,
+    tolerance: f64,
+    what: &str,
+    quantity: impl Fn(f64) -> Result<f64, DriveError>,
+) -> Result<f64, DriveError> {
+    let (low, high) = atv_kinematics::mechanism::common_stroke_change_range(vehicle.joint());
+    let (top, bottom) = (quantity(low)?, quantity(high)?);
+    if !(target <= top && target >= bottom) {
+        return Err(DriveError::BadCondition {
+            what: format!(
+                "{what} {:.3}°: the stroke range gives {:.3}° to {:.3}°",
+                target.to_degrees(),
+                bottom.to_degrees(),
+                top.to_degrees()
+            ),
+        });
+    }
+    let (mut a, mut b) = (low, high);
+    while b - a > tolerance {
+        let mid = 0.5 * (a + b);
+        if quantity(mid)? > target {
+            a = mid
+        } else {
+            b = mid
+        }
+    }
+    Ok(0.5 * (a + b))
+}
+
 /// The common stroke change (m) at which the vehicle at rest has front-unit pitch η1 =
 /// `front_pitch` (rad): the reading of the paper's Section 5.1 ("η1 = −3°, 0°, 3°").
 pub fn stroke_change_for_front_pitch(
@@ -628,30 +657,9 @@ pub fn stroke_change_for_front_pitch(
     front_pitch: f64,
 ) -> Result<f64, DriveError> {
     let solver = StaticSolver::new(vehicle);
-    let (low, high) = atv_kinematics::mechanism::common_stroke_change_range(vehicle.joint());
-    let pitch = |d: f64| solver.solve(d, d).map(|a| a.front_pitch());
-    // η1 falls as the cylinders extend.
-    let (top, bottom) = (pitch(low)?, pitch(high)?);
-    if !(front_pitch <= top && front_pitch >= bottom) {
-        return Err(DriveError::BadCondition {
-            what: format!(
-                "front-unit pitch {:.3}°: the stroke range gives {:.3}° to {:.3}°",
-                front_pitch.to_degrees(),
-                bottom.to_degrees(),
-                top.to_degrees()
-            ),
-        });
-    }
-    let (mut a, mut b) = (low, high);
-    while b - a > 1e-13 {
-        let mid = 0.5 * (a + b);
-        if pitch(mid)? > front_pitch {
-            a = mid
-        } else {
-            b = mid
-        }
-    }
-    Ok(0.5 * (a + b))
+    stroke_change_for(vehicle, front_pitch, 1e-13, "front-unit pitch", |d| {
+        Ok(solver.solve(d, d)?.front_pitch())
+    })
 }
 
 /// The common stroke change (m) giving inter-unit angle η1 − η2 = η_A1 + η_A2 =
@@ -662,29 +670,9 @@ pub fn stroke_change_for_relative_pitch(
     relative_pitch: f64,
 ) -> Result<f64, DriveError> {
     let joint = vehicle.joint();
-    let (low, high) = atv_kinematics::mechanism::common_stroke_change_range(joint);
-    let relative = |d: f64| MechanismState::at(joint, d, d).map(|m| m.relative_pitch());
-    let (top, bottom) = (relative(low)?, relative(high)?);
-    if !(relative_pitch <= top && relative_pitch >= bottom) {
-        return Err(DriveError::BadCondition {
-            what: format!(
-                "relative pitch {:.3}°: the stroke range gives {:.3}° to {:.3}°",
-                relative_pitch.to_degrees(),
-                bottom.to_degrees(),
-                top.to_degrees()
-            ),
-        });
-    }
-    let (mut a, mut b) = (low, high);
-    while b - a > 1e-14 {
-        let mid = 0.5 * (a + b);
-        if relative(mid)? > relative_pitch {
-            a = mid
-        } else {
-            b = mid
-        }
-    }
-    Ok(0.5 * (a + b))
+    stroke_change_for(vehicle, relative_pitch, 1e-14, "relative pitch", |d| {
+        Ok(MechanismState::at(joint, d, d)?.relative_pitch())
+    })
 }
 
 /// The driving states over evenly spaced accelerations from `from` to `to` (m/s²), in

@@ -133,6 +133,16 @@ pub struct UnitAttitude {
 }
 
 impl UnitAttitude {
+    /// The grounded wheels as (wheel-centre X m, load N) pairs, front to back: what a
+    /// pressure distribution is built from.
+    pub fn grounded_wheels(&self) -> Vec<(f64, f64)> {
+        self.wheels
+            .iter()
+            .filter(|w| w.state != WheelState::Free)
+            .map(|w| (w.centre.x, w.load))
+            .collect()
+    }
+
     /// Sprocket-centre height above the ground, m (h_si).
     pub fn sprocket_height(&self) -> f64 {
         self.sprocket.y

@@ -206,36 +206,37 @@ fn grid(vehicle: &Vehicle, step: f64) -> Result<Grid, CapabilityError> {
     })
 }
 
-/// Golden-section maximum of a phase height on [a, b] (the height is smooth and
-/// unimodal between grid neighbours).
-fn refine_max(
+/// Golden-section maximum over the common stroke change d ∈ [a, b] (m) of `value` of the
+/// static attitude at d, to 1e-9 m: for a quantity smooth and unimodal between two grid
+/// neighbours. Returns the stroke change and the attitude there.
+pub fn maximise_over_stroke(
     solver: &StaticSolver<'_>,
-    phase: Phase,
     mut a: f64,
     mut b: f64,
+    value: impl Fn(&StaticAttitude) -> f64,
 ) -> Result<(f64, StaticAttitude), SolveError> {
     const GOLDEN: f64 = 0.618_033_988_749_894_9;
-    let height = |d: f64| solver.solve(d, d).map(|a| (phase.height(&a), a));
+    let f = |d: f64| solver.solve(d, d).map(|attitude| value(&attitude));
     let mut c = b - GOLDEN * (b - a);
     let mut d = a + GOLDEN * (b - a);
-    let (mut fc, mut fd) = (height(c)?.0, height(d)?.0);
+    let (mut fc, mut fd) = (f(c)?, f(d)?);
     while b - a > 1e-9 {
         if fc > fd {
             b = d;
             d = c;
             fd = fc;
             c = b - GOLDEN * (b - a);
-            fc = height(c)?.0;
+            fc = f(c)?;
         } else {
             a = c;
             c = d;
             fc = fd;
             d = a + GOLDEN * (b - a);
-            fd = height(d)?.0;
+            fd = f(d)?;
         }
     }
     let mid = 0.5 * (a + b);
-    Ok((mid, height(mid)?.1))
+    Ok((mid, solver.solve(mid, mid)?))
 }
 
 /// The highest wall the vehicle can climb, searching the stroke range on a grid of
@@ -253,11 +254,11 @@ pub fn capability(vehicle: &Vehicle, step: f64) -> Result<Capability, Capability
             // At a range end the best is the end itself (a maximum on the boundary).
             (grid.changes[best], grid.attitudes[best].clone())
         } else {
-            refine_max(
+            maximise_over_stroke(
                 &solver,
-                phase,
                 grid.changes[best - 1],
                 grid.changes[best + 1],
+                |a| phase.height(a),
             )?
         };
         let (change, attitude) = if phase.height(&attitude) >= grid.heights[best][index] {

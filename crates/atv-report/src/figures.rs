@@ -5,9 +5,7 @@
 
 use atv_contact::{Pressure, PressureModel};
 use atv_dynamics::drive::{acceleration_sweep, stroke_change_for_relative_pitch};
-use atv_dynamics::{
-    DriveCondition, DriveMode, StaticAttitude, WheelState, solve_drive, sweep_strokes,
-};
+use atv_dynamics::{DriveCondition, DriveMode, StaticAttitude, solve_drive, sweep_strokes};
 use atv_kinematics::MechanismState;
 use atv_kinematics::mechanism::common_stroke_change_range;
 use atv_planning::plan::{PlanRequest, plan_wall_crossing};
@@ -312,12 +310,7 @@ fn pressure_series(
     model: PressureModel,
     label: &str,
 ) -> Option<Series> {
-    let grounded: Vec<(f64, f64)> = attitude.units[unit]
-        .wheels
-        .iter()
-        .filter(|w| w.state != WheelState::Free)
-        .map(|w| (w.centre.x, w.load))
-        .collect();
+    let grounded = attitude.units[unit].grounded_wheels();
     let p = Pressure::from_wheels(model, vehicle.track().width, &grounded).ok()?;
     Some(series(
         label,

@@ -8,10 +8,10 @@ use atv_dynamics::drive::{
     stroke_change_for_relative_pitch,
 };
 use atv_dynamics::{
-    DriveCondition, DriveMode, StaticAttitude, StaticSolver, WheelState, solve_drive, sweep_strokes,
+    DriveCondition, DriveMode, StaticAttitude, StaticSolver, solve_drive, sweep_strokes,
 };
 use atv_kinematics::mechanism::{common_stroke_change_range, mechanism_range};
-use atv_planning::capability::{capability, clearances};
+use atv_planning::capability::{capability, clearances, maximise_over_stroke};
 use atv_planning::plan::{PlanRequest, plan_wall_crossing};
 use atv_vehicle::{Override, Vehicle};
 
@@ -71,37 +71,6 @@ fn boundary(
     Ok(solver.solve(b, b)?)
 }
 
-/// Golden-section maximum of `value` on [a, b].
-fn maximise(
-    solver: &StaticSolver<'_>,
-    mut a: f64,
-    mut b: f64,
-    value: impl Fn(&StaticAttitude) -> f64,
-) -> Result<StaticAttitude, ReportError> {
-    const GOLDEN: f64 = 0.618_033_988_749_894_9;
-    let f = |d: f64| solver.solve(d, d).map(|s| value(&s));
-    let mut c = b - GOLDEN * (b - a);
-    let mut d = a + GOLDEN * (b - a);
-    let (mut fc, mut fd) = (f(c)?, f(d)?);
-    while b - a > 1e-10 {
-        if fc > fd {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - GOLDEN * (b - a);
-            fc = f(c)?;
-        } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + GOLDEN * (b - a);
-            fd = f(d)?;
-        }
-    }
-    let mid = 0.5 * (a + b);
-    Ok(solver.solve(mid, mid)?)
-}
-
 /// The maximum of `value` over the sweep, refined between grid neighbours.
 fn sweep_max(
     s: &Sweep,
@@ -115,7 +84,7 @@ fn sweep_max(
     if best == 0 || best == last {
         return Ok(s.attitudes[best].clone());
     }
-    maximise(solver, s.changes[best - 1], s.changes[best + 1], value)
+    Ok(maximise_over_stroke(solver, s.changes[best - 1], s.changes[best + 1], value)?.1)
 }
 
 /// η1 (deg) where `test` first flips going out from neutral towards `direction` (−1 pitch
@@ -436,12 +405,7 @@ pub fn model_values(vehicle: &Vehicle) -> Result<BTreeMap<String, ModelValue>, R
     let mut worst: Option<(f64, f64, usize)> = None;
     for (d, a) in fine.changes.iter().zip(&fine.attitudes) {
         for (unit, attitude) in a.units.iter().enumerate() {
-            let grounded: Vec<(f64, f64)> = attitude
-                .wheels
-                .iter()
-                .filter(|w| w.state != WheelState::Free)
-                .map(|w| (w.centre.x, w.load))
-                .collect();
+            let grounded = attitude.grounded_wheels();
             if let Ok(p) =
                 Pressure::from_wheels(PressureModel::Quadratic, vehicle.track().width, &grounded)
             {

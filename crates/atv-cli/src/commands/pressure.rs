@@ -1,7 +1,7 @@
 //! `atv pressure`: track–ground pressure under each unit at rest (Figures 7 and 21).
 
 use atv_contact::{Pressure, PressureModel};
-use atv_dynamics::{StaticSolver, UnitAttitude, WheelState};
+use atv_dynamics::{StaticSolver, UnitAttitude};
 use clap::{Args, ValueEnum};
 use serde::Serialize;
 
@@ -110,12 +110,7 @@ fn unit_report(
     models: &[PressureModel],
     points: usize,
 ) -> UnitReport {
-    let grounded: Vec<(f64, f64)> = unit
-        .wheels
-        .iter()
-        .filter(|w| w.state != WheelState::Free)
-        .map(|w| (w.centre.x, w.load))
-        .collect();
+    let grounded = unit.grounded_wheels();
     let middle = match (grounded.first(), grounded.last()) {
         (Some(first), Some(last)) => 0.5 * (first.0 + last.0),
         _ => 0.0,
