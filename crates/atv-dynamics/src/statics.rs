@@ -29,6 +29,9 @@ const TOLERANCE: f64 = 1e-13;
 const ACCEPTABLE: f64 = 1e-12;
 /// An arm this far past its stop (in units of sin θ) counts as passing it.
 const PENETRATION_TOLERANCE: f64 = 1e-12;
+/// During the active-set search, an iterate that pushes a wheel this far past its stop
+/// (in units of sin θ, about 1°) ends the Newton run so the wheel joins the set at once.
+const EARLY_PENETRATION: f64 = 0.02;
 /// A stop reaction this negative (relative to the weight) counts as pulling.
 const REACTION_TOLERANCE: f64 = 1e-10;
 
@@ -552,12 +555,37 @@ impl<'a> StaticSolver<'a> {
         &self,
         mechanism: &MechanismState,
         stops: StopSet,
+        x: [f64; DIM],
+        best: &mut Residuals,
+    ) -> Option<Converged> {
+        self.newton_with(mechanism, stops, x, best, false)
+    }
+
+    /// Newton for one stop set. With `early`, return as soon as an iterate pushes a wheel
+    /// outside the set well past its stop, so the active-set search can add it without
+    /// first converging on a set it is about to leave.
+    fn newton_with(
+        &self,
+        mechanism: &MechanismState,
+        stops: StopSet,
         mut x: [f64; DIM],
         best: &mut Residuals,
+        early: bool,
     ) -> Option<Converged> {
         let mut system = self.evaluate(mechanism, stops, &x)?;
         for iteration in 0..MAX_NEWTON_ITERATIONS {
             let norm = system.norm();
+            let leaving = system
+                .deepest
+                .is_some_and(|(_, depth)| depth > EARLY_PENETRATION);
+            if early && iteration > 0 && leaving && stops.len() < MAX_STOPS {
+                return Some(Converged {
+                    x,
+                    stops,
+                    iterations: iteration,
+                    deepest: system.deepest,
+                });
+            }
             if norm <= TOLERANCE {
                 return Some(Converged {
                     x,
@@ -635,7 +663,7 @@ impl<'a> StaticSolver<'a> {
                 return None;
             }
             visited.push(stops);
-            let done = self.newton(mechanism, stops, x, best)?;
+            let done = self.newton_with(mechanism, stops, x, best, true)?;
             x = done.x;
             if let Some((id, depth)) = done.deepest.filter(|(_, d)| *d > PENETRATION_TOLERANCE) {
                 let _ = depth;
@@ -717,17 +745,6 @@ impl<'a> StaticSolver<'a> {
         if let Some((id, reaction)) = support.stop {
             stops = stops.with(id);
             x[2] = reaction;
-            // A wheel of the other unit already past its stop here will be on it at the
-            // solution too, as a rule: start with it in the set and save a Newton run
-            // (the active-set search drops it again if its reaction comes out negative).
-            if let Some(system) = self.evaluate(mechanism, stops, &x)
-                && let Some((other, depth)) = system.deepest
-                && depth > PENETRATION_TOLERANCE
-                && other.unit != id.unit
-            {
-                stops = stops.with(other);
-                x = self.remap(x, StopSet::default().with(id), stops);
-            }
         }
         Some((x, stops))
     }
