@@ -101,6 +101,15 @@ fn main() {
     measure("drive solve, compliant, a = 1 m/s²", || {
         black_box(solve_drive(&vehicle, DriveMode::Compliant, black_box(condition)).ok());
     });
+    measure(
+        "10,001-point sweep, sweep_strokes_serial (results kept)",
+        || {
+            black_box(atv_dynamics::sweep::sweep_strokes_serial(
+                &vehicle,
+                black_box(&points),
+            ));
+        },
+    );
     measure("10,001-point sweep, serial warm starts", || {
         let mut hint = None;
         for &(front, rear) in &points {

@@ -350,6 +350,8 @@ pub(crate) struct Converged {
     stops: StopSet,
     iterations: usize,
     deepest: Option<(WheelId, f64)>,
+    /// The residuals at `x`, kept so the attitude need not evaluate again.
+    residuals: Residuals,
 }
 
 /// The static solver for one vehicle: constants computed once, solves in microseconds.
@@ -584,6 +586,7 @@ impl<'a> StaticSolver<'a> {
                     stops,
                     iterations: iteration,
                     deepest: system.deepest,
+                    residuals: self.residuals_of(&system),
                 });
             }
             if norm <= TOLERANCE {
@@ -592,6 +595,7 @@ impl<'a> StaticSolver<'a> {
                     stops,
                     iterations: iteration,
                     deepest: system.deepest,
+                    residuals: self.residuals_of(&system),
                 });
             }
             let dim = system.dim;
@@ -634,6 +638,7 @@ impl<'a> StaticSolver<'a> {
             stops,
             iterations: MAX_NEWTON_ITERATIONS,
             deepest: system.deepest,
+            residuals,
         })
     }
 
@@ -919,10 +924,7 @@ impl<'a> StaticSolver<'a> {
         let pose: Pose<'_> = asm
             .pose(angles_of(mechanism), done.x[0], done.x[1])
             .expect("a converged state is a valid pose");
-        let system = self
-            .evaluate(mechanism, done.stops, &done.x)
-            .expect("a converged state evaluates");
-        let residuals = self.residuals_of(&system);
+        let residuals = done.residuals;
         let vehicle = asm.vehicle;
         let units = unit_attitudes(asm, &pose, |id| done.stops.slot(id).map(|s| done.x[2 + s]));
         let gravity = vehicle.gravity();

@@ -17,18 +17,25 @@ pub fn sweep_strokes(
     changes: &[(f64, f64)],
 ) -> Vec<Result<StaticAttitude, SolveError>> {
     let solver = StaticSolver::new(vehicle);
-    changes
+    let blocks: Vec<Vec<Result<StaticAttitude, SolveError>>> = changes
         .par_chunks(chunk_size(changes.len()))
-        .flat_map_iter(|chunk| {
-            let mut hint: Option<Hint> = None;
-            chunk
-                .iter()
-                .map(|&(front, rear)| {
-                    let result = solver.solve_from(front, rear, hint.as_ref());
-                    hint = result.as_ref().ok().map(StaticAttitude::hint);
-                    result
-                })
-                .collect::<Vec<_>>()
+        .map(|chunk| warm_started(&solver, chunk))
+        .collect();
+    blocks.into_iter().flatten().collect()
+}
+
+/// One chunk in order, each solve warm-started from the one before.
+fn warm_started(
+    solver: &StaticSolver<'_>,
+    changes: &[(f64, f64)],
+) -> Vec<Result<StaticAttitude, SolveError>> {
+    let mut hint: Option<Hint> = None;
+    changes
+        .iter()
+        .map(|&(front, rear)| {
+            let result = solver.solve_from(front, rear, hint.as_ref());
+            hint = result.as_ref().ok().map(StaticAttitude::hint);
+            result
         })
         .collect()
 }
@@ -39,16 +46,7 @@ pub fn sweep_strokes_serial(
     vehicle: &Vehicle,
     changes: &[(f64, f64)],
 ) -> Vec<Result<StaticAttitude, SolveError>> {
-    let solver = StaticSolver::new(vehicle);
-    let mut hint: Option<Hint> = None;
-    changes
-        .iter()
-        .map(|&(front, rear)| {
-            let result = solver.solve_from(front, rear, hint.as_ref());
-            hint = result.as_ref().ok().map(StaticAttitude::hint);
-            result
-        })
-        .collect()
+    warm_started(&StaticSolver::new(vehicle), changes)
 }
 
 /// Chunk length for `points` points: four chunks per thread, at least [`MIN_CHUNK`].
