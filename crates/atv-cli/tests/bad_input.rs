@@ -11,24 +11,11 @@
 //! unclimbable walls; negative speeds) are each run against at least two commands.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+
+mod common;
+use common::{atv, stderr, stdout};
 
 const PAPER: &str = include_str!("../../../fixtures/vehicles/paper.json");
-
-fn atv(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_atv"))
-        .args(args)
-        .output()
-        .expect("the atv binary runs")
-}
-
-fn stdout(output: &Output) -> String {
-    String::from_utf8(output.stdout.clone()).expect("utf-8 stdout")
-}
-
-fn stderr(output: &Output) -> String {
-    String::from_utf8(output.stderr.clone()).expect("utf-8 stderr")
-}
 
 /// Asserts the bad-input contract: exit 2, nothing on stdout, a message on stderr that
 /// names every one of `needles`, and no panic.

@@ -1,27 +1,14 @@
 //! The `atv` binary as a user runs it: exit codes, stdout/stderr discipline, real values.
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
+
+mod common;
+use common::{atv, stderr, stdout};
 
 use serde_json::Value;
 
 fn fixtures() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/vehicles")
-}
-
-fn atv(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_atv"))
-        .args(args)
-        .output()
-        .expect("the atv binary runs")
-}
-
-fn stdout(output: &Output) -> String {
-    String::from_utf8(output.stdout.clone()).expect("utf-8 stdout")
-}
-
-fn stderr(output: &Output) -> String {
-    String::from_utf8(output.stderr.clone()).expect("utf-8 stderr")
 }
 
 /// Runs a command expected to succeed and parses its JSON output.
