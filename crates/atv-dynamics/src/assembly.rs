@@ -43,7 +43,11 @@ pub(crate) struct Pose<'a> {
     /// from one pivot to the next, and sin of the free and stop arm angles.
     pivot_step: [Vector2<f64>; 2],
     free_reach: [f64; 2],
+    free_cos: [f64; 2],
     stop_reach: [f64; 2],
+    stop_cos: [f64; 2],
+    /// Bar load at the stop and its η_A derivative, the same for every wheel of a unit.
+    stop_load: [(f64, f64); 2],
 }
 
 /// How a wheel's arm is treated in one evaluation.
@@ -178,7 +182,19 @@ impl<'a> Assembly<'a> {
             hitches: [front_hitch, rear_hitch],
             pivot_step,
             free_reach: [0, 1].map(|i| self.bars[i].free_arm_angle(pitches[i]).sin()),
+            free_cos: [0, 1].map(|i| self.bars[i].free_arm_angle(pitches[i]).cos()),
             stop_reach: [0, 1].map(|i| self.bars[i].stop_arm_angle(pitches[i]).sin()),
+            stop_cos: [0, 1].map(|i| self.bars[i].stop_arm_angle(pitches[i]).cos()),
+            stop_load: [0, 1].map(|i| {
+                let bar = &self.bars[i];
+                let angle = bar.stop_arm_angle(pitches[i]);
+                let (sin, cos) = angle.sin_cos();
+                let load = bar.load(pitches[i], angle);
+                // At the stop the arm turns with the body, so only cos θ changes with η_A.
+                let dload = bar.stiffness * (bar.free_angle - bar.stop_angle) * sin
+                    / (bar.arm_length * cos * cos);
+                (load, dload)
+            }),
         })
     }
 
@@ -193,36 +209,51 @@ impl<'a> Assembly<'a> {
         let dpivot_x = [-(pivot.y - pose.hitch_height), 0.0];
         let reach = (pivot.y - self.centre_height) / arm;
         let free = bar.free_arm_angle(pitch);
-        let stop = bar.stop_arm_angle(pitch);
-        let penetration = pose.stop_reach[id.unit] - reach;
+        let u = id.unit;
+        let penetration = pose.stop_reach[u] - reach;
 
-        let (mode, arm_angle, spring_load, dload, dangle) = if on_stop || penetration > 0.0 {
-            // At the stop the arm turns with the body: dθ/dη_A = 1.
-            let angle = stop;
-            let load = bar.load(pitch, angle);
-            let dload_deta = bar.stiffness * (bar.free_angle - bar.stop_angle) * angle.sin()
-                / (arm * angle.cos().powi(2));
-            let mode = if on_stop {
-                ArmMode::OnStop
+        // Per-unit trigonometry comes from the pose; a loaded arm needs one asin, and its
+        // cosine follows from sin θ = reach.
+        let (mode, arm_angle, sin, cos, spring_load, dload, dangle) =
+            if on_stop || penetration > 0.0 {
+                // At the stop the arm turns with the body: dθ/dη_A = 1.
+                let (load, dload_deta) = pose.stop_load[u];
+                let mode = if on_stop {
+                    ArmMode::OnStop
+                } else {
+                    ArmMode::Penetrating
+                };
+                let angle = bar.stop_arm_angle(pitch);
+                (
+                    mode,
+                    angle,
+                    pose.stop_reach[u],
+                    pose.stop_cos[u],
+                    load,
+                    [dload_deta, 0.0],
+                    [1.0, 0.0],
+                )
+            } else if reach >= pose.free_reach[u] {
+                (
+                    ArmMode::Free,
+                    free,
+                    pose.free_reach[u],
+                    pose.free_cos[u],
+                    0.0,
+                    [0.0, 0.0],
+                    [1.0, 0.0],
+                )
             } else {
-                ArmMode::Penetrating
+                let angle = reach.asin();
+                let cos = (1.0 - reach * reach).sqrt();
+                let load = bar.stiffness * (free - angle) / (arm * cos);
+                let dangle = [dpivot_z[0] / (arm * cos), dpivot_z[1] / (arm * cos)];
+                // q = k (θ0 + η − θ) / (r_b cos θ): explicit in η, and through θ.
+                let dq_dtheta = bar.stiffness * (-cos + (free - angle) * reach) / (arm * cos * cos);
+                let dq_dpitch = bar.stiffness / (arm * cos);
+                let dload = [dq_dpitch + dq_dtheta * dangle[0], dq_dtheta * dangle[1]];
+                (ArmMode::Loaded, angle, reach, cos, load, dload, dangle)
             };
-            (mode, angle, load, [dload_deta, 0.0], [1.0, 0.0])
-        } else if reach >= pose.free_reach[id.unit] {
-            (ArmMode::Free, free, 0.0, [0.0, 0.0], [1.0, 0.0])
-        } else {
-            let angle = reach.asin();
-            let cos = angle.cos();
-            let load = bar.load(pitch, angle);
-            let dangle = [dpivot_z[0] / (arm * cos), dpivot_z[1] / (arm * cos)];
-            // q = k (θ0 + η − θ) / (r_b cos θ): explicit in η, and through θ.
-            let dq_dtheta =
-                bar.stiffness * (-cos + (free - angle) * angle.sin()) / (arm * cos * cos);
-            let dq_dpitch = bar.stiffness / (arm * cos);
-            let dload = [dq_dpitch + dq_dtheta * dangle[0], dq_dtheta * dangle[1]];
-            (ArmMode::Loaded, angle, load, dload, dangle)
-        };
-        let (sin, cos) = arm_angle.sin_cos();
         let centre = Point::new(pivot.x - arm * cos, pivot.y - arm * sin);
         let dx = [
             dpivot_x[0] + arm * sin * dangle[0],
