@@ -13,34 +13,9 @@
 use std::path::{Path, PathBuf};
 
 mod common;
-use common::{atv, stderr, stdout};
+use common::{assert_bad_input, atv, stderr, stdout};
 
 const PAPER: &str = include_str!("../../../fixtures/vehicles/paper.json");
-
-/// Asserts the bad-input contract: exit 2, nothing on stdout, a message on stderr that
-/// names every one of `needles`, and no panic.
-fn assert_bad_input(args: &[&str], needles: &[&str]) {
-    let output = atv(args);
-    let message = stderr(&output);
-    assert_eq!(
-        output.status.code(),
-        Some(2),
-        "args {args:?}, stderr: {message}"
-    );
-    assert!(
-        output.stdout.is_empty(),
-        "args {args:?}: stdout must stay empty, got: {}",
-        stdout(&output)
-    );
-    assert!(!message.contains("panicked"), "args {args:?}: {message}");
-    assert!(message.starts_with("error: "), "args {args:?}: {message}");
-    for needle in needles {
-        assert!(
-            message.contains(needle),
-            "args {args:?}: stderr should name `{needle}`: {message}"
-        );
-    }
-}
 
 /// A temporary directory for one test, removed when dropped.
 struct Scratch {

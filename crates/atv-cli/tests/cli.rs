@@ -18,26 +18,9 @@ fn json(args: &[&str]) -> Value {
     serde_json::from_str(&stdout(&output)).expect("valid JSON on stdout")
 }
 
-/// Asserts the bad-input contract: exit 2, nothing on stdout, a message on stderr that
-/// names `needle`, and no panic.
+/// Asserts the bad-input contract (exit 2, stdout empty, no panic) with one needle.
 fn assert_bad_input(args: &[&str], needle: &str) {
-    let output = atv(args);
-    let message = stderr(&output);
-    assert_eq!(
-        output.status.code(),
-        Some(2),
-        "args {args:?}, stderr: {message}"
-    );
-    assert!(
-        output.stdout.is_empty(),
-        "stdout must stay empty, got: {}",
-        stdout(&output)
-    );
-    assert!(
-        message.contains(needle),
-        "stderr should name `{needle}`: {message}"
-    );
-    assert!(!message.contains("panicked"), "{message}");
+    common::assert_bad_input(args, &[needle]);
 }
 
 fn number(value: &Value, key: &str) -> f64 {

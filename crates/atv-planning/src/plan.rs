@@ -294,36 +294,18 @@ pub fn plan_wall_crossing(vehicle: &Vehicle, request: &PlanRequest) -> Result<Pl
     let level = solver.solve(0.0, 0.0).map_err(CapabilityError::from)?;
 
     // Where p_11 is at the end of each phase, from the wall face.
-    let events = [
-        p11_at_event(
-            &key[0].attitude,
-            key[0].attitude.units[0].sprocket,
-            true,
-            request,
-            radius,
-        ),
-        p11_at_event(
-            &key[1].attitude,
-            key[1].attitude.units[0].idler,
-            false,
-            request,
-            radius,
-        ),
-        p11_at_event(
-            &key[2].attitude,
-            key[2].attitude.units[1].sprocket,
-            true,
-            request,
-            radius,
-        ),
-        p11_at_event(
-            &key[3].attitude,
-            key[3].attitude.units[1].idler,
-            false,
-            request,
-            radius,
-        ),
-    ];
+    // Phase k ends when its event point meets the wall: front sprocket (leading), front
+    // idler (trailing), rear sprocket (leading), rear idler (trailing).
+    let events: [f64; 4] = std::array::from_fn(|k| {
+        let attitude = &key[k].attitude;
+        let unit = &attitude.units[k / 2];
+        let (point, leading) = if k % 2 == 0 {
+            (unit.sprocket, true)
+        } else {
+            (unit.idler, false)
+        };
+        p11_at_event(attitude, point, leading, request, radius)
+    });
     let mut distances = [request.start_distance, 0.0, 0.0, 0.0];
     for phase in 1..4 {
         distances[phase] = events[phase] - events[phase - 1];
