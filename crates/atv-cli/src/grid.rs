@@ -3,16 +3,18 @@
 use atv_kinematics::mechanism::common_stroke_change_range;
 use atv_vehicle::Joint;
 
+use atv_numeric::{GridError, by_step};
+
 use crate::failure::{Failure, bad_input};
 
 /// More rows than this is a mistake in the step, not a study.
 pub const MAX_ROWS: usize = 10_000_000;
 
-/// The stroke changes both cylinders can take, mm, rounded to a nanometre so that the
-/// paper vehicle's default runs from -50 to 50 mm, not from -50.000000000000014.
-pub fn default_range_mm(joint: &Joint) -> (f64, f64) {
+/// The stroke changes every cylinder of `joints` can take, mm, rounded to a nanometre so
+/// that the paper vehicle's default runs from -50 to 50 mm, not from -50.000000000000014.
+pub fn default_range_mm(joints: &[Joint]) -> (f64, f64) {
     let to_mm = |metres: f64| (metres * 1e3 * 1e6).round() / 1e6;
-    let (low, high) = common_stroke_change_range(joint);
+    let (low, high) = common_stroke_change_range(joints);
     (to_mm(low), to_mm(high))
 }
 
@@ -20,21 +22,26 @@ pub fn default_range_mm(joint: &Joint) -> (f64, f64) {
 /// from + i·step so that round-off does not accumulate, and rounded to a picometre so
 /// that -49.7 does not print as -49.699999999999996.
 pub fn stroke_changes_mm(from: f64, to: f64, step: f64) -> Result<Vec<f64>, Failure> {
-    if !(step.is_finite() && step > 0.0) {
-        return Err(bad_input(format!("--step-mm {step}: must be a number > 0")));
-    }
-    if !(from.is_finite() && to.is_finite()) || from > to {
-        return Err(bad_input(format!(
-            "--from-mm {from} --to-mm {to}: need finite numbers with from ≤ to"
-        )));
-    }
-    let intervals = ((to - from) / step + 1e-9).floor();
-    if intervals >= MAX_ROWS as f64 {
-        return Err(bad_input(format!(
+    values_by_step(from, to, step, MAX_ROWS).map_err(|error| match error {
+        GridError::BadStep { .. } => bad_input(format!("--step-mm {step}: must be a number > 0")),
+        GridError::TooManyPoints { intervals, .. } => bad_input(format!(
             "--step-mm {step}: {intervals} rows from {from} to {to} mm; at most {MAX_ROWS}"
-        )));
-    }
-    Ok((0..=intervals as usize)
-        .map(|i| ((from + i as f64 * step) * 1e9).round() / 1e9)
+        )),
+        _ => bad_input(format!(
+            "--from-mm {from} --to-mm {to}: need finite numbers with from ≤ to"
+        )),
+    })
+}
+
+/// from, from + step, … up to `to`, rounded to 1e-9 of their unit (at most `max_points`):
+/// the one grid every flag of the form FROM/TO/STEP uses.
+pub fn values_by_step(
+    from: f64,
+    to: f64,
+    step: f64,
+    max_points: usize,
+) -> Result<Vec<f64>, GridError> {
+    Ok(by_step(from, to, step, max_points)?
+        .map(|value| (value * 1e9).round() / 1e9)
         .collect())
 }

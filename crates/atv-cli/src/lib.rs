@@ -14,6 +14,7 @@
 //! assert!(json.contains("\"relative_pitch_full_retraction_deg\""));
 //! ```
 
+mod chain;
 mod commands;
 mod failure;
 mod grid;

@@ -308,7 +308,7 @@ fn attitude_takes_separate_front_and_rear_strokes() {
 fn attitude_refuses_strokes_out_of_range() {
     assert_bad_input(
         &["attitude", "--stroke-change-mm", "50.5"],
-        "--stroke-change-mm: front cylinder stroke change 50.500 mm is outside its range -50.000 to 50.000 mm",
+        "--stroke-change-mm: joints[0] front cylinder stroke change 50.500 mm is outside its range -50.000 to 50.000 mm",
     );
     assert_bad_input(
         &[

@@ -1,6 +1,8 @@
-//! `cargo bench -p atv-dynamics`: a static solve (level, mid pitch-up, full pitch-down;
-//! cold and warm), the 10,001-point stroke sweep (rayon and serial) and a drive solve
-//! (active and compliant), with criterion. Figures are recorded in docs/performance.md.
+//! `cargo bench -p atv-dynamics`: a static solve of the paper's two-unit vehicle (level,
+//! mid pitch-up, full pitch-down; cold and warm) and of the four-unit fixture (mid
+//! pitch-up, level, mid pitch-down; cold and warm), the 10,001-point stroke sweep (rayon
+//! and serial) and a drive solve (active and compliant), with criterion. Figures are
+//! recorded in docs/performance.md.
 
 // criterion's macros generate undocumented public functions.
 #![allow(missing_docs)]
@@ -11,43 +13,71 @@ use std::time::Duration;
 use atv_contact::PressureModel;
 use atv_dynamics::sweep::sweep_strokes_serial;
 use atv_dynamics::{DriveCondition, DriveMode, StaticSolver, solve_drive, sweep_strokes};
-use atv_vehicle::Vehicle;
+use atv_vehicle::{Vehicle, load};
 use criterion::{Criterion, criterion_group, criterion_main};
 
 const MM: f64 = 1e-3;
 
-fn static_solves(c: &mut Criterion) {
-    let vehicle = Vehicle::paper();
-    let solver = StaticSolver::new(&vehicle);
-    let mut group = c.benchmark_group("static solve");
-    for (label, change) in [
-        ("level 0 mm", 0.0),
-        ("pitch-up -26 mm", -26.0),
-        ("pitch-down +50 mm", 50.0),
-    ] {
-        let d = change * MM;
+const FOUR_UNIT_JSON: &str = include_str!("../../../fixtures/vehicles/four-unit.json");
+
+/// Cold and warm static solves of `vehicle` with every cylinder at each common stroke
+/// change (mm), in the benchmark group `name`.
+fn static_group(c: &mut Criterion, name: &str, vehicle: &Vehicle, strokes: &[(&str, f64)]) {
+    let solver = StaticSolver::new(vehicle);
+    let cylinders = vehicle.cylinder_count();
+    let mut group = c.benchmark_group(name);
+    for &(label, change) in strokes {
+        let changes = vec![change * MM; cylinders];
+        // A failed solve would time the fallbacks instead: make sure there is an attitude.
+        if let Err(error) = solver.solve(&changes) {
+            panic!("{name}, {label}: {error}");
+        }
         group.bench_function(format!("cold, {label}"), |b| {
-            b.iter(|| solver.solve(black_box(d), black_box(d)).ok())
+            b.iter(|| solver.solve(black_box(&changes)).ok())
         });
         // Warm: from the solution 0.01 mm towards neutral, as a sweep would start it.
+        let d = change * MM;
         let near = d - d.signum() * 0.01 * MM;
-        let hint = solver.solve(near, near).map(|a| a.hint()).ok();
+        let hint = match solver.solve_common(near) {
+            Ok(attitude) => Some(attitude.hint()),
+            Err(error) => panic!("{name}, {label}, warm start: {error}"),
+        };
         group.bench_function(format!("warm, {label}"), |b| {
-            b.iter(|| {
-                solver
-                    .solve_from(black_box(d), black_box(d), hint.as_ref())
-                    .ok()
-            })
+            b.iter(|| solver.solve_from(black_box(&changes), hint.as_ref()).ok())
         });
     }
     group.finish();
 }
 
+fn static_solves(c: &mut Criterion) {
+    static_group(
+        c,
+        "static solve",
+        &Vehicle::paper(),
+        &[
+            ("level 0 mm", 0.0),
+            ("pitch-up -26 mm", -26.0),
+            ("pitch-down +50 mm", 50.0),
+        ],
+    );
+    let four = load(FOUR_UNIT_JSON, &[]).expect("the four-unit fixture is valid");
+    static_group(
+        c,
+        "static solve, four units",
+        &four,
+        &[
+            ("pitch-up -26 mm", -26.0),
+            ("level 0 mm", 0.0),
+            ("pitch-down +26 mm", 26.0),
+        ],
+    );
+}
+
 fn sweeps(c: &mut Criterion) {
     let vehicle = Vehicle::paper();
-    let points: Vec<(f64, f64)> = (0..=10_000)
+    let points: Vec<[f64; 2]> = (0..=10_000)
         .map(|i| (-50.0 + 0.01 * i as f64) * MM)
-        .map(|d| (d, d))
+        .map(|d| [d, d])
         .collect();
     let mut group = c.benchmark_group("10,001-point sweep");
     group
@@ -69,13 +99,11 @@ fn drive(c: &mut Criterion) {
         acceleration: 1.0,
         pressure: PressureModel::Quadratic,
     };
-    let active = DriveMode::Active {
-        front_stroke_change: -6.0 * MM,
-        rear_stroke_change: -6.0 * MM,
-    };
+    let active = DriveMode::active_common(&vehicle, -6.0 * MM);
     let mut group = c.benchmark_group("drive solve");
     group.bench_function("active, a = 1 m/s2", |b| {
-        b.iter(|| solve_drive(&vehicle, active, black_box(condition)).ok())
+        // The mode holds a Vec now: cloning its two strokes is noise beside the solve.
+        b.iter(|| solve_drive(&vehicle, active.clone(), black_box(condition)).ok())
     });
     group.bench_function("compliant, a = 1 m/s2", |b| {
         b.iter(|| solve_drive(&vehicle, DriveMode::Compliant, black_box(condition)).ok())

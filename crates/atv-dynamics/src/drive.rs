@@ -1,32 +1,38 @@
-//! Driving at a steady speed and acceleration (paper eq 46–51, MODEL.md §7).
+//! Driving at a steady speed and acceleration (paper eq 46–51, MODEL.md §7), for a chain
+//! of any number of units.
 //!
-//! Both units' sprockets turn at the same ω, so both tracks share one slip
+//! Every unit's sprockets turn at the same ω, so every track shares one slip
 //! i = 1 − v/(r_d ω). Each track's shear traction follows from its pressure distribution
 //! (linear or quadratic, from its wheel loads) and the slip; the ground balance
-//! Σ 2F_J = Σ 2 f_r F_z + Σ m a fixes the slip. The joint then carries what one unit's
-//! traction cannot: F_A1x = m1 a − 2(F_1J − F_1f) on the front unit (< 0: the front unit
-//! pulls the rear, > 0: the rear pushes the front).
+//! Σ 2F_J = Σ 2 f_r F_z + Σ m a fixes the slip. Each joint then carries what the traction
+//! of the units ahead of it cannot ([`crate::joints`]): F_Ax = Σ_ahead (m a − 2(F_J − F_f))
+//! (< 0: the units ahead pull those behind, > 0: those behind push).
 //!
 //! Three mechanism modes:
-//! - **active**: strokes held; the vehicle is rigid, its wheel loads balance weight and
-//!   the inertia moment Σ m a h, and the slip and joint forces follow;
-//! - **locked**: the same with the mechanism angles held at zero (no inter-unit angle);
-//! - **compliant**: the cylinders float (M_A1 = M_A2 = 0): the link angle, height, both
-//!   mechanism angles and the slip are solved together by Newton (faer), the link then
-//!   carrying force only along its axis.
+//! - **active**: strokes held; the chain is rigid, its wheel loads balance weight and the
+//!   inertia moment Σ m a h, and the slip and joint forces follow;
+//! - **locked**: the same with every mechanism angle held at zero (no inter-unit angle);
+//! - **compliant**: every cylinder floats (M_A1 = M_A2 = 0 at every joint): the first link
+//!   angle, the height, every mechanism angle and the slip are solved together by Newton,
+//!   each link then carrying force only along its axis.
 
 use atv_contact::{
     GaussLegendre, Pressure, PressureModel, external_resistance, shear_traction, sprocket_torque,
 };
+use atv_kinematics::geometry::Point;
 use atv_kinematics::mechanism::stroke_for_mechanism_angle;
-use atv_kinematics::{CylinderSide, KinematicsError, MechanismState};
+use atv_kinematics::{ChainShape, CylinderSide, CylinderState, KinematicsError, MechanismState};
+use atv_numeric::{
+    Evaluation, NewtonOptions, Stop, Termination, bisect_predicate, bisect_sign_change,
+    central_difference_jacobian, damped_newton,
+};
+use atv_vehicle::MAX_UNITS;
 use atv_vehicle::Vehicle;
-use faer::{Col, Mat};
 use thiserror::Error;
 
-use crate::assembly::{ArmMode, Assembly, WheelId};
-use crate::linear::solve_dense;
-use crate::statics::{SolveError, StaticSolver, UnitAttitude, unit_attitudes};
+use crate::assembly::{ArmMode, Assembly};
+use crate::joints::{JointLoads, UnitForces, joint_loads};
+use crate::statics::{JointAttitude, SolveError, StaticSolver, UnitAttitude, unit_attitudes};
 
 /// A joint force this small (N) is round-off, not a push or a pull.
 const NEGLIGIBLE_FORCE: f64 = 1e-6;
@@ -36,22 +42,27 @@ const NEGLIGIBLE_FORCE: f64 = 1e-6;
 const QUADRATURE_POINTS: usize = 24;
 
 /// How the pitch mechanism behaves while driving.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum DriveMode {
-    /// Cylinders held at these stroke changes (m).
+    /// Cylinders held at these stroke changes (m, one per cylinder in chain order).
     Active {
-        /// Front cylinder stroke change, m.
-        front_stroke_change: f64,
-        /// Rear cylinder stroke change, m.
-        rear_stroke_change: f64,
+        /// Stroke changes, m: joint 0 front, joint 0 rear, joint 1 front, …
+        stroke_changes: Vec<f64>,
     },
-    /// Mechanism locked with no inter-unit angle (η_A1 = η_A2 = 0).
+    /// Mechanism locked with no inter-unit angle (every η_A1 = η_A2 = 0).
     Locked,
-    /// Cylinders floating: no pitch moment at either hitch.
+    /// Cylinders floating: no pitch moment at any hitch.
     Compliant,
 }
 
 impl DriveMode {
+    /// Active mode with every cylinder at the same stroke change (m).
+    pub fn active_common(vehicle: &Vehicle, stroke_change: f64) -> DriveMode {
+        DriveMode::Active {
+            stroke_changes: vec![stroke_change; vehicle.cylinder_count()],
+        }
+    }
+
     /// Short name for output.
     pub fn name(&self) -> &'static str {
         match self {
@@ -65,7 +76,7 @@ impl DriveMode {
 /// The driving condition.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DriveCondition {
-    /// Front-unit speed, m/s (> 0).
+    /// Speed of the first unit, m/s (> 0).
     pub speed: f64,
     /// Longitudinal acceleration, m/s² (< 0 brakes).
     pub acceleration: f64,
@@ -133,72 +144,86 @@ pub struct DriveState {
     pub mode: DriveMode,
     /// The condition.
     pub condition: DriveCondition,
-    /// Mechanism angles η_A1, η_A2, rad.
-    pub mechanism_angles: [f64; 2],
-    /// Stroke changes giving them, m (front, rear).
-    pub stroke_changes: [f64; 2],
-    /// Link angle η_A, rad.
-    pub link_angle: f64,
-    /// Front and rear unit: pitch, wheels, key points.
-    pub units: [UnitAttitude; 2],
-    /// Front and rear track.
-    pub tracks: [TrackDrive; 2],
+    /// Every unit, front to back: pitch, wheels, key points.
+    pub units: Vec<UnitAttitude>,
+    /// Every unit's track, front to back.
+    pub tracks: Vec<TrackDrive>,
+    /// Every joint, front to back: strokes, link angle, forces and moments under way.
+    pub joints: Vec<JointAttitude>,
     /// Common slip i = 1 − v/(r_d ω).
     pub slip: f64,
     /// Sprocket speed ω, rad/s.
     pub sprocket_speed: f64,
     /// Sprocket acceleration ω̇, rad/s².
     pub sprocket_acceleration: f64,
-    /// Longitudinal joint force on the front unit, N (F_A1x; < 0 front pulls, > 0 rear pushes).
-    pub coupling_force_x: f64,
-    /// Vertical joint force, N (F_A1z = 2Σq_1 − m1 g; > 0 rear transfers load to front).
-    pub coupling_force_z: f64,
-    /// Nose-up moment of the mechanism on the front unit, N·m (M_A1).
-    pub pitch_moment_front: f64,
-    /// Nose-down moment of the mechanism on the rear unit, N·m (M_A2).
-    pub pitch_moment_rear: f64,
-    /// M_A1 − M_A2 − l_A (F_A1z cos η_A + F_A1x sin η_A), N·m: zero for a massless link.
-    pub link_balance: f64,
     /// Σ 2(F_J − F_f) − Σ m a, N: zero when the slip is right.
     pub ground_balance: f64,
 }
 
 impl DriveState {
-    /// Front-unit pitch η1, rad.
-    pub fn front_pitch(&self) -> f64 {
-        self.units[0].pitch
+    /// The stroke changes, m, one per cylinder in chain order.
+    pub fn stroke_changes(&self) -> Vec<f64> {
+        self.joints
+            .iter()
+            .flat_map(|j| {
+                [
+                    j.mechanism.front.stroke_change,
+                    j.mechanism.rear.stroke_change,
+                ]
+            })
+            .collect()
     }
-    /// Rear-unit pitch η2, rad.
-    pub fn rear_pitch(&self) -> f64 {
-        self.units[1].pitch
+    /// The largest |link balance| over the joints, N·m (zero for massless links).
+    pub fn link_balance(&self, vehicle: &Vehicle) -> f64 {
+        self.joints
+            .iter()
+            .zip(vehicle.joints())
+            .map(|(attitude, joint)| attitude.link_balance(joint.link_length))
+            .fold(
+                0.0,
+                |worst: f64, b| if b.abs() > worst.abs() { b } else { worst },
+            )
     }
 }
 
 /// What the tracks of an attitude give at a slip.
 struct Tracks {
-    pressures: [Option<Pressure>; 2],
-    forces: [f64; 2],
+    pressures: Vec<Option<Pressure>>,
+    forces: Vec<f64>,
 }
 
 impl Tracks {
-    fn of(vehicle: &Vehicle, units: &[UnitAttitude; 2], model: PressureModel) -> Tracks {
+    fn of(vehicle: &Vehicle, units: &[UnitAttitude], model: PressureModel) -> Tracks {
         let width = vehicle.track().width;
-        let pressures = [0, 1].map(|u| {
-            let grounded = units[u].grounded_wheels();
-            Pressure::from_wheels(model, width, &grounded).ok()
-        });
         Tracks {
-            pressures,
-            forces: [units[0].track_load, units[1].track_load],
+            pressures: units
+                .iter()
+                .map(|unit| Pressure::from_wheels(model, width, &unit.grounded_wheels()).ok())
+                .collect(),
+            forces: units.iter().map(|unit| unit.track_load).collect(),
         }
     }
 
-    fn traction(&self, vehicle: &Vehicle, rule: &GaussLegendre, slip: f64) -> [f64; 2] {
-        [0, 1].map(|u| {
-            self.pressures[u]
-                .as_ref()
-                .map_or(0.0, |p| shear_traction(p, slip, vehicle.ground(), rule))
-        })
+    fn traction(&self, vehicle: &Vehicle, rule: &GaussLegendre, slip: f64) -> Vec<f64> {
+        self.pressures
+            .iter()
+            .map(|pressure| {
+                pressure
+                    .as_ref()
+                    .map_or(0.0, |p| shear_traction(p, slip, vehicle.ground(), rule))
+            })
+            .collect()
+    }
+
+    /// Net traction F_J − F_f of each track at a slip.
+    fn net(&self, vehicle: &Vehicle, rule: &GaussLegendre, slip: f64) -> Vec<UnitForces> {
+        self.traction(vehicle, rule, slip)
+            .iter()
+            .zip(&self.forces)
+            .map(|(traction, &force)| UnitForces {
+                net_traction: traction - external_resistance(force, vehicle.track()),
+            })
+            .collect()
     }
 
     /// Σ 2(F_J − F_f) − Σ m a: the ground balance at a slip.
@@ -209,10 +234,9 @@ impl Tracks {
         slip: f64,
         acceleration: f64,
     ) -> f64 {
-        let traction = self.traction(vehicle, rule, slip);
-        let track = vehicle.track();
-        (0..2)
-            .map(|u| 2.0 * (traction[u] - external_resistance(self.forces[u], track)))
+        self.net(vehicle, rule, slip)
+            .iter()
+            .map(|unit| 2.0 * unit.net_traction)
             .sum::<f64>()
             - vehicle.mass() * acceleration
     }
@@ -228,12 +252,14 @@ fn balancing_slip(
     let surplus = |slip: f64| tracks.surplus(vehicle, rule, slip, acceleration);
     // Slip runs from −∞ (locked braking) to 1 (spinning in place); these bounds are past
     // any traction the shear law can still add.
-    let (mut low, mut high) = (-50.0, 0.999_999);
+    let (low, high) = (-50.0, 0.999_999);
     let (g_low, g_high) = (surplus(low), surplus(high));
     if g_high < 0.0 || g_low > 0.0 {
         let needed = vehicle.mass() * acceleration
-            + (0..2)
-                .map(|u| 2.0 * external_resistance(tracks.forces[u], vehicle.track()))
+            + tracks
+                .forces
+                .iter()
+                .map(|&force| 2.0 * external_resistance(force, vehicle.track()))
                 .sum::<f64>();
         let available = if g_high < 0.0 {
             needed + g_high
@@ -242,64 +268,16 @@ fn balancing_slip(
         };
         return Err(DriveError::TractionLimit { needed, available });
     }
-    let mut g_a = g_low;
-    for _ in 0..200 {
-        let mid = 0.5 * (low + high);
-        let g = surplus(mid);
-        if g == 0.0 || high - low < 1e-15 {
-            return Ok(mid);
-        }
-        if (g < 0.0) == (g_a < 0.0) {
-            low = mid;
-            g_a = g;
-        } else {
-            high = mid;
-        }
-    }
-    Ok(0.5 * (low + high))
-}
-
-/// The joint forces and moments from both units' loads, tractions and the acceleration.
-struct JointLoads {
-    coupling_force_x: f64,
-    coupling_force_z: f64,
-    pitch_moment_front: f64,
-    pitch_moment_rear: f64,
-}
-
-fn joint_loads(
-    vehicle: &Vehicle,
-    units: &[UnitAttitude; 2],
-    traction: [f64; 2],
-    acceleration: f64,
-) -> JointLoads {
-    let g = vehicle.gravity();
-    let track = vehicle.track();
-    let net = [0, 1].map(|u| traction[u] - external_resistance(units[u].track_load, track));
-    // About each unit's hitch: wheel loads at the wheel centres' X, weight at the centre
-    // of mass, ground shear at ground level (lever = hitch height), inertia −m a at the
-    // centre of mass (lever = its height above the hitch).
-    let about_hitch = |u: usize| -> f64 {
-        let unit = &units[u];
-        let mass = vehicle.units()[u].mass;
-        let hitch = unit.hitch;
-        let wheels: f64 = unit
-            .wheels
-            .iter()
-            .map(|w| 2.0 * w.load * (w.centre.x - hitch.x))
-            .sum();
-        mass * g * (unit.centre_of_mass.x - hitch.x)
-            - wheels
-            - 2.0 * net[u] * hitch.y
-            - mass * acceleration * (unit.centre_of_mass.y - hitch.y)
-    };
-    let front_mass = vehicle.front().mass;
-    JointLoads {
-        coupling_force_x: front_mass * acceleration - 2.0 * net[0],
-        coupling_force_z: 2.0 * units[0].track_load - front_mass * g,
-        pitch_moment_front: about_hitch(0),
-        pitch_moment_rear: -about_hitch(1),
-    }
+    // Stop below 1e-15 wide (strictly) or at an exact balance.
+    let found = bisect_sign_change(
+        low,
+        high,
+        g_low,
+        Stop::Width(1e-15_f64.next_down()),
+        true,
+        |slip| Ok::<_, std::convert::Infallible>(surplus(slip)),
+    );
+    Ok(found.map_or_else(|stopped| stopped.at, |bracket| bracket.midpoint()))
 }
 
 fn nonuniformity(unit: &UnitAttitude) -> Option<f64> {
@@ -325,70 +303,63 @@ fn check(condition: &DriveCondition) -> Result<(), DriveError> {
     Ok(())
 }
 
+/// The state from an attitude (units and joints with their hitches) and its slip: the
+/// tracks' tractions, the joints' loads under way, the sprocket speed.
 #[allow(clippy::too_many_arguments)]
 fn finish(
     vehicle: &Vehicle,
     mode: DriveMode,
     condition: DriveCondition,
-    mechanism_angles: [f64; 2],
-    link_angle: f64,
-    units: [UnitAttitude; 2],
+    units: Vec<UnitAttitude>,
+    mut joints: Vec<JointAttitude>,
     tracks: &Tracks,
     rule: &GaussLegendre,
     slip: f64,
 ) -> DriveState {
     let track = vehicle.track();
     let traction = tracks.traction(vehicle, rule, slip);
-    let loads = joint_loads(vehicle, &units, traction, condition.acceleration);
-    let joint = vehicle.joint();
+    let net = tracks.net(vehicle, rule, slip);
+    let hitches: Vec<(Point, Point)> = joints
+        .iter()
+        .map(|j| (j.front_hitch, j.rear_hitch))
+        .collect();
+    let loads = joint_loads(vehicle, &units, &hitches, &net, condition.acceleration);
+    for (joint, loads) in joints.iter_mut().zip(loads) {
+        joint.loads = loads;
+    }
     let sprocket_speed = condition.speed / (track.sprocket_radius * (1.0 - slip));
     // Steady acceleration at constant slip: ω̇ = a / (r_d (1 − i)).
     let sprocket_acceleration = condition.acceleration / (track.sprocket_radius * (1.0 - slip));
-    let stroke_changes = [CylinderSide::Front, CylinderSide::Rear].map(|side| {
-        let cylinder = side.of(joint);
-        let index = usize::from(side == CylinderSide::Rear);
-        stroke_for_mechanism_angle(cylinder, mechanism_angles[index]) - cylinder.neutral_stroke()
-    });
-    let tracks_out = [0, 1].map(|u| {
-        let unit = &units[u];
-        TrackDrive {
+    let tracks_out = units
+        .iter()
+        .zip(&traction)
+        .zip(&tracks.pressures)
+        .map(|((unit, &traction), pressure)| TrackDrive {
             wheel_force: unit.track_load,
-            pressure: tracks.pressures[u],
-            traction: traction[u],
+            pressure: *pressure,
+            traction,
             external_resistance: external_resistance(unit.track_load, track),
             load_nonuniformity: nonuniformity(unit),
             sprocket_torque: sprocket_torque(
                 track,
-                traction[u],
+                traction,
                 unit.track_load,
                 unit.wheels.len(),
                 condition.speed,
                 sprocket_acceleration,
             ),
-        }
-    });
-    let link_balance = loads.pitch_moment_front
-        - loads.pitch_moment_rear
-        - joint.link_length
-            * (loads.coupling_force_z * link_angle.cos()
-                + loads.coupling_force_x * link_angle.sin());
+        })
+        .collect();
     DriveState {
         mode,
         condition,
-        mechanism_angles,
-        stroke_changes,
-        link_angle,
         ground_balance: tracks.surplus(vehicle, rule, slip, condition.acceleration),
         units,
         tracks: tracks_out,
+        joints,
         slip,
         sprocket_speed,
         sprocket_acceleration,
-        coupling_force_x: loads.coupling_force_x,
-        coupling_force_z: loads.coupling_force_z,
-        pitch_moment_front: loads.pitch_moment_front,
-        pitch_moment_rear: loads.pitch_moment_rear,
-        link_balance,
     }
 }
 
@@ -400,49 +371,32 @@ pub fn solve_drive(
 ) -> Result<DriveState, DriveError> {
     check(&condition)?;
     let rule = GaussLegendre::new(QUADRATURE_POINTS);
-    let joint = vehicle.joint();
-    let rigid = |front: f64, rear: f64| -> Result<DriveState, DriveError> {
-        let mechanism = MechanismState::at(joint, front, rear)?;
+    let rigid = |mode: DriveMode, changes: &[f64]| -> Result<DriveState, DriveError> {
         let attitude =
-            StaticSolver::with_acceleration(vehicle, condition.acceleration).solve(front, rear)?;
+            StaticSolver::with_acceleration(vehicle, condition.acceleration).solve(changes)?;
         let tracks = Tracks::of(vehicle, &attitude.units, condition.pressure);
         let slip = balancing_slip(vehicle, &tracks, &rule, condition.acceleration)?;
-        let angles = [
-            mechanism.front.mechanism_angle,
-            mechanism.rear.mechanism_angle,
-        ];
         Ok(finish(
             vehicle,
             mode,
             condition,
-            angles,
-            attitude.link_angle,
             attitude.units,
+            attitude.joints,
             &tracks,
             &rule,
             slip,
         ))
     };
     match mode {
-        DriveMode::Active {
-            front_stroke_change,
-            rear_stroke_change,
-        } => rigid(front_stroke_change, rear_stroke_change),
-        DriveMode::Locked => {
-            let (front, rear) = locked_stroke_changes(vehicle);
-            rigid(front, rear)
+        DriveMode::Active { stroke_changes } => {
+            let changes = stroke_changes.clone();
+            rigid(DriveMode::Active { stroke_changes }, &changes)
         }
+        DriveMode::Locked => rigid(DriveMode::Locked, &locked_stroke_changes(vehicle)),
         DriveMode::Compliant => {
-            let (front, rear) = locked_stroke_changes(vehicle);
-            let start = rigid(front, rear)?;
-            let locked_start = [
-                start.link_angle,
-                start.units[0].hitch.y,
-                0.0,
-                0.0,
-                start.slip,
-            ];
-            match compliant(vehicle, condition, &rule, locked_start) {
+            let start = rigid(DriveMode::Locked, &locked_stroke_changes(vehicle))?;
+            let locked_start = compliant_unknowns(&start);
+            match compliant(vehicle, condition, &rule, &locked_start) {
                 Ok(state) => Ok(state),
                 // From the locked attitude the floating units may have far to go (the
                 // link tilts ~4° per m/s²); walk the acceleration up from zero instead.
@@ -455,15 +409,9 @@ pub fn solve_drive(
                             acceleration: condition.acceleration * k as f64 / steps as f64,
                             ..condition
                         };
-                        match compliant(vehicle, step, &rule, x) {
+                        match compliant(vehicle, step, &rule, &x) {
                             Ok(state) => {
-                                x = [
-                                    state.link_angle,
-                                    state.units[0].hitch.y,
-                                    state.mechanism_angles[0],
-                                    state.mechanism_angles[1],
-                                    state.slip,
-                                ];
+                                x = compliant_unknowns(&state);
                                 last = Some(state);
                             }
                             Err(_) => return Err(first),
@@ -476,144 +424,230 @@ pub fn solve_drive(
     }
 }
 
-/// Stroke changes (m) that put both mechanism angles at zero.
-pub fn locked_stroke_changes(vehicle: &Vehicle) -> (f64, f64) {
-    let joint = vehicle.joint();
-    let change = |side: CylinderSide| {
-        let cylinder = side.of(joint);
-        stroke_for_mechanism_angle(cylinder, 0.0) - cylinder.neutral_stroke()
-    };
-    (change(CylinderSide::Front), change(CylinderSide::Rear))
+/// (ψ, Z_A, η_A1 and η_A2 of every joint, slip): the compliant-mode unknowns of a state.
+fn compliant_unknowns(state: &DriveState) -> Vec<f64> {
+    let mut x = vec![state.joints[0].link_angle, state.joints[0].front_hitch.y];
+    for joint in &state.joints {
+        x.extend([
+            joint.mechanism.front.mechanism_angle,
+            joint.mechanism.rear.mechanism_angle,
+        ]);
+    }
+    x.push(state.slip);
+    x
 }
 
-/// Compliant mode: Newton on (η_A, Z_A, η_A1, η_A2, slip) with a central-difference
-/// Jacobian. Equations: vertical force, M_A1 = 0, M_A2 = 0, the link force along the
-/// link (F_A1z cos η_A + F_A1x sin η_A = 0), the ground balance.
+/// Stroke changes (m, chain order) that put every mechanism angle at zero.
+pub fn locked_stroke_changes(vehicle: &Vehicle) -> Vec<f64> {
+    vehicle
+        .joints()
+        .iter()
+        .flat_map(|joint| {
+            CylinderSide::BOTH.map(|side| {
+                let cylinder = side.of(joint);
+                stroke_for_mechanism_angle(cylinder, 0.0) - cylinder.neutral_stroke()
+            })
+        })
+        .collect()
+}
+
+/// Unknowns of the compliant equilibrium for the longest chain: ψ, Z_A, two mechanism
+/// angles per joint, the slip.
+const COMPLIANT_UNKNOWNS: usize = 2 * MAX_UNITS + 1;
+
+/// Compliant mode: Newton on (ψ, Z_A, η_A1 and η_A2 of every joint, slip) with a
+/// central-difference Jacobian. Equations: vertical force; M_A1 = 0 and M_A2 = 0 at every
+/// joint; the first link's force along the link (F_Az cos η_A + F_Ax sin η_A = 0, which with
+/// the moments gives the whole chain's moment balance); the ground balance.
 fn compliant(
     vehicle: &Vehicle,
     condition: DriveCondition,
     rule: &GaussLegendre,
-    start: [f64; 5],
+    start: &[f64],
 ) -> Result<DriveState, DriveError> {
+    type Vector = [f64; COMPLIANT_UNKNOWNS];
     let asm = Assembly::new(vehicle);
+    let joints = vehicle.joints().len();
+    let n = start.len();
     let weight = asm.weight;
-    let moment_scale = weight * vehicle.front().pivot_span;
-    let scales = [weight, moment_scale, moment_scale, weight, weight];
+    let moment_scale = weight * vehicle.units()[0].pivot_span;
+    let mut scales: Vector = [weight; COMPLIANT_UNKNOWNS];
+    for scale in &mut scales[1..1 + 2 * joints] {
+        *scale = moment_scale;
+    }
     let a = condition.acceleration;
-    // Residuals, or why there are none at x.
-    let residual = |x: &[f64; 5]| -> Result<[f64; 5], String> {
+    let angles_of = |x: &[f64]| -> Vec<(f64, f64)> {
+        (0..joints).map(|k| (x[2 + 2 * k], x[3 + 2 * k])).collect()
+    };
+    // The attitude at x (every cylinder floating), or why there is none.
+    // Units, each joint's hitches (o_A1, o_A2) and the first link angle, or why not.
+    type Floating = (Vec<UnitAttitude>, Vec<(Point, Point)>, f64);
+    let attitude = |x: &[f64]| -> Result<Floating, String> {
+        let shape = ChainShape::new(vehicle, &angles_of(x));
         let pose = asm
-            .pose([x[2], x[3]], x[0], x[1])
+            .pose(&shape, x[0], x[1])
             .ok_or_else(|| "an arm would pass the vertical".to_string())?;
-        for id in asm.wheels() {
-            if asm.wheel(&pose, id, false).mode == ArmMode::Penetrating {
+        for unit in 0..asm.unit_count() {
+            let mut at_stop = None;
+            let mut past_vertical = false;
+            asm.unit_wheels(
+                &pose,
+                unit,
+                |_| false,
+                |wheel, eval| {
+                    past_vertical |= eval.mode == ArmMode::PastVertical;
+                    if eval.mode == ArmMode::Penetrating && at_stop.is_none() {
+                        at_stop = Some(wheel);
+                    }
+                },
+            );
+            if past_vertical {
+                return Err("an arm would pass the vertical".to_string());
+            }
+            if let Some(wheel) = at_stop {
                 return Err(format!(
-                    "wheel {} of the {} unit would reach its bump stop (compliant mode needs every arm free of its stop)",
-                    id.wheel + 1,
-                    if id.unit == 0 { "front" } else { "rear" }
+                    "wheel {} of {} would reach its bump stop (compliant mode needs every arm free of its stop)",
+                    wheel + 1,
+                    unit_name(vehicle, unit)
                 ));
             }
         }
-        let units = unit_attitudes(&asm, &pose, |_: WheelId| None);
-        let tracks = Tracks::of(vehicle, &units, condition.pressure);
-        let traction = tracks.traction(vehicle, rule, x[4]);
-        let loads = joint_loads(vehicle, &units, traction, a);
-        Ok([
-            2.0 * (units[0].track_load + units[1].track_load) - weight,
-            loads.pitch_moment_front,
-            loads.pitch_moment_rear,
-            loads.coupling_force_z * x[0].cos() + loads.coupling_force_x * x[0].sin(),
-            tracks.surplus(vehicle, rule, x[4], a),
-        ])
+        let units = unit_attitudes(&asm, &pose, |_| None);
+        let hitches = (0..joints).map(|k| pose.joint_hitches(k)).collect();
+        Ok((units, hitches, pose.link_angle_of(0)))
     };
-    let norm = |r: &[f64; 5]| (0..5).map(|i| (r[i] / scales[i]).abs()).fold(0.0, f64::max);
-    // The line search asks for a smaller sum of squares, which a Newton step always
-    // reduces for a small enough step (the max-norm need not).
-    let merit = |r: &[f64; 5]| (0..5).map(|i| (r[i] / scales[i]).powi(2)).sum::<f64>();
-    let mut x = start;
-    let mut r = residual(&x).map_err(|reason| DriveError::NoEquilibrium {
-        reason,
+    let residual = |x: &Vector| -> Result<Vector, String> {
+        let (units, hitches, link_angle) = attitude(&x[..n])?;
+        let tracks = Tracks::of(vehicle, &units, condition.pressure);
+        let net = tracks.net(vehicle, rule, x[n - 1]);
+        let loads = joint_loads(vehicle, &units, &hitches, &net, a);
+        let mut r = [0.0; COMPLIANT_UNKNOWNS];
+        r[0] = units.iter().map(|u| 2.0 * u.track_load).sum::<f64>() - weight;
+        for (k, joint) in loads.iter().enumerate() {
+            r[1 + 2 * k] = joint.pitch_moment_front;
+            r[2 + 2 * k] = joint.pitch_moment_rear;
+        }
+        r[n - 2] = loads[0].across_link(link_angle);
+        r[n - 1] = tracks.surplus(vehicle, rule, x[n - 1], a);
+        Ok(r)
+    };
+    let mut x0: Vector = [0.0; COMPLIANT_UNKNOWNS];
+    x0[..n].copy_from_slice(start);
+    let mut steps: Vector = [1e-7; COMPLIANT_UNKNOWNS];
+    steps[1] = 1e-8;
+    steps[n - 1] = 1e-9;
+    let mut options = NewtonOptions::new(n, scales);
+    options.tolerance = 1e-11;
+    options.acceptable = 1e-11;
+    options.max_iterations = 60;
+    // Any decrease of the merit will do (the steps are full Newton steps, halved).
+    options.armijo = 0.0;
+    let last_reason = std::cell::RefCell::new("Newton stalled".to_string());
+    let mut jacobian_failed = false;
+    let outcome = damped_newton(
+        x0,
+        &options,
+        |x| match residual(x) {
+            Ok(residual) => Some(Evaluation {
+                residual,
+                extra: (),
+            }),
+            Err(reason) => {
+                *last_reason.borrow_mut() = reason;
+                None
+            }
+        },
+        |x, _| {
+            let matrix = central_difference_jacobian(x, n, &steps, |p| residual(p).ok());
+            jacobian_failed = matrix.is_none();
+            matrix
+        },
+        |_, _, _| false,
+    )
+    .map_err(|_| DriveError::NoEquilibrium {
+        reason: last_reason.borrow().clone(),
         residual: f64::NAN,
     })?;
-    let steps = [1e-7, 1e-8, 1e-7, 1e-7, 1e-9];
-    let mut last_reason = "Newton stalled".to_string();
-    for _ in 0..60 {
-        if norm(&r) <= 1e-11 {
-            let pose =
-                asm.pose([x[2], x[3]], x[0], x[1])
-                    .ok_or_else(|| DriveError::NoEquilibrium {
-                        reason: "the converged pose is invalid".to_string(),
-                        residual: norm(&r),
-                    })?;
-            let units = unit_attitudes(&asm, &pose, |_: WheelId| None);
-            let tracks = Tracks::of(vehicle, &units, condition.pressure);
-            let state = finish(
-                vehicle,
-                DriveMode::Compliant,
-                condition,
-                [x[2], x[3]],
-                x[0],
-                units,
-                &tracks,
-                rule,
-                x[4],
-            );
-            // The floating cylinders must still be inside their stroke range.
-            MechanismState::at(
-                vehicle.joint(),
-                state.stroke_changes[0],
-                state.stroke_changes[1],
-            )?;
-            return Ok(state);
+    let x = &outcome.x[..n];
+    let reason = match outcome.termination {
+        Termination::Converged => None,
+        Termination::Singular { residual } => Some(format!(
+            "singular Newton system (solve residual {residual:.3e})"
+        )),
+        Termination::Diverged if jacobian_failed => {
+            Some("the equilibrium lies at the edge of the model (an arm at its stop)".to_string())
         }
-        let mut jacobian = Mat::<f64>::zeros(5, 5);
-        for j in 0..5 {
-            let (mut plus, mut minus) = (x, x);
-            plus[j] += steps[j];
-            minus[j] -= steps[j];
-            let (Ok(rp), Ok(rm)) = (residual(&plus), residual(&minus)) else {
-                return Err(DriveError::NoEquilibrium {
-                    reason: "the equilibrium lies at the edge of the model (an arm at its stop)"
-                        .to_string(),
-                    residual: norm(&r),
-                });
-            };
-            for i in 0..5 {
-                jacobian[(i, j)] = (rp[i] - rm[i]) / (2.0 * steps[j]);
-            }
-        }
-        let rhs = Col::from_fn(5, |i| -r[i]);
-        let step = solve_dense(&jacobian, &rhs).map_err(|singular| DriveError::NoEquilibrium {
-            reason: format!(
-                "singular Newton system (solve residual {:.3e})",
-                singular.residual
-            ),
-            residual: norm(&r),
-        })?;
-        let mut alpha = 1.0;
-        let mut accepted = false;
-        for _ in 0..30 {
-            let trial: [f64; 5] = std::array::from_fn(|i| x[i] + alpha * step[i]);
-            match residual(&trial) {
-                Ok(candidate) if merit(&candidate) < merit(&r) => {
-                    x = trial;
-                    r = candidate;
-                    accepted = true;
-                    break;
-                }
-                Ok(_) => {}
-                Err(reason) => last_reason = reason,
-            }
-            alpha *= 0.5;
-        }
-        if !accepted {
-            break;
-        }
+        _ => Some(last_reason.borrow().clone()),
+    };
+    if let Some(reason) = reason {
+        return Err(DriveError::NoEquilibrium {
+            reason,
+            residual: outcome.norm,
+        });
     }
-    Err(DriveError::NoEquilibrium {
-        reason: last_reason,
-        residual: norm(&r),
-    })
+    let (units, _, _) = attitude(x).map_err(|reason| DriveError::NoEquilibrium {
+        reason,
+        residual: outcome.norm,
+    })?;
+    // The floating cylinders must still be inside their stroke range.
+    let changes: Vec<f64> = vehicle
+        .joints()
+        .iter()
+        .enumerate()
+        .flat_map(|(k, joint)| {
+            [
+                (&joint.front_cylinder, x[2 + 2 * k]),
+                (&joint.rear_cylinder, x[3 + 2 * k]),
+            ]
+            .map(|(cylinder, angle)| {
+                stroke_for_mechanism_angle(cylinder, angle) - cylinder.neutral_stroke()
+            })
+        })
+        .collect();
+    let mechanism = MechanismState::chain(vehicle, &changes)?;
+    let shape = ChainShape::new(vehicle, &angles_of(x));
+    let pose = shape.place(x[0], x[1]);
+    let joint_states = mechanism
+        .into_iter()
+        .enumerate()
+        .map(|(k, mechanism)| {
+            let (front_hitch, rear_hitch) = pose.joint_hitches(k);
+            JointAttitude {
+                // The angles solved for, not their round trip through the strokes.
+                mechanism: MechanismState {
+                    front: CylinderState {
+                        mechanism_angle: x[2 + 2 * k],
+                        ..mechanism.front
+                    },
+                    rear: CylinderState {
+                        mechanism_angle: x[3 + 2 * k],
+                        ..mechanism.rear
+                    },
+                },
+                link_angle: pose.link_angle_of(k),
+                front_hitch,
+                rear_hitch,
+                // Filled in by `finish` with the traction at the solved slip.
+                loads: JointLoads::default(),
+            }
+        })
+        .collect();
+    let tracks = Tracks::of(vehicle, &units, condition.pressure);
+    Ok(finish(
+        vehicle,
+        DriveMode::Compliant,
+        condition,
+        units,
+        joint_states,
+        &tracks,
+        rule,
+        x[n - 1],
+    ))
+}
+
+/// A unit's name for messages: its name from the file and its index.
+fn unit_name(vehicle: &Vehicle, unit: usize) -> String {
+    format!("units[{unit}] ({})", vehicle.units()[unit].name)
 }
 
 /// The common stroke change (m) at which `quantity` — falling as the cylinders extend —
@@ -626,61 +660,79 @@ fn stroke_change_for(
     what: &str,
     quantity: impl Fn(f64) -> Result<f64, DriveError>,
 ) -> Result<f64, DriveError> {
-    let (low, high) = atv_kinematics::mechanism::common_stroke_change_range(vehicle.joint());
+    let (low, high) = atv_kinematics::mechanism::common_stroke_change_range(vehicle.joints());
+    // A long chain need not stand at the ends of the range (bent far enough, an end unit
+    // would need its arms past the vertical): search where it does, the interval around
+    // neutral on which the vehicle has an attitude.
+    let reach = |end: f64| -> Result<f64, DriveError> {
+        if quantity(end).is_ok() {
+            return Ok(end);
+        }
+        quantity(0.0)?;
+        let found = bisect_predicate(0.0, end, Stop::Width(tolerance.max(1e-9)), |d| {
+            Ok::<_, DriveError>(quantity(d).is_err())
+        })
+        .map_err(|stopped| stopped.error)?;
+        Ok(found.a)
+    };
+    let (low, high) = (reach(low)?, reach(high)?);
     let (top, bottom) = (quantity(low)?, quantity(high)?);
     if !(target <= top && target >= bottom) {
         return Err(DriveError::BadCondition {
             what: format!(
-                "{what} {:.3}°: the stroke range gives {:.3}° to {:.3}°",
+                "{what} {:.3}°: the stroke range gives {:.3}° to {:.3}° (stroke changes {:+.3} to {:+.3} mm, where the vehicle stands)",
                 target.to_degrees(),
                 bottom.to_degrees(),
-                top.to_degrees()
+                top.to_degrees(),
+                low * 1e3,
+                high * 1e3
             ),
         });
     }
-    let (mut a, mut b) = (low, high);
-    while b - a > tolerance {
-        let mid = 0.5 * (a + b);
-        if quantity(mid)? > target {
-            a = mid
-        } else {
-            b = mid
-        }
-    }
-    Ok(0.5 * (a + b))
+    // The quantity falls as the cylinders extend: past the target (or undefined) is the
+    // extended side.
+    let found = bisect_predicate(low, high, Stop::Width(tolerance), |d| {
+        let q = quantity(d)?;
+        Ok::<_, DriveError>(q <= target || q.is_nan())
+    })
+    .map_err(|stopped| stopped.error)?;
+    Ok(found.midpoint())
 }
 
-/// The common stroke change (m) at which the vehicle at rest has front-unit pitch η1 =
-/// `front_pitch` (rad): the reading of the paper's Section 5.1 ("η1 = −3°, 0°, 3°").
-pub fn stroke_change_for_front_pitch(
+/// The common stroke change (m) at which the vehicle at rest has unit `unit` pitched
+/// `pitch` (rad); for the first unit this is the reading of the paper's Section 5.1
+/// ("η1 = −3°, 0°, 3°"). The first unit noses down as the cylinders extend.
+pub fn stroke_change_for_unit_pitch(
     vehicle: &Vehicle,
-    front_pitch: f64,
+    unit: usize,
+    pitch: f64,
 ) -> Result<f64, DriveError> {
     let solver = StaticSolver::new(vehicle);
-    stroke_change_for(vehicle, front_pitch, 1e-13, "front-unit pitch", |d| {
-        Ok(solver.solve(d, d)?.front_pitch())
+    stroke_change_for(vehicle, pitch, 1e-13, "first-unit pitch", |d| {
+        Ok(solver.solve_common(d)?.units[unit].pitch)
     })
 }
 
-/// The common stroke change (m) giving inter-unit angle η1 − η2 = η_A1 + η_A2 =
-/// `relative_pitch` (rad): the reading of the paper's Section 5.2 ("η = ±3°"). Purely
-/// kinematic.
+/// The common stroke change (m) giving joint `joint` the inter-unit angle η_ahead −
+/// η_behind = η_A1 + η_A2 = `relative_pitch` (rad): the reading of the paper's Section 5.2
+/// ("η = ±3°"). Purely kinematic.
 pub fn stroke_change_for_relative_pitch(
     vehicle: &Vehicle,
+    joint: usize,
     relative_pitch: f64,
 ) -> Result<f64, DriveError> {
-    let joint = vehicle.joint();
+    let data = &vehicle.joints()[joint];
     stroke_change_for(vehicle, relative_pitch, 1e-14, "relative pitch", |d| {
-        Ok(MechanismState::at(joint, d, d)?.relative_pitch())
+        Ok(MechanismState::at(data, joint, d, d)?.relative_pitch())
     })
 }
 
-/// The driving states over evenly spaced accelerations from `from` to `to` (m/s²), in
-/// order; each is solved on its own (rigid modes are cheap, and a compliant failure at one
-/// acceleration does not hide the others).
+/// The driving states at each of `accelerations` (m/s²), in order; each is solved on its
+/// own (rigid modes are cheap, and a compliant failure at one acceleration does not hide
+/// the others).
 pub fn acceleration_sweep(
     vehicle: &Vehicle,
-    mode: DriveMode,
+    mode: &DriveMode,
     speed: f64,
     pressure: PressureModel,
     accelerations: &[f64],
@@ -691,7 +743,7 @@ pub fn acceleration_sweep(
         .map(|&acceleration| {
             solve_drive(
                 vehicle,
-                mode,
+                mode.clone(),
                 DriveCondition {
                     speed,
                     acceleration,
@@ -702,12 +754,13 @@ pub fn acceleration_sweep(
         .collect()
 }
 
-/// Where the longitudinal joint force F_A1x changes sign along a sweep: between
+/// Where joint `joint`'s longitudinal force F_Ax changes sign along a sweep: between
 /// neighbouring solved points of opposite sign, refined by bisection on the acceleration
 /// to `tolerance` (m/s²). Forces within round-off of zero have no sign and are skipped.
 pub fn coupling_sign_changes(
     vehicle: &Vehicle,
-    mode: DriveMode,
+    mode: &DriveMode,
+    joint: usize,
     speed: f64,
     pressure: PressureModel,
     sweep: &[(f64, Result<DriveState, DriveError>)],
@@ -716,38 +769,36 @@ pub fn coupling_sign_changes(
     let force = |acceleration: f64| {
         solve_drive(
             vehicle,
-            mode,
+            mode.clone(),
             DriveCondition {
                 speed,
                 acceleration,
                 pressure,
             },
         )
-        .map(|s| s.coupling_force_x)
+        .map(|s| s.joints[joint].loads.force_x)
     };
     let mut changes = Vec::new();
     for pair in sweep.windows(2) {
         let ((a0, Ok(s0)), (a1, Ok(s1))) = (&pair[0], &pair[1]) else {
             continue;
         };
-        let (f0, f1) = (s0.coupling_force_x, s1.coupling_force_x);
+        let (f0, f1) = (
+            s0.joints[joint].loads.force_x,
+            s1.joints[joint].loads.force_x,
+        );
         // Forces within round-off of zero (compliant mode carries none) have no sign.
         if f0.abs() <= NEGLIGIBLE_FORCE || f1.abs() <= NEGLIGIBLE_FORCE || (f0 < 0.0) == (f1 < 0.0)
         {
             continue;
         }
-        let (mut low, mut high, mut f_low) = (*a0, *a1, f0);
-        while high - low > tolerance {
-            let mid = 0.5 * (low + high);
-            let Ok(f) = force(mid) else { break };
-            if (f < 0.0) == (f_low < 0.0) {
-                low = mid;
-                f_low = f;
-            } else {
-                high = mid;
-            }
-        }
-        changes.push(0.5 * (low + high));
+        let crossing = match bisect_sign_change(*a0, *a1, f0, Stop::Width(tolerance), false, force)
+        {
+            Ok(bracket) => bracket.midpoint(),
+            // A solve failing inside the bracket: the best estimate so far.
+            Err(stopped) => stopped.at,
+        };
+        changes.push(crossing);
     }
     changes
 }

@@ -2,43 +2,48 @@
 //! pitch mechanism must hold.
 //!
 //! - [`statics`]: the static pitch attitude for given cylinder strokes (the paper's
-//!   Section 4.3): the rigid two-unit body on its torsion-bar wheels, with the active-set
+//!   Section 4.3, for a chain of any number of units): the rigid chain on its torsion-bar
+//!   wheels, with the active-set
 //!   search for wheels on their bump stops and the free-wheel rule, Newton steps solved
 //!   with faer, a bracketed fallback; [`StaticSolver`], [`StaticAttitude`].
 //! - [`drive`]: driving at a steady speed and acceleration (Sections 3 and 5.1–5.2): the
 //!   common sprocket slip from the ground balance, each track's Janosi–Wong traction from
 //!   its pressure distribution, the joint forces; active, locked and compliant modes.
+//! - [`joints`]: what each joint carries (forces, pitch moments), the one law for statics
+//!   and driving;
 //! - [`sweep`]: many strokes in parallel (rayon), results in order.
 //!
-//! This is the only layer below the planner that solves systems, so it is the only one
-//! that depends on faer; faer types never appear in its public API. No file or terminal
-//! I/O. SI units throughout.
+//! Its Newton runs, root finders and linear solves are `atv-numeric`'s (which holds the
+//! workspace's one faer call); no faer type appears here. No file or terminal I/O. SI
+//! units throughout.
 //!
 //! ```
 //! use atv_dynamics::StaticSolver;
 //! use atv_vehicle::Vehicle;
 //!
 //! let vehicle = Vehicle::paper();
-//! let attitude = StaticSolver::new(&vehicle).solve(-0.026, -0.026)?;
+//! // Both cylinders of the paper vehicle's one joint retracted 26 mm.
+//! let attitude = StaticSolver::new(&vehicle).solve(&[-0.026, -0.026])?;
 //! // Pitch-up: the front unit noses up, the rear one down.
-//! assert!(attitude.front_pitch() > 0.0 && attitude.rear_pitch() < 0.0);
+//! assert!(attitude.units[0].pitch > 0.0 && attitude.units[1].pitch < 0.0);
 //! assert!(attitude.link_balance(&vehicle).abs() < 1e-6);
 //! # Ok::<(), atv_dynamics::SolveError>(())
 //! ```
 
 mod assembly;
 pub mod drive;
-mod linear;
+pub mod joints;
 pub mod statics;
 pub mod sweep;
 
 pub use assembly::WheelId;
 pub use drive::{DriveCondition, DriveError, DriveMode, DriveState, TrackDrive, solve_drive};
+pub use joints::{JointLoads, UnitForces, joint_loads};
 pub use statics::{
-    Hint, Residuals, SolveError, SolveMethod, StaticAttitude, StaticSolver, StopSet, UnitAttitude,
-    WheelAttitude, WheelState,
+    Hint, JointAttitude, Residuals, SolveError, SolveMethod, StaticAttitude, StaticSolver, StopSet,
+    UnitAttitude, WheelAttitude, WheelState,
 };
-pub use sweep::sweep_strokes;
+pub use sweep::{sweep_common, sweep_strokes};
 
 #[cfg(test)]
 mod tests;

@@ -1,20 +1,27 @@
 //! Static pitch attitude for given cylinder strokes (paper Section 4.3, MODEL.md §5).
 //!
-//! Unknowns: the link angle η_A, the front-hitch height Z_A and one stop reaction λ per
-//! wheel on its bump stop. Equations: total vertical force, total pitch moment, and one
+//! With every stroke set the chain of units is one rigid body (see
+//! [`atv_kinematics::chain`]), whatever the number of units. Unknowns: the first link's
+//! angle ψ (η_A of joint 0), the height Z_A of joint 0's front hitch and one stop reaction
+//! λ per wheel on its bump stop. Equations: total vertical force, total pitch moment, and one
 //! "on the ground at the stop angle" condition per stop wheel. Which wheels sit on their
 //! stops (the active set) is searched: Newton for a set, then add a wheel whose arm would
 //! pass its stop, drop a stop pulling the wheel down (λ < 0); if that does not settle,
-//! every set of at most two end wheels is tried, and as a last resort a bracketed search
-//! on η_A alone (the height follows from the force balance, which is monotone in it).
+//! every set of at most two end wheels (two per unit) is tried, and as a last resort a
+//! bracketed search on ψ alone (the height follows from the force balance, which is
+//! monotone in it).
 
-use atv_kinematics::geometry::Point;
-use atv_kinematics::{KinematicsError, MechanismState, PitchDirection};
+use atv_kinematics::geometry::{Point, contact_length};
+use atv_kinematics::{ChainPose, KinematicsError, MechanismState, PitchDirection};
 use atv_vehicle::Vehicle;
 use thiserror::Error;
 
-use crate::assembly::{ArmMode, Assembly, Pose, WheelEval, WheelId};
-use crate::linear::solve_small;
+use crate::assembly::{ArmMode, Assembly, Rigid, WheelEval, WheelId};
+use crate::joints::{JointLoads, UnitForces, joint_loads};
+use atv_numeric::{
+    Evaluation, NewtonOptions, SafeguardedOptions, Sample, Side, Stop, Termination, bisect,
+    damped_newton, safeguarded_newton_1d,
+};
 
 /// Most wheels on their stops at once. A third would make the rigid-stop problem
 /// statically indeterminate.
@@ -65,20 +72,43 @@ pub enum SolveError {
     Stroke(#[from] KinematicsError),
     /// No equilibrium was found; the best residual reached is attached.
     #[error(
-        "no static equilibrium for stroke changes {:.3} mm (front) / {:.3} mm (rear): {reason}; best residual: {residuals}",
-        front_stroke_change * 1e3, rear_stroke_change * 1e3
+        "no static equilibrium for stroke changes {} mm (chain order: joint 1 front, joint 1 rear, …): {reason}; best residual: {residuals}",
+        show_mm(stroke_changes)
     )]
     NoEquilibrium {
-        /// Front stroke change, m.
-        front_stroke_change: f64,
-        /// Rear stroke change, m.
-        rear_stroke_change: f64,
+        /// The stroke changes, m, one per cylinder in chain order.
+        stroke_changes: Vec<f64>,
         /// What failed.
         reason: String,
         /// The smallest residual any attempt reached.
         residuals: Residuals,
     },
+    /// The equilibrium puts a rigid part below the ground: not a physical answer.
+    #[error(
+        "at stroke changes {} mm the vehicle would rest with its {point} {:.2} mm below the ground: no physical attitude",
+        show_mm(stroke_changes), -height * 1e3
+    )]
+    BelowGround {
+        /// The stroke changes, m, one per cylinder in chain order.
+        stroke_changes: Vec<f64>,
+        /// Which point, e.g. `units[0] rear hitch`.
+        point: String,
+        /// Its height, m (< 0).
+        height: f64,
+    },
 }
+
+fn show_mm(changes: &[f64]) -> String {
+    changes
+        .iter()
+        .map(|c| format!("{:.3}", c * 1e3))
+        .collect::<Vec<_>>()
+        .join(" / ")
+}
+
+/// How far below the ground (m) a rigid point may sit before the attitude is refused:
+/// round-off only.
+const GROUND_CLEARANCE: f64 = 1e-9;
 
 /// The state of one road wheel at rest.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -109,8 +139,8 @@ pub struct WheelAttitude {
     pub centre: Point,
 }
 
-/// One unit at rest. Points are in the ground frame: X forward from the front hitch,
-/// Z up from the ground.
+/// One unit at rest. Points are in the ground frame: X forward from joint 0's front hitch
+/// (the first unit's rear hitch), Z up from the ground.
 #[derive(Debug, Clone, PartialEq)]
 pub struct UnitAttitude {
     /// Pitch η_i to the ground, rad.
@@ -131,8 +161,10 @@ pub struct UnitAttitude {
     pub idler: Point,
     /// Centre of mass.
     pub centre_of_mass: Point,
-    /// The unit's joint hitch (o_A1 or o_A2).
-    pub hitch: Point,
+    /// Hitch to the unit ahead (o_A2 of the joint ahead); `None` on the first unit.
+    pub front_hitch: Option<Point>,
+    /// Hitch to the unit behind (o_A1 of the joint behind); `None` on the last unit.
+    pub rear_hitch: Option<Point>,
 }
 
 impl UnitAttitude {
@@ -154,9 +186,14 @@ impl UnitAttitude {
     pub fn idler_height(&self) -> f64 {
         self.idler.y
     }
-    /// Hitch height above the ground, m (h_Ai).
+    /// Height above the ground of the unit's lowest hitch, m (h_Ai of a two-unit
+    /// vehicle, where each unit has one hitch).
     pub fn hitch_height(&self) -> f64 {
-        self.hitch.y
+        [self.front_hitch, self.rear_hitch]
+            .into_iter()
+            .flatten()
+            .map(|h| h.y)
+            .fold(f64::INFINITY, f64::min)
     }
 }
 
@@ -171,60 +208,33 @@ pub enum SolveMethod {
     Bracketed,
 }
 
-/// The vehicle at rest for given strokes.
+/// One joint at rest.
 #[derive(Debug, Clone, PartialEq)]
-pub struct StaticAttitude {
-    /// Front and rear cylinders at the given stroke changes (η_A1, η_A2, capacities).
+pub struct JointAttitude {
+    /// Its two cylinders at the given stroke changes (η_A1, η_A2, capacities).
     pub mechanism: MechanismState,
     /// Link angle to the ground, rad (η_A, nose-up positive).
     pub link_angle: f64,
-    /// Front unit, rear unit.
-    pub units: [UnitAttitude; 2],
-    /// Vertical force the front unit receives from the joint, N (F_Az; > 0: the rear unit
-    /// transfers load to the front).
-    pub coupling_force_z: f64,
-    /// Nose-up moment the mechanism applies to the front unit, N·m (M_A1).
-    pub pitch_moment_front: f64,
-    /// Nose-down moment the mechanism applies to the rear unit, N·m (M_A2).
-    pub pitch_moment_rear: f64,
-    /// Final residuals.
-    pub residuals: Residuals,
-    /// Newton iterations of the successful run.
-    pub iterations: usize,
-    /// How it was found.
-    pub method: SolveMethod,
+    /// Hitch o_A1 on the unit ahead.
+    pub front_hitch: Point,
+    /// Hitch o_A2 on the unit behind.
+    pub rear_hitch: Point,
+    /// Forces and pitch moments the joint carries.
+    pub loads: JointLoads,
 }
 
-impl StaticAttitude {
-    /// Front-unit pitch η1, rad.
-    pub fn front_pitch(&self) -> f64 {
-        self.units[0].pitch
-    }
-    /// Rear-unit pitch η2, rad.
-    pub fn rear_pitch(&self) -> f64 {
-        self.units[1].pitch
-    }
-    /// Relative pitch η1 − η2, rad.
+impl JointAttitude {
+    /// Relative pitch of the two units, η_ahead − η_behind = η_A1 + η_A2, rad.
     pub fn relative_pitch(&self) -> f64 {
-        self.front_pitch() - self.rear_pitch()
+        self.mechanism.relative_pitch()
     }
-    /// Lowest hitch height, m (h_Amin).
+    /// The lower of the two hitches, m above the ground (h_Amin of a two-unit vehicle).
     pub fn lowest_hitch_height(&self) -> f64 {
-        self.units[0]
-            .hitch_height()
-            .min(self.units[1].hitch_height())
+        self.front_hitch.y.min(self.rear_hitch.y)
     }
-    /// Highest wall that every crossing phase could clear in this one attitude, m:
-    /// min(h_Amin, h_s1, h_s2, h_I1, h_I2).
-    pub fn wall_height(&self) -> f64 {
-        self.units
-            .iter()
-            .map(|u| u.sprocket_height().min(u.idler_height()))
-            .fold(self.lowest_hitch_height(), f64::min)
-    }
-    /// Capacity of each cylinder in the direction its moment demands, N·m: pitch-up
-    /// (rod side) for a positive M_Ai, pitch-down (full bore) for a negative one.
-    pub fn capacities(&self) -> [f64; 2] {
+    /// Capacity of each cylinder (front, rear) in the direction its moment demands, N·m:
+    /// pitch-up (rod side) for a positive moment, pitch-down (full bore) for a negative one.
+    pub fn capacities(&self) -> (f64, f64) {
         let pick = |moment: f64, state: &atv_kinematics::CylinderState| {
             if moment >= 0.0 {
                 state.pitch_up_capacity
@@ -232,13 +242,13 @@ impl StaticAttitude {
                 state.pitch_down_capacity
             }
         };
-        [
-            pick(self.pitch_moment_front, &self.mechanism.front),
-            pick(self.pitch_moment_rear, &self.mechanism.rear),
-        ]
+        (
+            pick(self.loads.pitch_moment_front, &self.mechanism.front),
+            pick(self.loads.pitch_moment_rear, &self.mechanism.rear),
+        )
     }
     /// The cylinder direction each moment needs (front, rear).
-    pub fn demanded_directions(&self) -> [PitchDirection; 2] {
+    pub fn demanded_directions(&self) -> (PitchDirection, PitchDirection) {
         let direction = |m: f64| {
             if m >= 0.0 {
                 PitchDirection::Up
@@ -246,17 +256,98 @@ impl StaticAttitude {
                 PitchDirection::Down
             }
         };
-        [
-            direction(self.pitch_moment_front),
-            direction(self.pitch_moment_rear),
-        ]
+        (
+            direction(self.loads.pitch_moment_front),
+            direction(self.loads.pitch_moment_rear),
+        )
     }
-    /// M_A1 − M_A2 − F_Az l_A cos η_A, N·m: zero for a massless rigid link.
+    /// M_A1 − M_A2 − l_A (F_Az cos η_A + F_Ax sin η_A), N·m: zero for a massless rigid link.
+    pub fn link_balance(&self, link_length: f64) -> f64 {
+        self.loads.link_balance(link_length, self.link_angle)
+    }
+}
+
+/// The vehicle at rest for given strokes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StaticAttitude {
+    /// Every unit, front to back.
+    pub units: Vec<UnitAttitude>,
+    /// Every joint, front to back.
+    pub joints: Vec<JointAttitude>,
+    /// Final residuals.
+    pub residuals: Residuals,
+    /// Newton steps taken by the run that gave the answer (0 for the bracketed search,
+    /// whose Newton polish is counted).
+    pub iterations: usize,
+    /// How it was found.
+    pub method: SolveMethod,
+}
+
+impl StaticAttitude {
+    /// The stroke changes, m, one per cylinder in chain order.
+    pub fn stroke_changes(&self) -> Vec<f64> {
+        self.joints
+            .iter()
+            .flat_map(|j| {
+                [
+                    j.mechanism.front.stroke_change,
+                    j.mechanism.rear.stroke_change,
+                ]
+            })
+            .collect()
+    }
+    /// Lowest hitch height over every joint, m (h_Amin).
+    pub fn lowest_hitch_height(&self) -> f64 {
+        self.joints
+            .iter()
+            .map(JointAttitude::lowest_hitch_height)
+            .fold(f64::INFINITY, f64::min)
+    }
+    /// Highest wall that every crossing phase could clear in this one attitude, m: the
+    /// lowest of every sprocket, idler and hitch.
+    pub fn wall_height(&self) -> f64 {
+        self.units
+            .iter()
+            .map(|u| u.sprocket_height().min(u.idler_height()))
+            .fold(self.lowest_hitch_height(), f64::min)
+    }
+    /// The largest |M_A1 − M_A2 − l_A (F_Az cos η_A + F_Ax sin η_A)| over the joints, N·m.
     pub fn link_balance(&self, vehicle: &Vehicle) -> f64 {
-        self.pitch_moment_front
-            - self.pitch_moment_rear
-            - self.coupling_force_z * vehicle.joint().link_length * self.link_angle.cos()
+        self.joints
+            .iter()
+            .zip(vehicle.joints())
+            .map(|(attitude, joint)| attitude.link_balance(joint.link_length))
+            .fold(
+                0.0,
+                |worst: f64, b| if b.abs() > worst.abs() { b } else { worst },
+            )
     }
+    /// The lowest of the rigid points of every unit (pivots, sprocket, idler, centre of
+    /// mass, hitches — not the wheels, which stand on the ground) and its height, m.
+    pub fn lowest_rigid_point(&self) -> Option<(String, f64)> {
+        let mut lowest: Option<(String, f64)> = None;
+        let mut consider = |unit: usize, name: &str, point: Point| {
+            if lowest.as_ref().is_none_or(|(_, h)| point.y < *h) {
+                lowest = Some((format!("units[{unit}] {name}"), point.y));
+            }
+        };
+        for (index, unit) in self.units.iter().enumerate() {
+            consider(index, "sprocket centre", unit.sprocket);
+            consider(index, "idler centre", unit.idler);
+            consider(index, "centre of mass", unit.centre_of_mass);
+            if let Some(hitch) = unit.front_hitch {
+                consider(index, "front hitch", hitch);
+            }
+            if let Some(hitch) = unit.rear_hitch {
+                consider(index, "rear hitch", hitch);
+            }
+            for wheel in &unit.wheels {
+                consider(index, "suspension pivot", wheel.pivot);
+            }
+        }
+        lowest
+    }
+
     /// Where the solve ended, to warm-start the next one.
     pub fn hint(&self) -> Hint {
         let mut stops = StopSet::default();
@@ -266,8 +357,8 @@ impl StaticAttitude {
             }
         }
         Hint {
-            link_angle: self.link_angle,
-            hitch_height: self.units[0].hitch.y,
+            link_angle: self.joints[0].link_angle,
+            hitch_height: self.joints[0].front_hitch.y,
             stops,
         }
     }
@@ -314,12 +405,12 @@ impl StopSet {
     }
 }
 
-/// A warm start: the link angle, hitch height and stop set of a nearby solution.
+/// A warm start: the first link angle, hitch height and stop set of a nearby solution.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Hint {
-    /// η_A, rad.
+    /// ψ, the angle of joint 0's link, rad.
     pub link_angle: f64,
-    /// Z_A of the front hitch, m.
+    /// Z_A of joint 0's front hitch, m.
     pub hitch_height: f64,
     /// Wheels on their stops.
     pub stops: StopSet,
@@ -330,28 +421,57 @@ struct System {
     residual: [f64; DIM],
     jacobian: [[f64; DIM]; DIM],
     dim: usize,
-    scales: [f64; DIM],
     /// The non-stop wheel furthest past its stop, with how far.
     deepest: Option<(WheelId, f64)>,
 }
 
 impl System {
-    fn norm(&self) -> f64 {
-        (0..self.dim)
-            .map(|i| (self.residual[i] / self.scales[i]).abs())
-            .fold(0.0, f64::max)
+    /// Whether an equilibrium here is stable: the potential energy V(ψ, Z_A) (weights and
+    /// torsion bars) has a minimum, not a saddle or a maximum, along every motion the stop
+    /// wheels allow. The residuals are −∂V/∂Z_A (force) and −∂V/∂ψ (moment), so the
+    /// Hessian is minus the Jacobian's (ψ, Z_A) block; it must be positive definite with
+    /// no stop, positive along the one free direction with one stop (the wheel's contact
+    /// holds it on the ground), and with two stops the attitude is fixed (stability is the
+    /// stops' reactions being non-negative, checked elsewhere). A chain balanced upright
+    /// on one end wheel is an equilibrium too, and this is what tells it apart.
+    fn stable(&self) -> bool {
+        let j = &self.jacobian;
+        // Rows ψ, Z_A; columns ψ, Z_A; symmetrised (inertia makes it slightly asymmetric).
+        let h = [
+            [-j[1][0], -0.5 * (j[1][1] + j[0][0])],
+            [-0.5 * (j[1][1] + j[0][0]), -j[0][1]],
+        ];
+        let scale = h[0][0].abs().max(h[1][1].abs()).max(h[0][1].abs());
+        let margin = -1e-9 * scale;
+        match self.dim - 2 {
+            0 => {
+                h[0][0] > margin
+                    && h[1][1] > margin
+                    && h[0][0] * h[1][1] - h[0][1] * h[0][1] > margin * scale
+            }
+            1 => {
+                // The stop row's gradient (∂lift/∂ψ, ∂lift/∂Z_A); the free motion is normal to it.
+                let (gx, gz) = (j[2][0], j[2][1]);
+                let (tx, tz) = (gz, -gx);
+                let curvature = h[0][0] * tx * tx + 2.0 * h[0][1] * tx * tz + h[1][1] * tz * tz;
+                curvature > margin * (tx * tx + tz * tz)
+            }
+            _ => true,
+        }
     }
 }
 
 /// A converged Newton run for one stop set.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Converged {
-    x: [f64; DIM],
+    pub(crate) x: [f64; DIM],
     stops: StopSet,
-    iterations: usize,
-    deepest: Option<(WheelId, f64)>,
+    pub(crate) iterations: usize,
+    pub(crate) deepest: Option<(WheelId, f64)>,
     /// The residuals at `x`, kept so the attitude need not evaluate again.
     residuals: Residuals,
+    /// Whether the equilibrium is stable (see [`System::stable`]).
+    stable: bool,
 }
 
 /// The static solver for one vehicle: constants computed once, solves in microseconds.
@@ -374,10 +494,10 @@ impl<'a> StaticSolver<'a> {
     /// forward): the rigid vehicle's wheel loads then also balance the inertia moment
     /// Σ m_i a h_i. Ground shear forces act at ground level and so do not enter the
     /// whole-vehicle moment about a ground point; they matter only for the joint forces,
-    /// which the returned attitude leaves out: [`crate::drive`] computes them.
+    /// which [`crate::drive`] computes.
     pub(crate) fn with_acceleration(vehicle: &'a Vehicle, acceleration: f64) -> Self {
         let assembly = Assembly::new(vehicle);
-        let moment_scale = assembly.weight * vehicle.front().pivot_span;
+        let moment_scale = assembly.weight * vehicle.units()[0].pivot_span;
         StaticSolver {
             assembly,
             moment_scale,
@@ -390,49 +510,94 @@ impl<'a> StaticSolver<'a> {
         self.assembly.vehicle
     }
 
-    /// Solves for the attitude at front and rear stroke changes (m), from a cold start.
-    pub fn solve(
-        &self,
-        front_stroke_change: f64,
-        rear_stroke_change: f64,
-    ) -> Result<StaticAttitude, SolveError> {
-        self.solve_from(front_stroke_change, rear_stroke_change, None)
+    /// Solves for the attitude at `stroke_changes` (m, one per cylinder in chain order:
+    /// joint 0 front, joint 0 rear, joint 1 front, …), from a cold start.
+    pub fn solve(&self, stroke_changes: &[f64]) -> Result<StaticAttitude, SolveError> {
+        self.solve_from(stroke_changes, None)
     }
 
-    /// Solves, starting from `hint` when given (a nearby solution).
-    pub fn solve_from(
+    /// Solves with every cylinder at the same stroke change (m), as the paper does.
+    pub fn solve_common(&self, stroke_change: f64) -> Result<StaticAttitude, SolveError> {
+        self.solve_common_from(stroke_change, None)
+    }
+
+    /// [`Self::solve_common`] from a warm start.
+    pub fn solve_common_from(
         &self,
-        front_stroke_change: f64,
-        rear_stroke_change: f64,
+        stroke_change: f64,
         hint: Option<&Hint>,
     ) -> Result<StaticAttitude, SolveError> {
-        let joint = self.assembly.vehicle.joint();
-        let mechanism = MechanismState::at(joint, front_stroke_change, rear_stroke_change)?;
+        let changes = vec![stroke_change; self.vehicle().cylinder_count()];
+        self.solve_from(&changes, hint)
+    }
+
+    /// The rigid chain at `stroke_changes` (m, chain order).
+    pub(crate) fn rigid(&self, stroke_changes: &[f64]) -> Result<Rigid<'a>, SolveError> {
+        let mechanism = MechanismState::chain(self.assembly.vehicle, stroke_changes)?;
+        Ok(self.assembly.rigid(mechanism))
+    }
+
+    /// Solves, starting from `hint` when given (a nearby solution). An equilibrium that
+    /// puts a rigid part of a unit below the ground is refused
+    /// ([`SolveError::BelowGround`]).
+    pub fn solve_from(
+        &self,
+        stroke_changes: &[f64],
+        hint: Option<&Hint>,
+    ) -> Result<StaticAttitude, SolveError> {
+        let attitude = self.equilibrium(stroke_changes, hint)?;
+        match attitude.lowest_rigid_point() {
+            Some((point, height)) if height < -GROUND_CLEARANCE => Err(SolveError::BelowGround {
+                stroke_changes: stroke_changes.to_vec(),
+                point,
+                height,
+            }),
+            _ => Ok(attitude),
+        }
+    }
+
+    /// The equilibrium at `stroke_changes`, physical or not.
+    fn equilibrium(
+        &self,
+        stroke_changes: &[f64],
+        hint: Option<&Hint>,
+    ) -> Result<StaticAttitude, SolveError> {
+        let rigid = self.rigid(stroke_changes)?;
         let mut best = Residuals {
             force: f64::INFINITY,
             moment: f64::INFINITY,
             contact: f64::INFINITY,
         };
         let fail = |reason: &str, best: Residuals| SolveError::NoEquilibrium {
-            front_stroke_change,
-            rear_stroke_change,
+            stroke_changes: stroke_changes.to_vec(),
             reason: reason.to_string(),
             residuals: best,
         };
 
-        // 1. Newton with the active-set updates, from the hint or a cold start.
-        let start = match hint {
-            Some(hint) => Some(self.start_with(&mechanism, hint)),
-            None => self.cold_start(&mechanism),
+        // 1. Newton with the active-set updates, from the hint or a cold start; for a chain
+        //    that does not settle from the first cold start, from starts with each unit in
+        //    turn level (a chain bent into an arch or a trough stands on some of its units).
+        let starts = self.start_angles(&rigid);
+        let first = match hint {
+            Some(hint) => Some(self.start_with(hint)),
+            None => self.cold_start(&rigid, starts[0]),
         };
-        if let Some((x, stops)) = start
-            && let Some(done) = self.active_set_search(&mechanism, x, stops, &mut best)
+        if let Some((x, stops)) = first
+            && let Some(done) = self.active_set_search(&rigid, x, stops, &mut best)
         {
-            return Ok(self.attitude(&mechanism, &done, SolveMethod::Newton));
+            return Ok(self.attitude(&rigid, &done, SolveMethod::Newton));
+        }
+        let skip = usize::from(hint.is_none());
+        for &angle in &starts[skip..] {
+            if let Some((x, stops)) = self.cold_start(&rigid, angle)
+                && let Some(done) = self.active_set_search(&rigid, x, stops, &mut best)
+            {
+                return Ok(self.attitude(&rigid, &done, SolveMethod::Newton));
+            }
         }
 
-        // 2. Every admissible stop set, each from its own cold start.
-        let ends = self.assembly.end_wheels();
+        // 2. Every admissible stop set, each from every cold start.
+        let ends: Vec<WheelId> = self.assembly.end_wheels().collect();
         let mut sets = vec![StopSet::default()];
         for (i, &a) in ends.iter().enumerate() {
             sets.push(StopSet::default().with(a));
@@ -440,35 +605,38 @@ impl<'a> StaticSolver<'a> {
                 sets.push(StopSet::default().with(a).with(b));
             }
         }
-        for stops in sets {
-            let Some((x, _)) = self.cold_start(&mechanism) else {
+        for &angle in &starts {
+            let Some((x, _)) = self.cold_start(&rigid, angle) else {
                 continue;
             };
-            let x = self.seed_reactions(&mechanism, x, stops);
-            if let Some(done) = self.newton(&mechanism, stops, x, &mut best)
-                && self.feasible(&done)
-            {
-                return Ok(self.attitude(&mechanism, &done, SolveMethod::StopSetSearch));
+            for &stops in &sets {
+                let x = self.seed_reactions(x, stops);
+                if let Some(done) = self.newton(&rigid, stops, x, &mut best)
+                    && self.feasible(&done)
+                {
+                    return Ok(self.attitude(&rigid, &done, SolveMethod::StopSetSearch));
+                }
             }
         }
 
         // 3. Bracketed search on the link angle.
-        match self.bracketed(&mechanism, &mut best) {
-            Some(done) => Ok(self.attitude(&mechanism, &done, SolveMethod::Bracketed)),
+        match self.bracketed(&rigid, &mut best) {
+            Some(done) => Ok(self.attitude(&rigid, &done, SolveMethod::Bracketed)),
             None => {
-                let (low, high) = self.assembly.reachable_link_angles(angles_of(&mechanism));
+                let (low, high) = self.assembly.reachable_link_angles(&rigid.shape);
                 let reason = if best.force.is_finite() {
                     format!(
-                        "neither Newton on any stop set nor the bracketed search converged (the trailing-arm model, \
-                         θ0 + η < 90° and θx + η > −90°, allows link angles from {:.2}° to {:.2}° here; an \
-                         equilibrium beyond would need an arm past the vertical)",
+                        "neither Newton on any stop set from any start nor the bracketed search converged (every \
+                         arm stays within ±90° of the ground for first-link angles from {:.2}° to {:.2}° here; beyond, \
+                         a unit can only stand clear of the ground, since an arm past the vertical cannot carry a wheel)",
                         low.to_degrees(),
                         high.to_degrees()
                     )
                 } else {
                     format!(
-                        "every attitude tried puts a suspension arm past the vertical (the trailing-arm model needs \
-                         θ0 + η < 90° and θx + η > −90°; here that allows link angles from {:.2}° to {:.2}° only)",
+                        "every attitude tried puts a suspension arm past the vertical where it would have to carry \
+                         a wheel (the trailing-arm model needs θ0 + η < 90° and θx + η > −90° for a wheel on the \
+                         ground; here that holds for first-link angles from {:.2}° to {:.2}° only)",
                         low.to_degrees(),
                         high.to_degrees()
                     )
@@ -489,78 +657,82 @@ impl<'a> StaticSolver<'a> {
         }
     }
 
-    /// Assembles residual and Jacobian for a stop set at x = (η_A, Z_A, λ…).
-    fn evaluate(
-        &self,
-        mechanism: &MechanismState,
-        stops: StopSet,
-        x: &[f64; DIM],
-    ) -> Option<System> {
+    /// Assembles residual and Jacobian for a stop set at x = (ψ, Z_A, λ…).
+    fn evaluate(&self, rigid: &Rigid<'_>, stops: StopSet, x: &[f64; DIM]) -> Option<System> {
         let asm = &self.assembly;
-        let pose = asm.pose(angles_of(mechanism), x[0], x[1])?;
+        let pose = asm.pose(&rigid.shape, x[0], x[1])?;
         let dim = 2 + stops.len();
         let mut residual = [0.0; DIM];
         let mut jacobian = [[0.0; DIM]; DIM];
         residual[0] = -asm.weight;
-        for unit in 0..2 {
-            let weight = asm.vehicle.units()[unit].mass * asm.vehicle.gravity();
+        let gravity = asm.vehicle.gravity();
+        let mut deepest: Option<(WheelId, f64)> = None;
+        let mut past_vertical = false;
+        for (unit, data) in asm.vehicle.units().iter().enumerate() {
+            let weight = data.mass * gravity;
             let (centre, dx) = asm.centre_of_mass(&pose, unit);
             residual[1] -= weight * centre.x;
             jacobian[1][0] -= weight * dx;
             // Inertia −m a at height Z: moment +m a Z about a ground point; the centre of
-            // mass rises X per unit η_A and 1 per unit Z_A.
-            let inertia = asm.vehicle.units()[unit].mass * self.acceleration;
+            // mass rises X per unit ψ and 1 per unit Z_A.
+            let inertia = data.mass * self.acceleration;
             residual[1] += inertia * centre.y;
             jacobian[1][0] += inertia * centre.x;
             jacobian[1][1] += inertia;
+            asm.unit_wheels(
+                &pose,
+                unit,
+                |wheel| stops.slot(WheelId { unit, wheel }).is_some(),
+                |wheel, eval| {
+                    past_vertical |= eval.mode == ArmMode::PastVertical;
+                    let id = WheelId { unit, wheel };
+                    let slot = stops.slot(id);
+                    let reaction = slot.map_or(0.0, |s| x[2 + s]);
+                    let load = eval.spring_load + reaction;
+                    // Two identical track sides: every wheel stands for two.
+                    residual[0] += 2.0 * load;
+                    residual[1] += 2.0 * load * eval.x;
+                    for (j, (dload, dx)) in eval.dload.iter().zip(eval.dx).enumerate() {
+                        jacobian[0][j] += 2.0 * dload;
+                        jacobian[1][j] += 2.0 * (dload * eval.x + load * dx);
+                    }
+                    if let Some(s) = slot {
+                        let row = 2 + s;
+                        jacobian[0][row] = 2.0;
+                        jacobian[1][row] = 2.0 * eval.x;
+                        // The wheel centre at the stop is a body point: it rises X per
+                        // unit ψ.
+                        residual[row] = eval.lift;
+                        jacobian[row][0] = eval.x;
+                        jacobian[row][1] = 1.0;
+                    } else if eval.mode == ArmMode::Penetrating
+                        && deepest.is_none_or(|(_, d)| eval.penetration > d)
+                    {
+                        deepest = Some((id, eval.penetration));
+                    }
+                },
+            );
         }
-        let mut deepest: Option<(WheelId, f64)> = None;
-        for id in asm.wheels() {
-            let slot = stops.slot(id);
-            let wheel = asm.wheel(&pose, id, slot.is_some());
-            let reaction = slot.map_or(0.0, |s| x[2 + s]);
-            let load = wheel.spring_load + reaction;
-            // Two identical track sides: every wheel stands for two.
-            residual[0] += 2.0 * load;
-            residual[1] += 2.0 * load * wheel.x;
-            for (j, (dload, dx)) in wheel.dload.iter().zip(wheel.dx).enumerate() {
-                jacobian[0][j] += 2.0 * dload;
-                jacobian[1][j] += 2.0 * (dload * wheel.x + load * dx);
-            }
-            if let Some(s) = slot {
-                let row = 2 + s;
-                jacobian[0][row] = 2.0;
-                jacobian[1][row] = 2.0 * wheel.x;
-                // The wheel centre at the stop is a body point: it rises X per unit η_A.
-                residual[row] = wheel.lift;
-                jacobian[row][0] = wheel.x;
-                jacobian[row][1] = 1.0;
-            } else if wheel.mode == ArmMode::Penetrating
-                && deepest.is_none_or(|(_, d)| wheel.penetration > d)
-            {
-                deepest = Some((id, wheel.penetration));
-            }
+        if past_vertical {
+            return None;
         }
-        let arm = self.assembly.bars[0].arm_length;
-        let scales = [asm.weight, self.moment_scale, arm, arm];
         Some(System {
             residual,
             jacobian,
             dim,
-            scales,
             deepest,
         })
     }
 
     /// Newton with backtracking for one stop set.
-    fn newton(
+    pub(crate) fn newton(
         &self,
-        mechanism: &MechanismState,
+        rigid: &Rigid<'_>,
         stops: StopSet,
         x: [f64; DIM],
         best: &mut Residuals,
     ) -> Option<Converged> {
-        self.newton_with(mechanism, stops, x, best, false)
+        self.newton_with(rigid, stops, x, best, false)
     }
 
     /// Newton for one stop set. With `early`, return as soon as an iterate pushes a wheel
@@ -568,77 +740,60 @@ impl<'a> StaticSolver<'a> {
     /// first converging on a set it is about to leave.
     fn newton_with(
         &self,
-        mechanism: &MechanismState,
+        rigid: &Rigid<'_>,
         stops: StopSet,
-        mut x: [f64; DIM],
+        x: [f64; DIM],
         best: &mut Residuals,
         early: bool,
     ) -> Option<Converged> {
-        let mut system = self.evaluate(mechanism, stops, &x)?;
-        for iteration in 0..MAX_NEWTON_ITERATIONS {
-            let norm = system.norm();
-            let leaving = system
-                .deepest
-                .is_some_and(|(_, depth)| depth > EARLY_PENETRATION);
-            if early && iteration > 0 && leaving && stops.len() < MAX_STOPS {
-                return Some(Converged {
-                    x,
-                    stops,
-                    iterations: iteration,
-                    deepest: system.deepest,
-                    residuals: self.residuals_of(&system),
-                });
-            }
-            if norm <= TOLERANCE {
-                return Some(Converged {
-                    x,
-                    stops,
-                    iterations: iteration,
-                    deepest: system.deepest,
-                    residuals: self.residuals_of(&system),
-                });
-            }
-            let dim = system.dim;
-            let rhs: [f64; DIM] = std::array::from_fn(|i| -system.residual[i]);
-            let Ok(step) = solve_small(&system.jacobian, &rhs, dim) else {
-                break;
-            };
-            // Keep each step local: the equations are only piecewise smooth (wheels lift
-            // off and land), so a long step can jump to another piece.
-            let limit = (step[0].abs() / 0.1).max(step[1].abs() / 0.05).max(1.0);
-            let mut accepted = None;
-            let mut alpha = 1.0 / limit;
-            for _ in 0..30 {
-                let mut trial = x;
-                for i in 0..dim {
-                    trial[i] += alpha * step[i];
-                }
-                if let Some(candidate) = self.evaluate(mechanism, stops, &trial)
-                    && candidate.norm() < norm * (1.0 - 1e-4 * alpha)
-                {
-                    accepted = Some((trial, candidate));
-                    break;
-                }
-                alpha *= 0.5;
-            }
-            match accepted {
-                Some((trial, candidate)) => {
-                    x = trial;
-                    system = candidate;
-                }
-                None => break,
-            }
-        }
-        let residuals = self.residuals_of(&system);
-        if residuals.force + residuals.moment < best.force + best.moment {
+        let arm = self.assembly.bars[0].arm_length;
+        let mut options = NewtonOptions::new(
+            2 + stops.len(),
+            [self.assembly.weight, self.moment_scale, arm, arm],
+        );
+        options.tolerance = TOLERANCE;
+        options.acceptable = ACCEPTABLE;
+        options.max_iterations = MAX_NEWTON_ITERATIONS;
+        // Keep each step local: the equations are only piecewise smooth (wheels lift off
+        // and land), so a long step can jump to another piece.
+        options.max_step = [0.1, 0.05, f64::INFINITY, f64::INFINITY];
+        let outcome = damped_newton(
+            x,
+            &options,
+            |x| {
+                self.evaluate(rigid, stops, x).map(|system| Evaluation {
+                    residual: system.residual,
+                    extra: system,
+                })
+            },
+            |_, evaluation| Some(evaluation.extra.jacobian),
+            |_, evaluation, iteration| {
+                early
+                    && iteration > 0
+                    && stops.len() < MAX_STOPS
+                    && evaluation
+                        .extra
+                        .deepest
+                        .is_some_and(|(_, depth)| depth > EARLY_PENETRATION)
+            },
+        )
+        .ok()?;
+        let system = &outcome.evaluation.extra;
+        let residuals = self.residuals_of(system);
+        let interrupted = outcome.termination == Termination::Interrupted;
+        if !interrupted
+            && outcome.termination != Termination::Converged
+            && residuals.force + residuals.moment < best.force + best.moment
+        {
             *best = residuals;
         }
-        (system.norm() <= ACCEPTABLE).then_some(Converged {
-            x,
+        (interrupted || outcome.accepted()).then_some(Converged {
+            x: outcome.x,
             stops,
-            iterations: MAX_NEWTON_ITERATIONS,
+            iterations: outcome.iterations,
             deepest: system.deepest,
             residuals,
+            stable: system.stable(),
         })
     }
 
@@ -650,14 +805,14 @@ impl<'a> StaticSolver<'a> {
             .stops
             .iter()
             .any(|(slot, _)| done.x[2 + slot] < -REACTION_TOLERANCE * self.assembly.weight);
-        !penetrates && !pulls
+        !penetrates && !pulls && done.stable
     }
 
     /// Newton, then add a wheel that passes its stop or drop a stop that pulls, until
     /// the set is consistent.
     fn active_set_search(
         &self,
-        mechanism: &MechanismState,
+        rigid: &Rigid<'_>,
         mut x: [f64; DIM],
         mut stops: StopSet,
         best: &mut Residuals,
@@ -668,15 +823,14 @@ impl<'a> StaticSolver<'a> {
                 return None;
             }
             visited.push(stops);
-            let done = self.newton_with(mechanism, stops, x, best, true)?;
+            let done = self.newton_with(rigid, stops, x, best, true)?;
             x = done.x;
-            if let Some((id, depth)) = done.deepest.filter(|(_, d)| *d > PENETRATION_TOLERANCE) {
-                let _ = depth;
+            if let Some((id, _)) = done.deepest.filter(|(_, d)| *d > PENETRATION_TOLERANCE) {
                 if stops.len() == MAX_STOPS {
                     return None;
                 }
                 stops = stops.with(id);
-                x = self.seed_reactions(mechanism, x, stops);
+                x = self.seed_reactions(x, stops);
                 continue;
             }
             let pulling = done
@@ -691,7 +845,9 @@ impl<'a> StaticSolver<'a> {
                 x = self.remap(x, old, stops);
                 continue;
             }
-            return Some(done);
+            // A consistent set at an unstable equilibrium: not the attitude; other starts
+            // and stop sets are tried.
+            return done.stable.then_some(done);
         }
         None
     }
@@ -707,33 +863,29 @@ impl<'a> StaticSolver<'a> {
         out
     }
 
-    /// Reactions for a new stop set: zero, which the Newton step then corrects.
-    fn seed_reactions(
-        &self,
-        _mechanism: &MechanismState,
-        x: [f64; DIM],
-        stops: StopSet,
-    ) -> [f64; DIM] {
+    /// Reactions for a new stop set: what was there, never negative; the Newton step
+    /// then corrects them.
+    fn seed_reactions(&self, x: [f64; DIM], stops: StopSet) -> [f64; DIM] {
         let mut out = [x[0], x[1], 0.0, 0.0];
         for (slot, _) in stops.iter() {
-            out[2 + slot] = x.get(2 + slot).copied().unwrap_or(0.0).max(0.0);
+            out[2 + slot] = x[2 + slot].max(0.0);
         }
         out
     }
 
-    fn start_with(&self, mechanism: &MechanismState, hint: &Hint) -> ([f64; DIM], StopSet) {
+    fn start_with(&self, hint: &Hint) -> ([f64; DIM], StopSet) {
         let x = [hint.link_angle, hint.hitch_height, 0.0, 0.0];
-        (self.seed_reactions(mechanism, x, hint.stops), hint.stops)
+        (self.seed_reactions(x, hint.stops), hint.stops)
     }
 
-    /// A cold start: the link angle halfway between the two mechanism angles' effects,
-    /// the height from the force balance there.
-    /// The first link angle to try: halfway between the mechanism angles' effects, moved
-    /// inside the range where every arm stays within ±90° of the ground (near that edge a
-    /// vehicle with arms hanging almost vertically still has an equilibrium).
-    fn start_angle(&self, mechanism: &MechanismState) -> f64 {
-        let guess = 0.5 * (mechanism.rear.mechanism_angle - mechanism.front.mechanism_angle);
-        let (low, high) = self.assembly.reachable_link_angles(angles_of(mechanism));
+    /// The first link angle to try: the one that puts the chain's pitch offsets, on
+    /// average, level (for two units halfway between the mechanism angles' effects),
+    /// moved inside the range where every arm stays within ±90° of the ground (near that
+    /// edge a vehicle with arms hanging almost vertically still has an equilibrium).
+    fn start_angle(&self, rigid: &Rigid<'_>) -> f64 {
+        let units = rigid.shape.units();
+        let guess = -units.iter().map(|u| u.pitch_offset).sum::<f64>() / units.len() as f64;
+        let (low, high) = self.assembly.reachable_link_angles(&rigid.shape);
         if low >= high {
             return guess;
         }
@@ -741,10 +893,23 @@ impl<'a> StaticSolver<'a> {
         guess.clamp(low + margin, high - margin)
     }
 
-    fn cold_start(&self, mechanism: &MechanismState) -> Option<([f64; DIM], StopSet)> {
-        let link_angle = self.start_angle(mechanism);
+    /// The first link angles to start from: [`Self::start_angle`] first, then, for a chain
+    /// of more than two units, each unit level in turn.
+    pub(crate) fn start_angles(&self, rigid: &Rigid<'_>) -> Vec<f64> {
+        let mut angles = vec![self.start_angle(rigid)];
+        if rigid.shape.units().len() > 2 {
+            angles.extend(rigid.shape.units().iter().map(|unit| -unit.pitch_offset));
+        }
+        angles
+    }
+
+    pub(crate) fn cold_start(
+        &self,
+        rigid: &Rigid<'_>,
+        link_angle: f64,
+    ) -> Option<([f64; DIM], StopSet)> {
         // A start for Newton, which polishes it: a loose force balance will do.
-        let support = self.support(mechanism, link_angle, 1e-3)?;
+        let support = self.support(rigid, link_angle, 1e-3)?;
         let mut stops = StopSet::default();
         let mut x = [link_angle, support.hitch_height, 0.0, 0.0];
         if let Some((id, reaction)) = support.stop {
@@ -754,109 +919,122 @@ impl<'a> StaticSolver<'a> {
         Some((x, stops))
     }
 
+    /// Total bar force (both sides) and its slope with the hitch height, at (ψ, z).
+    pub(crate) fn bar_force(
+        &self,
+        rigid: &Rigid<'_>,
+        link_angle: f64,
+        z: f64,
+    ) -> Option<(f64, f64)> {
+        let asm = &self.assembly;
+        let pose = asm.pose(&rigid.shape, link_angle, z)?;
+        let mut total = (0.0, 0.0);
+        for unit in 0..asm.unit_count() {
+            asm.unit_wheels(
+                &pose,
+                unit,
+                |_| false,
+                |_, wheel| {
+                    total.0 += 2.0 * wheel.spring_load;
+                    total.1 += 2.0 * wheel.dload[1];
+                },
+            );
+        }
+        Some(total)
+    }
+
     /// For a fixed link angle: the hitch height at which the bars carry the weight, or,
     /// if they cannot before an arm reaches its stop, the height where the first arm
     /// does, with that stop taking the rest. The total bar force falls monotonically with
     /// the height, so a bracketed search is safe.
-    fn support(
+    pub(crate) fn support(
         &self,
-        mechanism: &MechanismState,
+        rigid: &Rigid<'_>,
         link_angle: f64,
         tolerance: f64,
     ) -> Option<Support> {
         let asm = &self.assembly;
-        let pose = asm.pose(angles_of(mechanism), link_angle, 0.0)?;
+        let pose = asm.pose(&rigid.shape, link_angle, 0.0)?;
         // With Z_A = 0 each pivot's height is its offset from the hitch.
         let mut lowest_stop: Option<(WheelId, f64)> = None;
         let mut highest_free = f64::NEG_INFINITY;
-        for id in asm.wheels() {
-            let bar = &asm.bars[id.unit];
-            let pitch = pose.pitches[id.unit];
-            let offset = pose.bodies[id.unit].pivot(id.wheel).y;
-            let at_stop =
-                asm.centre_height + bar.arm_length * bar.stop_arm_angle(pitch).sin() - offset;
-            let at_free =
-                asm.centre_height + bar.arm_length * bar.free_arm_angle(pitch).sin() - offset;
-            if lowest_stop.is_none_or(|(_, z)| at_stop > z) {
-                lowest_stop = Some((id, at_stop));
+        for unit in 0..asm.unit_count() {
+            let bar = &asm.bars[unit];
+            let pitch = pose.unit_pitch(unit);
+            let (first, step) = pose.pivot_line(unit);
+            for wheel in 0..asm.wheel_count(unit) {
+                let offset = (first + wheel as f64 * step).y;
+                let at_stop =
+                    asm.centre_height + bar.arm_length * bar.stop_arm_angle(pitch).sin() - offset;
+                let at_free =
+                    asm.centre_height + bar.arm_length * bar.free_arm_angle(pitch).sin() - offset;
+                if lowest_stop.is_none_or(|(_, z)| at_stop > z) {
+                    lowest_stop = Some((WheelId { unit, wheel }, at_stop));
+                }
+                highest_free = highest_free.max(at_free);
             }
-            highest_free = highest_free.max(at_free);
         }
         let (stop_id, low) = lowest_stop?;
-        // Total bar force and its slope with the height.
-        let force = |z: f64| -> Option<(f64, f64)> {
-            let pose = asm.pose(angles_of(mechanism), link_angle, z)?;
-            Some(asm.wheels().fold((0.0, 0.0), |(f, df), id| {
-                let wheel = asm.wheel(&pose, id, false);
-                (f + 2.0 * wheel.spring_load, df + 2.0 * wheel.dload[1])
-            }))
-        };
-        let (at_low, slope_low) = force(low)?;
+        let (at_low, slope_low) = self.bar_force(rigid, link_angle, low)?;
         if at_low <= asm.weight {
             return Some(Support {
                 hitch_height: low,
                 stop: Some((stop_id, 0.5 * (asm.weight - at_low))),
             });
         }
-        // Newton on g(z) = F(z) − W inside the bracket g(a) > 0 ≥ g(b), bisecting when a
-        // step would leave it (F is only piecewise smooth: wheels lift off).
-        let (mut a, mut b) = (low, highest_free);
-        let (mut z, mut g, mut slope) = (low, at_low - asm.weight, slope_low);
-        for _ in 0..100 {
-            if g > 0.0 {
-                a = z;
-            } else {
-                b = z;
-            }
-            let newton = z - g / slope;
-            let next = if slope < 0.0 && newton > a && newton < b {
-                newton
-            } else {
-                0.5 * (a + b)
-            };
-            let (f, df) = force(next)?;
-            z = next;
-            g = f - asm.weight;
-            slope = df;
-            if g.abs() <= tolerance * asm.weight || b - a <= 1e-15 {
-                break;
-            }
-        }
+        // Newton on g(z) = F(z) − W inside the bracket g(low) > 0 ≥ g(highest_free),
+        // bisecting when a step would leave it (F is only piecewise smooth: wheels lift off).
+        let root = safeguarded_newton_1d(
+            low,
+            highest_free,
+            Sample {
+                x: low,
+                value: at_low - asm.weight,
+                slope: slope_low,
+            },
+            &SafeguardedOptions {
+                value_tolerance: tolerance * asm.weight,
+                width: 1e-15,
+                max_iterations: 100,
+            },
+            |z| {
+                self.bar_force(rigid, link_angle, z)
+                    .map(|(f, df)| (f - asm.weight, df))
+                    .ok_or(())
+            },
+        )
+        .ok()?;
         Some(Support {
-            hitch_height: z,
+            hitch_height: root.last.x,
             stop: None,
         })
     }
 
     /// Pitch-moment imbalance at a link angle with the height from [`Self::support`].
-    fn moment_at(&self, mechanism: &MechanismState, link_angle: f64) -> Option<(f64, Support)> {
-        let support = self.support(mechanism, link_angle, 1e-14)?;
+    pub(crate) fn moment_at(&self, rigid: &Rigid<'_>, link_angle: f64) -> Option<(f64, Support)> {
+        let support = self.support(rigid, link_angle, 1e-14)?;
         let mut stops = StopSet::default();
         let mut x = [link_angle, support.hitch_height, 0.0, 0.0];
         if let Some((id, reaction)) = support.stop {
             stops = stops.with(id);
             x[2] = reaction;
         }
-        let system = self.evaluate(mechanism, stops, &x)?;
+        let system = self.evaluate(rigid, stops, &x)?;
         Some((system.residual[1], support))
     }
 
-    /// The last resort: bisection on η_A for the moment balance. A sign change across a
+    /// The last resort: bisection on ψ for the moment balance. A sign change across a
     /// jump (the stop moving from one end wheel to another) is the two-stop attitude.
-    pub(crate) fn bracketed(
-        &self,
-        mechanism: &MechanismState,
-        best: &mut Residuals,
-    ) -> Option<Converged> {
-        let start = self.start_angle(mechanism);
-        let (m0, _) = self.moment_at(mechanism, start)?;
+    pub(crate) fn bracketed(&self, rigid: &Rigid<'_>, best: &mut Residuals) -> Option<Converged> {
+        let start = self.start_angle(rigid);
+        let (m0, _) = self.moment_at(rigid, start)?;
         // Expand outwards on both sides until the moment changes sign.
         let mut bracket = None;
         let mut step = 0.005;
         'search: while step < 1.6 {
             for direction in [1.0, -1.0] {
                 let angle = start + direction * step;
-                let Some((m, _)) = self.moment_at(mechanism, angle) else {
+                let Some((m, _)) = self.moment_at(rigid, angle) else {
                     continue;
                 };
                 if m.signum() != m0.signum() {
@@ -871,28 +1049,23 @@ impl<'a> StaticSolver<'a> {
             }
             step *= 1.5;
         }
-        let (mut low, mut high) = bracket?;
-        let (mut m_low, _) = self.moment_at(mechanism, low)?;
-        for _ in 0..200 {
-            let mid = 0.5 * (low + high);
-            if high - low <= 1e-15 * (1.0 + mid.abs()) {
-                break;
-            }
-            let (m, _) = self.moment_at(mechanism, mid)?;
-            if m == 0.0 {
-                low = mid;
-                high = mid;
-                break;
-            }
-            if m.signum() == m_low.signum() {
-                low = mid;
-                m_low = m;
+        let (low, high) = bracket?;
+        let (m_low, _) = self.moment_at(rigid, low)?;
+        let low_negative = m_low < 0.0;
+        let found = bisect(low, high, Stop::RelativeWidth(1e-15), |angle| {
+            let (m, _) = self.moment_at(rigid, angle).ok_or(())?;
+            Ok::<_, ()>(if m == 0.0 {
+                Side::Root
+            } else if (m < 0.0) == low_negative {
+                Side::A
             } else {
-                high = mid;
-            }
-        }
-        let (_, at_low) = self.moment_at(mechanism, low)?;
-        let (_, at_high) = self.moment_at(mechanism, high)?;
+                Side::B
+            })
+        })
+        .ok()?;
+        let (low, high) = (found.a, found.b);
+        let (_, at_low) = self.moment_at(rigid, low)?;
+        let (_, at_high) = self.moment_at(rigid, high)?;
         let mut stops = StopSet::default();
         let mut x = [
             0.5 * (low + high),
@@ -909,131 +1082,147 @@ impl<'a> StaticSolver<'a> {
             x[2 + slot] = 0.25 * self.assembly.weight / stops.len() as f64;
         }
         // Polish with Newton on the set the bracket found.
-        let done = self.newton(mechanism, stops, x, best)?;
+        let done = self.newton(rigid, stops, x, best)?;
         self.feasible(&done).then_some(done)
     }
 
     /// The full attitude from a converged state.
     pub(crate) fn attitude(
         &self,
-        mechanism: &MechanismState,
+        rigid: &Rigid<'_>,
         done: &Converged,
         method: SolveMethod,
     ) -> StaticAttitude {
         let asm = &self.assembly;
-        let pose: Pose<'_> = asm
-            .pose(angles_of(mechanism), done.x[0], done.x[1])
+        let pose = asm
+            .pose(&rigid.shape, done.x[0], done.x[1])
             .expect("a converged state is a valid pose");
-        let residuals = done.residuals;
-        let vehicle = asm.vehicle;
         let units = unit_attitudes(asm, &pose, |id| done.stops.slot(id).map(|s| done.x[2 + s]));
-        let gravity = vehicle.gravity();
-        let moment_about = |unit: usize, about: f64| -> f64 {
-            let attitude = &units[unit];
-            let weight = vehicle.units()[unit].mass * gravity;
-            let wheels: f64 = attitude
-                .wheels
-                .iter()
-                .map(|w| 2.0 * w.load * (w.centre.x - about))
-                .sum();
-            weight * (attitude.centre_of_mass.x - about) - wheels
-        };
-        let front_weight = vehicle.front().mass * gravity;
+        let forces: Vec<UnitForces> = units
+            .iter()
+            .map(|_| UnitForces { net_traction: 0.0 })
+            .collect();
+        let joints = joint_attitudes(asm, rigid, &pose, &units, &forces, self.acceleration);
         StaticAttitude {
-            mechanism: *mechanism,
-            link_angle: pose.link_angle,
-            coupling_force_z: 2.0 * units[0].track_load - front_weight,
-            pitch_moment_front: moment_about(0, pose.hitches[0].x),
-            pitch_moment_rear: -moment_about(1, pose.hitches[1].x),
             units,
-            residuals,
+            joints,
+            residuals: done.residuals,
             iterations: done.iterations,
             method,
         }
     }
 }
 
-/// Every wheel and key point of both units in a pose; `reaction_of` gives the stop
+/// Every joint's link, hitches and loads in a pose.
+pub(crate) fn joint_attitudes(
+    asm: &Assembly<'_>,
+    rigid: &Rigid<'_>,
+    pose: &ChainPose<'_, '_>,
+    units: &[UnitAttitude],
+    forces: &[UnitForces],
+    acceleration: f64,
+) -> Vec<JointAttitude> {
+    let hitches: Vec<(Point, Point)> = (0..rigid.mechanism.len())
+        .map(|k| pose.joint_hitches(k))
+        .collect();
+    let loads = joint_loads(asm.vehicle, units, &hitches, forces, acceleration);
+    rigid
+        .mechanism
+        .iter()
+        .zip(hitches)
+        .zip(loads)
+        .enumerate()
+        .map(
+            |(k, ((mechanism, (front_hitch, rear_hitch)), loads))| JointAttitude {
+                mechanism: *mechanism,
+                link_angle: pose.link_angle_of(k),
+                front_hitch,
+                rear_hitch,
+                loads,
+            },
+        )
+        .collect()
+}
+
+/// Every wheel and key point of every unit in a pose; `reaction_of` gives the stop
 /// reaction (N, per side) of each wheel in the stop set, `None` for the others.
 pub(crate) fn unit_attitudes(
     asm: &Assembly<'_>,
-    pose: &Pose<'_>,
+    pose: &ChainPose<'_, '_>,
     reaction_of: impl Fn(WheelId) -> Option<f64>,
-) -> [UnitAttitude; 2] {
-    [0, 1].map(|unit| {
-        let body = &pose.bodies[unit];
-        let wheels: Vec<WheelAttitude> = (0..asm.wheel_count(unit))
-            .map(|wheel| {
-                let id = WheelId { unit, wheel };
-                let reaction = reaction_of(id);
-                let eval: WheelEval = asm.wheel(pose, id, reaction.is_some());
-                let (state, load) = match (reaction, eval.mode) {
-                    (Some(reaction), _) => {
-                        let reaction = reaction.max(0.0);
-                        (
-                            WheelState::OnStop {
-                                stop_reaction: reaction,
-                            },
-                            eval.spring_load + reaction,
-                        )
-                    }
-                    (None, ArmMode::Free) => (WheelState::Free, 0.0),
-                    (None, _) => (WheelState::Spring, eval.spring_load),
-                };
-                WheelAttitude {
-                    arm_angle: eval.arm_angle,
-                    load,
-                    state,
-                    pivot: eval.pivot,
-                    centre: eval.centre,
-                }
-            })
-            .collect();
-        let grounded: Vec<&WheelAttitude> = wheels
-            .iter()
-            .filter(|w| w.state != WheelState::Free)
-            .collect();
-        let contact_length = match (grounded.first(), grounded.last()) {
-            (Some(first), Some(last)) => first.centre.x - last.centre.x,
-            _ => 0.0,
-        };
-        let role_hitch = pose.hitches[unit];
-        UnitAttitude {
-            pitch: pose.pitches[unit],
-            unloaded_wheels: wheels
-                .iter()
-                .filter(|w| w.state == WheelState::Free)
-                .count(),
-            wheels_on_stop: wheels
-                .iter()
-                .enumerate()
-                .filter(|(_, w)| matches!(w.state, WheelState::OnStop { .. }))
-                .map(|(i, _)| i)
-                .collect(),
-            contact_length,
-            track_load: wheels.iter().map(|w| w.load).sum(),
-            sprocket: body.sprocket(),
-            idler: body.idler(),
-            centre_of_mass: body.centre_of_mass(),
-            hitch: role_hitch,
-            wheels,
-        }
-    })
-}
-
-/// The mechanism angles (η_A1, η_A2) of a cylinder state.
-fn angles_of(mechanism: &MechanismState) -> [f64; 2] {
-    [
-        mechanism.front.mechanism_angle,
-        mechanism.rear.mechanism_angle,
-    ]
+) -> Vec<UnitAttitude> {
+    let joints = asm.vehicle.joints().len();
+    let hitches: Vec<(Point, Point)> = (0..joints).map(|k| pose.joint_hitches(k)).collect();
+    (0..asm.unit_count())
+        .map(|unit| {
+            let body = pose.body(unit);
+            let mut wheels: Vec<WheelAttitude> = Vec::with_capacity(asm.wheel_count(unit));
+            asm.unit_wheels(
+                pose,
+                unit,
+                |wheel| reaction_of(WheelId { unit, wheel }).is_some(),
+                |wheel, eval: WheelEval| {
+                    let reaction = reaction_of(WheelId { unit, wheel });
+                    let (state, load) = match (reaction, eval.mode) {
+                        (Some(reaction), _) => {
+                            let reaction = reaction.max(0.0);
+                            (
+                                WheelState::OnStop {
+                                    stop_reaction: reaction,
+                                },
+                                eval.spring_load + reaction,
+                            )
+                        }
+                        // A converged pose has no arm past the vertical; were there one, it
+                        // would hang clear of the ground.
+                        (None, ArmMode::Free | ArmMode::PastVertical) => (WheelState::Free, 0.0),
+                        (None, _) => (WheelState::Spring, eval.spring_load),
+                    };
+                    wheels.push(WheelAttitude {
+                        arm_angle: eval.arm_angle,
+                        load,
+                        state,
+                        pivot: eval.pivot,
+                        centre: eval.centre,
+                    });
+                },
+            );
+            let contact = contact_length(
+                wheels
+                    .iter()
+                    .filter(|w| w.state != WheelState::Free)
+                    .map(|w| w.centre.x),
+            );
+            UnitAttitude {
+                pitch: pose.unit_pitch(unit),
+                unloaded_wheels: wheels
+                    .iter()
+                    .filter(|w| w.state == WheelState::Free)
+                    .count(),
+                wheels_on_stop: wheels
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, w)| matches!(w.state, WheelState::OnStop { .. }))
+                    .map(|(i, _)| i)
+                    .collect(),
+                contact_length: contact,
+                track_load: wheels.iter().map(|w| w.load).sum(),
+                sprocket: body.sprocket(),
+                idler: body.idler(),
+                centre_of_mass: body.centre_of_mass(),
+                front_hitch: unit.checked_sub(1).map(|ahead| hitches[ahead].1),
+                rear_hitch: hitches.get(unit).map(|joint| joint.0),
+                wheels,
+            }
+        })
+        .collect()
 }
 
 /// The force balance at a fixed link angle.
 #[derive(Debug, Clone, Copy)]
-struct Support {
-    hitch_height: f64,
+pub(crate) struct Support {
+    pub(crate) hitch_height: f64,
     /// The wheel on its stop and its reaction (per side), when the bars alone cannot
     /// carry the weight.
-    stop: Option<(WheelId, f64)>,
+    pub(crate) stop: Option<(WheelId, f64)>,
 }

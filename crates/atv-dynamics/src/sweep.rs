@@ -10,30 +10,47 @@ use crate::statics::{Hint, SolveError, StaticAttitude, StaticSolver};
 /// keeping every thread busy (four chunks each) allows.
 const MIN_CHUNK: usize = 32;
 
-/// Solves the attitude at every (front, rear) stroke change (m), in parallel; the result
-/// for each point is at its index.
-pub fn sweep_strokes(
-    vehicle: &Vehicle,
-    changes: &[(f64, f64)],
-) -> Vec<Result<StaticAttitude, SolveError>> {
+/// One sweep point's result.
+pub type SweepResult = Result<StaticAttitude, SolveError>;
+
+/// Solves the attitude at every point, each a list of stroke changes (m, one per cylinder
+/// in chain order), in parallel; the result for each point is at its index.
+pub fn sweep_strokes<P: AsRef<[f64]> + Sync>(vehicle: &Vehicle, points: &[P]) -> Vec<SweepResult> {
     let solver = StaticSolver::new(vehicle);
-    let blocks: Vec<Vec<Result<StaticAttitude, SolveError>>> = changes
-        .par_chunks(chunk_size(changes.len()))
-        .map(|chunk| warm_started(&solver, chunk))
+    parallel(points, |point, hint| {
+        solver.solve_from(point.as_ref(), hint)
+    })
+}
+
+/// Solves the attitude with every cylinder at each of `changes` (m), in parallel.
+pub fn sweep_common(vehicle: &Vehicle, changes: &[f64]) -> Vec<SweepResult> {
+    let solver = StaticSolver::new(vehicle);
+    parallel(changes, |&change, hint| {
+        solver.solve_common_from(change, hint)
+    })
+}
+
+fn parallel<T: Sync>(
+    points: &[T],
+    solve: impl Fn(&T, Option<&Hint>) -> SweepResult + Sync,
+) -> Vec<SweepResult> {
+    let blocks: Vec<Vec<SweepResult>> = points
+        .par_chunks(chunk_size(points.len()))
+        .map(|chunk| warm_started(chunk, &solve))
         .collect();
     blocks.into_iter().flatten().collect()
 }
 
 /// One chunk in order, each solve warm-started from the one before.
-fn warm_started(
-    solver: &StaticSolver<'_>,
-    changes: &[(f64, f64)],
-) -> Vec<Result<StaticAttitude, SolveError>> {
+fn warm_started<T>(
+    points: &[T],
+    solve: &impl Fn(&T, Option<&Hint>) -> SweepResult,
+) -> Vec<SweepResult> {
     let mut hint: Option<Hint> = None;
-    changes
+    points
         .iter()
-        .map(|&(front, rear)| {
-            let result = solver.solve_from(front, rear, hint.as_ref());
+        .map(|point| {
+            let result = solve(point, hint.as_ref());
             hint = result.as_ref().ok().map(StaticAttitude::hint);
             result
         })
@@ -42,11 +59,11 @@ fn warm_started(
 
 /// Solves every point in order on the calling thread, each warm-started from the one
 /// before: for callers that parallelise over something else (design sweeps).
-pub fn sweep_strokes_serial(
-    vehicle: &Vehicle,
-    changes: &[(f64, f64)],
-) -> Vec<Result<StaticAttitude, SolveError>> {
-    warm_started(&StaticSolver::new(vehicle), changes)
+pub fn sweep_strokes_serial<P: AsRef<[f64]>>(vehicle: &Vehicle, points: &[P]) -> Vec<SweepResult> {
+    let solver = StaticSolver::new(vehicle);
+    warm_started(points, &|point: &P, hint: Option<&Hint>| {
+        solver.solve_from(point.as_ref(), hint)
+    })
 }
 
 /// Chunk length for `points` points: four chunks per thread, at least [`MIN_CHUNK`].

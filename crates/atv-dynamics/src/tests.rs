@@ -100,9 +100,10 @@ fn the_seven_rows_of_model_section_10() {
     let solver = StaticSolver::new(&vehicle);
     for row in &ROWS {
         let change = row.stroke_change_mm * MM;
-        let a = solver.solve(change, change).unwrap();
+        let a = solver.solve_common(change).unwrap();
         let at = row.stroke_change_mm;
-        let angles = [a.front_pitch(), a.rear_pitch(), a.link_angle].map(f64::to_degrees);
+        let angles =
+            [a.units[0].pitch, a.units[1].pitch, a.joints[0].link_angle].map(f64::to_degrees);
         for (got, want) in angles.iter().zip(row.eta_deg) {
             assert!(
                 (got - want).abs() <= 0.0005 + 1e-9,
@@ -146,11 +147,14 @@ fn the_seven_rows_of_model_section_10() {
             );
         }
         assert!(
-            (a.coupling_force_z - row.coupling_n).abs() <= 0.05 + 1e-9,
+            (a.joints[0].loads.force_z - row.coupling_n).abs() <= 0.05 + 1e-9,
             "Δs {at}: F_Az {:.2}",
-            a.coupling_force_z
+            a.joints[0].loads.force_z
         );
-        let moments = [a.pitch_moment_front, a.pitch_moment_rear];
+        let moments = [
+            a.joints[0].loads.pitch_moment_front,
+            a.joints[0].loads.pitch_moment_rear,
+        ];
         for (got, want) in moments.iter().zip(row.moments_n_m) {
             assert!(
                 (got - want).abs() <= 0.05 + 1e-9,
@@ -204,27 +208,27 @@ fn assert_physical(vehicle: &Vehicle, a: &StaticAttitude) {
 #[test]
 fn a_fine_sweep_converges_everywhere_and_balances_the_link() {
     let vehicle = Vehicle::paper();
-    let changes: Vec<(f64, f64)> = (0..=10_000)
+    let changes: Vec<[f64; 2]> = (0..=10_000)
         .map(|i| (-50.0 + 0.01 * i as f64) * MM)
-        .map(|d| (d, d))
+        .map(|d| [d, d])
         .collect();
     let results = sweep_strokes(&vehicle, &changes);
     assert_eq!(results.len(), changes.len());
     let mut previous: Option<f64> = None;
-    for (result, (change, _)) in results.iter().zip(&changes) {
+    for (result, [change, _]) in results.iter().zip(&changes) {
         let a = result
             .as_ref()
             .unwrap_or_else(|e| panic!("Δs {change}: {e}"));
         assert_physical(&vehicle, a);
         // The front pitch falls steadily as the cylinders extend.
         if let Some(p) = previous {
-            assert!(a.front_pitch() < p, "η1 not monotone at Δs {change}");
+            assert!(a.units[0].pitch < p, "η1 not monotone at Δs {change}");
             assert!(
-                p - a.front_pitch() < 0.01_f64.to_radians() * 1.5,
+                p - a.units[0].pitch < 0.01_f64.to_radians() * 1.5,
                 "η1 jumps at Δs {change}"
             );
         }
-        previous = Some(a.front_pitch());
+        previous = Some(a.units[0].pitch);
     }
 }
 
@@ -235,9 +239,13 @@ fn cold_and_warm_starts_agree() {
     let mut hint = None;
     for i in 0..=100 {
         let change = (-50.0 + i as f64) * MM;
-        let warm = solver.solve_from(change, change, hint.as_ref()).unwrap();
-        let cold = solver.solve(change, change).unwrap();
-        assert_relative_eq!(warm.link_angle, cold.link_angle, epsilon = 1e-12);
+        let warm = solver.solve_common_from(change, hint.as_ref()).unwrap();
+        let cold = solver.solve_common(change).unwrap();
+        assert_relative_eq!(
+            warm.joints[0].link_angle,
+            cold.joints[0].link_angle,
+            epsilon = 1e-12
+        );
         assert_eq!(warm.units[0].wheels_on_stop, cold.units[0].wheels_on_stop);
         hint = Some(warm.hint());
     }
@@ -247,11 +255,11 @@ fn cold_and_warm_starts_agree() {
 fn different_front_and_rear_strokes() {
     let vehicle = Vehicle::paper();
     let solver = StaticSolver::new(&vehicle);
-    let a = solver.solve(-30.0 * MM, 20.0 * MM).unwrap();
+    let a = solver.solve(&[-30.0 * MM, 20.0 * MM]).unwrap();
     assert_physical(&vehicle, &a);
     assert_relative_eq!(
-        a.relative_pitch(),
-        a.mechanism.relative_pitch(),
+        a.units[0].pitch - a.units[1].pitch,
+        a.joints[0].relative_pitch(),
         epsilon = 1e-12
     );
 }
@@ -284,7 +292,7 @@ fn other_vehicles_are_solved_too() {
             .filter(|c: &f64| c.abs() <= limit)
         {
             let a = solver
-                .solve(change * MM, change * MM)
+                .solve_common(change * MM)
                 .unwrap_or_else(|e| panic!("{overrides:?} Δs {change}: {e}"));
             assert_physical(&vehicle, &a);
         }
@@ -295,13 +303,13 @@ fn other_vehicles_are_solved_too() {
 fn strokes_outside_the_range_are_typed_errors() {
     let vehicle = Vehicle::paper();
     let error = StaticSolver::new(&vehicle)
-        .solve(-51.0 * MM, 0.0)
+        .solve(&[-51.0 * MM, 0.0])
         .unwrap_err();
     assert!(matches!(error, SolveError::Stroke(_)));
     assert!(
         error
             .to_string()
-            .contains("front cylinder stroke change -51.000 mm")
+            .contains("joints[0] front cylinder stroke change -51.000 mm")
     );
 }
 
@@ -312,7 +320,7 @@ fn arms_past_the_vertical_are_a_typed_error_with_the_reason() {
         .unwrap();
     let vehicle = load(PAPER_VEHICLE_JSON, &[soft]).unwrap();
     let error = StaticSolver::new(&vehicle)
-        .solve(-50.0 * MM, -50.0 * MM)
+        .solve_common(-50.0 * MM)
         .unwrap_err();
     let SolveError::NoEquilibrium { reason, .. } = &error else {
         panic!("{error:?}")
@@ -327,17 +335,21 @@ fn the_bracketed_fallback_finds_the_newton_answer() {
     // One point per stop set of the paper vehicle's sweep: two stops, one, none.
     for change in [-50.0, -40.0, -19.0, -10.0, 0.0, 3.0, 10.0, 20.0, 26.0, 50.0] {
         let d = change * MM;
-        let newton = solver.solve(d, d).unwrap();
-        let mechanism = newton.mechanism;
+        let newton = solver.solve_common(d).unwrap();
+        let rigid = solver.rigid(&newton.stroke_changes()).unwrap();
         let mut best = Residuals::default();
         let done = solver
-            .bracketed(&mechanism, &mut best)
+            .bracketed(&rigid, &mut best)
             .unwrap_or_else(|| panic!("Δs {change}"));
-        let bracketed = solver.attitude(&mechanism, &done, SolveMethod::Bracketed);
-        assert_relative_eq!(bracketed.link_angle, newton.link_angle, epsilon = 1e-11);
+        let bracketed = solver.attitude(&rigid, &done, SolveMethod::Bracketed);
         assert_relative_eq!(
-            bracketed.units[0].hitch.y,
-            newton.units[0].hitch.y,
+            bracketed.joints[0].link_angle,
+            newton.joints[0].link_angle,
+            epsilon = 1e-11
+        );
+        assert_relative_eq!(
+            bracketed.joints[0].front_hitch.y,
+            newton.joints[0].front_hitch.y,
             epsilon = 1e-12
         );
         assert_eq!(
@@ -358,16 +370,13 @@ mod driving {
     use atv_vehicle::Vehicle;
 
     use crate::drive::{
-        acceleration_sweep, coupling_sign_changes, stroke_change_for_front_pitch,
-        stroke_change_for_relative_pitch,
+        acceleration_sweep, coupling_sign_changes, stroke_change_for_relative_pitch,
+        stroke_change_for_unit_pitch,
     };
     use crate::{DriveCondition, DriveMode, StaticSolver, solve_drive};
 
     fn active(d: f64) -> DriveMode {
-        DriveMode::Active {
-            front_stroke_change: d,
-            rear_stroke_change: d,
-        }
+        DriveMode::active_common(&Vehicle::paper(), d)
     }
 
     fn condition(speed: f64, acceleration: f64, pressure: PressureModel) -> DriveCondition {
@@ -401,19 +410,19 @@ mod driving {
             (3.0, 73.6, 36.8, -34.6, 89.6, -0.892, 0.640),
         ];
         for (eta, fq1, fq2, fx, fz, q1, q2) in rows {
-            let d = stroke_change_for_front_pitch(&vehicle, f64::to_radians(eta)).unwrap();
+            let d = stroke_change_for_unit_pitch(&vehicle, 0, f64::to_radians(eta)).unwrap();
             let s = solve_drive(
                 &vehicle,
                 active(d),
                 condition(3.0, 0.0, PressureModel::Quadratic),
             )
             .unwrap();
-            assert_relative_eq!(s.front_pitch().to_degrees(), eta, epsilon = 1e-9);
+            assert_relative_eq!(s.units[0].pitch.to_degrees(), eta, epsilon = 1e-9);
             for (got, want) in [
                 (s.tracks[0].traction, fq1),
                 (s.tracks[1].traction, fq2),
-                (s.coupling_force_x, fx),
-                (s.coupling_force_z, fz),
+                (s.joints[0].loads.force_x, fx),
+                (s.joints[0].loads.force_z, fz),
             ] {
                 assert!((got - want).abs() <= 0.2, "η1 {eta}: {got:.3} vs {want}");
             }
@@ -427,7 +436,7 @@ mod driving {
                     "η1 {eta}: Q {got:.4} vs {want}"
                 );
             }
-            assert!(s.link_balance.abs() < 1e-6 && s.ground_balance.abs() < 1e-6);
+            assert!(s.link_balance(&vehicle).abs() < 1e-6 && s.ground_balance.abs() < 1e-6);
         }
     }
 
@@ -441,8 +450,12 @@ mod driving {
             condition(3.0, 0.0, PressureModel::Linear),
         )
         .unwrap();
-        let rest = StaticSolver::new(&vehicle).solve(d, d).unwrap();
-        assert_relative_eq!(s.coupling_force_z, rest.coupling_force_z, epsilon = 1e-9);
+        let rest = StaticSolver::new(&vehicle).solve_common(d).unwrap();
+        assert_relative_eq!(
+            s.joints[0].loads.force_z,
+            rest.joints[0].loads.force_z,
+            epsilon = 1e-9
+        );
         for (a, b) in s.units[0].wheels.iter().zip(&rest.units[0].wheels) {
             assert_relative_eq!(a.load, b.load, epsilon = 1e-9);
         }
@@ -454,8 +467,8 @@ mod driving {
         let vehicle = Vehicle::paper();
         let solver = StaticSolver::new(&vehicle);
         let force = |eta: f64| {
-            let d = stroke_change_for_front_pitch(&vehicle, eta.to_radians()).unwrap();
-            solver.solve(d, d).unwrap().coupling_force_z
+            let d = stroke_change_for_unit_pitch(&vehicle, 0, eta.to_radians()).unwrap();
+            solver.solve_common(d).unwrap().joints[0].loads.force_z
         };
         let root = |mut low: f64, mut high: f64| {
             let low_negative = force(low) < 0.0;
@@ -482,7 +495,7 @@ mod driving {
             .copied()
             .zip(acceleration_sweep(
                 &vehicle,
-                mode,
+                &mode,
                 3.0,
                 pressure,
                 &accelerations,
@@ -492,14 +505,14 @@ mod driving {
             sweep.iter().all(|(_, s)| s.is_ok()),
             "every acceleration solves"
         );
-        coupling_sign_changes(&vehicle, mode, 3.0, pressure, &sweep, 1e-4)
+        coupling_sign_changes(&vehicle, &mode, 0, 3.0, pressure, &sweep, 1e-4)
     }
 
     #[test]
     fn section_5_2_active_thresholds() {
         let vehicle = Vehicle::paper();
-        let up = stroke_change_for_relative_pitch(&vehicle, 3_f64.to_radians()).unwrap();
-        let down = stroke_change_for_relative_pitch(&vehicle, (-3_f64).to_radians()).unwrap();
+        let up = stroke_change_for_relative_pitch(&vehicle, 0, 3_f64.to_radians()).unwrap();
+        let down = stroke_change_for_relative_pitch(&vehicle, 0, (-3_f64).to_radians()).unwrap();
         let cases = [
             (up, PressureModel::Quadratic, [-0.224, 3.664]),
             (up, PressureModel::Linear, [-0.224, 3.994]),
@@ -517,7 +530,7 @@ mod driving {
             // Between the thresholds the front unit pulls (F_A1x < 0).
             let mid = 0.5 * (changes[0] + changes[1]);
             let s = solve_drive(&vehicle, active(d), condition(3.0, mid, pressure)).unwrap();
-            assert!(s.coupling_force_x < 0.0);
+            assert!(s.joints[0].loads.force_x < 0.0);
         }
     }
 
@@ -527,33 +540,41 @@ mod driving {
         let at = |mode, a| {
             solve_drive(&vehicle, mode, condition(3.0, a, PressureModel::Quadratic)).unwrap()
         };
-        assert!((at(DriveMode::Locked, -5.0).coupling_force_x - 418.0).abs() < 1.0);
-        assert!((at(DriveMode::Locked, 5.0).coupling_force_x - 381.0).abs() < 1.0);
-        assert!(at(DriveMode::Locked, 0.0).coupling_force_x.abs() < 0.05);
+        assert!((at(DriveMode::Locked, -5.0).joints[0].loads.force_x - 418.0).abs() < 1.0);
+        assert!((at(DriveMode::Locked, 5.0).joints[0].loads.force_x - 381.0).abs() < 1.0);
+        assert!(at(DriveMode::Locked, 0.0).joints[0].loads.force_x.abs() < 0.05);
         for a in [-5.0, -2.0, 0.0, 2.0, 5.0] {
             let locked = at(DriveMode::Locked, a);
             assert!(
-                locked.coupling_force_x >= -0.05,
+                locked.joints[0].loads.force_x >= -0.05,
                 "locked a {a}: {}",
-                locked.coupling_force_x
+                locked.joints[0].loads.force_x
             );
-            assert_relative_eq!(locked.front_pitch(), locked.rear_pitch(), epsilon = 1e-12);
+            assert_relative_eq!(
+                locked.units[0].pitch,
+                locked.units[1].pitch,
+                epsilon = 1e-12
+            );
             let compliant = at(DriveMode::Compliant, a);
-            assert!(compliant.coupling_force_x.abs() < 1e-6, "compliant a {a}");
             assert!(
-                compliant.pitch_moment_front.abs() < 1e-6
-                    && compliant.pitch_moment_rear.abs() < 1e-6
+                compliant.joints[0].loads.force_x.abs() < 1e-6,
+                "compliant a {a}"
             );
-            assert!(compliant.link_balance.abs() < 1e-6);
+            assert!(
+                compliant.joints[0].loads.pitch_moment_front.abs() < 1e-6
+                    && compliant.joints[0].loads.pitch_moment_rear.abs() < 1e-6
+            );
+            assert!(compliant.link_balance(&vehicle).abs() < 1e-6);
         }
         // Acceleration pitches the units up, braking down, more so when compliant.
         assert!(
-            at(DriveMode::Compliant, 5.0).front_pitch() > at(DriveMode::Locked, 5.0).front_pitch()
+            at(DriveMode::Compliant, 5.0).units[0].pitch
+                > at(DriveMode::Locked, 5.0).units[0].pitch
         );
-        assert!(at(DriveMode::Locked, 5.0).front_pitch() > 0.0);
+        assert!(at(DriveMode::Locked, 5.0).units[0].pitch > 0.0);
         assert!(
-            at(DriveMode::Compliant, -5.0).front_pitch()
-                < at(DriveMode::Locked, -5.0).front_pitch()
+            at(DriveMode::Compliant, -5.0).units[0].pitch
+                < at(DriveMode::Locked, -5.0).units[0].pitch
         );
     }
 
@@ -574,6 +595,6 @@ mod driving {
         )
         .unwrap_err();
         assert!(error.to_string().contains("speed -1 m/s"), "{error}");
-        assert!(stroke_change_for_front_pitch(&vehicle, 40_f64.to_radians()).is_err());
+        assert!(stroke_change_for_unit_pitch(&vehicle, 0, 40_f64.to_radians()).is_err());
     }
 }

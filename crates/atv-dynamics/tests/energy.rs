@@ -1,11 +1,13 @@
 //! An independent check of the static solver: the vehicle at rest minimises its potential
 //! energy (gravity plus torsion bars) over the poses where no arm passes its stop. This
-//! test minimises that energy directly, by nested golden-section searches on the link
-//! angle and the hitch height, using no force or moment equation, and compares the link
-//! angle with the solver's.
+//! test minimises that energy directly, by nested golden-section searches on the first
+//! link's angle and the height of its front hitch, using no force or moment equation, and
+//! compares the link angle with the solver's. The chain is hung from that hitch here, unit
+//! by unit through the joints (MODEL.md eq 8), with `UnitBody` alone: not with the
+//! `ChainShape` the solver uses.
 
 use atv_dynamics::StaticSolver;
-use atv_kinematics::geometry::{Point, UnitBody, UnitRole};
+use atv_kinematics::geometry::{Point, UnitBody};
 use atv_kinematics::{MechanismState, TorsionBar};
 use atv_vehicle::{Override, PAPER_VEHICLE_JSON, Vehicle, load};
 
@@ -14,34 +16,45 @@ const GOLDEN: f64 = 0.618_033_988_749_894_9;
 
 struct Energy<'a> {
     vehicle: &'a Vehicle,
-    mechanism: MechanismState,
+    /// One state per joint, front to back.
+    mechanism: Vec<MechanismState>,
 }
 
 impl Energy<'_> {
-    /// The two unit bodies at link angle η_A with the front hitch at height z.
-    fn bodies(&self, link_angle: f64, z: f64) -> [UnitBody<'_>; 2] {
-        let joint = self.vehicle.joint();
-        let front_hitch = Point::new(0.0, z);
-        let rear_hitch = Point::new(
-            -joint.link_length * link_angle.cos(),
-            z - joint.link_length * link_angle.sin(),
+    /// The unit bodies, front to back, with the first link at angle η_A and its front
+    /// hitch (o_A1 of joint 0) at (0, z).
+    fn bodies(&self, link_angle: f64, z: f64) -> Vec<UnitBody<'_>> {
+        let units = self.vehicle.units();
+        let joints = self.vehicle.joints();
+        // The unit ahead of joint k pitches η_Ak + η_A1, the unit behind η_Ak − η_A2; the
+        // next link leaves that unit at its pitch less the next joint's η_A1.
+        let mut link = link_angle;
+        let mut body = UnitBody::with_rear_hitch_at(
+            &units[0],
+            &joints[0].front_unit_hitch,
+            Point::new(0.0, z),
+            link + self.mechanism[0].front.mechanism_angle,
         );
-        [
-            UnitBody::with_hitch_at(
-                self.vehicle.front(),
-                UnitRole::Front,
-                &joint.front_unit_hitch,
-                front_hitch,
-                link_angle + self.mechanism.front.mechanism_angle,
-            ),
-            UnitBody::with_hitch_at(
-                self.vehicle.rear(),
-                UnitRole::Rear,
+        let mut bodies = vec![body];
+        for (k, joint) in joints.iter().enumerate() {
+            let front_hitch = body.rear_hitch(&joint.front_unit_hitch);
+            let rear_hitch = Point::new(
+                front_hitch.x - joint.link_length * link.cos(),
+                front_hitch.y - joint.link_length * link.sin(),
+            );
+            let pitch = link - self.mechanism[k].rear.mechanism_angle;
+            body = UnitBody::with_front_hitch_at(
+                &units[k + 1],
                 &joint.rear_unit_hitch,
                 rear_hitch,
-                link_angle - self.mechanism.rear.mechanism_angle,
-            ),
-        ]
+                pitch,
+            );
+            bodies.push(body);
+            if let Some(next) = self.mechanism.get(k + 1) {
+                link = pitch - next.front.mechanism_angle;
+            }
+        }
+        bodies
     }
 
     /// Potential energy (J), or None where an arm would pass its stop.
@@ -124,27 +137,27 @@ impl Energy<'_> {
     }
 }
 
-fn compare(vehicle: &Vehicle, front_mm: f64, rear_mm: f64) {
+fn compare(vehicle: &Vehicle, stroke_changes_mm: &[f64]) {
+    let changes: Vec<f64> = stroke_changes_mm.iter().map(|c| c * MM).collect();
     let solver = StaticSolver::new(vehicle);
-    let attitude = solver
-        .solve(front_mm * MM, rear_mm * MM)
-        .expect("the solver converges");
+    let attitude = solver.solve(&changes).expect("the solver converges");
     let energy = Energy {
         vehicle,
-        mechanism: attitude.mechanism,
+        mechanism: attitude.joints.iter().map(|j| j.mechanism).collect(),
     };
+    let solved = attitude.joints[0].link_angle;
     let link_angle = energy.minimise();
-    let difference = (link_angle - attitude.link_angle).to_degrees();
+    let difference = (link_angle - solved).to_degrees();
     assert!(
         difference.abs() < 1e-4,
-        "Δs {front_mm}/{rear_mm} mm: energy minimum at η_A = {:.6}°, solver {:.6}° (difference {difference:.2e}°)",
+        "Δs {stroke_changes_mm:?} mm: energy minimum at η_A = {:.6}°, solver {:.6}° (difference {difference:.2e}°)",
         link_angle.to_degrees(),
-        attitude.link_angle.to_degrees()
+        solved.to_degrees()
     );
     let (height, _) = energy.best_over_height(link_angle);
     assert!(
-        (height - attitude.units[0].hitch.y).abs() < 1e-6,
-        "Δs {front_mm}: hitch height"
+        (height - attitude.joints[0].front_hitch.y).abs() < 1e-6,
+        "Δs {stroke_changes_mm:?}: hitch height"
     );
 }
 
@@ -153,9 +166,9 @@ fn the_solver_finds_the_energy_minimum_of_the_paper_vehicle() {
     let vehicle = Vehicle::paper();
     // Two stops, one stop, none, pitch-up and pitch-down.
     for stroke in [-50.0, -26.0, -19.0, -5.0, 0.0, 10.0, 26.0, 50.0] {
-        compare(&vehicle, stroke, stroke);
+        compare(&vehicle, &[stroke, stroke]);
     }
-    compare(&vehicle, -30.0, 20.0);
+    compare(&vehicle, &[-30.0, 20.0]);
 }
 
 #[test]
@@ -163,6 +176,29 @@ fn the_solver_finds_the_energy_minimum_of_a_heavier_rear() {
     let heavier: Override = "units[1].mass_kg=540".parse().unwrap();
     let vehicle = load(PAPER_VEHICLE_JSON, &[heavier]).unwrap();
     for stroke in [-40.0, 0.0, 15.0] {
-        compare(&vehicle, stroke, stroke);
+        compare(&vehicle, &[stroke, stroke]);
+    }
+}
+
+#[test]
+fn the_solver_finds_the_energy_minimum_of_longer_chains() {
+    // The same minimisation walks any number of joints: a check of the chain assembly
+    // that shares no code with it.
+    let three = load(
+        include_str!("../../../fixtures/vehicles/three-unit.json"),
+        &[],
+    )
+    .unwrap();
+    for stroke in [-26.0, 0.0, 26.0] {
+        compare(&three, &[stroke; 4]);
+    }
+    compare(&three, &[-20.0, 20.0, 20.0, -20.0]);
+    let four = load(
+        include_str!("../../../fixtures/vehicles/four-unit.json"),
+        &[],
+    )
+    .unwrap();
+    for stroke in [-19.0, 10.0] {
+        compare(&four, &[stroke; 6]);
     }
 }

@@ -10,8 +10,8 @@
 //! the attitude is continuous in the stroke (active-set changes in this model are
 //! continuous, so a 1 µm stroke step never jumps). Two plain tests at the end pin a
 //! vehicle the fuzzing turned up, whose free rear arms hang within a degree of the
-//! vertical: solved at 46 mm, and (ignored, a solver bug) not solved at 47 mm although an
-//! admissible energy minimum exists.
+//! vertical: solved at 46 mm, and at 47 mm, where a solver bug (since fixed) once missed
+//! the admissible energy minimum.
 
 use atv_dynamics::{SolveError, StaticAttitude, StaticSolver, WheelState};
 use atv_kinematics::mechanism::common_stroke_change_range;
@@ -75,34 +75,42 @@ fn factors() -> impl Strategy<Value = Vec<f64>> {
 
 /// A stroke change at fraction `t` of the common range of `vehicle`'s cylinders, m.
 fn stroke_at(vehicle: &Vehicle, t: f64) -> f64 {
-    let (low, high) = common_stroke_change_range(vehicle.joint());
+    let (low, high) = common_stroke_change_range(vehicle.joints());
     (low + t * (high - low)).clamp(low, high)
 }
 
 /// Every number of an attitude, for the finiteness check.
 fn numbers(a: &StaticAttitude) -> Vec<f64> {
-    let mut out = vec![
-        a.link_angle,
-        a.coupling_force_z,
-        a.pitch_moment_front,
-        a.pitch_moment_rear,
-        a.residuals.force,
-        a.residuals.moment,
-        a.residuals.contact,
-    ];
-    for cylinder in [&a.mechanism.front, &a.mechanism.rear] {
+    let mut out = vec![a.residuals.force, a.residuals.moment, a.residuals.contact];
+    for joint in &a.joints {
         out.extend([
-            cylinder.stroke_change,
-            cylinder.stroke,
-            cylinder.mechanism_angle,
-            cylinder.lever_arm,
-            cylinder.pitch_up_capacity,
-            cylinder.pitch_down_capacity,
+            joint.link_angle,
+            joint.loads.force_x,
+            joint.loads.force_z,
+            joint.loads.pitch_moment_front,
+            joint.loads.pitch_moment_rear,
         ]);
+        for point in [joint.front_hitch, joint.rear_hitch] {
+            out.extend([point.x, point.y]);
+        }
+        for cylinder in [&joint.mechanism.front, &joint.mechanism.rear] {
+            out.extend([
+                cylinder.stroke_change,
+                cylinder.stroke,
+                cylinder.mechanism_angle,
+                cylinder.lever_arm,
+                cylinder.pitch_up_capacity,
+                cylinder.pitch_down_capacity,
+            ]);
+        }
     }
     for unit in &a.units {
         out.extend([unit.pitch, unit.contact_length, unit.track_load]);
-        for point in [unit.sprocket, unit.idler, unit.centre_of_mass, unit.hitch] {
+        let hitches = [unit.front_hitch, unit.rear_hitch];
+        for point in [unit.sprocket, unit.idler, unit.centre_of_mass]
+            .into_iter()
+            .chain(hitches.into_iter().flatten())
+        {
             out.extend([point.x, point.y]);
         }
         for wheel in &unit.wheels {
@@ -184,20 +192,20 @@ fn check_physical(vehicle: &Vehicle, a: &StaticAttitude) -> Result<(), TestCaseE
 
 /// The solver's answer at (front, rear) is physical or a typed error without NaN.
 fn check_solve(vehicle: &Vehicle, front: f64, rear: f64) -> Result<(), TestCaseError> {
-    match StaticSolver::new(vehicle).solve(front, rear) {
+    match StaticSolver::new(vehicle).solve(&[front, rear]) {
         Ok(attitude) => check_physical(vehicle, &attitude),
         Err(error) => {
             prop_assert!(!error.to_string().is_empty());
             prop_assert!(!error.to_string().contains("NaN"), "{error}");
             match &error {
                 SolveError::NoEquilibrium {
-                    front_stroke_change,
-                    rear_stroke_change,
+                    stroke_changes,
                     reason,
                     residuals,
                 } => {
-                    prop_assert!((front_stroke_change - front).abs() < 1e-15);
-                    prop_assert!((rear_stroke_change - rear).abs() < 1e-15);
+                    prop_assert_eq!(stroke_changes.len(), 2);
+                    prop_assert!((stroke_changes[0] - front).abs() < 1e-15);
+                    prop_assert!((stroke_changes[1] - rear).abs() < 1e-15);
                     prop_assert!(!reason.is_empty());
                     prop_assert!(
                         !residuals.force.is_nan()
@@ -205,6 +213,18 @@ fn check_solve(vehicle: &Vehicle, front: f64, rear: f64) -> Result<(), TestCaseE
                             && !residuals.contact.is_nan(),
                         "{residuals:?}"
                     );
+                }
+                // An equilibrium with a body point under the ground is no attitude.
+                SolveError::BelowGround {
+                    stroke_changes,
+                    point,
+                    height,
+                } => {
+                    prop_assert_eq!(stroke_changes.len(), 2);
+                    prop_assert!((stroke_changes[0] - front).abs() < 1e-15);
+                    prop_assert!((stroke_changes[1] - rear).abs() < 1e-15);
+                    prop_assert!(!point.is_empty());
+                    prop_assert!(height.is_finite() && *height < 0.0, "{height}");
                 }
                 // Strokes inside the common range are never out of range.
                 SolveError::Stroke(stroke) => {
@@ -251,7 +271,7 @@ proptest! {
     ) {
         let vehicle = Vehicle::paper();
         let (front, rear) = (stroke_at(&vehicle, front), stroke_at(&vehicle, rear));
-        let attitude = StaticSolver::new(&vehicle).solve(front, rear);
+        let attitude = StaticSolver::new(&vehicle).solve(&[front, rear]);
         prop_assert!(attitude.is_ok(), "{front} / {rear}: {attitude:?}");
         check_physical(&vehicle, &attitude.expect("checked above"))?;
     }
@@ -260,18 +280,18 @@ proptest! {
     fn front_pitch_is_continuous_in_the_stroke(t in 0.0..=1.0_f64) {
         let vehicle = Vehicle::paper();
         let solver = StaticSolver::new(&vehicle);
-        let (low, high) = common_stroke_change_range(vehicle.joint());
+        let (low, high) = common_stroke_change_range(vehicle.joints());
         let step = 1e-6;
         let d = low + t * (high - step - low);
-        let here = solver.solve(d, d);
-        let there = solver.solve(d + step, d + step);
+        let here = solver.solve_common(d);
+        let there = solver.solve_common(d + step);
         prop_assert!(here.is_ok(), "Δs {d}: {here:?}");
         prop_assert!(there.is_ok(), "Δs {}: {there:?}", d + step);
         let (here, there) = (here.expect("checked"), there.expect("checked"));
-        let jump = (here.front_pitch() - there.front_pitch()).abs();
+        let jump = (here.units[0].pitch - there.units[0].pitch).abs();
         prop_assert!(jump < 1e-3, "η1 jumps by {jump} rad between Δs {d} and {}", d + step);
         // Extending the cylinders lowers the nose: the step goes the right way.
-        prop_assert!(there.front_pitch() < here.front_pitch());
+        prop_assert!(there.units[0].pitch < here.units[0].pitch);
     }
 }
 
@@ -308,14 +328,14 @@ fn near_vertical_rear_arms_at_46_mm_are_solved() {
     // The solver agrees with a direct minimisation of the potential energy (the method of
     // tests/energy.rs), which gives η_A = −0.49272° and Z_A = 628.15 mm here.
     let vehicle = near_vertical_rear_arms();
-    let attitude = StaticSolver::new(&vehicle).solve(0.046, 0.046).unwrap();
+    let attitude = StaticSolver::new(&vehicle).solve(&[0.046, 0.046]).unwrap();
     check_physical(&vehicle, &attitude).unwrap();
     assert!(
-        (attitude.link_angle.to_degrees() - -0.49272).abs() < 1e-4,
+        (attitude.joints[0].link_angle.to_degrees() - -0.49272).abs() < 1e-4,
         "η_A = {}°",
-        attitude.link_angle.to_degrees()
+        attitude.joints[0].link_angle.to_degrees()
     );
-    assert!((attitude.units[0].hitch.y - 0.62815).abs() < 1e-5);
+    assert!((attitude.joints[0].front_hitch.y - 0.62815).abs() < 1e-5);
 }
 
 #[test]
@@ -324,17 +344,17 @@ fn near_vertical_rear_arms_at_46_mm_are_solved() {
 fn near_vertical_rear_arms_at_47_mm_are_solved() {
     let vehicle = near_vertical_rear_arms();
     let attitude = StaticSolver::new(&vehicle)
-        .solve(0.047, 0.047)
+        .solve(&[0.047, 0.047])
         .unwrap_or_else(|e| panic!("{e}"));
     check_physical(&vehicle, &attitude).unwrap();
     // Energy minimum (golden-section on η_A and Z_A, as in tests/energy.rs).
     assert!(
-        (attitude.link_angle.to_degrees() - -0.49614).abs() < 1e-3,
+        (attitude.joints[0].link_angle.to_degrees() - -0.49614).abs() < 1e-3,
         "η_A = {}°",
-        attitude.link_angle.to_degrees()
+        attitude.joints[0].link_angle.to_degrees()
     );
-    assert!((attitude.units[0].hitch.y - 0.63911).abs() < 1e-4);
+    assert!((attitude.joints[0].front_hitch.y - 0.63911).abs() < 1e-4);
     // Continuous with the 46 mm attitude.
-    let before = StaticSolver::new(&vehicle).solve(0.046, 0.046).unwrap();
-    assert!((attitude.front_pitch() - before.front_pitch()).abs() < 0.02);
+    let before = StaticSolver::new(&vehicle).solve(&[0.046, 0.046]).unwrap();
+    assert!((attitude.units[0].pitch - before.units[0].pitch).abs() < 0.02);
 }

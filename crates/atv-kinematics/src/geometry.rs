@@ -9,6 +9,8 @@
 //! Points are [`Point`]s in a ground-aligned frame: `x` forward, `y` up (the paper's Z).
 
 use atv_vehicle::{BodyOffset, Track, Unit, Vehicle};
+
+use crate::chain::hitch_offsets;
 use nalgebra::{Point2, Vector2};
 
 /// A point in the X–Z plane: `x` forward, `y` up, metres.
@@ -16,36 +18,6 @@ pub type Point = Point2<f64>;
 
 /// Wheel centres closer than this (m) to the lowest one count as on the ground.
 pub const GROUND_TOLERANCE: f64 = 1e-7;
-
-/// Which unit of the two-unit vehicle.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum UnitRole {
-    /// Unit 1, ahead of the joint; its hitch o_A1 is behind its last pivot.
-    Front,
-    /// Unit 2, behind the joint; its hitch o_A2 is ahead of its first pivot.
-    Rear,
-}
-
-impl UnitRole {
-    /// Both units, front first.
-    pub const BOTH: [UnitRole; 2] = [UnitRole::Front, UnitRole::Rear];
-
-    /// This unit of a vehicle.
-    pub fn of(self, vehicle: &Vehicle) -> &Unit {
-        match self {
-            UnitRole::Front => vehicle.front(),
-            UnitRole::Rear => vehicle.rear(),
-        }
-    }
-
-    /// This unit's hitch offset on the joint.
-    pub fn hitch(self, vehicle: &Vehicle) -> &BodyOffset {
-        match self {
-            UnitRole::Front => &vehicle.joint().front_unit_hitch,
-            UnitRole::Rear => &vehicle.joint().rear_unit_hitch,
-        }
-    }
-}
 
 /// A point `offset` ahead of `from` on a body pitched `pitch`.
 fn ahead(from: Point, offset: &BodyOffset, pitch: f64) -> Point {
@@ -85,16 +57,27 @@ impl<'a> UnitBody<'a> {
         UnitBody::new(unit, pivot, pitch)
     }
 
-    /// The body of `role`'s unit placed so that its joint hitch (at `offset`) is at
-    /// `hitch`, pitched `pitch`: how the assembled vehicle hangs each unit on the link.
-    pub fn with_hitch_at(
+    /// The body placed so that its rear hitch (at `offset`, behind the last pivot) is at
+    /// `hitch`, pitched `pitch`: how a chain hangs the unit ahead of a joint on its link.
+    pub fn with_rear_hitch_at(
         unit: &'a Unit,
-        role: UnitRole,
         offset: &BodyOffset,
         hitch: Point,
         pitch: f64,
     ) -> Self {
-        let at_origin = UnitBody::new(unit, Point::origin(), pitch).hitch(role, offset);
+        let at_origin = UnitBody::new(unit, Point::origin(), pitch).rear_hitch(offset);
+        UnitBody::new(unit, hitch - at_origin.coords, pitch)
+    }
+
+    /// The body placed so that its front hitch (at `offset`, ahead of the first pivot) is
+    /// at `hitch`, pitched `pitch`: the unit behind a joint, hung on the link's far end.
+    pub fn with_front_hitch_at(
+        unit: &'a Unit,
+        offset: &BodyOffset,
+        hitch: Point,
+        pitch: f64,
+    ) -> Self {
+        let at_origin = UnitBody::new(unit, Point::origin(), pitch).front_hitch(offset);
         UnitBody::new(unit, hitch - at_origin.coords, pitch)
     }
 
@@ -145,22 +128,25 @@ impl<'a> UnitBody<'a> {
         behind(self.first_pivot, &self.unit.centre_of_mass, self.pitch)
     }
 
-    /// A hitch ahead of the first pivot (the rear unit's o_A2).
+    /// A hitch ahead of the first pivot (o_A2 of the joint ahead of this unit).
     pub fn front_hitch(&self, offset: &BodyOffset) -> Point {
         ahead(self.first_pivot, offset, self.pitch)
     }
 
-    /// A hitch behind the last pivot (the front unit's o_A1).
+    /// A hitch behind the last pivot (o_A1 of the joint behind this unit).
     pub fn rear_hitch(&self, offset: &BodyOffset) -> Point {
         behind(self.last_pivot(), offset, self.pitch)
     }
+}
 
-    /// This unit's joint hitch, by its role in the vehicle.
-    pub fn hitch(&self, role: UnitRole, offset: &BodyOffset) -> Point {
-        match role {
-            UnitRole::Front => self.rear_hitch(offset),
-            UnitRole::Rear => self.front_hitch(offset),
-        }
+/// Track–ground contact length, m: the X distance between the first and the last grounded
+/// wheel centre, given the grounded centres' X front to back (0 with fewer than two).
+/// The one definition every layer uses (MODEL.md §4: stop wheels count as grounded).
+pub fn contact_length(grounded_centre_xs: impl IntoIterator<Item = f64>) -> f64 {
+    let mut xs = grounded_centre_xs.into_iter();
+    match xs.next() {
+        Some(first) => xs.last().map_or(0.0, |last| first - last),
+        None => 0.0,
     }
 }
 
@@ -181,18 +167,22 @@ pub struct UnitKeyPoints {
     pub idler: Point,
     /// Centre of mass.
     pub centre_of_mass: Point,
-    /// The unit's joint hitch (o_A1 for the front unit, o_A2 for the rear).
-    pub hitch: Point,
+    /// Hitch to the unit ahead (o_A2 of the joint ahead); `None` on the first unit.
+    pub front_hitch: Option<Point>,
+    /// Hitch to the unit behind (o_A1 of the joint behind); `None` on the last unit.
+    pub rear_hitch: Option<Point>,
     /// Height of the ground in this frame, m: the lowest wheel centre less r + h_t.
     pub ground: f64,
 }
 
 impl UnitKeyPoints {
-    /// Key points of `role`'s unit at `pitch` with the given arm angles (one per wheel,
-    /// front to back; missing ones hang at the unit's free angle), in Table 2's frame
-    /// (origin at the first wheel centre). The ground is put under the lowest wheel.
-    pub fn new(vehicle: &Vehicle, role: UnitRole, pitch: f64, arm_angles: &[f64]) -> Self {
-        let unit = role.of(vehicle);
+    /// Key points of unit `index` (0-based, front to back) at `pitch` with the given arm
+    /// angles (one per wheel, front to back; missing ones hang at the unit's free angle),
+    /// in Table 2's frame (origin at the first wheel centre). The ground is put under the
+    /// lowest wheel.
+    pub fn new(vehicle: &Vehicle, index: usize, pitch: f64, arm_angles: &[f64]) -> Self {
+        let unit = &vehicle.units()[index];
+        let (front_offset, rear_offset) = hitch_offsets(vehicle, index);
         let free = unit.suspension.free_arm_angle + pitch;
         let arm_angles: Vec<f64> = (0..unit.road_wheels)
             .map(|index| arm_angles.get(index).copied().unwrap_or(free))
@@ -215,7 +205,8 @@ impl UnitKeyPoints {
             sprocket: body.sprocket(),
             idler: body.idler(),
             centre_of_mass: body.centre_of_mass(),
-            hitch: body.hitch(role, role.hitch(vehicle)),
+            front_hitch: front_offset.map(|offset| body.front_hitch(offset)),
+            rear_hitch: rear_offset.map(|offset| body.rear_hitch(offset)),
             ground: lowest - vehicle.track().wheel_centre_height(),
             wheel_centres,
             arm_angles,
@@ -233,15 +224,12 @@ impl UnitKeyPoints {
         (centre_height - track.wheel_centre_height()).abs() <= GROUND_TOLERANCE
     }
 
-    /// Track–ground contact length, m: X distance between the first and the last grounded
-    /// wheel centre (0 with one wheel down).
+    /// Track–ground contact length, m ([`contact_length`] of the grounded wheels).
     pub fn contact_length(&self, track: &Track) -> f64 {
-        let grounded: Vec<usize> = (0..self.wheel_centres.len())
-            .filter(|&index| self.is_grounded(index, track))
-            .collect();
-        match (grounded.first(), grounded.last()) {
-            (Some(&first), Some(&last)) => self.wheel_centres[first].x - self.wheel_centres[last].x,
-            _ => 0.0,
-        }
+        contact_length(
+            (0..self.wheel_centres.len())
+                .filter(|&index| self.is_grounded(index, track))
+                .map(|index| self.wheel_centres[index].x),
+        )
     }
 }

@@ -8,7 +8,7 @@
 
 use std::fmt;
 
-use atv_vehicle::{Cylinder, Joint};
+use atv_vehicle::{Cylinder, Joint, Vehicle};
 
 use crate::KinematicsError;
 
@@ -16,13 +16,35 @@ use crate::KinematicsError;
 /// changes arrive as `neutral ± change` and land a few ulps off the ends.
 pub const STROKE_TOLERANCE: f64 = 1e-9;
 
-/// Which of the joint's two cylinders.
+/// Which of a joint's two cylinders: the sides of the joint, not units of the vehicle.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum CylinderSide {
-    /// The cylinder that pitches the front unit about its hitch o_A1 (stroke s1).
+    /// The cylinder that pitches the unit ahead about its hitch o_A1 (stroke s1).
     Front,
-    /// The cylinder that pitches the rear unit about its hitch o_A2 (stroke s2).
+    /// The cylinder that pitches the unit behind about its hitch o_A2 (stroke s2).
     Rear,
+}
+
+/// One cylinder of the vehicle: its joint (0-based, front to back) and side.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct CylinderId {
+    /// Joint index, 0-based.
+    pub joint: usize,
+    /// Which of the joint's cylinders.
+    pub side: CylinderSide,
+}
+
+impl CylinderId {
+    /// Position in chain order (joint 0 front, joint 0 rear, joint 1 front, …).
+    pub fn chain_index(self) -> usize {
+        2 * self.joint + usize::from(self.side == CylinderSide::Rear)
+    }
+}
+
+impl fmt::Display for CylinderId {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "joints[{}] {}", self.joint, self.side)
+    }
 }
 
 impl CylinderSide {
@@ -70,14 +92,14 @@ impl PitchDirection {
 /// The stroke (m) for a change from the neutral stroke, checked against the range.
 pub fn stroke_from_change(
     cylinder: &Cylinder,
-    side: CylinderSide,
+    id: CylinderId,
     stroke_change: f64,
 ) -> Result<f64, KinematicsError> {
     let stroke = cylinder.neutral_stroke() + stroke_change;
     let (min, max) = (cylinder.stroke_min, cylinder.stroke_max);
     if !stroke.is_finite() || stroke < min - STROKE_TOLERANCE || stroke > max + STROKE_TOLERANCE {
         return Err(KinematicsError::StrokeOutOfRange {
-            cylinder: side,
+            cylinder: id,
             stroke_change,
             min_change: min - cylinder.neutral_stroke(),
             max_change: max - cylinder.neutral_stroke(),
@@ -137,18 +159,23 @@ pub fn moment_capacity(
     cylinder_force(joint, direction) * lever_arm(cylinder, stroke)
 }
 
-/// The stroke changes (m) both cylinders can take, (full retraction, full extension):
-/// the intersection of their ranges about their neutral strokes. The paper applies the
-/// same change to both cylinders.
-pub fn common_stroke_change_range(joint: &Joint) -> (f64, f64) {
-    let change = |side: CylinderSide, end: f64| end - side.of(joint).neutral_stroke();
-    let (front, rear) = (&joint.front_cylinder, &joint.rear_cylinder);
-    (
-        change(CylinderSide::Front, front.stroke_min)
-            .max(change(CylinderSide::Rear, rear.stroke_min)),
-        change(CylinderSide::Front, front.stroke_max)
-            .min(change(CylinderSide::Rear, rear.stroke_max)),
-    )
+/// The stroke changes (m) every cylinder of `joints` can take, (full retraction, full
+/// extension): the intersection of their ranges about their neutral strokes, for moving
+/// every cylinder by the same change as the paper does.
+pub fn common_stroke_change_range(joints: &[Joint]) -> (f64, f64) {
+    joints
+        .iter()
+        .flat_map(|joint| CylinderSide::BOTH.map(|side| *side.of(joint)))
+        .fold(
+            (f64::NEG_INFINITY, f64::INFINITY),
+            |(low, high), cylinder| {
+                let neutral = cylinder.neutral_stroke();
+                (
+                    low.max(cylinder.stroke_min - neutral),
+                    high.min(cylinder.stroke_max - neutral),
+                )
+            },
+        )
 }
 
 /// One cylinder at one stroke.
@@ -169,14 +196,10 @@ pub struct CylinderState {
 }
 
 impl CylinderState {
-    /// Evaluates a cylinder at a stroke change from neutral.
-    pub fn at(
-        joint: &Joint,
-        side: CylinderSide,
-        stroke_change: f64,
-    ) -> Result<Self, KinematicsError> {
-        let cylinder = side.of(joint);
-        let stroke = stroke_from_change(cylinder, side, stroke_change)?;
+    /// Evaluates cylinder `id` of `joint` at a stroke change from neutral.
+    pub fn at(joint: &Joint, id: CylinderId, stroke_change: f64) -> Result<Self, KinematicsError> {
+        let cylinder = id.side.of(joint);
+        let stroke = stroke_from_change(cylinder, id, stroke_change)?;
         Ok(CylinderState {
             stroke_change,
             stroke,
@@ -197,25 +220,57 @@ impl CylinderState {
     }
 }
 
-/// Both cylinders of the joint at given stroke changes.
+/// Both cylinders of one joint at given stroke changes.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MechanismState {
-    /// Front cylinder (η_A1).
+    /// Front cylinder (η_A1, pitching the unit ahead).
     pub front: CylinderState,
-    /// Rear cylinder (η_A2).
+    /// Rear cylinder (η_A2, pitching the unit behind).
     pub rear: CylinderState,
 }
 
 impl MechanismState {
-    /// Evaluates both cylinders; either stroke out of range is an error.
-    pub fn at(joint: &Joint, front_change: f64, rear_change: f64) -> Result<Self, KinematicsError> {
+    /// Evaluates both cylinders of joint `index`; either stroke out of range is an error
+    /// naming the cylinder.
+    pub fn at(
+        joint: &Joint,
+        index: usize,
+        front_change: f64,
+        rear_change: f64,
+    ) -> Result<Self, KinematicsError> {
+        let id = |side| CylinderId { joint: index, side };
         Ok(MechanismState {
-            front: CylinderState::at(joint, CylinderSide::Front, front_change)?,
-            rear: CylinderState::at(joint, CylinderSide::Rear, rear_change)?,
+            front: CylinderState::at(joint, id(CylinderSide::Front), front_change)?,
+            rear: CylinderState::at(joint, id(CylinderSide::Rear), rear_change)?,
         })
     }
 
-    /// Relative pitch between the units, η1 − η2 = η_A1 + η_A2 (rad, nose-up positive).
+    /// Every joint of `vehicle` at `stroke_changes` (m), one per cylinder in chain order
+    /// (joint 0 front, joint 0 rear, joint 1 front, …).
+    pub fn chain(vehicle: &Vehicle, stroke_changes: &[f64]) -> Result<Vec<Self>, KinematicsError> {
+        let joints = vehicle.joints();
+        if stroke_changes.len() != 2 * joints.len() {
+            return Err(KinematicsError::StrokeCount {
+                given: stroke_changes.len(),
+                cylinders: 2 * joints.len(),
+            });
+        }
+        joints
+            .iter()
+            .enumerate()
+            .map(|(k, joint)| {
+                MechanismState::at(joint, k, stroke_changes[2 * k], stroke_changes[2 * k + 1])
+            })
+            .collect()
+    }
+
+    /// The mechanism angles (η_A1, η_A2), rad.
+    pub fn angles(&self) -> (f64, f64) {
+        (self.front.mechanism_angle, self.rear.mechanism_angle)
+    }
+
+    /// Relative pitch between the joint's two units, η_ahead − η_behind = η_A1 + η_A2
+    /// (rad, nose-up positive).
     pub fn relative_pitch(&self) -> f64 {
         self.front.mechanism_angle + self.rear.mechanism_angle
     }

@@ -16,7 +16,7 @@ fn paper() -> Vehicle {
 
 #[test]
 fn relative_pitch_at_both_stroke_ends() {
-    let range = mechanism_range(paper().joint());
+    let range = mechanism_range(&paper().joints()[0]);
     assert_relative_eq!(
         range.relative_pitch_full_retraction.to_degrees(),
         47.515,
@@ -31,7 +31,7 @@ fn relative_pitch_at_both_stroke_ends() {
 
 #[test]
 fn capacity_ranges_and_where_they_occur() {
-    let range = mechanism_range(paper().joint());
+    let range = mechanism_range(&paper().joints()[0]);
     assert_relative_eq!(range.pitch_up.min.moment, 2206.50, epsilon = 0.005);
     assert_relative_eq!(range.pitch_up.max.moment, 2650.72, epsilon = 0.005);
     assert_relative_eq!(range.pitch_down.min.moment, 2992.93, epsilon = 0.005);
@@ -68,7 +68,7 @@ fn capacity_ranges_and_where_they_occur() {
 
 #[test]
 fn lever_arm_peaks_at_the_shorter_side_when_perpendicular() {
-    let cylinder = paper().joint().front_cylinder;
+    let cylinder = paper().joints()[0].front_cylinder;
     let perpendicular = (cylinder.b.powi(2) - cylinder.a.powi(2)).sqrt();
     assert_relative_eq!(
         lever_arm(&cylinder, perpendicular),
@@ -82,7 +82,7 @@ fn lever_arm_peaks_at_the_shorter_side_when_perpendicular() {
 
 #[test]
 fn cylinder_forces_use_annulus_to_retract_and_bore_to_extend() {
-    let joint = *paper().joint();
+    let joint = paper().joints()[0];
     // π/4 (50² − 25²) mm² × 16 MPa × 0.9 and π/4 50² mm² × 16 MPa × 0.9.
     assert_relative_eq!(
         mechanism::cylinder_force(&joint, PitchDirection::Up),
@@ -98,11 +98,11 @@ fn cylinder_forces_use_annulus_to_retract_and_bore_to_extend() {
 
 #[test]
 fn mechanism_angles_vanish_near_mid_stroke_and_grow_with_retraction() {
-    let joint = *paper().joint();
-    let neutral = MechanismState::at(&joint, 0.0, 0.0).unwrap();
+    let joint = paper().joints()[0];
+    let neutral = MechanismState::at(&joint, 0, 0.0, 0.0).unwrap();
     assert!(neutral.front.mechanism_angle.to_degrees().abs() < 0.01);
     assert!(neutral.rear.mechanism_angle.to_degrees().abs() < 0.01);
-    let retracted = MechanismState::at(&joint, -50.0 * MM, -50.0 * MM).unwrap();
+    let retracted = MechanismState::at(&joint, 0, -50.0 * MM, -50.0 * MM).unwrap();
     assert_relative_eq!(
         retracted.front.mechanism_angle.to_degrees(),
         23.0729,
@@ -120,29 +120,40 @@ fn mechanism_angles_vanish_near_mid_stroke_and_grow_with_retraction() {
     );
     // Retraction drives pitch-up: the signed capacity is the rod-side one, positive.
     assert!(retracted.front.driven_capacity() > 0.0);
-    let extended = MechanismState::at(&joint, 50.0 * MM, 50.0 * MM).unwrap();
+    let extended = MechanismState::at(&joint, 0, 50.0 * MM, 50.0 * MM).unwrap();
     assert!(extended.front.driven_capacity() < 0.0);
     assert_relative_eq!(-extended.front.driven_capacity(), 2992.93, epsilon = 0.005);
 }
 
 #[test]
 fn strokes_outside_the_range_are_errors_naming_the_limit() {
-    let joint = *paper().joint();
-    let error = MechanismState::at(&joint, -50.001 * MM, 0.0).unwrap_err();
+    let joint = paper().joints()[0];
+    let error = MechanismState::at(&joint, 0, -50.001 * MM, 0.0).unwrap_err();
     assert!(matches!(
         error,
         KinematicsError::StrokeOutOfRange {
-            cylinder: CylinderSide::Front,
+            cylinder: CylinderId {
+                joint: 0,
+                side: CylinderSide::Front
+            },
             ..
         }
     ));
     assert_eq!(
         error.to_string(),
-        "front cylinder stroke change -50.001 mm is outside its range -50.000 to 50.000 mm"
+        "joints[0] front cylinder stroke change -50.001 mm is outside its range -50.000 to 50.000 mm"
     );
-    assert!(MechanismState::at(&joint, 0.0, f64::NAN).is_err());
+    assert!(MechanismState::at(&joint, 0, 0.0, f64::NAN).is_err());
     // The ends themselves are inside, whatever the round-off of neutral ± 50 mm.
-    let end = stroke_from_change(&joint.rear_cylinder, CylinderSide::Rear, 50.0 * MM).unwrap();
+    let end = stroke_from_change(
+        &joint.rear_cylinder,
+        CylinderId {
+            joint: 0,
+            side: CylinderSide::Rear,
+        },
+        50.0 * MM,
+    )
+    .unwrap();
     assert!(end <= joint.rear_cylinder.stroke_max);
     assert_relative_eq!(
         mechanism_angle(&joint.rear_cylinder, end).to_degrees(),
@@ -154,8 +165,7 @@ fn strokes_outside_the_range_are_errors_naming_the_limit() {
 #[test]
 fn free_arm_angle_and_level_wheel_load() {
     let vehicle = paper();
-    for role in UnitRole::BOTH {
-        let unit = role.of(&vehicle);
+    for unit in vehicle.units() {
         let bar = TorsionBar::of(unit);
         assert_relative_eq!(bar.free_angle.to_degrees(), 52.164, epsilon = 5e-4);
         // Level (η = 0), every arm at θs: each wheel carries m g / 2n = 367.875 N.
@@ -172,7 +182,7 @@ fn free_arm_angle_and_level_wheel_load() {
 #[test]
 fn arm_state_free_loaded_and_past_stop() {
     let vehicle = paper();
-    let bar = TorsionBar::of(vehicle.front());
+    let bar = TorsionBar::of(&vehicle.units()[0]);
     let arm = bar.arm_length;
     let pitch = 5_f64.to_radians();
     // Pivot higher than the free arm can reach: the wheel hangs at θ0 + η.
@@ -204,26 +214,46 @@ fn arm_state_free_loaded_and_past_stop() {
 #[test]
 fn level_attitude_of_the_paper_vehicle() {
     let level = level_attitude(&paper());
-    let [front, rear] = &level.units;
+    let [front, rear] = &level.units[..] else {
+        panic!("two units")
+    };
     assert_relative_eq!(front.sprocket_height / MM, 263.04, epsilon = 0.005);
-    assert_relative_eq!(front.centre_of_mass_to_hitch / MM, 765.5, epsilon = 0.05);
-    assert_relative_eq!(rear.centre_of_mass_to_hitch / MM, 849.5, epsilon = 0.05);
-    assert_relative_eq!(front.hitch_height / MM, 196.1, epsilon = 0.05);
-    assert_relative_eq!(rear.hitch_height / MM, 196.1, epsilon = 0.05);
+    let (front_hitch, rear_hitch) = (front.rear_hitch.unwrap(), rear.front_hitch.unwrap());
+    assert!(front.front_hitch.is_none() && rear.rear_hitch.is_none());
+    assert_relative_eq!(
+        front_hitch.centre_of_mass_distance / MM,
+        765.5,
+        epsilon = 0.05
+    );
+    assert_relative_eq!(
+        rear_hitch.centre_of_mass_distance / MM,
+        849.5,
+        epsilon = 0.05
+    );
+    assert_relative_eq!(front_hitch.height / MM, 196.1, epsilon = 0.05);
+    assert_relative_eq!(rear_hitch.height / MM, 196.1, epsilon = 0.05);
     for unit in [front, rear] {
         assert_relative_eq!(unit.contact_length / MM, 1080.0, epsilon = 1e-9);
         assert_relative_eq!(unit.wheel_load, 367.875, epsilon = 1e-9);
         assert_relative_eq!(unit.free_arm_angle.to_degrees(), 52.164, epsilon = 5e-4);
     }
-    assert_relative_eq!(level.neutral_strokes[0] / MM, 255.82, epsilon = 1e-9);
-    assert_relative_eq!(level.neutral_strokes[1] / MM, 257.51, epsilon = 1e-9);
+    assert_relative_eq!(
+        level.joints[0].neutral_strokes.0 / MM,
+        255.82,
+        epsilon = 1e-9
+    );
+    assert_relative_eq!(
+        level.joints[0].neutral_strokes.1 / MM,
+        257.51,
+        epsilon = 1e-9
+    );
 }
 
 #[test]
 fn pitching_rotates_the_body_rigidly_about_the_first_pivot() {
     let vehicle = paper();
-    let unit = vehicle.rear();
-    let hitch = vehicle.joint().rear_unit_hitch;
+    let unit = &vehicle.units()[1];
+    let hitch = vehicle.joints()[0].rear_unit_hitch;
     let pivot = Point::new(0.3, 0.2);
     let level = UnitBody::new(unit, pivot, 0.0);
     let pitch = 17_f64.to_radians();
@@ -246,7 +276,7 @@ fn pitching_rotates_the_body_rigidly_about_the_first_pivot() {
 #[test]
 fn body_points_follow_the_table_2_directions() {
     let vehicle = paper();
-    let unit = vehicle.front();
+    let unit = &vehicle.units()[0];
     let body = UnitBody::new(unit, Point::origin(), 0.0);
     // Level: the sprocket is ahead of and above the first pivot, the idler behind and above
     // the last one, the centre of mass behind the first one.
@@ -266,7 +296,7 @@ fn body_points_follow_the_table_2_directions() {
 #[test]
 fn key_points_put_free_wheels_off_the_ground() {
     let vehicle = paper();
-    let unit = vehicle.front();
+    let unit = &vehicle.units()[0];
     let bar = TorsionBar::of(unit);
     let pitch = 5_f64.to_radians();
     // Rest the last wheel on the ground with its arm at 10° and let the bars decide the
@@ -280,7 +310,7 @@ fn key_points_put_free_wheels_off_the_ground() {
         })
         .collect();
     let arm_angles: Vec<f64> = states.iter().map(ArmState::arm_angle).collect();
-    let points = UnitKeyPoints::new(&vehicle, UnitRole::Front, pitch, &arm_angles);
+    let points = UnitKeyPoints::new(&vehicle, 0, pitch, &arm_angles);
     let track = vehicle.track();
     let grounded: Vec<bool> = (0..6).map(|i| points.is_grounded(i, track)).collect();
     assert_eq!(grounded, [false, true, true, true, true, true]);
@@ -303,7 +333,7 @@ fn softer_bars_raise_the_free_angle() {
         .parse()
         .unwrap();
     let vehicle = load(PAPER_VEHICLE_JSON, &[softer]).unwrap();
-    let bar = TorsionBar::of(vehicle.front());
+    let bar = TorsionBar::of(&vehicle.units()[0]);
     // θ0 − θs doubles: 2 × 18.644° on top of 33.52°.
     assert_relative_eq!(
         bar.free_angle.to_degrees(),
@@ -314,7 +344,7 @@ fn softer_bars_raise_the_free_angle() {
 
 #[test]
 fn stroke_for_an_angle_inverts_the_mechanism_angle() {
-    let joint = *paper().joint();
+    let joint = paper().joints()[0];
     for side in CylinderSide::BOTH {
         let cylinder = side.of(&joint);
         for stroke in [
@@ -330,4 +360,81 @@ fn stroke_for_an_angle_inverts_the_mechanism_angle() {
             );
         }
     }
+}
+
+#[test]
+fn a_chain_is_hung_through_its_joints() {
+    let vehicle = load(
+        include_str!("../../../fixtures/vehicles/four-unit.json"),
+        &[],
+    )
+    .unwrap();
+    let changes = [-0.02, -0.01, 0.0, 0.015, 0.03, -0.005];
+    let states = MechanismState::chain(&vehicle, &changes).unwrap();
+    let angles: Vec<(f64, f64)> = states.iter().map(MechanismState::angles).collect();
+    let shape = ChainShape::new(&vehicle, &angles);
+    let pose = shape.place(0.0, 0.1961);
+    for (k, state) in states.iter().enumerate() {
+        // η_k = η_Ak + η_A1 and η_{k+1} = η_Ak − η_A2 at every joint (eq 8).
+        let (eta_a1, eta_a2) = state.angles();
+        assert_relative_eq!(
+            pose.unit_pitch(k),
+            pose.link_angle_of(k) + eta_a1,
+            epsilon = 1e-15
+        );
+        assert_relative_eq!(
+            pose.unit_pitch(k + 1),
+            pose.link_angle_of(k) - eta_a2,
+            epsilon = 1e-15
+        );
+        assert_relative_eq!(
+            pose.unit_pitch(k) - pose.unit_pitch(k + 1),
+            state.relative_pitch(),
+            epsilon = 1e-15
+        );
+        // The link has its length, and its ends are the units' hitches.
+        let (front, rear) = pose.joint_hitches(k);
+        assert_relative_eq!(
+            (front - rear).norm(),
+            vehicle.joints()[k].link_length,
+            epsilon = 1e-12
+        );
+        let angle = (front.y - rear.y).atan2(front.x - rear.x);
+        assert_relative_eq!(angle, pose.link_angle_of(k), epsilon = 1e-12);
+    }
+    // Turning the chain turns every point about joint 0's front hitch.
+    let turned = shape.place(0.2, 0.1961);
+    let (at_level, at_turn) = (pose.body(3).idler(), turned.body(3).idler());
+    let hitch = Point::new(0.0, 0.1961);
+    let expected = hitch + Rotation2::new(0.2) * (at_level - hitch);
+    assert_relative_eq!(at_turn, expected, epsilon = 1e-12);
+    assert_relative_eq!(pose.turn_rate(at_level).x, -(at_level.y - 0.1961));
+    assert!(matches!(
+        MechanismState::chain(&vehicle, &[0.0; 2]),
+        Err(KinematicsError::StrokeCount {
+            given: 2,
+            cylinders: 6
+        })
+    ));
+}
+
+#[test]
+fn the_pitched_bar_derivatives_match_finite_differences() {
+    let bar = TorsionBar::of(&paper().units()[0]);
+    let (pitch, reach) = (0.05, 0.6);
+    let arm = bar.pitched(pitch).unwrap().arm(reach);
+    assert_eq!(arm.kind, ArmKind::Loaded);
+    let h = 1e-7;
+    let at = |p: f64, u: f64| bar.pitched(p).unwrap().arm(u);
+    let dq_dpitch = (at(pitch + h, reach).load - at(pitch - h, reach).load) / (2.0 * h);
+    let dq_dreach = (at(pitch, reach + h).load - at(pitch, reach - h).load) / (2.0 * h);
+    let dangle_dreach = (at(pitch, reach + h).angle - at(pitch, reach - h).angle) / (2.0 * h);
+    assert_relative_eq!(arm.dload.0, dq_dpitch, max_relative = 1e-6);
+    assert_relative_eq!(arm.dload.1, dq_dreach, max_relative = 1e-6);
+    assert_relative_eq!(arm.dangle.1, dangle_dreach, max_relative = 1e-6);
+    let stop = bar.pitched(pitch).unwrap().at_stop();
+    let dstop = (bar.pitched(pitch + h).unwrap().at_stop().load
+        - bar.pitched(pitch - h).unwrap().at_stop().load)
+        / (2.0 * h);
+    assert_relative_eq!(stop.dload.0, dstop, max_relative = 1e-6);
 }

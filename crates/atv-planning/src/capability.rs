@@ -1,80 +1,153 @@
-//! Which vertical walls the vehicle can climb by pitching (paper Section 4.3.4).
+//! Which vertical walls the vehicle can climb by pitching (paper Section 4.3.4, for a chain
+//! of any number of units).
 //!
-//! Crossing a wall goes through four phases, each governed by one point that must clear
-//! the wall top: the front sprocket (phase 1, climbing on), the front idler (2, front unit
-//! over the edge), the lowest hitch (3, the joint over the edge) and the rear idler (4,
-//! rear unit over). Done the paper's way, the highest climbable wall is the smallest over
-//! the phases of the best height that phase's point reaches anywhere in the stroke range;
-//! the stroke change is the same on both cylinders.
+//! Crossing a wall goes through a sequence of phases generated from the chain, each
+//! governed by one point that must clear the wall top: the first unit's sprocket (climbing
+//! on), then for every unit its idler (the unit over the edge) and, between units, the
+//! joint's lower hitch (the joint over the edge). A chain of N units has 2N such phases
+//! (the plan adds a recovery); for two units they are the paper's four: front sprocket
+//! h_s1, front idler h_I1, lowest hitch h_Amin, rear idler h_I2.
+//!
+//! Each phase is driven by one joint, both of its cylinders moved by the same stroke
+//! change, every other joint held at neutral: the first unit's sprocket and idler by
+//! joint 0, a joint's hitches by that joint, a later unit's idler by the joint ahead of
+//! it (which pitches that unit's rear up). Done the paper's way, the highest climbable
+//! wall is the smallest over the phases of the best height that phase's point reaches
+//! anywhere in its joint's stroke range.
 
 use std::fmt;
 
 use atv_dynamics::{SolveError, StaticAttitude, StaticSolver, sweep_strokes};
 use atv_kinematics::level_attitude;
 use atv_kinematics::mechanism::common_stroke_change_range;
+use atv_numeric::{GridError, Stop, bisect_predicate, by_count, count_for_step, maximise_golden};
 use atv_vehicle::Vehicle;
 use thiserror::Error;
 
-/// One phase of a vertical-wall crossing and the point that governs it.
+/// The point that governs a crossing phase.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Phase {
-    /// Phase 1: the front sprocket must reach the wall top (h_s1).
-    FrontSprocket,
-    /// Phase 2: the front idler must clear the edge (h_I1).
-    FrontIdler,
-    /// Phase 3: the lower hitch must clear the edge (h_Amin).
-    Hitch,
-    /// Phase 4: the rear idler must clear the edge (h_I2).
-    RearIdler,
+pub enum Governing {
+    /// A unit's drive sprocket must reach the wall top (h_s).
+    Sprocket {
+        /// Unit index, 0-based.
+        unit: usize,
+    },
+    /// A unit's idler must clear the edge (h_I).
+    Idler {
+        /// Unit index, 0-based.
+        unit: usize,
+    },
+    /// A joint's lower hitch must clear the edge (h_Amin).
+    Hitch {
+        /// Joint index, 0-based.
+        joint: usize,
+    },
+}
+
+/// One phase of a vertical-wall crossing: its number, the point that governs it and the
+/// joint that drives it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Phase {
+    /// 1-based phase number.
+    pub number: usize,
+    /// The point that must clear the wall top.
+    pub governing: Governing,
+    /// The joint whose cylinders lift it (0-based).
+    pub joint: usize,
+    /// Units in the chain (names depend on it: "front"/"rear" for two units).
+    units: usize,
+}
+
+/// The crossing phases of a chain of `units` units, in order (2N of them).
+pub fn phases(units: usize) -> Vec<Phase> {
+    let mut points = vec![
+        Governing::Sprocket { unit: 0 },
+        Governing::Idler { unit: 0 },
+    ];
+    for joint in 0..units.saturating_sub(1) {
+        points.push(Governing::Hitch { joint });
+        points.push(Governing::Idler { unit: joint + 1 });
+    }
+    points
+        .into_iter()
+        .enumerate()
+        .map(|(index, governing)| Phase {
+            number: index + 1,
+            joint: match governing {
+                Governing::Sprocket { .. } | Governing::Idler { unit: 0 } => 0,
+                Governing::Idler { unit } => unit - 1,
+                Governing::Hitch { joint } => joint,
+            },
+            governing,
+            units,
+        })
+        .collect()
 }
 
 impl Phase {
-    /// The four phases in crossing order.
-    pub const ALL: [Phase; 4] = [
-        Phase::FrontSprocket,
-        Phase::FrontIdler,
-        Phase::Hitch,
-        Phase::RearIdler,
-    ];
-
     /// 1-based phase number.
     pub fn number(self) -> usize {
-        match self {
-            Phase::FrontSprocket => 1,
-            Phase::FrontIdler => 2,
-            Phase::Hitch => 3,
-            Phase::RearIdler => 4,
+        self.number
+    }
+
+    /// A unit's name in phase descriptions: "front"/"rear" for a two-unit vehicle,
+    /// "unit k" (1-based) for longer chains.
+    fn unit_name(self, unit: usize) -> String {
+        match (self.units, unit) {
+            (2, 0) => "front".to_string(),
+            (2, _) => "rear".to_string(),
+            _ => format!("unit {}", unit + 1),
         }
     }
 
     /// The governing point, as a short name.
-    pub fn governing_point(self) -> &'static str {
-        match self {
-            Phase::FrontSprocket => "front sprocket",
-            Phase::FrontIdler => "front idler",
-            Phase::Hitch => "lowest hitch",
-            Phase::RearIdler => "rear idler",
+    pub fn governing_point(self) -> String {
+        match self.governing {
+            Governing::Sprocket { unit } => format!("{} sprocket", self.unit_name(unit)),
+            Governing::Idler { unit } => format!("{} idler", self.unit_name(unit)),
+            Governing::Hitch { .. } if self.units == 2 => "lowest hitch".to_string(),
+            Governing::Hitch { joint } => format!("joint {} lowest hitch", joint + 1),
         }
     }
 
-    /// The governing point's symbol in the paper.
-    pub fn symbol(self) -> &'static str {
-        match self {
-            Phase::FrontSprocket => "h_s1",
-            Phase::FrontIdler => "h_I1",
-            Phase::Hitch => "h_Amin",
-            Phase::RearIdler => "h_I2",
+    /// The governing point's symbol in the paper's notation.
+    pub fn symbol(self) -> String {
+        match self.governing {
+            Governing::Sprocket { unit } => format!("h_s{}", unit + 1),
+            Governing::Idler { unit } => format!("h_I{}", unit + 1),
+            Governing::Hitch { .. } if self.units == 2 => "h_Amin".to_string(),
+            Governing::Hitch { joint } => format!("h_Amin{}", joint + 1),
+        }
+    }
+
+    /// What happens in the phase, e.g. "front idler over the edge".
+    pub fn description(self) -> String {
+        match self.governing {
+            Governing::Sprocket { unit } => {
+                format!("{} sprocket onto the wall", self.unit_name(unit))
+            }
+            Governing::Idler { unit } => format!("{} idler over the edge", self.unit_name(unit)),
+            Governing::Hitch { .. } if self.units == 2 => "joint over the edge".to_string(),
+            Governing::Hitch { joint } => format!("joint {} over the edge", joint + 1),
         }
     }
 
     /// Height of the governing point above the ground in an attitude, m.
     pub fn height(self, attitude: &StaticAttitude) -> f64 {
-        match self {
-            Phase::FrontSprocket => attitude.units[0].sprocket_height(),
-            Phase::FrontIdler => attitude.units[0].idler_height(),
-            Phase::Hitch => attitude.lowest_hitch_height(),
-            Phase::RearIdler => attitude.units[1].idler_height(),
+        match self.governing {
+            Governing::Sprocket { unit } => attitude.units[unit].sprocket_height(),
+            Governing::Idler { unit } => attitude.units[unit].idler_height(),
+            Governing::Hitch { joint } => attitude.joints[joint].lowest_hitch_height(),
         }
+    }
+
+    /// The stroke changes (m, chain order) with this phase's joint at `change` and every
+    /// other joint at neutral.
+    pub fn stroke_changes(self, cylinders: usize, change: f64) -> Vec<f64> {
+        let mut changes = vec![0.0; cylinders];
+        changes[2 * self.joint] = change;
+        changes[2 * self.joint + 1] = change;
+        changes
     }
 }
 
@@ -83,7 +156,7 @@ impl fmt::Display for Phase {
         write!(
             f,
             "phase {} ({} {})",
-            self.number(),
+            self.number,
             self.governing_point(),
             self.symbol()
         )
@@ -115,6 +188,16 @@ pub enum CapabilityError {
     /// A search step that is not a positive length.
     #[error("the search step must be > 0 m, got {0}")]
     BadStep(f64),
+    /// A search step so fine the grid would not fit in memory.
+    #[error("a search step of {step} m asks for {points:.3e} grid points; at most {max}")]
+    TooFine {
+        /// The step, m.
+        step: f64,
+        /// The grid points it would take.
+        points: f64,
+        /// The most allowed.
+        max: usize,
+    },
 }
 
 /// The best a phase's governing point reaches over the stroke range.
@@ -137,7 +220,7 @@ pub struct Capability {
     pub level_sprocket_height: f64,
     /// Each phase's best, in phase order.
     pub phases: Vec<PhaseReach>,
-    /// Stroke-change range searched (same on both cylinders), m.
+    /// Stroke-change range searched (the driving joint's two cylinders together), m.
     pub stroke_range: (f64, f64),
 }
 
@@ -147,7 +230,7 @@ impl Capability {
         self.phases
             .iter()
             .min_by(|a, b| a.best_height.total_cmp(&b.best_height))
-            .expect("four phases")
+            .expect("a chain has at least four phases")
     }
 
     /// The highest climbable wall, m.
@@ -166,7 +249,8 @@ impl Capability {
 pub struct PhaseClearance {
     /// The phase.
     pub phase: Phase,
-    /// Smallest |stroke change| (signed) at which the point reaches the wall top, m.
+    /// Smallest |stroke change| (signed) of the phase's joint at which the point reaches
+    /// the wall top, m.
     pub stroke_change: f64,
     /// Smallest whole-millimetre |stroke change| (signed) at which it clears, m.
     pub whole_mm_stroke_change: f64,
@@ -174,31 +258,49 @@ pub struct PhaseClearance {
     pub attitude: StaticAttitude,
 }
 
-/// The heights of all four points along a grid of common stroke changes.
+/// The heights of every phase's point along a grid of stroke changes of its joint.
 struct Grid {
     changes: Vec<f64>,
-    heights: Vec<[f64; 4]>,
-    attitudes: Vec<StaticAttitude>,
+    /// Per phase, the heights and attitudes at each grid point.
+    heights: Vec<Vec<f64>>,
+    attitudes: Vec<Vec<StaticAttitude>>,
 }
 
 fn grid(vehicle: &Vehicle, step: f64) -> Result<Grid, CapabilityError> {
-    if !(step.is_finite() && step > 0.0) {
-        return Err(CapabilityError::BadStep(step));
-    }
-    let (low, high) = common_stroke_change_range(vehicle.joint());
-    let intervals = ((high - low) / step).ceil().max(1.0) as usize;
+    let (low, high) = stroke_range(vehicle);
+    let intervals =
+        count_for_step(low, high, step, MAX_GRID_POINTS).map_err(|error| match error {
+            GridError::TooManyPoints { intervals, .. } => CapabilityError::TooFine {
+                step,
+                points: intervals + 1.0,
+                max: MAX_GRID_POINTS,
+            },
+            _ => CapabilityError::BadStep(step),
+        })?;
     // Evenly spaced, both ends included whatever the step.
-    let changes: Vec<f64> = (0..=intervals)
-        .map(|i| low + (high - low) * i as f64 / intervals as f64)
-        .collect();
-    let points: Vec<(f64, f64)> = changes.iter().map(|&d| (d, d)).collect();
-    let attitudes = sweep_strokes(vehicle, &points)
-        .into_iter()
-        .collect::<Result<Vec<_>, _>>()?;
-    let heights = attitudes
-        .iter()
-        .map(|a| Phase::ALL.map(|p| p.height(a)))
-        .collect();
+    let changes: Vec<f64> = by_count(low, high, intervals).collect();
+    let phases = phases(vehicle.unit_count());
+    let cylinders = vehicle.cylinder_count();
+    // One sweep per driving joint, shared by the phases it drives.
+    let mut by_joint: Vec<Option<Vec<StaticAttitude>>> = vec![None; vehicle.joints().len()];
+    let mut heights = Vec::with_capacity(phases.len());
+    let mut attitudes = Vec::with_capacity(phases.len());
+    for phase in &phases {
+        if by_joint[phase.joint].is_none() {
+            let points: Vec<Vec<f64>> = changes
+                .iter()
+                .map(|&d| phase.stroke_changes(cylinders, d))
+                .collect();
+            by_joint[phase.joint] = Some(
+                sweep_strokes(vehicle, &points)
+                    .into_iter()
+                    .collect::<Result<Vec<_>, _>>()?,
+            );
+        }
+        let swept = by_joint[phase.joint].clone().unwrap_or_default();
+        heights.push(swept.iter().map(|a| phase.height(a)).collect());
+        attitudes.push(swept);
+    }
     Ok(Grid {
         changes,
         heights,
@@ -206,67 +308,64 @@ fn grid(vehicle: &Vehicle, step: f64) -> Result<Grid, CapabilityError> {
     })
 }
 
-/// Golden-section maximum over the common stroke change d ∈ [a, b] (m) of `value` of the
-/// static attitude at d, to 1e-9 m: for a quantity smooth and unimodal between two grid
-/// neighbours. Returns the stroke change and the attitude there.
-pub fn maximise_over_stroke(
-    solver: &StaticSolver<'_>,
-    mut a: f64,
-    mut b: f64,
-    value: impl Fn(&StaticAttitude) -> f64,
-) -> Result<(f64, StaticAttitude), SolveError> {
-    const GOLDEN: f64 = 0.618_033_988_749_894_9;
-    let f = |d: f64| solver.solve(d, d).map(|attitude| value(&attitude));
-    let mut c = b - GOLDEN * (b - a);
-    let mut d = a + GOLDEN * (b - a);
-    let (mut fc, mut fd) = (f(c)?, f(d)?);
-    while b - a > 1e-9 {
-        if fc > fd {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - GOLDEN * (b - a);
-            fc = f(c)?;
-        } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + GOLDEN * (b - a);
-            fd = f(d)?;
-        }
-    }
-    let mid = 0.5 * (a + b);
-    Ok((mid, solver.solve(mid, mid)?))
+/// Most grid points a search step may ask for.
+const MAX_GRID_POINTS: usize = 1_000_000;
+
+/// The stroke changes every phase searches (m): the range every cylinder can take.
+fn stroke_range(vehicle: &Vehicle) -> (f64, f64) {
+    common_stroke_change_range(vehicle.joints())
 }
 
-/// The highest wall the vehicle can climb, searching the stroke range on a grid of
-/// `step` (m) and refining each phase's best between grid neighbours.
+/// Golden-section maximum over the stroke change d ∈ [a, b] (m) of `phase`'s joint of
+/// `value` of the static attitude there, to 1e-9 m: for a quantity smooth and unimodal
+/// between two grid neighbours. Returns the stroke change and the attitude there.
+pub fn maximise_over_stroke(
+    solver: &StaticSolver<'_>,
+    phase: Phase,
+    a: f64,
+    b: f64,
+    value: impl Fn(&StaticAttitude) -> f64,
+) -> Result<(f64, StaticAttitude), SolveError> {
+    let cylinders = solver.vehicle().cylinder_count();
+    let solve = |d: f64| solver.solve(&phase.stroke_changes(cylinders, d));
+    let found = maximise_golden(a, b, 1e-9, 200, |d| {
+        solve(d).map(|attitude| value(&attitude))
+    })?;
+    let mid = found.midpoint();
+    Ok((mid, solve(mid)?))
+}
+
+/// The highest wall the vehicle can climb, searching each phase's joint stroke range on a
+/// grid of `step` (m) and refining each phase's best between grid neighbours.
 pub fn capability(vehicle: &Vehicle, step: f64) -> Result<Capability, CapabilityError> {
     let grid = grid(vehicle, step)?;
     let solver = StaticSolver::new(vehicle);
     let last = grid.changes.len() - 1;
-    let mut phases = Vec::with_capacity(4);
-    for (index, phase) in Phase::ALL.into_iter().enumerate() {
+    let phases = phases(vehicle.unit_count());
+    let mut reaches = Vec::with_capacity(phases.len());
+    for (index, phase) in phases.into_iter().enumerate() {
+        let heights = &grid.heights[index];
         let best = (0..=last)
-            .max_by(|&i, &j| grid.heights[i][index].total_cmp(&grid.heights[j][index]))
+            .max_by(|&i, &j| heights[i].total_cmp(&heights[j]))
             .expect("a grid has points");
         let (change, attitude) = if best == 0 || best == last {
             // At a range end the best is the end itself (a maximum on the boundary).
-            (grid.changes[best], grid.attitudes[best].clone())
+            (grid.changes[best], grid.attitudes[index][best].clone())
         } else {
             maximise_over_stroke(
                 &solver,
+                phase,
                 grid.changes[best - 1],
                 grid.changes[best + 1],
                 |a| phase.height(a),
             )?
         };
-        let (change, attitude) = if phase.height(&attitude) >= grid.heights[best][index] {
+        let (change, attitude) = if phase.height(&attitude) >= heights[best] {
             (change, attitude)
         } else {
-            (grid.changes[best], grid.attitudes[best].clone())
+            (grid.changes[best], grid.attitudes[index][best].clone())
         };
-        phases.push(PhaseReach {
+        reaches.push(PhaseReach {
             phase,
             best_height: phase.height(&attitude),
             best_stroke_change: change,
@@ -275,14 +374,14 @@ pub fn capability(vehicle: &Vehicle, step: f64) -> Result<Capability, Capability
     }
     Ok(Capability {
         level_sprocket_height: level_attitude(vehicle).units[0].sprocket_height,
-        phases,
+        phases: reaches,
         stroke_range: (grid.changes[0], grid.changes[last]),
     })
 }
 
-/// For each phase, the smallest stroke change (either sign) with which its point clears
-/// `wall_height` (m), searched on a grid of `step` (m) and refined by bisection; an error
-/// naming the first phase that cannot clear it anywhere in the stroke range.
+/// For each phase, the smallest stroke change of its joint (either sign) with which its
+/// point clears `wall_height` (m), searched on a grid of `step` (m) and refined by
+/// bisection; an error naming the first phase that cannot clear it anywhere in the range.
 pub fn clearances(
     vehicle: &Vehicle,
     wall_height: f64,
@@ -290,27 +389,34 @@ pub fn clearances(
 ) -> Result<Vec<PhaseClearance>, CapabilityError> {
     let grid = grid(vehicle, step)?;
     let solver = StaticSolver::new(vehicle);
-    let height = |phase: Phase, d: f64| solver.solve(d, d).map(|a| (phase.height(&a), a));
+    let cylinders = vehicle.cylinder_count();
+    let height = |phase: Phase, d: f64| {
+        solver
+            .solve(&phase.stroke_changes(cylinders, d))
+            .map(|a| (phase.height(&a), a))
+    };
     let (low, high) = (grid.changes[0], grid.changes[grid.changes.len() - 1]);
-    let mut out = Vec::with_capacity(4);
-    for (index, phase) in Phase::ALL.into_iter().enumerate() {
+    let phases = phases(vehicle.unit_count());
+    let mut out = Vec::with_capacity(phases.len());
+    for (index, phase) in phases.into_iter().enumerate() {
+        let heights = &grid.heights[index];
         let clearing = (0..grid.changes.len())
-            .filter(|&i| grid.heights[i][index] >= wall_height)
+            .filter(|&i| heights[i] >= wall_height)
             .min_by(|&i, &j| grid.changes[i].abs().total_cmp(&grid.changes[j].abs()));
         let Some(found) = clearing else {
             let best = (0..grid.changes.len())
-                .max_by(|&i, &j| grid.heights[i][index].total_cmp(&grid.heights[j][index]))
+                .max_by(|&i, &j| heights[i].total_cmp(&heights[j]))
                 .expect("a grid has points");
             return Err(CapabilityError::NotClimbable {
                 wall_height,
                 phase,
-                best_height: grid.heights[best][index],
+                best_height: heights[best],
                 best_stroke_change: grid.changes[best],
             });
         };
         // Bisect between the clearing grid point and its neighbour towards zero stroke.
         let target = grid.changes[found];
-        let mut clear = target;
+        let clear = target;
         let mut short = if target > 0.0 {
             grid.changes[found - 1]
         } else if target < 0.0 {
@@ -321,14 +427,11 @@ pub fn clearances(
         if height(phase, short)?.0 >= wall_height {
             short = clear;
         }
-        while (clear - short).abs() > 1e-10 {
-            let mid = 0.5 * (clear + short);
-            if height(phase, mid)?.0 >= wall_height {
-                clear = mid
-            } else {
-                short = mid
-            }
-        }
+        let clear = bisect_predicate(short, clear, Stop::Width(1e-10), |d| {
+            Ok::<_, SolveError>(height(phase, d)?.0 >= wall_height)
+        })
+        .map_err(|stopped| stopped.error)?
+        .b;
         // The whole millimetre at or beyond it (in magnitude), stepped out until it clears.
         let sign = if clear < 0.0 { -1.0 } else { 1.0 };
         let mut whole = sign * (clear.abs() * 1e3 - 1e-9).ceil() * 1e-3;

@@ -1,21 +1,24 @@
-//! The five-phase vertical-wall crossing of the paper's Section 5.3.
+//! The vertical-wall crossing of the paper's Section 5.3, for a chain of N units: 2N
+//! phases generated from the chain ([`crate::capability::phases`]) and a recovery, 2N + 1
+//! in all (five for the paper's two units).
 //!
-//! 1. **Key states.** For each of phases 1–4 the smallest whole-millimetre stroke change
-//!    (same on both cylinders) that lifts the phase's governing point above the wall top
-//!    ([`crate::capability::clearances`]); phase 5 recovers to level (stroke change 0).
-//! 2. **Timing.** The front unit's first suspension pivot p_11 moves at the reference
+//! 1. **Key states.** For each crossing phase the smallest whole-millimetre stroke change
+//!    of its driving joint (both cylinders together, every other joint at neutral) that
+//!    lifts the phase's governing point above the wall top
+//!    ([`crate::capability::clearances`]); the last phase recovers to level.
+//! 2. **Timing.** The first unit's first suspension pivot p_11 moves at the reference
 //!    speed. Sprocket and idler are wrapped by envelopes of radius r + h_t (the track
 //!    around the wheel); an envelope meets the wall where it crosses the wall-top height,
 //!    dx = √((r + h_t)² − (h − h_w)²) ahead of (or behind) its centre at height h. Each
-//!    phase ends at an event evaluated in that phase's end-state attitude:
-//!    phase 1 when the front sprocket envelope reaches the wall face (it starts
-//!    `start_distance` away); phase 2 when the front idler envelope leaves the far edge
-//!    (face + wall width); phase 3 when the rear sprocket envelope reaches the face;
-//!    phase 4 when the rear idler envelope leaves the far edge; phase 5 lasts
-//!    `recovery_duration`.
-//! 3. **Sprocket speeds** at the six key moments from the ground traction balance at the
+//!    phase ends at an event evaluated in that phase's end-state attitude: the first
+//!    sprocket phase when that sprocket's envelope reaches the wall face (it starts
+//!    `start_distance` away); an idler phase when the idler's envelope leaves the far edge
+//!    (face + wall width); a joint phase when the sprocket envelope of the unit behind the
+//!    joint reaches the face; the recovery lasts `recovery_duration`.
+//! 3. **Sprocket speeds** at the key moments from the ground traction balance at the
 //!    key attitude (common ω, v = reference speed, a = 0).
-//! 4. **Trajectories.** PCHIP through the key (time, stroke) and (time, ω) points.
+//! 4. **Trajectories.** PCHIP through the key (time, stroke) points of every cylinder and
+//!    the key (time, ω) points.
 //! 5. **Checks** along the sampled trajectory, each solving the static attitude: stroke
 //!    range, stroke rate, pitch moment against mechanism capacity, sprocket acceleration.
 
@@ -28,15 +31,19 @@ use atv_kinematics::mechanism::common_stroke_change_range;
 use atv_vehicle::Vehicle;
 use thiserror::Error;
 
-use crate::capability::{CapabilityError, Phase, clearances};
+use crate::capability::{CapabilityError, Governing, Phase, clearances};
+use atv_numeric::grid::by_step_with_slack;
+
+/// Most trajectory samples a plan takes (a 10 ms step over a day).
+const MAX_SAMPLES: usize = 10_000_000;
 use crate::pchip::{EndSlopes, Pchip, PchipError};
 
 /// The timing rule, as reported with every plan.
-pub const TIMING_RULE: &str = "the front unit's first pivot p_11 moves at the reference speed; sprocket and idler \
-envelopes of radius r + h_t meet the wall where they cross the wall-top height; phase 1 ends when the front sprocket \
-envelope reaches the wall face (start_distance after the start), phase 2 when the front idler envelope leaves the far \
-edge, phase 3 when the rear sprocket envelope reaches the face, phase 4 when the rear idler envelope leaves the far \
-edge, each in that phase's end-state attitude; phase 5 (recovery to level) lasts recovery_duration";
+pub const TIMING_RULE: &str = "the first unit's first pivot p_11 moves at the reference speed; sprocket and idler \
+envelopes of radius r + h_t meet the wall where they cross the wall-top height; phase 1 ends when the first unit's \
+sprocket envelope reaches the wall face (start_distance after the start), each idler phase when that idler's envelope \
+leaves the far edge, each joint phase when the sprocket envelope of the unit behind the joint reaches the face, each \
+in that phase's end-state attitude; the last phase (recovery to level) lasts recovery_duration";
 
 /// What to plan for.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -127,14 +134,16 @@ pub enum PlanError {
 /// One phase of the plan.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlanPhase {
-    /// 1–5.
+    /// 1 … 2N + 1.
     pub number: usize,
     /// What happens.
-    pub name: &'static str,
+    pub name: String,
     /// The point that must clear the wall (None for the recovery).
     pub governing: Option<Phase>,
-    /// The stroke change held at the phase's end, m.
+    /// The driving joint's stroke change held at the phase's end, m (0 for the recovery).
     pub stroke_change: f64,
+    /// Every cylinder's stroke change at the phase's end, m, chain order.
+    pub stroke_changes: Vec<f64>,
     /// The attitude at the phase's end.
     pub attitude: StaticAttitude,
     /// The governing point's height at the phase's end, m (None for the recovery).
@@ -148,27 +157,23 @@ pub struct PlanPhase {
 }
 
 /// One trajectory sample.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Sample {
     /// Time, s.
     pub time: f64,
-    /// Stroke change (both cylinders), m.
-    pub stroke_change: f64,
-    /// Its rate, m/s.
-    pub stroke_rate: f64,
+    /// Every cylinder's stroke change, m, chain order.
+    pub stroke_changes: Vec<f64>,
+    /// Their rates, m/s.
+    pub stroke_rates: Vec<f64>,
     /// Sprocket speed, rad/s.
     pub sprocket_speed: f64,
     /// Its rate, rad/s².
     pub sprocket_acceleration: f64,
-    /// Front-unit pitch, rad.
-    pub front_pitch: f64,
-    /// Rear-unit pitch, rad.
-    pub rear_pitch: f64,
-    /// M_A1, N·m.
-    pub pitch_moment_front: f64,
-    /// M_A2, N·m.
-    pub pitch_moment_rear: f64,
-    /// max(|M_A1| / capacity, |M_A2| / capacity) in the demanded directions.
+    /// Every unit's pitch, rad, front to back.
+    pub unit_pitches: Vec<f64>,
+    /// Every joint's (M_A1, M_A2), N·m.
+    pub pitch_moments: Vec<(f64, f64)>,
+    /// The largest |M| / capacity over every cylinder, in the demanded directions.
     pub capacity_ratio: f64,
 }
 
@@ -194,14 +199,14 @@ pub struct Check {
 pub struct Plan {
     /// The request.
     pub request: PlanRequest,
-    /// Phases 1–5.
+    /// Phases 1 … 2N + 1.
     pub phases: Vec<PlanPhase>,
-    /// Key moments t0 … t5, s.
-    pub key_times: [f64; 6],
-    /// Stroke changes at the key moments, m.
-    pub key_stroke_changes: [f64; 6],
+    /// Key moments t0 … t_{2N+1}, s.
+    pub key_times: Vec<f64>,
+    /// Every cylinder's stroke change at each key moment, m (chain order).
+    pub key_stroke_changes: Vec<Vec<f64>>,
     /// Sprocket speeds at the key moments, rad/s.
-    pub key_sprocket_speeds: [f64; 6],
+    pub key_sprocket_speeds: Vec<f64>,
     /// The sampled trajectory.
     pub trajectory: Vec<Sample>,
     /// Feasibility checks.
@@ -211,7 +216,7 @@ pub struct Plan {
 impl Plan {
     /// Total duration, s.
     pub fn total_duration(&self) -> f64 {
-        self.key_times[5]
+        self.key_times.last().copied().unwrap_or(0.0)
     }
     /// Whether every check passed.
     pub fn feasible(&self) -> bool {
@@ -291,23 +296,28 @@ pub fn plan_wall_crossing(vehicle: &Vehicle, request: &PlanRequest) -> Result<Pl
     let radius = vehicle.track().wheel_centre_height();
     let key = clearances(vehicle, request.wall_height, request.search_step)?;
     let solver = StaticSolver::new(vehicle);
-    let level = solver.solve(0.0, 0.0).map_err(CapabilityError::from)?;
+    let cylinders = vehicle.cylinder_count();
+    let level = solver.solve_common(0.0).map_err(CapabilityError::from)?;
+    let crossing = key.len();
 
-    // Where p_11 is at the end of each phase, from the wall face.
-    // Phase k ends when its event point meets the wall: front sprocket (leading), front
-    // idler (trailing), rear sprocket (leading), rear idler (trailing).
-    let events: [f64; 4] = std::array::from_fn(|k| {
-        let attitude = &key[k].attitude;
-        let unit = &attitude.units[k / 2];
-        let (point, leading) = if k % 2 == 0 {
-            (unit.sprocket, true)
-        } else {
-            (unit.idler, false)
-        };
-        p11_at_event(attitude, point, leading, request, radius)
-    });
-    let mut distances = [request.start_distance, 0.0, 0.0, 0.0];
-    for phase in 1..4 {
+    // Where p_11 is at the end of each phase, from the wall face: a sprocket phase ends
+    // when the sprocket's envelope meets the face (leading), an idler phase when the
+    // idler's leaves the far edge (trailing), a joint phase when the sprocket of the unit
+    // behind the joint meets the face.
+    let events: Vec<f64> = key
+        .iter()
+        .map(|k| {
+            let attitude = &k.attitude;
+            let (point, leading) = match k.phase.governing {
+                Governing::Sprocket { unit } => (attitude.units[unit].sprocket, true),
+                Governing::Idler { unit } => (attitude.units[unit].idler, false),
+                Governing::Hitch { joint } => (attitude.units[joint + 1].sprocket, true),
+            };
+            p11_at_event(attitude, point, leading, request, radius)
+        })
+        .collect();
+    let mut distances = vec![request.start_distance; crossing];
+    for phase in 1..crossing {
         distances[phase] = events[phase] - events[phase - 1];
         if distances[phase] < 0.0 {
             return Err(PlanError::PhaseOrder {
@@ -318,28 +328,26 @@ pub fn plan_wall_crossing(vehicle: &Vehicle, request: &PlanRequest) -> Result<Pl
             });
         }
     }
-    let mut key_times = [0.0; 6];
-    for phase in 0..4 {
+    let mut key_times = vec![0.0; crossing + 2];
+    for phase in 0..crossing {
         key_times[phase + 1] = key_times[phase] + distances[phase] / request.speed;
     }
-    key_times[5] = key_times[4] + request.recovery_duration;
-    let key_stroke_changes = [
-        0.0,
-        key[0].whole_mm_stroke_change,
-        key[1].whole_mm_stroke_change,
-        key[2].whole_mm_stroke_change,
-        key[3].whole_mm_stroke_change,
-        0.0,
-    ];
+    key_times[crossing + 1] = key_times[crossing] + request.recovery_duration;
+    let neutral = vec![0.0; cylinders];
+    let mut key_stroke_changes = vec![neutral.clone()];
+    key_stroke_changes.extend(
+        key.iter()
+            .map(|k| k.phase.stroke_changes(cylinders, k.whole_mm_stroke_change)),
+    );
+    key_stroke_changes.push(neutral);
 
     // Sprocket speeds from the traction balance at each key attitude.
-    let mut key_sprocket_speeds = [0.0; 6];
-    for (speed, &change) in key_sprocket_speeds.iter_mut().zip(&key_stroke_changes) {
+    let mut key_sprocket_speeds = Vec::with_capacity(key_stroke_changes.len());
+    for changes in &key_stroke_changes {
         let state = solve_drive(
             vehicle,
             DriveMode::Active {
-                front_stroke_change: change,
-                rear_stroke_change: change,
+                stroke_changes: changes.clone(),
             },
             DriveCondition {
                 speed: request.speed,
@@ -347,58 +355,76 @@ pub fn plan_wall_crossing(vehicle: &Vehicle, request: &PlanRequest) -> Result<Pl
                 pressure: request.pressure,
             },
         )?;
-        *speed = state.sprocket_speed;
+        key_sprocket_speeds.push(state.sprocket_speed);
     }
 
-    let stroke = Pchip::new(&key_times, &key_stroke_changes, request.end_slopes)?;
+    let strokes: Vec<Pchip> = (0..cylinders)
+        .map(|c| {
+            let knots: Vec<f64> = key_stroke_changes.iter().map(|k| k[c]).collect();
+            Pchip::new(&key_times, &knots, request.end_slopes)
+        })
+        .collect::<Result<_, _>>()?;
     let omega = Pchip::new(&key_times, &key_sprocket_speeds, request.end_slopes)?;
-    let count = (key_times[5] / request.sample_step).floor() as usize;
-    let mut times: Vec<f64> = (0..=count)
-        .map(|i| i as f64 * request.sample_step)
+    let total = key_times[crossing + 1];
+    let mut times: Vec<f64> = by_step_with_slack(0.0, total, request.sample_step, 0.0, MAX_SAMPLES)
+        .map_err(|error| PlanError::BadRequest {
+            what: format!("sample step {} s: {error}", request.sample_step),
+        })?
         .collect();
-    if key_times[5] - times[times.len() - 1] > 1e-9 {
-        times.push(key_times[5]);
+    if total - times[times.len() - 1] > 1e-9 {
+        times.push(total);
     }
     // PCHIP never leaves the range of its knots, but clamp against round-off at the ends.
-    let (low, high) = common_stroke_change_range(vehicle.joint());
-    let strokes: Vec<f64> = times
+    let (low, high) = common_stroke_change_range(vehicle.joints());
+    let points: Vec<Vec<f64>> = times
         .iter()
-        .map(|&t| stroke.value(t).clamp(low, high))
+        .map(|&t| {
+            strokes
+                .iter()
+                .map(|stroke| stroke.value(t).clamp(low, high))
+                .collect()
+        })
         .collect();
-    let points: Vec<(f64, f64)> = strokes.iter().map(|&d| (d, d)).collect();
     let attitudes = sweep_strokes(vehicle, &points);
     let mut trajectory = Vec::with_capacity(times.len());
-    for ((&time, &change), attitude) in times.iter().zip(&strokes).zip(attitudes) {
+    for ((&time, changes), attitude) in times.iter().zip(points).zip(attitudes) {
         let a = attitude.map_err(|source| PlanError::Sample { time, source })?;
-        let capacities = a.capacities();
+        let capacity_ratio = a
+            .joints
+            .iter()
+            .map(|joint| {
+                let (front, rear) = joint.capacities();
+                (joint.loads.pitch_moment_front.abs() / front)
+                    .max(joint.loads.pitch_moment_rear.abs() / rear)
+            })
+            .fold(0.0, f64::max);
         trajectory.push(Sample {
             time,
-            stroke_change: change,
-            stroke_rate: stroke.derivative(time),
+            stroke_changes: changes,
+            stroke_rates: strokes.iter().map(|s| s.derivative(time)).collect(),
             sprocket_speed: omega.value(time),
             sprocket_acceleration: omega.derivative(time),
-            front_pitch: a.front_pitch(),
-            rear_pitch: a.rear_pitch(),
-            pitch_moment_front: a.pitch_moment_front,
-            pitch_moment_rear: a.pitch_moment_rear,
-            capacity_ratio: (a.pitch_moment_front.abs() / capacities[0])
-                .max(a.pitch_moment_rear.abs() / capacities[1]),
+            unit_pitches: a.units.iter().map(|u| u.pitch).collect(),
+            pitch_moments: a
+                .joints
+                .iter()
+                .map(|j| (j.loads.pitch_moment_front, j.loads.pitch_moment_rear))
+                .collect(),
+            capacity_ratio,
         });
     }
-    let checks = checks(&trajectory, &stroke, request, (low, high));
+    let checks = checks(&trajectory, &strokes, request, (low, high));
 
-    let names = [
-        "front sprocket onto the wall",
-        "front idler over the edge",
-        "joint over the edge",
-        "rear idler over the edge",
-        "recovery to level",
-    ];
-    let mut phases = Vec::with_capacity(5);
-    for (index, name) in names.into_iter().enumerate() {
-        let (governing, change, attitude) = match key.get(index) {
-            Some(k) => (Some(k.phase), k.whole_mm_stroke_change, k.attitude.clone()),
-            None => (None, 0.0, level.clone()),
+    let mut phases = Vec::with_capacity(crossing + 1);
+    for index in 0..=crossing {
+        let (name, governing, change, attitude) = match key.get(index) {
+            Some(k) => (
+                k.phase.description(),
+                Some(k.phase),
+                k.whole_mm_stroke_change,
+                k.attitude.clone(),
+            ),
+            None => ("recovery to level".to_string(), None, 0.0, level.clone()),
         };
         phases.push(PlanPhase {
             number: index + 1,
@@ -406,10 +432,11 @@ pub fn plan_wall_crossing(vehicle: &Vehicle, request: &PlanRequest) -> Result<Pl
             governing,
             governing_height: governing.map(|p| p.height(&attitude)),
             stroke_change: change,
+            stroke_changes: key_stroke_changes[index + 1].clone(),
             attitude,
             start: key_times[index],
             end: key_times[index + 1],
-            distance: if index < 4 {
+            distance: if index < crossing {
                 distances[index]
             } else {
                 request.speed * request.recovery_duration
@@ -429,7 +456,7 @@ pub fn plan_wall_crossing(vehicle: &Vehicle, request: &PlanRequest) -> Result<Pl
 
 fn checks(
     samples: &[Sample],
-    stroke: &Pchip,
+    strokes: &[Pchip],
     request: &PlanRequest,
     (low, high): (f64, f64),
 ) -> Vec<Check> {
@@ -440,23 +467,25 @@ fn checks(
             .max_by(|a, b| a.0.total_cmp(&b.0))
             .unwrap_or((0.0, 0.0))
     };
-    // The stroke check looks at the interpolant itself, before any clamping.
-    let (excursion, excursion_time) = samples
+    // The stroke check looks at the interpolants themselves, before any clamping.
+    let excursion_of = |v: f64| if v < 0.0 { v / low } else { v / high };
+    let (excursion, excursion_time, raw) = samples
         .iter()
-        .map(|s| {
-            let v = stroke.value(s.time);
-            (if v < 0.0 { v / low } else { v / high }, s.time)
+        .flat_map(|s| {
+            strokes.iter().map(move |stroke| {
+                let v = stroke.value(s.time);
+                (excursion_of(v), s.time, v)
+            })
         })
         .max_by(|a, b| a.0.total_cmp(&b.0))
-        .unwrap_or((0.0, 0.0));
-    let raw = stroke.value(excursion_time);
-    let (rate, rate_time) = worst(&|s| s.stroke_rate.abs());
+        .unwrap_or((0.0, 0.0, 0.0));
+    let (rate, rate_time) = worst(&|s| s.stroke_rates.iter().fold(0.0, |m: f64, r| m.max(r.abs())));
     let (ratio, ratio_time) = worst(&|s| s.capacity_ratio);
     let (accel, accel_time) = worst(&|s| s.sprocket_acceleration.abs());
     vec![
         Check {
             name: "stroke_range",
-            description: "stroke change within the cylinders' common range",
+            description: "every cylinder's stroke change within the cylinders' common range",
             value: raw,
             limit: Some(if raw < 0.0 { low } else { high }),
             passed: excursion <= 1.0 + 1e-12,
@@ -464,7 +493,7 @@ fn checks(
         },
         Check {
             name: "stroke_rate",
-            description: "peak |stroke rate|",
+            description: "peak |stroke rate| over every cylinder",
             value: rate,
             limit: request.max_stroke_rate,
             passed: request.max_stroke_rate.is_none_or(|limit| rate <= limit),

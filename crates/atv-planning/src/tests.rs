@@ -3,7 +3,7 @@
 use approx::assert_relative_eq;
 use atv_vehicle::Vehicle;
 
-use crate::capability::{CapabilityError, Phase, capability, clearances};
+use crate::capability::{CapabilityError, Governing, capability, clearances, phases};
 
 const MM: f64 = 1e-3;
 
@@ -12,18 +12,24 @@ fn the_paper_vehicle_climbs_593_mm() {
     let vehicle = Vehicle::paper();
     let reach = capability(&vehicle, 0.5 * MM).unwrap();
     assert_relative_eq!(reach.level_sprocket_height / MM, 263.04, epsilon = 0.005);
-    let best: Vec<(Phase, f64, f64)> = reach
+    let best: Vec<(Governing, f64, f64)> = reach
         .phases
         .iter()
-        .map(|p| (p.phase, p.best_height / MM, p.best_stroke_change / MM))
+        .map(|p| {
+            (
+                p.phase.governing,
+                p.best_height / MM,
+                p.best_stroke_change / MM,
+            )
+        })
         .collect();
     // MODEL.md §10: h_s1 754.44 and h_I2 592.81 at full retraction; h_I1 673.43 and
     // h_Amin 668.65 at full extension.
     let expected = [
-        (Phase::FrontSprocket, 754.44, -50.0),
-        (Phase::FrontIdler, 673.43, 50.0),
-        (Phase::Hitch, 668.65, 50.0),
-        (Phase::RearIdler, 592.81, -50.0),
+        (Governing::Sprocket { unit: 0 }, 754.44, -50.0),
+        (Governing::Idler { unit: 0 }, 673.43, 50.0),
+        (Governing::Hitch { joint: 0 }, 668.65, 50.0),
+        (Governing::Idler { unit: 1 }, 592.81, -50.0),
     ];
     for ((phase, height, change), (want_phase, want_height, want_change)) in
         best.iter().zip(expected)
@@ -31,11 +37,17 @@ fn the_paper_vehicle_climbs_593_mm() {
         assert_eq!(*phase, want_phase);
         assert!(
             (height - want_height).abs() < 0.005,
-            "{phase}: {height:.3} vs {want_height}"
+            "{phase:?}: {height:.3} vs {want_height}"
         );
-        assert!((change - want_change).abs() < 1e-9, "{phase}: at {change}");
+        assert!(
+            (change - want_change).abs() < 1e-9,
+            "{phase:?}: at {change}"
+        );
     }
-    assert_eq!(reach.limiting().phase, Phase::RearIdler);
+    assert_eq!(
+        reach.limiting().phase.governing,
+        Governing::Idler { unit: 1 }
+    );
     assert_relative_eq!(reach.wall_height() / MM, 592.81, epsilon = 0.005);
     assert_relative_eq!(100.0 * reach.improvement(), 125.4, epsilon = 0.05);
 }
@@ -58,7 +70,7 @@ fn a_400_mm_wall_needs_minus_19_22_26_minus_26() {
     }
     // Table 7 attitudes as the model gives them (MODEL.md §10): phase 1 at −19 mm.
     assert_relative_eq!(
-        phases[0].attitude.front_pitch().to_degrees(),
+        phases[0].attitude.units[0].pitch.to_degrees(),
         9.726,
         epsilon = 5e-4
     );
@@ -77,7 +89,7 @@ fn a_wall_above_the_limit_names_the_phase() {
         CapabilityError::NotClimbable {
             phase, best_height, ..
         } => {
-            assert_eq!(*phase, Phase::RearIdler);
+            assert_eq!(phase.governing, Governing::Idler { unit: 1 });
             assert!((best_height / MM - 592.81).abs() < 0.005);
         }
         other => panic!("{other:?}"),
@@ -103,6 +115,35 @@ fn a_low_wall_needs_no_pitch() {
     }
 }
 
+#[test]
+fn a_chain_crosses_in_two_n_phases() {
+    let names =
+        |units: usize| -> Vec<String> { phases(units).iter().map(|p| p.to_string()).collect() };
+    assert_eq!(
+        names(2),
+        [
+            "phase 1 (front sprocket h_s1)",
+            "phase 2 (front idler h_I1)",
+            "phase 3 (lowest hitch h_Amin)",
+            "phase 4 (rear idler h_I2)"
+        ]
+    );
+    assert_eq!(
+        names(3),
+        [
+            "phase 1 (unit 1 sprocket h_s1)",
+            "phase 2 (unit 1 idler h_I1)",
+            "phase 3 (joint 1 lowest hitch h_Amin1)",
+            "phase 4 (unit 2 idler h_I2)",
+            "phase 5 (joint 2 lowest hitch h_Amin2)",
+            "phase 6 (unit 3 idler h_I3)"
+        ]
+    );
+    // Each phase is driven by the joint nearest its point, from ahead where it can be.
+    let joints: Vec<usize> = phases(4).iter().map(|p| p.joint).collect();
+    assert_eq!(joints, [0, 0, 0, 0, 1, 1, 2, 2]);
+}
+
 mod wall_crossing {
     use approx::assert_relative_eq;
     use atv_vehicle::Vehicle;
@@ -120,7 +161,11 @@ mod wall_crossing {
         let strokes: Vec<f64> = plan
             .key_stroke_changes
             .iter()
-            .map(|s| (s / MM).round())
+            .map(|s| {
+                // The paper's one joint: both cylinders move together.
+                assert!((s[0] - s[1]).abs() < 1e-15);
+                (s[0] / MM).round()
+            })
             .collect();
         assert_eq!(strokes, [0.0, -19.0, 22.0, 26.0, -26.0, 0.0]);
         let durations: Vec<f64> = plan.phases.iter().map(|p| p.end - p.start).collect();
@@ -136,7 +181,7 @@ mod wall_crossing {
         }
         // Attitudes as MODEL.md §10 / Table 7.
         assert_relative_eq!(
-            plan.phases[0].attitude.front_pitch().to_degrees(),
+            plan.phases[0].attitude.units[0].pitch.to_degrees(),
             9.726,
             epsilon = 5e-4
         );
@@ -146,16 +191,15 @@ mod wall_crossing {
             epsilon = 0.005
         );
         assert_relative_eq!(
-            plan.phases[3].attitude.front_pitch().to_degrees(),
+            plan.phases[3].attitude.units[0].pitch.to_degrees(),
             13.772,
             epsilon = 5e-4
         );
         // No overshoot: the stroke stays within the key strokes.
         for sample in &plan.trajectory {
-            assert!(
-                sample.stroke_change >= -26.0 * MM - 1e-12
-                    && sample.stroke_change <= 26.0 * MM + 1e-12
-            );
+            for &change in &sample.stroke_changes {
+                assert!((-26.0 * MM - 1e-12..=26.0 * MM + 1e-12).contains(&change));
+            }
         }
         let ratio = plan
             .checks
@@ -181,10 +225,10 @@ mod wall_crossing {
         let plan = plan_wall_crossing(&vehicle, &request).unwrap();
         let first = plan.trajectory.first().unwrap();
         let last = plan.trajectory.last().unwrap();
-        assert!(first.stroke_rate.abs() < 1e-12 && last.stroke_rate.abs() < 1e-12);
+        assert!(first.stroke_rates[0].abs() < 1e-12 && last.stroke_rates[0].abs() < 1e-12);
         let plain = plan_wall_crossing(&vehicle, &PlanRequest::paper(400.0 * MM)).unwrap();
         assert!(
-            plain.trajectory[0].stroke_rate.abs() > 1e-3,
+            plain.trajectory[0].stroke_rates[0].abs() > 1e-3,
             "plain PCHIP starts the cylinder moving"
         );
     }
@@ -203,7 +247,8 @@ mod wall_crossing {
                 .zip(&plan.key_stroke_changes[1..5])
             {
                 assert!(phase.governing_height.unwrap() >= wall * MM);
-                assert_relative_eq!(phase.stroke_change, *key);
+                assert_relative_eq!(phase.stroke_change, key[0]);
+                assert_eq!(&phase.stroke_changes, key);
             }
         }
     }

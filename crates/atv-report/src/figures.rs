@@ -5,14 +5,15 @@
 
 use atv_contact::{Pressure, PressureModel};
 use atv_dynamics::drive::{acceleration_sweep, stroke_change_for_relative_pitch};
-use atv_dynamics::{DriveCondition, DriveMode, StaticAttitude, solve_drive, sweep_strokes};
+use atv_dynamics::{DriveCondition, DriveMode, StaticAttitude, solve_drive, sweep_common};
 use atv_kinematics::MechanismState;
 use atv_kinematics::mechanism::common_stroke_change_range;
+use atv_numeric::by_count;
 use atv_planning::plan::{PlanRequest, plan_wall_crossing};
 use atv_vehicle::Vehicle;
 use plotters::prelude::*;
 
-use crate::ReportError;
+use crate::{ReportError, grid_by_step};
 
 const MM: f64 = 1e3;
 
@@ -157,18 +158,22 @@ fn static_figures(vehicle: &Vehicle, sweep: &[(f64, StaticAttitude)]) -> Vec<Fig
     let by_pitch = |f: &dyn Fn(&StaticAttitude) -> f64| {
         sweep
             .iter()
-            .map(|(_, a)| (deg(a.front_pitch()), f(a)))
+            .map(|(_, a)| (deg(a.units[0].pitch), f(a)))
             .collect::<Vec<_>>()
     };
-    let joint = vehicle.joint();
+    let joint = &vehicle.joints()[0];
     let mechanism: Vec<(f64, MechanismState)> = sweep
         .iter()
-        .filter_map(|(d, _)| MechanismState::at(joint, *d, *d).ok().map(|m| (d * MM, m)))
+        .filter_map(|(d, _)| {
+            MechanismState::at(joint, 0, *d, *d)
+                .ok()
+                .map(|m| (d * MM, m))
+        })
         .collect();
     let stroke_axis = "stroke change Δs / mm";
     let pitch_axis = "front-unit pitch η1 / deg";
-    let n1 = vehicle.front().road_wheels - 1;
-    let n2 = vehicle.rear().road_wheels - 1;
+    let n1 = vehicle.units()[0].road_wheels - 1;
+    let n2 = vehicle.units()[1].road_wheels - 1;
     vec![
         figure(
             "fig11-mechanism-angles",
@@ -227,9 +232,9 @@ fn static_figures(vehicle: &Vehicle, sweep: &[(f64, StaticAttitude)]) -> Vec<Fig
             stroke_axis,
             "angle / deg",
             vec![
-                series("η1 (front)", by_stroke(&|a| deg(a.front_pitch()))),
-                series("η2 (rear)", by_stroke(&|a| deg(a.rear_pitch()))),
-                series("η_A (link)", by_stroke(&|a| deg(a.link_angle))),
+                series("η1 (front)", by_stroke(&|a| deg(a.units[0].pitch))),
+                series("η2 (rear)", by_stroke(&|a| deg(a.units[1].pitch))),
+                series("η_A (link)", by_stroke(&|a| deg(a.joints[0].link_angle))),
             ],
         ),
         figure(
@@ -237,7 +242,7 @@ fn static_figures(vehicle: &Vehicle, sweep: &[(f64, StaticAttitude)]) -> Vec<Fig
             "Figure 14: vertical coupling force",
             pitch_axis,
             "F_Az / N",
-            vec![series("F_Az", by_pitch(&|a| a.coupling_force_z))],
+            vec![series("F_Az", by_pitch(&|a| a.joints[0].loads.force_z))],
         ),
         figure(
             "fig15-pitch-moments",
@@ -245,8 +250,8 @@ fn static_figures(vehicle: &Vehicle, sweep: &[(f64, StaticAttitude)]) -> Vec<Fig
             pitch_axis,
             "moment / N·m",
             vec![
-                series("M_A1", by_pitch(&|a| a.pitch_moment_front)),
-                series("M_A2", by_pitch(&|a| a.pitch_moment_rear)),
+                series("M_A1", by_pitch(&|a| a.joints[0].loads.pitch_moment_front)),
+                series("M_A2", by_pitch(&|a| a.joints[0].loads.pitch_moment_rear)),
             ],
         ),
         figure(
@@ -323,13 +328,10 @@ fn pressure_series(
 
 /// Every figure for `vehicle`.
 pub fn vehicle_figures(vehicle: &Vehicle) -> Result<Vec<Figure>, ReportError> {
-    let (low, high) = common_stroke_change_range(vehicle.joint());
+    let (low, high) = common_stroke_change_range(vehicle.joints());
     let count = 400;
-    let changes: Vec<f64> = (0..=count)
-        .map(|i| low + (high - low) * i as f64 / count as f64)
-        .collect();
-    let points: Vec<(f64, f64)> = changes.iter().map(|&d| (d, d)).collect();
-    let attitudes = sweep_strokes(vehicle, &points)
+    let changes: Vec<f64> = by_count(low, high, count).collect();
+    let attitudes = sweep_common(vehicle, &changes)
         .into_iter()
         .collect::<Result<Vec<_>, _>>()?;
     let sweep: Vec<(f64, StaticAttitude)> = changes.into_iter().zip(attitudes).collect();
@@ -339,7 +341,7 @@ pub fn vehicle_figures(vehicle: &Vehicle) -> Result<Vec<Figure>, ReportError> {
     let solver = atv_dynamics::StaticSolver::new(vehicle);
     let mut fig7 = Vec::new();
     for change in [-10.0, -26.0] {
-        let a = solver.solve(change / MM, change / MM)?;
+        let a = solver.solve_common(change / MM)?;
         for (model, name) in [
             (PressureModel::Linear, "linear"),
             (PressureModel::Quadratic, "quadratic"),
@@ -360,8 +362,8 @@ pub fn vehicle_figures(vehicle: &Vehicle) -> Result<Vec<Figure>, ReportError> {
     ));
     let mut fig21 = Vec::new();
     for eta in [-3.0_f64, 0.0, 3.0] {
-        let d = atv_dynamics::drive::stroke_change_for_front_pitch(vehicle, eta.to_radians())?;
-        let a = solver.solve(d, d)?;
+        let d = atv_dynamics::drive::stroke_change_for_unit_pitch(vehicle, 0, eta.to_radians())?;
+        let a = solver.solve_common(d)?;
         for (unit, name) in [(0, "front"), (1, "rear")] {
             if let Some(s) = pressure_series(
                 vehicle,
@@ -383,14 +385,13 @@ pub fn vehicle_figures(vehicle: &Vehicle) -> Result<Vec<Figure>, ReportError> {
     ));
 
     // Figures 22-24: active mode, a = 0, v = 3 m/s, over η1 (strokes of ±8 mm).
-    let drives: Vec<atv_dynamics::DriveState> = (0..=64)
-        .map(|i| (-8.0 + 0.25 * i as f64) / MM)
+    let drives: Vec<atv_dynamics::DriveState> = grid_by_step(-8.0, 8.0, 0.25)
+        .map(|change| change / MM)
         .filter_map(|d| {
             solve_drive(
                 vehicle,
                 DriveMode::Active {
-                    front_stroke_change: d,
-                    rear_stroke_change: d,
+                    stroke_changes: vec![d, d],
                 },
                 DriveCondition {
                     speed: 3.0,
@@ -404,7 +405,7 @@ pub fn vehicle_figures(vehicle: &Vehicle) -> Result<Vec<Figure>, ReportError> {
     let over_eta = |f: &dyn Fn(&atv_dynamics::DriveState) -> Option<f64>| {
         drives
             .iter()
-            .filter_map(|s| f(s).map(|v| (deg(s.front_pitch()), v)))
+            .filter_map(|s| f(s).map(|v| (deg(s.units[0].pitch), v)))
             .collect::<Vec<_>>()
     };
     let pitch_axis = "front-unit pitch η1 / deg";
@@ -434,32 +435,36 @@ pub fn vehicle_figures(vehicle: &Vehicle) -> Result<Vec<Figure>, ReportError> {
         pitch_axis,
         "force / N",
         vec![
-            series("F_A1x", over_eta(&|s| Some(s.coupling_force_x))),
-            series("F_A1z", over_eta(&|s| Some(s.coupling_force_z))),
+            series("F_A1x", over_eta(&|s| Some(s.joints[0].loads.force_x))),
+            series("F_A1z", over_eta(&|s| Some(s.joints[0].loads.force_z))),
         ],
     ));
 
     // Figures 25-27: over the acceleration, four mechanism settings.
-    let accelerations: Vec<f64> = (0..=100).map(|i| -5.0 + 0.1 * i as f64).collect();
+    let accelerations: Vec<f64> = grid_by_step(-5.0, 5.0, 0.1).collect();
     let mut modes = vec![
         ("locked", DriveMode::Locked),
         ("compliant", DriveMode::Compliant),
     ];
     for (name, angle) in [("active η = +3°", 3.0_f64), ("active η = −3°", -3.0)] {
-        let d = stroke_change_for_relative_pitch(vehicle, angle.to_radians())?;
+        let d = stroke_change_for_relative_pitch(vehicle, 0, angle.to_radians())?;
         modes.push((
             name,
             DriveMode::Active {
-                front_stroke_change: d,
-                rear_stroke_change: d,
+                stroke_changes: vec![d, d],
             },
         ));
     }
     let runs: Vec<(&str, Vec<(f64, atv_dynamics::DriveState)>)> = modes
         .into_iter()
         .map(|(name, mode)| {
-            let states =
-                acceleration_sweep(vehicle, mode, 3.0, PressureModel::Quadratic, &accelerations);
+            let states = acceleration_sweep(
+                vehicle,
+                &mode,
+                3.0,
+                PressureModel::Quadratic,
+                &accelerations,
+            );
             let ok = accelerations
                 .iter()
                 .copied()
@@ -488,7 +493,7 @@ pub fn vehicle_figures(vehicle: &Vehicle) -> Result<Vec<Figure>, ReportError> {
         "Figure 25: front-unit pitch while accelerating, v = 3 m/s",
         accel_axis,
         "η1 / deg",
-        over_a(&|s| Some(deg(s.front_pitch()))),
+        over_a(&|s| Some(deg(s.units[0].pitch))),
     ));
     figures.push(figure(
         "fig26-nonuniformity-vs-acceleration",
@@ -502,7 +507,7 @@ pub fn vehicle_figures(vehicle: &Vehicle) -> Result<Vec<Figure>, ReportError> {
         "Figure 27: longitudinal coupling force F_A1x",
         accel_axis,
         "F_A1x / N",
-        over_a(&|s| Some(s.coupling_force_x)),
+        over_a(&|s| Some(s.joints[0].loads.force_x)),
     ));
 
     // Figures 29-30: the 400 mm wall plan (skipped for a vehicle that cannot climb it).
@@ -518,7 +523,7 @@ pub fn vehicle_figures(vehicle: &Vehicle) -> Result<Vec<Figure>, ReportError> {
             "Figure 29: cylinder stroke change, 400 mm wall",
             "time / s",
             "stroke change / mm",
-            vec![series("Δs (PCHIP)", t(&|s| s.stroke_change * MM))],
+            vec![series("Δs (PCHIP)", t(&|s| s.stroke_changes[0] * MM))],
         ));
         figures.push(figure(
             "fig30-plan-sprocket",

@@ -30,6 +30,14 @@ use thiserror::Error;
 
 use crate::rows::{Row, VERDICT_RULE, tally};
 
+/// Evenly spaced values from `from` to `to` by `step` (fixed figure and table grids,
+/// known to be small).
+pub(crate) fn grid_by_step(from: f64, to: f64, step: f64) -> impl Iterator<Item = f64> {
+    atv_numeric::by_step(from, to, step, 100_000)
+        .into_iter()
+        .flatten()
+}
+
 /// Why a report could not be made.
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]

@@ -4,18 +4,19 @@ use std::collections::BTreeMap;
 
 use atv_contact::{Pressure, PressureModel};
 use atv_dynamics::drive::{
-    acceleration_sweep, coupling_sign_changes, stroke_change_for_front_pitch,
-    stroke_change_for_relative_pitch,
+    acceleration_sweep, coupling_sign_changes, stroke_change_for_relative_pitch,
+    stroke_change_for_unit_pitch,
 };
 use atv_dynamics::{
-    DriveCondition, DriveMode, StaticAttitude, StaticSolver, solve_drive, sweep_strokes,
+    DriveCondition, DriveMode, StaticAttitude, StaticSolver, solve_drive, sweep_common,
 };
 use atv_kinematics::mechanism::{common_stroke_change_range, mechanism_range};
-use atv_planning::capability::{capability, clearances, maximise_over_stroke};
+use atv_numeric::{Stop, bisect_predicate, by_count};
+use atv_planning::capability::{capability, clearances, maximise_over_stroke, phases};
 use atv_planning::plan::{PlanRequest, plan_wall_crossing};
 use atv_vehicle::{Override, Vehicle};
 
-use crate::ReportError;
+use crate::{ReportError, grid_by_step};
 
 const MM: f64 = 1e3;
 
@@ -40,13 +41,10 @@ struct Sweep {
 }
 
 fn sweep(vehicle: &Vehicle, step: f64) -> Result<Sweep, ReportError> {
-    let (low, high) = common_stroke_change_range(vehicle.joint());
+    let (low, high) = common_stroke_change_range(vehicle.joints());
     let count = ((high - low) / step).round() as usize;
-    let changes: Vec<f64> = (0..=count)
-        .map(|i| low + (high - low) * i as f64 / count as f64)
-        .collect();
-    let points: Vec<(f64, f64)> = changes.iter().map(|&d| (d, d)).collect();
-    let attitudes = sweep_strokes(vehicle, &points)
+    let changes: Vec<f64> = by_count(low, high, count).collect();
+    let attitudes = sweep_common(vehicle, &changes)
         .into_iter()
         .collect::<Result<Vec<_>, _>>()?;
     Ok(Sweep { changes, attitudes })
@@ -55,20 +53,16 @@ fn sweep(vehicle: &Vehicle, step: f64) -> Result<Sweep, ReportError> {
 /// Bisection on the stroke change between `a` and `b` for where `test` flips.
 fn boundary(
     solver: &StaticSolver<'_>,
-    mut a: f64,
-    mut b: f64,
+    a: f64,
+    b: f64,
     test: impl Fn(&StaticAttitude) -> bool,
 ) -> Result<StaticAttitude, ReportError> {
-    let at_a = test(&solver.solve(a, a)?);
-    while (b - a).abs() > 1e-10 {
-        let mid = 0.5 * (a + b);
-        if test(&solver.solve(mid, mid)?) == at_a {
-            a = mid
-        } else {
-            b = mid
-        }
-    }
-    Ok(solver.solve(b, b)?)
+    let at_a = test(&solver.solve_common(a)?);
+    let flipped = bisect_predicate(a, b, Stop::Width(1e-10), |d| {
+        Ok::<_, ReportError>(test(&solver.solve_common(d)?) != at_a)
+    })
+    .map_err(|stopped| stopped.error)?;
+    Ok(solver.solve_common(flipped.b)?)
 }
 
 /// The maximum of `value` over the sweep, refined between grid neighbours.
@@ -84,7 +78,15 @@ fn sweep_max(
     if best == 0 || best == last {
         return Ok(s.attitudes[best].clone());
     }
-    Ok(maximise_over_stroke(solver, s.changes[best - 1], s.changes[best + 1], value)?.1)
+    let phase = phases(2)[0];
+    Ok(maximise_over_stroke(
+        solver,
+        phase,
+        s.changes[best - 1],
+        s.changes[best + 1],
+        value,
+    )?
+    .1)
 }
 
 /// η1 (deg) where `test` first flips going out from neutral towards `direction` (−1 pitch
@@ -103,7 +105,7 @@ fn first_flip(
         let (i, j) = (pair[0], pair[1]);
         if test(&s.attitudes[i]) != test(&s.attitudes[j]) {
             let at = boundary(solver, s.changes[i], s.changes[j], test)?;
-            return Ok(at.front_pitch().to_degrees());
+            return Ok(at.units[0].pitch.to_degrees());
         }
     }
     Ok(f64::NAN)
@@ -120,10 +122,10 @@ pub fn model_values(vehicle: &Vehicle) -> Result<BTreeMap<String, ModelValue>, R
         out.insert(id.to_string(), ModelValue::Number(value));
     };
     let solver = StaticSolver::new(vehicle);
-    let (low, high) = common_stroke_change_range(vehicle.joint());
+    let (low, high) = common_stroke_change_range(vehicle.joints());
 
     // 4.2 mechanism.
-    let range = mechanism_range(vehicle.joint());
+    let range = mechanism_range(&vehicle.joints()[0]);
     number(
         "mech.relative_pitch_retraction",
         range.relative_pitch_full_retraction.to_degrees(),
@@ -138,23 +140,29 @@ pub fn model_values(vehicle: &Vehicle) -> Result<BTreeMap<String, ModelValue>, R
     number("mech.pitch_down_max", range.pitch_down.max.moment);
 
     // 4.3.1-4.3.3 from a fine sweep.
-    let up = solver.solve(low, low)?;
-    let down = solver.solve(high, high)?;
-    number("att.eta1_up", up.front_pitch().to_degrees());
-    number("att.eta2_up", up.rear_pitch().to_degrees());
-    number("att.eta1_down", down.front_pitch().to_degrees());
-    number("att.eta2_down", down.rear_pitch().to_degrees());
+    let up = solver.solve_common(low)?;
+    let down = solver.solve_common(high)?;
+    number("att.eta1_up", up.units[0].pitch.to_degrees());
+    number("att.eta2_up", up.units[1].pitch.to_degrees());
+    number("att.eta1_down", down.units[0].pitch.to_degrees());
+    number("att.eta2_down", down.units[1].pitch.to_degrees());
     let s = sweep(vehicle, 0.05 / MM)?;
     number(
         "att.link_angle_max",
-        sweep_max(&s, &solver, |a| a.link_angle)?
+        sweep_max(&s, &solver, |a| a.joints[0].link_angle)?.joints[0]
             .link_angle
             .to_degrees(),
     );
-    let moment = |a: &StaticAttitude| a.pitch_moment_front.abs().max(a.pitch_moment_rear.abs());
+    let moment = |a: &StaticAttitude| {
+        a.joints[0]
+            .loads
+            .pitch_moment_front
+            .abs()
+            .max(a.joints[0].loads.pitch_moment_rear.abs())
+    };
     let strongest = sweep_max(&s, &solver, moment)?;
     number("moment.max", moment(&strongest));
-    number("moment.max_at_eta1", strongest.front_pitch().to_degrees());
+    number("moment.max_at_eta1", strongest.units[0].pitch.to_degrees());
     let all_loaded =
         |a: &StaticAttitude| a.units[0].unloaded_wheels == 0 && a.units[1].unloaded_wheels == 0;
     number(
@@ -166,8 +174,8 @@ pub fn model_values(vehicle: &Vehicle) -> Result<BTreeMap<String, ModelValue>, R
         first_flip(&s, &solver, -1.0, all_loaded)?,
     );
     let (last_front, last_rear) = (
-        vehicle.front().road_wheels - 1,
-        vehicle.rear().road_wheels - 1,
+        vehicle.units()[0].road_wheels - 1,
+        vehicle.units()[1].road_wheels - 1,
     );
     number(
         "stop.rear_first_up",
@@ -207,7 +215,7 @@ pub fn model_values(vehicle: &Vehicle) -> Result<BTreeMap<String, ModelValue>, R
     number("capability.improvement", 100.0 * reach.improvement());
 
     // Table 6.
-    let nominal = vehicle.front().suspension.torsion_stiffness;
+    let nominal = vehicle.units()[0].suspension.torsion_stiffness;
     for scale in ["0.5", "1.0", "1.5"] {
         let factor: f64 = scale.parse().unwrap_or(1.0);
         let stiffness: Override = format!(
@@ -221,10 +229,10 @@ pub fn model_values(vehicle: &Vehicle) -> Result<BTreeMap<String, ModelValue>, R
         let varied_solver = StaticSolver::new(&varied);
         for stroke in [10, 20, 30] {
             let d = f64::from(stroke) / MM;
-            let a = varied_solver.solve(d, d)?;
+            let a = varied_solver.solve_common(d)?;
             number(
                 &format!("t6.{scale}kt.{stroke}mm.eta1"),
-                a.front_pitch().to_degrees(),
+                a.units[0].pitch.to_degrees(),
             );
             number(
                 &format!("t6.{scale}kt.{stroke}mm.contact_length"),
@@ -238,14 +246,14 @@ pub fn model_values(vehicle: &Vehicle) -> Result<BTreeMap<String, ModelValue>, R
     }
 
     // Section 5.1.
-    let fz_negative = |a: &StaticAttitude| a.coupling_force_z < 0.0;
+    let fz_negative = |a: &StaticAttitude| a.joints[0].loads.force_z < 0.0;
     let flips: Vec<f64> = s
         .changes
         .windows(2)
         .zip(s.attitudes.windows(2))
         .filter(|(_, a)| fz_negative(&a[0]) != fz_negative(&a[1]))
         .map(|(d, _)| {
-            boundary(&solver, d[0], d[1], fz_negative).map(|a| a.front_pitch().to_degrees())
+            boundary(&solver, d[0], d[1], fz_negative).map(|a| a.units[0].pitch.to_degrees())
         })
         .collect::<Result<_, _>>()?;
     let mut band = flips.clone();
@@ -259,12 +267,11 @@ pub fn model_values(vehicle: &Vehicle) -> Result<BTreeMap<String, ModelValue>, R
         band.last().copied().unwrap_or(f64::NAN),
     );
     let drive_at_eta = |eta: f64| -> Result<atv_dynamics::DriveState, ReportError> {
-        let d = stroke_change_for_front_pitch(vehicle, eta.to_radians())?;
+        let d = stroke_change_for_unit_pitch(vehicle, 0, eta.to_radians())?;
         Ok(solve_drive(
             vehicle,
             DriveMode::Active {
-                front_stroke_change: d,
-                rear_stroke_change: d,
+                stroke_changes: vec![d, d],
             },
             DriveCondition {
                 speed: 3.0,
@@ -279,33 +286,45 @@ pub fn model_values(vehicle: &Vehicle) -> Result<BTreeMap<String, ModelValue>, R
     };
     claim(
         "s51.claim.pitch_up_front_pulls",
-        pitch_up.coupling_force_x < 0.0,
-        format!("F_A1x = {:+.1} N", pitch_up.coupling_force_x),
+        pitch_up.joints[0].loads.force_x < 0.0,
+        format!("F_A1x = {:+.1} N", pitch_up.joints[0].loads.force_x),
     );
     claim(
         "s51.claim.pitch_down_rear_pushes",
-        pitch_down.coupling_force_x > 0.0,
-        format!("F_A1x = {:+.1} N", pitch_down.coupling_force_x),
+        pitch_down.joints[0].loads.force_x > 0.0,
+        format!("F_A1x = {:+.1} N", pitch_down.joints[0].loads.force_x),
     );
     claim(
         "s51.claim.pitch_up_load_to_front",
-        pitch_up.coupling_force_z > 0.0,
-        format!("F_A1z = {:+.1} N", pitch_up.coupling_force_z),
+        pitch_up.joints[0].loads.force_z > 0.0,
+        format!("F_A1z = {:+.1} N", pitch_up.joints[0].loads.force_z),
     );
 
     // Section 5.2: thresholds with η = ±3° inter-unit angle, quadratic pressure.
-    let accelerations: Vec<f64> = (0..=200).map(|i| -5.0 + 0.05 * i as f64).collect();
+    let accelerations: Vec<f64> = grid_by_step(-5.0, 5.0, 0.05).collect();
     let thresholds = |mode: DriveMode| -> Vec<f64> {
-        let results =
-            acceleration_sweep(vehicle, mode, 3.0, PressureModel::Quadratic, &accelerations);
+        let results = acceleration_sweep(
+            vehicle,
+            &mode,
+            3.0,
+            PressureModel::Quadratic,
+            &accelerations,
+        );
         let sweep: Vec<_> = accelerations.iter().copied().zip(results).collect();
-        coupling_sign_changes(vehicle, mode, 3.0, PressureModel::Quadratic, &sweep, 1e-5)
+        coupling_sign_changes(
+            vehicle,
+            &mode,
+            0,
+            3.0,
+            PressureModel::Quadratic,
+            &sweep,
+            1e-5,
+        )
     };
     for (name, angle) in [("up", 3.0_f64), ("down", -3.0)] {
-        let d = stroke_change_for_relative_pitch(vehicle, angle.to_radians())?;
+        let d = stroke_change_for_relative_pitch(vehicle, 0, angle.to_radians())?;
         let changes = thresholds(DriveMode::Active {
-            front_stroke_change: d,
-            rear_stroke_change: d,
+            stroke_changes: vec![d, d],
         });
         out.insert(
             format!("s52.{name}.low"),
@@ -318,23 +337,23 @@ pub fn model_values(vehicle: &Vehicle) -> Result<BTreeMap<String, ModelValue>, R
     }
     let locked: Vec<f64> = acceleration_sweep(
         vehicle,
-        DriveMode::Locked,
+        &DriveMode::Locked,
         3.0,
         PressureModel::Quadratic,
         &accelerations,
     )
     .into_iter()
-    .map(|r| r.map(|s| s.coupling_force_x))
+    .map(|r| r.map(|s| s.joints[0].loads.force_x))
     .collect::<Result<_, _>>()?;
     let compliant: Vec<f64> = acceleration_sweep(
         vehicle,
-        DriveMode::Compliant,
+        &DriveMode::Compliant,
         3.0,
         PressureModel::Quadratic,
         &accelerations,
     )
     .into_iter()
-    .map(|r| r.map(|s| s.coupling_force_x))
+    .map(|r| r.map(|s| s.joints[0].loads.force_x))
     .collect::<Result<_, _>>()?;
     let locked_min = locked.iter().copied().fold(f64::INFINITY, f64::min);
     let at_zero = locked[100];
@@ -392,11 +411,11 @@ pub fn model_values(vehicle: &Vehicle) -> Result<BTreeMap<String, ModelValue>, R
         );
         out.insert(
             format!("t7.phase{p}.eta1"),
-            ModelValue::Number(key.attitude.front_pitch().to_degrees()),
+            ModelValue::Number(key.attitude.units[0].pitch.to_degrees()),
         );
         out.insert(
             format!("t7.phase{p}.eta2"),
-            ModelValue::Number(key.attitude.rear_pitch().to_degrees()),
+            ModelValue::Number(key.attitude.units[1].pitch.to_degrees()),
         );
     }
 

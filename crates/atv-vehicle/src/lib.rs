@@ -18,8 +18,9 @@
 //!
 //! let softer: Override = "units[*].suspension.torsion_stiffness_n_m_per_rad=61.5".parse()?;
 //! let vehicle = load(PAPER_VEHICLE_JSON, &[softer])?;
-//! assert_eq!(vehicle.front().suspension.torsion_stiffness, 61.5);
-//! assert!((vehicle.front().mass - 450.0).abs() < 1e-12);
+//! assert_eq!(vehicle.units()[0].suspension.torsion_stiffness, 61.5);
+//! assert_eq!(vehicle.unit_count(), 2);
+//! assert!((vehicle.units()[1].mass - 450.0).abs() < 1e-12);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
@@ -33,7 +34,9 @@ pub use overrides::{Override, OverrideError};
 pub use raw::{
     RawCylinder, RawGround, RawJoint, RawOffset, RawSuspension, RawTrack, RawUnit, RawVehicle,
 };
-pub use validate::{MAX_LENGTH_MM, MAX_MASS_KG, MAX_ROAD_WHEELS, Problem, ValidationErrors};
+pub use validate::{
+    MAX_LENGTH_MM, MAX_MASS_KG, MAX_ROAD_WHEELS, MAX_UNITS, Problem, ValidationErrors,
+};
 
 use thiserror::Error;
 

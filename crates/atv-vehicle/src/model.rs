@@ -84,18 +84,20 @@ impl Cylinder {
     }
 }
 
-/// The pitch joint between the front and the rear unit.
+/// The pitch joint between a unit and the next one back: joint k joins `units[k]` (the
+/// unit ahead of the joint) to `units[k + 1]` (the unit behind it). "Front" and "rear"
+/// here name the joint's two sides, not units of the vehicle.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Joint {
-    /// Hitch point o_A1 on the front unit, behind its last pivot.
+    /// Hitch point o_A1 on the unit ahead, behind its last pivot (that unit's rear hitch).
     pub front_unit_hitch: BodyOffset,
-    /// Hitch point o_A2 on the rear unit, ahead of its first pivot.
+    /// Hitch point o_A2 on the unit behind, ahead of its first pivot (its front hitch).
     pub rear_unit_hitch: BodyOffset,
     /// Distance o_A1–o_A2, m (l_A).
     pub link_length: f64,
-    /// Cylinder pitching the front unit about o_A1.
+    /// Cylinder pitching the unit ahead about o_A1.
     pub front_cylinder: Cylinder,
-    /// Cylinder pitching the rear unit about o_A2.
+    /// Cylinder pitching the unit behind about o_A2.
     pub rear_cylinder: Cylinder,
     /// Cylinder bore, m (d_c1).
     pub bore: f64,
@@ -107,7 +109,7 @@ pub struct Joint {
     pub efficiency: f64,
 }
 
-/// Track, wheel and resistance data shared by both units.
+/// Track, wheel and resistance data shared by every unit.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Track {
     /// Track width, m (b).
@@ -146,13 +148,14 @@ pub struct Ground {
     pub shear_displacement: f64,
 }
 
-/// A validated two-unit articulated tracked vehicle.
+/// A validated articulated tracked vehicle: a chain of N ≥ 2 units, front to back, joined
+/// by N − 1 pitch joints.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Vehicle {
     pub(crate) name: String,
     pub(crate) gravity: f64,
-    pub(crate) units: [Unit; 2],
-    pub(crate) joint: Joint,
+    pub(crate) units: Vec<Unit>,
+    pub(crate) joints: Vec<Joint>,
     pub(crate) track: Track,
     pub(crate) ground: Ground,
 }
@@ -166,21 +169,22 @@ impl Vehicle {
     pub fn gravity(&self) -> f64 {
         self.gravity
     }
-    /// Front and rear unit, in that order.
-    pub fn units(&self) -> &[Unit; 2] {
+    /// The units, front to back (at least two).
+    pub fn units(&self) -> &[Unit] {
         &self.units
     }
-    /// The front unit (i = 1).
-    pub fn front(&self) -> &Unit {
-        &self.units[0]
+    /// The joints, front to back: joint k joins unit k to unit k + 1.
+    pub fn joints(&self) -> &[Joint] {
+        &self.joints
     }
-    /// The rear unit (i = 2).
-    pub fn rear(&self) -> &Unit {
-        &self.units[1]
+    /// Number of units, N.
+    pub fn unit_count(&self) -> usize {
+        self.units.len()
     }
-    /// The pitch joint between them.
-    pub fn joint(&self) -> &Joint {
-        &self.joint
+    /// Number of pitch cylinders, 2(N − 1), in chain order (joint 0 front, joint 0 rear,
+    /// joint 1 front, …).
+    pub fn cylinder_count(&self) -> usize {
+        2 * self.joints.len()
     }
     /// Track and wheel data.
     pub fn track(&self) -> &Track {

@@ -25,18 +25,18 @@ fn paths(problems: &[Problem]) -> Vec<&str> {
 fn paper_vehicle_loads_in_si_units() {
     let vehicle = Vehicle::paper();
     assert_eq!(vehicle.units().len(), 2);
-    let front = vehicle.front();
+    let front = &vehicle.units()[0];
     assert_relative_eq!(front.mass, 450.0);
     assert_eq!(front.road_wheels, 6);
     assert_relative_eq!(front.pivot_span, 1.080);
     assert_relative_eq!(front.pivot_pitch(), 0.216);
     assert_relative_eq!(front.suspension.arm_length, 0.1305);
     assert_relative_eq!(front.suspension.static_arm_angle, 33.52_f64.to_radians());
-    assert_relative_eq!(vehicle.joint().front_unit_hitch.distance, 0.33388);
-    assert_relative_eq!(vehicle.joint().rear_unit_hitch.distance, 0.20213);
-    assert_relative_eq!(vehicle.joint().max_pressure, 16.0e6);
-    assert_relative_eq!(vehicle.joint().front_cylinder.neutral_stroke(), 0.25582);
-    assert_relative_eq!(vehicle.joint().rear_cylinder.neutral_stroke(), 0.25751);
+    assert_relative_eq!(vehicle.joints()[0].front_unit_hitch.distance, 0.33388);
+    assert_relative_eq!(vehicle.joints()[0].rear_unit_hitch.distance, 0.20213);
+    assert_relative_eq!(vehicle.joints()[0].max_pressure, 16.0e6);
+    assert_relative_eq!(vehicle.joints()[0].front_cylinder.neutral_stroke(), 0.25582);
+    assert_relative_eq!(vehicle.joints()[0].rear_cylinder.neutral_stroke(), 0.25751);
     assert_relative_eq!(vehicle.track().wheel_centre_height(), 0.108);
 }
 
@@ -62,7 +62,7 @@ fn stiffness_override_keeps_the_static_angle_and_moves_theta0() {
         let s = unit.suspension;
         assert_relative_eq!(s.static_arm_angle, 33.52_f64.to_radians());
         // Half the stiffness doubles the static deflection θ0 − θs.
-        let paper = Vehicle::paper().front().suspension;
+        let paper = Vehicle::paper().units()[0].suspension;
         assert_relative_eq!(
             s.free_arm_angle - s.static_arm_angle,
             2.0 * (paper.free_arm_angle - paper.static_arm_angle),
@@ -75,8 +75,8 @@ fn stiffness_override_keeps_the_static_angle_and_moves_theta0() {
 fn override_of_one_unit_leaves_the_other() {
     let set: Override = "units[1].mass_kg=540".parse().unwrap();
     let vehicle = load(PAPER_VEHICLE_JSON, &[set]).unwrap();
-    assert_relative_eq!(vehicle.front().mass, 450.0);
-    assert_relative_eq!(vehicle.rear().mass, 540.0);
+    assert_relative_eq!(vehicle.units()[0].mass, 450.0);
+    assert_relative_eq!(vehicle.units()[1].mass, 540.0);
 }
 
 #[test]
@@ -353,16 +353,59 @@ fn at_least_two_road_wheels() {
 }
 
 #[test]
-fn exactly_two_units_and_one_joint() {
+fn a_chain_needs_one_joint_between_each_pair_of_units() {
+    // A copy of the rear unit as a third unit, without its joint: the missing joint and
+    // the missing rear hitch of the new middle unit are named.
     let problems = problems_after(|v| {
         let rear = v["units"][1].clone();
         v["units"].as_array_mut().unwrap().push(rear);
     });
-    assert!(paths(&problems).contains(&"units"), "{problems:?}");
-    assert!(problems[0].expected.contains("exactly 2 units"));
+    assert_eq!(
+        paths(&problems),
+        ["joints[1]", "units[1].rear_hitch"],
+        "{problems:?}"
+    );
+    assert!(problems[0].expected.contains("joins units[1] to units[2]"));
+    assert_eq!(problems[1].value, "missing");
 
     let problems = problems_after(|v| v["joints"].as_array_mut().unwrap().clear());
-    assert_eq!(paths(&problems), ["joints"]);
+    assert_eq!(paths(&problems), ["joints[0]"]);
+    assert_eq!(problems[0].value, "missing");
+
+    let problems = problems_after(|v| {
+        let joint = v["joints"][0].clone();
+        v["joints"].as_array_mut().unwrap().push(joint);
+    });
+    assert_eq!(paths(&problems), ["joints[1]"]);
+    assert_eq!(problems[0].value, "given");
+
+    let problems = problems_after(|v| {
+        v["units"].as_array_mut().unwrap().truncate(1);
+        v["units"][0].as_object_mut().unwrap().remove("rear_hitch");
+        v["joints"].as_array_mut().unwrap().clear();
+    });
+    assert_eq!(paths(&problems), ["units"]);
+    assert!(problems[0].expected.contains("at least 2 units"));
+}
+
+#[test]
+fn the_chain_fixtures_load() {
+    for (file, units) in [
+        (
+            include_str!("../../../fixtures/vehicles/three-unit.json"),
+            3,
+        ),
+        (include_str!("../../../fixtures/vehicles/four-unit.json"), 4),
+        (
+            include_str!("../../../fixtures/vehicles/mirror-three-unit.json"),
+            3,
+        ),
+    ] {
+        let vehicle = load(file, &[]).unwrap();
+        assert_eq!(vehicle.unit_count(), units);
+        assert_eq!(vehicle.joints().len(), units - 1);
+        assert_eq!(vehicle.cylinder_count(), 2 * (units - 1));
+    }
 }
 
 #[test]

@@ -14,6 +14,9 @@ pub const MAX_LENGTH_MM: f64 = 1.0e5;
 pub const MAX_MASS_KG: f64 = 1.0e6;
 /// Most road wheels per side accepted.
 pub const MAX_ROAD_WHEELS: u32 = 64;
+/// Most units in a chain. The solvers keep their per-solve state on the stack, sized by
+/// this (a myriapod of eight segments is already far beyond any built vehicle).
+pub const MAX_UNITS: usize = 8;
 
 /// One thing wrong with a vehicle file: where, what it is, and what was expected.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -368,8 +371,14 @@ impl Checker {
         }
     }
 
-    fn joint(&mut self, raw: &RawJoint, front_hitch: BodyOffset, rear_hitch: BodyOffset) -> Joint {
-        let path = "joints[0]";
+    fn joint(
+        &mut self,
+        index: usize,
+        raw: &RawJoint,
+        front_hitch: BodyOffset,
+        rear_hitch: BodyOffset,
+    ) -> Joint {
+        let path = &format!("joints[{index}]");
         let link_length = self.length_mm(&format!("{path}.link_length_mm"), raw.link_length_mm);
         let front_cylinder = self.cylinder(&format!("{path}.front_cylinder"), &raw.front_cylinder);
         let rear_cylinder = self.cylinder(&format!("{path}.rear_cylinder"), &raw.rear_cylinder);
@@ -456,21 +465,43 @@ impl TryFrom<&RawVehicle> for Vehicle {
         let mut check = Checker::default();
         let gravity = check.positive("gravity_m_s2", raw.gravity_m_s2, 100.0, "m/s²", 1.0);
 
-        if raw.units.len() != 2 {
+        if raw.units.len() < 2 {
             check.report(
                 "units",
                 format!("{} unit(s)", raw.units.len()),
-                "this version takes exactly 2 units (front, rear)",
+                "a vehicle is a chain of at least 2 units, front to back",
             );
-        }
-        if raw.joints.len() != 1 {
+        } else if raw.units.len() > MAX_UNITS {
             check.report(
-                "joints",
-                format!("{} joint(s)", raw.joints.len()),
-                "this version takes exactly 1 joint (between units[0] and units[1])",
+                "units",
+                format!("{} units", raw.units.len()),
+                format!("at most {MAX_UNITS} units"),
             );
         }
         let count = raw.units.len();
+        let expected_joints = count.saturating_sub(1);
+        if raw.joints.len() != expected_joints {
+            // Name every missing or extra joint by its path, as other problems are.
+            for index in raw.joints.len()..expected_joints {
+                check.report(
+                    format!("joints[{index}]"),
+                    "missing",
+                    format!(
+                        "required: joint {index} joins units[{index}] to units[{}]",
+                        index + 1
+                    ),
+                );
+            }
+            for index in expected_joints..raw.joints.len() {
+                check.report(
+                    format!("joints[{index}]"),
+                    "given",
+                    format!(
+                        "must be absent: {count} unit(s) take {expected_joints} joint(s) (joint k joins units[k] to units[k + 1])"
+                    ),
+                );
+            }
+        }
         let mut units = Vec::with_capacity(count);
         let mut hitches = Vec::with_capacity(count);
         for (index, unit) in raw.units.iter().enumerate() {
@@ -479,10 +510,16 @@ impl TryFrom<&RawVehicle> for Vehicle {
             units.push(unit);
             hitches.push((front_hitch, rear_hitch));
         }
-        let joint = match (raw.joints.first(), hitches.first(), hitches.get(1)) {
-            (Some(joint), Some(front), Some(rear)) => Some(check.joint(joint, front.1, rear.0)),
-            _ => None,
-        };
+        let joints: Vec<Joint> = raw
+            .joints
+            .iter()
+            .enumerate()
+            .filter_map(|(index, joint)| {
+                let ahead: &(BodyOffset, BodyOffset) = hitches.get(index)?;
+                let behind: &(BodyOffset, BodyOffset) = hitches.get(index + 1)?;
+                Some(check.joint(index, joint, ahead.1, behind.0))
+            })
+            .collect();
         let track = check.track(&raw.track);
         let ground = Ground {
             friction_coefficient: check.positive(
@@ -501,21 +538,14 @@ impl TryFrom<&RawVehicle> for Vehicle {
             ),
         };
 
-        let built = match (
-            check.problems.is_empty(),
-            <[Unit; 2]>::try_from(units),
-            joint,
-        ) {
-            (true, Ok(units), Some(joint)) => Some(Vehicle {
-                name: raw.name.clone(),
-                gravity,
-                units,
-                joint,
-                track,
-                ground,
-            }),
-            _ => None,
-        };
+        let built = check.problems.is_empty().then(|| Vehicle {
+            name: raw.name.clone(),
+            gravity,
+            units,
+            joints,
+            track,
+            ground,
+        });
         built.ok_or(ValidationErrors {
             problems: check.problems,
         })

@@ -515,7 +515,12 @@ fn the_edit_helpers_do_what_they_say() {
     assert!(error.to_string().contains("1 unit(s)"), "{error}");
     let text = apply_tree_edit(&TreeEdit::Duplicate("joints[0]".to_string()));
     let error = load(&text, &[]).unwrap_err();
-    assert!(error.to_string().contains("2 joint(s)"), "{error}");
+    assert!(
+        error
+            .to_string()
+            .contains("joints[1] = given: must be absent"),
+        "{error}"
+    );
     let text = apply_tree_edit(&TreeEdit::Replace(
         "units[0].mass_kg".to_string(),
         Value::from("heavy"),

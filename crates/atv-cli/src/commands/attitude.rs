@@ -1,10 +1,13 @@
 //! `atv attitude`: where the vehicle comes to rest for given strokes (Section 4.3).
 
-use atv_dynamics::{SolveMethod, StaticAttitude, StaticSolver, UnitAttitude, WheelState};
+use atv_dynamics::{
+    JointAttitude, SolveMethod, StaticAttitude, StaticSolver, UnitAttitude, WheelState,
+};
 use atv_vehicle::Vehicle;
 use clap::Args;
 use serde::Serialize;
 
+use crate::chain::{self, ChainJoint, ChainUnit, state_name};
 use crate::failure::Failure;
 use crate::render::{SummaryFormat, Table, fixed, json};
 use crate::source::VehicleSource;
@@ -15,16 +18,25 @@ const MM: f64 = 1e3;
 /// `atv attitude --stroke-change-mm D`.
 #[derive(Debug, Args)]
 #[command(after_help = "\
-The vehicle stands on level ground with its cylinders held at the given strokes. The
-solver finds the link angle and height at which the torsion bars carry the weight with
-no net pitch moment, deciding which wheels hang free and which arms sit on their bump
-stops. Wheels are numbered 1 to n front to back in each unit; loads are per track side.
+The vehicle stands on level ground with its cylinders held at the given strokes: with
+every stroke set, the chain of units is one rigid body. The solver finds the first link's
+angle and height at which the torsion bars carry the weight with no net pitch moment,
+deciding which wheels hang free and which arms sit on their bump stops. Units are listed
+front to back, joints too (joint k joins unit k to unit k + 1); wheels are numbered 1 to
+n front to back in each unit; loads are per track side.
 
-Signs: pitch angles nose-up positive (eta1 front unit, eta2 rear unit, link_angle the
-link o_A1-o_A2); coupling_force_z_n > 0 when the rear unit transfers load to the front;
-pitch_moment_front_n_m is nose-up on the front unit, pitch_moment_rear_n_m nose-down on
-the rear unit. wall_height_mm is the highest wall every crossing phase could clear in
-this one attitude: min(h_Amin, h_s1, h_s2, h_I1, h_I2).")]
+Strokes: --stroke-change-mm sets every cylinder; --cylinder-stroke-changes-mm A,B,… sets
+each in chain order (joint 1 front, joint 1 rear, joint 2 front, …); a two-unit vehicle
+also takes --front-stroke-change-mm with --rear-stroke-change-mm.
+
+Signs: pitch angles nose-up positive; at each joint force_z_n > 0 when the units behind
+transfer load to those ahead, force_x_n < 0 when the units ahead pull; M_A1
+(pitch_moment_front_n_m) is nose-up on the unit ahead, M_A2 (pitch_moment_rear_n_m)
+nose-down on the unit behind. Points are [x, z] in mm: x forward from the first joint's
+front hitch, z up from the ground. wall_height_mm is the highest wall every crossing
+phase could clear in this one attitude: the lowest sprocket, idler or hitch. A two-unit
+vehicle also gets its one joint's keys at the top level (eta1_deg, eta2_deg,
+coupling_force_z_n, pitch_moment_front_n_m, …).")]
 pub struct AttitudeArgs {
     #[command(flatten)]
     strokes: StrokeArgs,
@@ -36,8 +48,8 @@ pub struct AttitudeArgs {
 
 #[derive(Serialize)]
 struct UnitReport {
-    name: String,
-    pitch_deg: f64,
+    #[serde(flatten)]
+    chain: ChainUnit,
     wheel_loads_n: Vec<f64>,
     arm_angles_deg: Vec<f64>,
     wheel_states: Vec<&'static str>,
@@ -53,7 +65,23 @@ struct UnitReport {
 }
 
 #[derive(Serialize)]
-struct AttitudeReport {
+struct JointReport {
+    #[serde(flatten)]
+    chain: ChainJoint,
+    eta_a1_deg: f64,
+    eta_a2_deg: f64,
+    capacity_front_n_m: f64,
+    capacity_rear_n_m: f64,
+    capacity_ratio_front: f64,
+    capacity_ratio_rear: f64,
+    lowest_hitch_height_mm: f64,
+    link_balance_n_m: f64,
+}
+
+/// The keys of a two-unit vehicle's one joint and two units, kept at the top level
+/// (scripts read them); longer chains have them per joint and unit only.
+#[derive(Serialize)]
+struct TwoUnitKeys {
     front_stroke_change_mm: f64,
     rear_stroke_change_mm: f64,
     front_stroke_mm: f64,
@@ -71,24 +99,23 @@ struct AttitudeReport {
     capacity_rear_n_m: f64,
     capacity_ratio_front: f64,
     capacity_ratio_rear: f64,
+}
+
+#[derive(Serialize)]
+struct AttitudeReport {
+    #[serde(flatten)]
+    two_unit: Option<TwoUnitKeys>,
+    stroke_changes_mm: Vec<f64>,
     lowest_hitch_height_mm: f64,
     wall_height_mm: f64,
     units: Vec<UnitReport>,
+    joints: Vec<JointReport>,
     residual_force_n: f64,
     residual_moment_n_m: f64,
     residual_contact_mm: f64,
     link_balance_n_m: f64,
     iterations: usize,
     method: &'static str,
-}
-
-/// The name of a wheel state in output.
-pub fn state_name(state: WheelState) -> &'static str {
-    match state {
-        WheelState::Free => "free",
-        WheelState::Spring => "spring",
-        WheelState::OnStop { .. } => "stop",
-    }
 }
 
 fn method_name(method: SolveMethod) -> &'static str {
@@ -99,10 +126,9 @@ fn method_name(method: SolveMethod) -> &'static str {
     }
 }
 
-fn unit_report(name: &str, unit: &UnitAttitude) -> UnitReport {
+fn unit_report(vehicle: &Vehicle, index: usize, unit: &UnitAttitude) -> UnitReport {
     UnitReport {
-        name: name.to_string(),
-        pitch_deg: unit.pitch.to_degrees(),
+        chain: chain::unit(vehicle, index, unit),
         wheel_loads_n: unit.wheels.iter().map(|w| w.load).collect(),
         arm_angles_deg: unit
             .wheels
@@ -129,33 +155,63 @@ fn unit_report(name: &str, unit: &UnitAttitude) -> UnitReport {
     }
 }
 
+fn joint_report(vehicle: &Vehicle, index: usize, joint: &JointAttitude) -> JointReport {
+    let (front, rear) = joint.capacities();
+    JointReport {
+        chain: chain::joint(joint),
+        eta_a1_deg: joint.mechanism.front.mechanism_angle.to_degrees(),
+        eta_a2_deg: joint.mechanism.rear.mechanism_angle.to_degrees(),
+        capacity_front_n_m: front,
+        capacity_rear_n_m: rear,
+        capacity_ratio_front: joint.loads.pitch_moment_front.abs() / front,
+        capacity_ratio_rear: joint.loads.pitch_moment_rear.abs() / rear,
+        lowest_hitch_height_mm: joint.lowest_hitch_height() * MM,
+        link_balance_n_m: joint.link_balance(vehicle.joints()[index].link_length),
+    }
+}
+
 /// The report for an attitude solved at `changes_mm` (echoed as given, not re-converted).
-fn report(vehicle: &Vehicle, changes_mm: (f64, f64), a: &StaticAttitude) -> AttitudeReport {
-    let capacities = a.capacities();
+fn report(vehicle: &Vehicle, changes_mm: &[f64], a: &StaticAttitude) -> AttitudeReport {
+    let two_unit = (vehicle.unit_count() == 2).then(|| {
+        let joint = &a.joints[0];
+        let (front, rear) = joint.capacities();
+        TwoUnitKeys {
+            front_stroke_change_mm: changes_mm[0],
+            rear_stroke_change_mm: changes_mm[1],
+            front_stroke_mm: joint.mechanism.front.stroke * MM,
+            rear_stroke_mm: joint.mechanism.rear.stroke * MM,
+            eta_a1_deg: joint.mechanism.front.mechanism_angle.to_degrees(),
+            eta_a2_deg: joint.mechanism.rear.mechanism_angle.to_degrees(),
+            eta1_deg: a.units[0].pitch.to_degrees(),
+            eta2_deg: a.units[1].pitch.to_degrees(),
+            link_angle_deg: joint.link_angle.to_degrees(),
+            relative_pitch_deg: (a.units[0].pitch - a.units[1].pitch).to_degrees(),
+            coupling_force_z_n: joint.loads.force_z,
+            pitch_moment_front_n_m: joint.loads.pitch_moment_front,
+            pitch_moment_rear_n_m: joint.loads.pitch_moment_rear,
+            capacity_front_n_m: front,
+            capacity_rear_n_m: rear,
+            capacity_ratio_front: joint.loads.pitch_moment_front.abs() / front,
+            capacity_ratio_rear: joint.loads.pitch_moment_rear.abs() / rear,
+        }
+    });
     AttitudeReport {
-        front_stroke_change_mm: changes_mm.0,
-        rear_stroke_change_mm: changes_mm.1,
-        front_stroke_mm: a.mechanism.front.stroke * MM,
-        rear_stroke_mm: a.mechanism.rear.stroke * MM,
-        eta_a1_deg: a.mechanism.front.mechanism_angle.to_degrees(),
-        eta_a2_deg: a.mechanism.rear.mechanism_angle.to_degrees(),
-        eta1_deg: a.front_pitch().to_degrees(),
-        eta2_deg: a.rear_pitch().to_degrees(),
-        link_angle_deg: a.link_angle.to_degrees(),
-        relative_pitch_deg: a.relative_pitch().to_degrees(),
-        coupling_force_z_n: a.coupling_force_z,
-        pitch_moment_front_n_m: a.pitch_moment_front,
-        pitch_moment_rear_n_m: a.pitch_moment_rear,
-        capacity_front_n_m: capacities[0],
-        capacity_rear_n_m: capacities[1],
-        capacity_ratio_front: a.pitch_moment_front.abs() / capacities[0],
-        capacity_ratio_rear: a.pitch_moment_rear.abs() / capacities[1],
+        two_unit,
+        stroke_changes_mm: changes_mm.to_vec(),
         lowest_hitch_height_mm: a.lowest_hitch_height() * MM,
         wall_height_mm: a.wall_height() * MM,
-        units: vec![
-            unit_report(&vehicle.front().name, &a.units[0]),
-            unit_report(&vehicle.rear().name, &a.units[1]),
-        ],
+        units: a
+            .units
+            .iter()
+            .enumerate()
+            .map(|(index, unit)| unit_report(vehicle, index, unit))
+            .collect(),
+        joints: a
+            .joints
+            .iter()
+            .enumerate()
+            .map(|(index, joint)| joint_report(vehicle, index, joint))
+            .collect(),
         residual_force_n: a.residuals.force,
         residual_moment_n_m: a.residuals.moment,
         residual_contact_mm: a.residuals.contact * MM,
@@ -166,62 +222,54 @@ fn report(vehicle: &Vehicle, changes_mm: (f64, f64), a: &StaticAttitude) -> Atti
 }
 
 fn table(r: &AttitudeReport) -> String {
-    let mut out = format!(
-        "Stroke change {:+.3} mm (front) / {:+.3} mm (rear): strokes {:.3} / {:.3} mm, eta_A1 {:.3}°, eta_A2 {:.3}°\n\n",
-        r.front_stroke_change_mm,
-        r.rear_stroke_change_mm,
-        r.front_stroke_mm,
-        r.rear_stroke_mm,
-        r.eta_a1_deg,
-        r.eta_a2_deg
-    );
-    let mut attitude = Table::new(["attitude", "value"]);
-    for (name, value) in [
-        ("eta1 (front unit pitch)", format!("{:.3}°", r.eta1_deg)),
-        ("eta2 (rear unit pitch)", format!("{:.3}°", r.eta2_deg)),
-        ("link angle eta_A", format!("{:.3}°", r.link_angle_deg)),
-        (
-            "relative pitch eta1 - eta2",
-            format!("{:.3}°", r.relative_pitch_deg),
-        ),
-        (
-            "coupling force F_Az",
-            format!("{:.1} N", r.coupling_force_z_n),
-        ),
-        (
-            "pitch moment M_A1 / capacity",
+    let mut out = String::new();
+    let mut joints = Table::new([
+        "joint",
+        "stroke changes mm",
+        "eta_A1 / eta_A2",
+        "link angle",
+        "relative pitch",
+        "F_Ax / F_Az N",
+        "M_A1 N·m (capacity)",
+        "M_A2 N·m (capacity)",
+        "lowest hitch mm",
+    ]);
+    for (index, joint) in r.joints.iter().enumerate() {
+        joints.row([
+            (index + 1).to_string(),
             format!(
-                "{:.1} / {:.1} N·m ({:.0} %)",
-                r.pitch_moment_front_n_m,
-                r.capacity_front_n_m,
-                100.0 * r.capacity_ratio_front
+                "{:+.3} / {:+.3}",
+                joint.chain.front_stroke_change_mm, joint.chain.rear_stroke_change_mm
             ),
-        ),
-        (
-            "pitch moment M_A2 / capacity",
+            format!("{:.3}° / {:.3}°", joint.eta_a1_deg, joint.eta_a2_deg),
+            format!("{:.3}°", joint.chain.link_angle_deg),
+            format!("{:.3}°", joint.chain.relative_pitch_deg),
             format!(
-                "{:.1} / {:.1} N·m ({:.0} %)",
-                r.pitch_moment_rear_n_m,
-                r.capacity_rear_n_m,
-                100.0 * r.capacity_ratio_rear
+                "{:.1} / {:.1}",
+                joint.chain.force_x_n, joint.chain.force_z_n
             ),
-        ),
-        (
-            "lowest hitch h_Amin",
-            format!("{:.2} mm", r.lowest_hitch_height_mm),
-        ),
-        (
-            "wall height min(h_Amin, h_s, h_I)",
-            format!("{:.2} mm", r.wall_height_mm),
-        ),
-    ] {
-        attitude.row([name.to_string(), value]);
+            format!(
+                "{:.1} ({:.0} %)",
+                joint.chain.pitch_moment_front_n_m,
+                100.0 * joint.capacity_ratio_front
+            ),
+            format!(
+                "{:.1} ({:.0} %)",
+                joint.chain.pitch_moment_rear_n_m,
+                100.0 * joint.capacity_ratio_rear
+            ),
+            format!("{:.2}", joint.lowest_hitch_height_mm),
+        ]);
     }
-    out.push_str(&attitude.render());
+    out.push_str(&joints.render());
+    out.push_str(&format!(
+        "\nlowest hitch h_Amin {:.2} mm; wall height min(h_Amin, h_s, h_I) {:.2} mm\n",
+        r.lowest_hitch_height_mm, r.wall_height_mm
+    ));
     for unit in &r.units {
         out.push_str(&format!(
             "\n{} unit: pitch {:.3}°, {} unloaded, contact {:.2} mm, sprocket {:.2} mm, idler {:.2} mm, hitch {:.2} mm\n",
-            unit.name, unit.pitch_deg, unit.unloaded_wheels, unit.contact_length_mm, unit.sprocket_height_mm,
+            unit.chain.name, unit.chain.pitch_deg, unit.unloaded_wheels, unit.contact_length_mm, unit.sprocket_height_mm,
             unit.idler_height_mm, unit.hitch_height_mm
         ));
         let mut wheels = Table::new([
@@ -251,13 +299,13 @@ fn table(r: &AttitudeReport) -> String {
 
 /// Runs `atv attitude`.
 pub fn run(source: &VehicleSource, args: &AttitudeArgs) -> Result<String, Failure> {
-    let (front, rear) = args.strokes.changes()?;
     let loaded = source.load()?;
     let vehicle = &loaded.vehicle;
+    let changes = args.strokes.changes(vehicle)?;
     let attitude = StaticSolver::new(vehicle)
-        .solve(front, rear)
+        .solve(&changes)
         .map_err(|error| solve_failure(error, args.strokes.flag()))?;
-    let report = report(vehicle, args.strokes.changes_mm()?, &attitude);
+    let report = report(vehicle, &args.strokes.changes_mm(vehicle)?, &attitude);
     match args.format {
         SummaryFormat::Json => json(&report),
         SummaryFormat::Table => Ok(table(&report)),

@@ -2,10 +2,12 @@
 //! (Section 4.3.4), and with `--wall-height-mm` what each phase needs for a given wall.
 
 use atv_dynamics::StaticAttitude;
-use atv_planning::capability::{CapabilityError, capability, clearances};
+use atv_planning::capability::{CapabilityError, Phase, capability, clearances};
+use atv_vehicle::Vehicle;
 use clap::Args;
 use serde::Serialize;
 
+use crate::chain::{self, ChainJoint, ChainUnit};
 use crate::failure::{Failure, bad_input, internal};
 use crate::render::{SummaryFormat, Table, json};
 use crate::source::VehicleSource;
@@ -15,12 +17,17 @@ const MM: f64 = 1e3;
 /// `atv capability [--wall-height-mm H]`.
 #[derive(Debug, Args)]
 #[command(after_help = "\
-A wall is crossed in four phases, each governed by one point that must clear the wall top:
-1 front sprocket (h_s1), 2 front idler (h_I1), 3 lowest hitch (h_Amin), 4 rear idler (h_I2).
-Done the paper's way, each point's best height over the stroke range (the same stroke
-change on both cylinders) is found, and the climbable wall is the smallest of those
-bests, compared with the level front-sprocket height (what a vehicle that cannot pitch
-climbs).
+A chain of N units crosses a wall in 2N phases, each governed by one point that must clear
+the wall top: the first unit's sprocket (h_s1) and idler (h_I1), then for each joint k its
+lower hitch (h_Amin<k>) and unit k + 1's idler (h_I<k+1>). For two units these are the
+paper's four: 1 front sprocket (h_s1), 2 front idler (h_I1), 3 lowest hitch (h_Amin),
+4 rear idler (h_I2). Each phase is driven by one joint (`joint`, 1-based: joint 1 for the
+first unit's two phases, joint k for its own hitch and unit k + 1's idler), the same stroke
+change on both of its cylinders, every other joint at neutral. Done the paper's way, each
+point's best height over its joint's stroke range is found, and the climbable wall is the
+smallest of those bests, compared with the level first-unit sprocket height (what a
+vehicle that cannot pitch climbs). In JSON each phase also has the units and joints (front
+to back) of its attitude; a two-unit vehicle's phases also have eta1_deg and eta2_deg.
 
 With --wall-height-mm H, also the smallest stroke change per phase that lifts its point
 to H, exact and rounded out to whole millimetres. A wall higher than some phase can reach
@@ -44,26 +51,68 @@ pub struct CapabilityArgs {
     format: SummaryFormat,
 }
 
+/// A two-unit vehicle's unit pitches (scripts read them).
+#[derive(Serialize)]
+struct TwoUnitPitches {
+    eta1_deg: f64,
+    eta2_deg: f64,
+}
+
+/// An attitude: a two-unit vehicle's pitches, and the chain for every vehicle.
+#[derive(Serialize)]
+struct AttitudeReport {
+    #[serde(flatten)]
+    two_unit: Option<TwoUnitPitches>,
+    units: Vec<ChainUnit>,
+    joints: Vec<ChainJoint>,
+}
+
+impl AttitudeReport {
+    fn of(vehicle: &Vehicle, a: &StaticAttitude) -> AttitudeReport {
+        AttitudeReport {
+            two_unit: (vehicle.unit_count() == 2).then(|| TwoUnitPitches {
+                eta1_deg: a.units[0].pitch.to_degrees(),
+                eta2_deg: a.units[1].pitch.to_degrees(),
+            }),
+            units: chain::units(vehicle, &a.units),
+            joints: chain::joints(&a.joints),
+        }
+    }
+
+    /// Every unit's pitch, degrees, joined for a table cell.
+    fn pitches(&self) -> String {
+        self.units
+            .iter()
+            .map(|u| format!("{:.3}", u.pitch_deg))
+            .collect::<Vec<_>>()
+            .join(" / ")
+    }
+}
+
 #[derive(Serialize)]
 struct PhaseReport {
     phase: usize,
-    governing_point: &'static str,
-    symbol: &'static str,
+    governing_point: String,
+    symbol: String,
+    /// The driving joint, 1-based.
+    joint: usize,
     best_height_mm: f64,
     best_stroke_change_mm: f64,
-    eta1_deg: f64,
-    eta2_deg: f64,
+    #[serde(flatten)]
+    attitude: AttitudeReport,
 }
 
 #[derive(Serialize)]
 struct ClearanceReport {
     phase: usize,
-    governing_point: &'static str,
+    governing_point: String,
+    /// The driving joint, 1-based.
+    joint: usize,
     stroke_change_mm: f64,
     whole_mm_stroke_change_mm: f64,
     governing_height_mm: f64,
-    eta1_deg: f64,
-    eta2_deg: f64,
+    #[serde(flatten)]
+    attitude: AttitudeReport,
 }
 
 #[derive(Serialize)]
@@ -72,7 +121,7 @@ struct CapabilityReport {
     climbable_wall_height_mm: f64,
     improvement_percent: f64,
     limiting_phase: usize,
-    limiting_point: &'static str,
+    limiting_point: String,
     stroke_change_min_mm: f64,
     stroke_change_max_mm: f64,
     phases: Vec<PhaseReport>,
@@ -82,8 +131,9 @@ struct CapabilityReport {
     clearances: Option<Vec<ClearanceReport>>,
 }
 
-fn angles(a: &StaticAttitude) -> (f64, f64) {
-    (a.front_pitch().to_degrees(), a.rear_pitch().to_degrees())
+/// A phase's driving joint, 1-based.
+fn joint_of(phase: Phase) -> usize {
+    phase.joint + 1
 }
 
 fn failure(error: CapabilityError) -> Failure {
@@ -94,24 +144,51 @@ fn failure(error: CapabilityError) -> Failure {
 }
 
 fn table(report: &CapabilityReport) -> String {
+    // A two-unit vehicle prints today's columns; longer chains the driving joint and every
+    // unit's pitch.
+    let two_units = report.phases.iter().all(|p| p.attitude.two_unit.is_some());
     let mut out = String::new();
-    let mut phases = Table::new([
-        "phase",
-        "governing point",
-        "best height mm",
-        "at stroke change mm",
-        "eta1 deg",
-        "eta2 deg",
-    ]);
+    let mut phases = if two_units {
+        Table::new([
+            "phase",
+            "governing point",
+            "best height mm",
+            "at stroke change mm",
+            "eta1 deg",
+            "eta2 deg",
+        ])
+    } else {
+        Table::new([
+            "phase",
+            "governing point",
+            "joint",
+            "best height mm",
+            "at stroke change mm",
+            "unit pitches deg (front to back)",
+        ])
+    };
     for p in &report.phases {
-        phases.row([
-            p.phase.to_string(),
-            format!("{} {}", p.governing_point, p.symbol),
-            format!("{:.2}", p.best_height_mm),
-            format!("{:+.2}", p.best_stroke_change_mm),
-            format!("{:.3}", p.eta1_deg),
-            format!("{:.3}", p.eta2_deg),
-        ]);
+        let point = format!("{} {}", p.governing_point, p.symbol);
+        let height = format!("{:.2}", p.best_height_mm);
+        let stroke = format!("{:+.2}", p.best_stroke_change_mm);
+        match &p.attitude.two_unit {
+            Some(two) if two_units => phases.row([
+                p.phase.to_string(),
+                point,
+                height,
+                stroke,
+                format!("{:.3}", two.eta1_deg),
+                format!("{:.3}", two.eta2_deg),
+            ]),
+            _ => phases.row([
+                p.phase.to_string(),
+                point,
+                p.joint.to_string(),
+                height,
+                stroke,
+                p.attitude.pitches(),
+            ]),
+        }
     }
     out.push_str(&phases.render());
     out.push_str(&format!(
@@ -124,25 +201,51 @@ fn table(report: &CapabilityReport) -> String {
     ));
     if let (Some(wall), Some(clearances)) = (report.wall_height_mm, &report.clearances) {
         out.push_str(&format!("\nfor a {wall:.2} mm wall:\n"));
-        let mut table = Table::new([
-            "phase",
-            "governing point",
-            "stroke change mm",
-            "whole mm",
-            "height mm",
-            "eta1 deg",
-            "eta2 deg",
-        ]);
+        let mut table = if two_units {
+            Table::new([
+                "phase",
+                "governing point",
+                "stroke change mm",
+                "whole mm",
+                "height mm",
+                "eta1 deg",
+                "eta2 deg",
+            ])
+        } else {
+            Table::new([
+                "phase",
+                "governing point",
+                "joint",
+                "stroke change mm",
+                "whole mm",
+                "height mm",
+                "unit pitches deg (front to back)",
+            ])
+        };
         for c in clearances {
-            table.row([
-                c.phase.to_string(),
-                c.governing_point.to_string(),
-                format!("{:+.3}", c.stroke_change_mm),
-                format!("{:+.0}", c.whole_mm_stroke_change_mm),
-                format!("{:.2}", c.governing_height_mm),
-                format!("{:.3}", c.eta1_deg),
-                format!("{:.3}", c.eta2_deg),
-            ]);
+            let stroke = format!("{:+.3}", c.stroke_change_mm);
+            let whole = format!("{:+.0}", c.whole_mm_stroke_change_mm);
+            let height = format!("{:.2}", c.governing_height_mm);
+            match &c.attitude.two_unit {
+                Some(two) if two_units => table.row([
+                    c.phase.to_string(),
+                    c.governing_point.clone(),
+                    stroke,
+                    whole,
+                    height,
+                    format!("{:.3}", two.eta1_deg),
+                    format!("{:.3}", two.eta2_deg),
+                ]),
+                _ => table.row([
+                    c.phase.to_string(),
+                    c.governing_point.clone(),
+                    c.joint.to_string(),
+                    stroke,
+                    whole,
+                    height,
+                    c.attitude.pitches(),
+                ]),
+            }
         }
         out.push_str(&table.render());
     }
@@ -174,17 +277,14 @@ pub fn run(source: &VehicleSource, args: &CapabilityArgs) -> Result<String, Fail
             clearances(vehicle, wall / MM, step)
                 .map_err(|error| bad_input_or_internal(error, wall))?
                 .into_iter()
-                .map(|c| {
-                    let (eta1_deg, eta2_deg) = angles(&c.attitude);
-                    ClearanceReport {
-                        phase: c.phase.number(),
-                        governing_point: c.phase.governing_point(),
-                        stroke_change_mm: c.stroke_change * MM,
-                        whole_mm_stroke_change_mm: (c.whole_mm_stroke_change * MM).round(),
-                        governing_height_mm: c.phase.height(&c.attitude) * MM,
-                        eta1_deg,
-                        eta2_deg,
-                    }
+                .map(|c| ClearanceReport {
+                    phase: c.phase.number(),
+                    governing_point: c.phase.governing_point(),
+                    joint: joint_of(c.phase),
+                    stroke_change_mm: c.stroke_change * MM,
+                    whole_mm_stroke_change_mm: (c.whole_mm_stroke_change * MM).round(),
+                    governing_height_mm: c.phase.height(&c.attitude) * MM,
+                    attitude: AttitudeReport::of(vehicle, &c.attitude),
                 })
                 .collect(),
         ),
@@ -201,17 +301,14 @@ pub fn run(source: &VehicleSource, args: &CapabilityArgs) -> Result<String, Fail
         phases: reach
             .phases
             .iter()
-            .map(|p| {
-                let (eta1_deg, eta2_deg) = angles(&p.attitude);
-                PhaseReport {
-                    phase: p.phase.number(),
-                    governing_point: p.phase.governing_point(),
-                    symbol: p.phase.symbol(),
-                    best_height_mm: p.best_height * MM,
-                    best_stroke_change_mm: p.best_stroke_change * MM,
-                    eta1_deg,
-                    eta2_deg,
-                }
+            .map(|p| PhaseReport {
+                phase: p.phase.number(),
+                governing_point: p.phase.governing_point(),
+                symbol: p.phase.symbol(),
+                joint: joint_of(p.phase),
+                best_height_mm: p.best_height * MM,
+                best_stroke_change_mm: p.best_stroke_change * MM,
+                attitude: AttitudeReport::of(vehicle, &p.attitude),
             })
             .collect(),
         wall_height_mm: args.wall_height_mm,

@@ -3,17 +3,22 @@
 
 use atv_contact::PressureModel;
 use atv_dynamics::drive::{
-    acceleration_sweep, coupling_sign_changes, stroke_change_for_front_pitch,
-    stroke_change_for_relative_pitch,
+    acceleration_sweep, coupling_sign_changes, stroke_change_for_relative_pitch,
+    stroke_change_for_unit_pitch,
 };
-use atv_dynamics::{DriveCondition, DriveError, DriveMode, DriveState, SolveError, solve_drive};
+use atv_dynamics::{
+    DriveCondition, DriveError, DriveMode, DriveState, JointAttitude, SolveError, TrackDrive,
+    solve_drive,
+};
 use atv_vehicle::Vehicle;
 use clap::{Args, ValueEnum};
 use serde::Serialize;
 
+use crate::chain::{self, ChainJoint, ChainUnit, display_name};
 use crate::failure::{Failure, bad_input, internal};
 use crate::render::{RowsFormat, Table, csv, fixed, json};
 use crate::source::VehicleSource;
+use crate::strokes::StrokeArgs;
 
 const MM: f64 = 1e3;
 const KPA: f64 = 1e-3;
@@ -45,21 +50,30 @@ pub enum PressureChoice {
 /// `atv drive --speed-m-s 3 --accel-m-s2 0 --mode active --eta1-deg 3`.
 #[derive(Debug, Args)]
 #[command(after_help = "\
-Both sprockets turn at the same speed, so both tracks share one slip i = 1 - v/(r_d w);
-the ground balance (traction = external resistance + m a) fixes it. Each track's
-Janosi-Wong traction comes from its pressure distribution; what one unit's traction cannot
-do, the joint carries: coupling_force_x_n < 0 means the front unit pulls the rear, > 0 the
-rear pushes the front. load_nonuniformity is log10(q_1 / q_n), first over last wheel.
+Every unit's sprockets turn at the same speed, so every track shares one slip
+i = 1 - v/(r_d w); the ground balance (traction = external resistance + m a) fixes it. Each
+track's Janosi-Wong traction comes from its pressure distribution; what the traction of the
+units ahead of a joint cannot do, the joint carries: its force_x_n < 0 means the units ahead
+pull those behind, > 0 those behind push. load_nonuniformity is log10(q_1 / q_n), first over
+last wheel of a unit.
 
-Active mode takes one of --stroke-change-mm D, --eta1-deg X (the stroke that gives front-unit
-pitch X at rest, as the paper's Section 5.1 reads it) or --relative-pitch-deg X (the stroke
-that gives inter-unit angle eta1 - eta2 = X, as Section 5.2 reads it); default stroke 0.
+Active mode takes the strokes (--stroke-change-mm D sets every cylinder;
+--cylinder-stroke-changes-mm A,B,… each in chain order, joint 1 front, joint 1 rear, …; a
+two-unit vehicle also takes --front-stroke-change-mm with --rear-stroke-change-mm), or
+--eta1-deg X (the common stroke, every cylinder, that gives the first unit pitch X at rest,
+as the paper's Section 5.1 reads it) or --relative-pitch-deg X (the common stroke, every
+cylinder, that gives joint 1 the inter-unit angle eta_A1 + eta_A2 = eta1 - eta2 = X, as
+Section 5.2 reads it); default stroke 0.
 
-With --accel-from/--accel-to/--accel-step, one row per acceleration, and where
-coupling_force_x_n changes sign (refined to 1e-4 m/s2): in the JSON and table output, and
-on stderr for CSV.")]
+Units are listed front to back, joints too (joint k joins unit k to unit k + 1), in units
+and joints; a two-unit vehicle also gets its one joint's and two tracks' keys at the top
+level (coupling_force_x_n, traction_n.front, …).
+
+With --accel-from/--accel-to/--accel-step, one row per acceleration, and where each joint's
+force_x_n changes sign (refined to 1e-4 m/s2): in the JSON and table output, and on stderr
+for CSV.")]
 pub struct DriveArgs {
-    /// Front-unit speed, m/s.
+    /// First-unit speed, m/s.
     #[arg(
         long,
         value_name = "M_S",
@@ -81,21 +95,28 @@ pub struct DriveArgs {
     #[arg(long, value_enum, default_value_t)]
     mode: ModeChoice,
 
-    /// Active mode: stroke change of both cylinders, mm.
-    #[arg(long, value_name = "MM", allow_negative_numbers = true, conflicts_with_all = ["eta1_deg", "relative_pitch_deg"])]
-    stroke_change_mm: Option<f64>,
+    /// Active mode: the cylinders' strokes.
+    #[command(flatten)]
+    strokes: Option<StrokeArgs>,
 
-    /// Active mode: the stroke giving this front-unit pitch at rest, degrees.
+    /// Active mode: the common stroke (every cylinder) giving the first unit this pitch at
+    /// rest, degrees.
     #[arg(
         long,
         value_name = "DEG",
         allow_negative_numbers = true,
-        conflicts_with = "relative_pitch_deg"
+        conflicts_with_all = ["StrokeArgs", "relative_pitch_deg"]
     )]
     eta1_deg: Option<f64>,
 
-    /// Active mode: the stroke giving this inter-unit angle eta1 - eta2, degrees.
-    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+    /// Active mode: the common stroke (every cylinder) giving joint 1 this inter-unit angle
+    /// eta_A1 + eta_A2 (eta1 - eta2 for two units), degrees.
+    #[arg(
+        long,
+        value_name = "DEG",
+        allow_negative_numbers = true,
+        conflicts_with = "StrokeArgs"
+    )]
     relative_pitch_deg: Option<f64>,
 
     /// Pressure law under the tracks.
@@ -131,12 +152,10 @@ struct Nonuniformity {
     rear_log10: Option<f64>,
 }
 
+/// A two-unit vehicle's one joint and its units' pitches, at the top level (scripts read
+/// them); longer chains have them per joint and unit only.
 #[derive(Serialize)]
-struct DriveReport {
-    mode: &'static str,
-    pressure: &'static str,
-    speed_m_s: f64,
-    accel_m_s2: f64,
+struct TwoUnitAttitude {
     front_stroke_change_mm: f64,
     rear_stroke_change_mm: f64,
     eta_a1_deg: f64,
@@ -144,10 +163,11 @@ struct DriveReport {
     eta1_deg: f64,
     eta2_deg: f64,
     link_angle_deg: f64,
-    slip: f64,
-    slip_percent: f64,
-    sprocket_speed_rad_s: f64,
-    sprocket_accel_rad_s2: f64,
+}
+
+/// A two-unit vehicle's two tracks and one joint's loads, at the top level.
+#[derive(Serialize)]
+struct TwoUnitTracks {
     traction_n: PerTrack,
     external_resistance_n: PerTrack,
     track_load_n: PerTrack,
@@ -157,9 +177,53 @@ struct DriveReport {
     pitch_moment_rear_n_m: f64,
     load_nonuniformity: Nonuniformity,
     sprocket_torque_n_m: PerTrack,
+    /// NaN (null in JSON) for a point contact.
     min_pressure_kpa: PerTrack,
     wheel_loads_front_n: Vec<f64>,
     wheel_loads_rear_n: Vec<f64>,
+}
+
+/// One unit under way: the chain keys and its track (one side).
+#[derive(Serialize)]
+struct UnitReport {
+    #[serde(flatten)]
+    chain: ChainUnit,
+    traction_n: f64,
+    external_resistance_n: f64,
+    track_load_n: f64,
+    load_nonuniformity_log10: Option<f64>,
+    sprocket_torque_n_m: f64,
+    /// None (null) for a point contact.
+    min_pressure_kpa: Option<f64>,
+}
+
+/// One joint under way: the chain keys (force_x_n is the longitudinal force) and its
+/// mechanism angles.
+#[derive(Serialize)]
+struct JointReport {
+    #[serde(flatten)]
+    chain: ChainJoint,
+    eta_a1_deg: f64,
+    eta_a2_deg: f64,
+}
+
+#[derive(Serialize)]
+struct DriveReport {
+    mode: &'static str,
+    pressure: &'static str,
+    speed_m_s: f64,
+    accel_m_s2: f64,
+    #[serde(flatten)]
+    two_unit_attitude: Option<TwoUnitAttitude>,
+    stroke_changes_mm: Vec<f64>,
+    slip: f64,
+    slip_percent: f64,
+    sprocket_speed_rad_s: f64,
+    sprocket_accel_rad_s2: f64,
+    #[serde(flatten)]
+    two_unit_tracks: Option<TwoUnitTracks>,
+    units: Vec<UnitReport>,
+    joints: Vec<JointReport>,
     link_balance_n_m: f64,
     ground_balance_n: f64,
 }
@@ -169,7 +233,11 @@ struct SweepReport {
     mode: &'static str,
     pressure: &'static str,
     speed_m_s: f64,
-    coupling_force_x_sign_changes_m_s2: Vec<f64>,
+    /// Joint 1's, for a two-unit vehicle.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    coupling_force_x_sign_changes_m_s2: Option<Vec<f64>>,
+    /// Per joint, front to back.
+    joint_force_x_sign_changes_m_s2: Vec<Vec<f64>>,
     rows: Vec<DriveReport>,
 }
 
@@ -180,52 +248,93 @@ fn pressure_name(model: PressureModel) -> &'static str {
     }
 }
 
-fn report(state: &DriveState) -> DriveReport {
-    let track = |f: &dyn Fn(usize) -> f64| PerTrack {
-        front: f(0),
-        rear: f(1),
-    };
+/// The track's lowest pressure, kPa; `None` for a point contact.
+fn min_pressure_kpa(track: &TrackDrive) -> Option<f64> {
+    track.pressure.map(|p| p.minimum().1 * KPA)
+}
+
+fn joint_report(joint: &JointAttitude) -> JointReport {
+    JointReport {
+        chain: chain::joint(joint),
+        eta_a1_deg: joint.mechanism.front.mechanism_angle.to_degrees(),
+        eta_a2_deg: joint.mechanism.rear.mechanism_angle.to_degrees(),
+    }
+}
+
+fn report(vehicle: &Vehicle, state: &DriveState) -> DriveReport {
+    let two_units = vehicle.unit_count() == 2;
+    let two_unit_attitude = two_units.then(|| {
+        let joint = &state.joints[0];
+        TwoUnitAttitude {
+            front_stroke_change_mm: joint.mechanism.front.stroke_change * MM,
+            rear_stroke_change_mm: joint.mechanism.rear.stroke_change * MM,
+            eta_a1_deg: joint.mechanism.front.mechanism_angle.to_degrees(),
+            eta_a2_deg: joint.mechanism.rear.mechanism_angle.to_degrees(),
+            eta1_deg: state.units[0].pitch.to_degrees(),
+            eta2_deg: state.units[1].pitch.to_degrees(),
+            link_angle_deg: joint.link_angle.to_degrees(),
+        }
+    });
+    let two_unit_tracks = two_units.then(|| {
+        let (front, rear) = (&state.tracks[0], &state.tracks[1]);
+        let track = |f: &dyn Fn(&TrackDrive) -> f64| PerTrack {
+            front: f(front),
+            rear: f(rear),
+        };
+        let loads = &state.joints[0].loads;
+        TwoUnitTracks {
+            traction_n: track(&|t| t.traction),
+            external_resistance_n: track(&|t| t.external_resistance),
+            track_load_n: track(&|t| t.wheel_force),
+            coupling_force_x_n: loads.force_x,
+            coupling_force_z_n: loads.force_z,
+            pitch_moment_front_n_m: loads.pitch_moment_front,
+            pitch_moment_rear_n_m: loads.pitch_moment_rear,
+            load_nonuniformity: Nonuniformity {
+                front_log10: front.load_nonuniformity,
+                rear_log10: rear.load_nonuniformity,
+            },
+            sprocket_torque_n_m: track(&|t| t.sprocket_torque),
+            min_pressure_kpa: track(&|t| min_pressure_kpa(t).unwrap_or(f64::NAN)),
+            wheel_loads_front_n: state.units[0].wheels.iter().map(|w| w.load).collect(),
+            wheel_loads_rear_n: state.units[1].wheels.iter().map(|w| w.load).collect(),
+        }
+    });
     DriveReport {
         mode: state.mode.name(),
         pressure: pressure_name(state.condition.pressure),
         speed_m_s: state.condition.speed,
         accel_m_s2: state.condition.acceleration,
-        front_stroke_change_mm: state.stroke_changes[0] * MM,
-        rear_stroke_change_mm: state.stroke_changes[1] * MM,
-        eta_a1_deg: state.mechanism_angles[0].to_degrees(),
-        eta_a2_deg: state.mechanism_angles[1].to_degrees(),
-        eta1_deg: state.front_pitch().to_degrees(),
-        eta2_deg: state.rear_pitch().to_degrees(),
-        link_angle_deg: state.link_angle.to_degrees(),
+        two_unit_attitude,
+        stroke_changes_mm: state.stroke_changes().iter().map(|c| c * MM).collect(),
         slip: state.slip,
         slip_percent: 100.0 * state.slip,
         sprocket_speed_rad_s: state.sprocket_speed,
         sprocket_accel_rad_s2: state.sprocket_acceleration,
-        traction_n: track(&|u| state.tracks[u].traction),
-        external_resistance_n: track(&|u| state.tracks[u].external_resistance),
-        track_load_n: track(&|u| state.tracks[u].wheel_force),
-        coupling_force_x_n: state.coupling_force_x,
-        coupling_force_z_n: state.coupling_force_z,
-        pitch_moment_front_n_m: state.pitch_moment_front,
-        pitch_moment_rear_n_m: state.pitch_moment_rear,
-        load_nonuniformity: Nonuniformity {
-            front_log10: state.tracks[0].load_nonuniformity,
-            rear_log10: state.tracks[1].load_nonuniformity,
-        },
-        sprocket_torque_n_m: track(&|u| state.tracks[u].sprocket_torque),
-        min_pressure_kpa: track(&|u| {
-            state.tracks[u]
-                .pressure
-                .map_or(f64::NAN, |p| p.minimum().1 * KPA)
-        }),
-        wheel_loads_front_n: state.units[0].wheels.iter().map(|w| w.load).collect(),
-        wheel_loads_rear_n: state.units[1].wheels.iter().map(|w| w.load).collect(),
-        link_balance_n_m: state.link_balance,
+        two_unit_tracks,
+        units: state
+            .units
+            .iter()
+            .zip(&state.tracks)
+            .enumerate()
+            .map(|(index, (unit, track))| UnitReport {
+                chain: chain::unit(vehicle, index, unit),
+                traction_n: track.traction,
+                external_resistance_n: track.external_resistance,
+                track_load_n: track.wheel_force,
+                load_nonuniformity_log10: track.load_nonuniformity,
+                sprocket_torque_n_m: track.sprocket_torque,
+                min_pressure_kpa: min_pressure_kpa(track),
+            })
+            .collect(),
+        joints: state.joints.iter().map(joint_report).collect(),
+        link_balance_n_m: state.link_balance(vehicle),
         ground_balance_n: state.ground_balance,
     }
 }
 
-const CSV_HEADER: [&str; 19] = [
+/// The CSV columns of a two-unit vehicle (today's contract), before the chain columns.
+const TWO_UNIT_HEADER: [&str; 19] = [
     "accel_m_s2",
     "slip",
     "sprocket_speed_rad_s",
@@ -247,6 +356,46 @@ const CSV_HEADER: [&str; 19] = [
     "external_resistance_total_n",
 ];
 
+/// The CSV columns of any other chain, before the chain columns.
+const COMMON_HEADER: [&str; 4] = [
+    "accel_m_s2",
+    "slip",
+    "sprocket_speed_rad_s",
+    "external_resistance_total_n",
+];
+
+/// Per unit u and joint k (1-based), after the leading columns, for every vehicle.
+const UNIT_COLUMNS: [&str; 5] = [
+    "pitch_deg",
+    "traction_n",
+    "load_nonuniformity_log10",
+    "sprocket_torque_n_m",
+    "min_pressure_kpa",
+];
+const JOINT_COLUMNS: [&str; 5] = [
+    "link_angle_deg",
+    "force_x_n",
+    "force_z_n",
+    "pitch_moment_front_n_m",
+    "pitch_moment_rear_n_m",
+];
+
+fn csv_header(vehicle: &Vehicle) -> Vec<String> {
+    let leading: &[&str] = if vehicle.unit_count() == 2 {
+        &TWO_UNIT_HEADER
+    } else {
+        &COMMON_HEADER
+    };
+    let mut header: Vec<String> = leading.iter().map(|h| h.to_string()).collect();
+    for u in 1..=vehicle.unit_count() {
+        header.extend(UNIT_COLUMNS.iter().map(|c| format!("unit{u}_{c}")));
+    }
+    for k in 1..=vehicle.joints().len() {
+        header.extend(JOINT_COLUMNS.iter().map(|c| format!("joint{k}_{c}")));
+    }
+    header
+}
+
 fn csv_row(r: &DriveReport) -> Vec<String> {
     let optional = |v: Option<f64>| v.map_or_else(String::new, |v| fixed(v, 6));
     let finite = |v: f64| {
@@ -256,48 +405,76 @@ fn csv_row(r: &DriveReport) -> Vec<String> {
             String::new()
         }
     };
-    vec![
-        fixed(r.accel_m_s2, 6),
-        fixed(r.slip, 8),
-        fixed(r.sprocket_speed_rad_s, 6),
-        fixed(r.eta1_deg, 6),
-        fixed(r.eta2_deg, 6),
-        fixed(r.link_angle_deg, 6),
-        fixed(r.traction_n.front, 6),
-        fixed(r.traction_n.rear, 6),
-        fixed(r.coupling_force_x_n, 6),
-        fixed(r.coupling_force_z_n, 6),
-        fixed(r.pitch_moment_front_n_m, 6),
-        fixed(r.pitch_moment_rear_n_m, 6),
-        optional(r.load_nonuniformity.front_log10),
-        optional(r.load_nonuniformity.rear_log10),
-        fixed(r.sprocket_torque_n_m.front, 6),
-        fixed(r.sprocket_torque_n_m.rear, 6),
-        finite(r.min_pressure_kpa.front),
-        finite(r.min_pressure_kpa.rear),
-        fixed(
-            2.0 * (r.external_resistance_n.front + r.external_resistance_n.rear),
-            6,
-        ),
-    ]
+    let external_total: f64 = r.units.iter().map(|u| 2.0 * u.external_resistance_n).sum();
+    let mut row = match (&r.two_unit_attitude, &r.two_unit_tracks) {
+        (Some(a), Some(t)) => vec![
+            fixed(r.accel_m_s2, 6),
+            fixed(r.slip, 8),
+            fixed(r.sprocket_speed_rad_s, 6),
+            fixed(a.eta1_deg, 6),
+            fixed(a.eta2_deg, 6),
+            fixed(a.link_angle_deg, 6),
+            fixed(t.traction_n.front, 6),
+            fixed(t.traction_n.rear, 6),
+            fixed(t.coupling_force_x_n, 6),
+            fixed(t.coupling_force_z_n, 6),
+            fixed(t.pitch_moment_front_n_m, 6),
+            fixed(t.pitch_moment_rear_n_m, 6),
+            optional(t.load_nonuniformity.front_log10),
+            optional(t.load_nonuniformity.rear_log10),
+            fixed(t.sprocket_torque_n_m.front, 6),
+            fixed(t.sprocket_torque_n_m.rear, 6),
+            finite(t.min_pressure_kpa.front),
+            finite(t.min_pressure_kpa.rear),
+            fixed(
+                2.0 * (t.external_resistance_n.front + t.external_resistance_n.rear),
+                6,
+            ),
+        ],
+        _ => vec![
+            fixed(r.accel_m_s2, 6),
+            fixed(r.slip, 8),
+            fixed(r.sprocket_speed_rad_s, 6),
+            fixed(external_total, 6),
+        ],
+    };
+    for u in &r.units {
+        row.extend([
+            fixed(u.chain.pitch_deg, 6),
+            fixed(u.traction_n, 6),
+            optional(u.load_nonuniformity_log10),
+            fixed(u.sprocket_torque_n_m, 6),
+            optional(u.min_pressure_kpa),
+        ]);
+    }
+    for j in &r.joints {
+        row.extend([
+            fixed(j.chain.link_angle_deg, 6),
+            fixed(j.chain.force_x_n, 6),
+            fixed(j.chain.force_z_n, 6),
+            fixed(j.chain.pitch_moment_front_n_m, 6),
+            fixed(j.chain.pitch_moment_rear_n_m, 6),
+        ]);
+    }
+    row
 }
 
-fn table(r: &DriveReport) -> String {
+fn two_unit_table(r: &DriveReport, a: &TwoUnitAttitude, t: &TwoUnitTracks) -> String {
     let mut out = format!(
         "{} mode, {} pressure, v = {:.3} m/s, a = {:+.3} m/s², stroke change {:+.3} / {:+.3} mm\n\n",
         r.mode,
         r.pressure,
         r.speed_m_s,
         r.accel_m_s2,
-        r.front_stroke_change_mm,
-        r.rear_stroke_change_mm
+        a.front_stroke_change_mm,
+        a.rear_stroke_change_mm
     );
     let mut main = Table::new(["quantity", "value"]);
     let q = |v: Option<f64>| v.map_or_else(|| "—".to_string(), |v| format!("{v:+.3}"));
     for (name, value) in [
         (
             "eta1 / eta2",
-            format!("{:.3}° / {:.3}°", r.eta1_deg, r.eta2_deg),
+            format!("{:.3}° / {:.3}°", a.eta1_deg, a.eta2_deg),
         ),
         ("slip", format!("{:.4} %", r.slip_percent)),
         (
@@ -306,47 +483,47 @@ fn table(r: &DriveReport) -> String {
         ),
         (
             "traction per track, front / rear",
-            format!("{:.2} / {:.2} N", r.traction_n.front, r.traction_n.rear),
+            format!("{:.2} / {:.2} N", t.traction_n.front, t.traction_n.rear),
         ),
         (
             "coupling force F_A1x",
             format!(
                 "{:+.2} N ({})",
-                r.coupling_force_x_n,
-                pull_or_push(r.coupling_force_x_n)
+                t.coupling_force_x_n,
+                pull_or_push(t.coupling_force_x_n, "front pulls", "rear pushes")
             ),
         ),
         (
             "coupling force F_A1z",
-            format!("{:+.2} N", r.coupling_force_z_n),
+            format!("{:+.2} N", t.coupling_force_z_n),
         ),
         (
             "pitch moments M_A1 / M_A2",
             format!(
                 "{:.1} / {:.1} N·m",
-                r.pitch_moment_front_n_m, r.pitch_moment_rear_n_m
+                t.pitch_moment_front_n_m, t.pitch_moment_rear_n_m
             ),
         ),
         (
             "load non-uniformity Q1 / Q2 (log10)",
             format!(
                 "{} / {}",
-                q(r.load_nonuniformity.front_log10),
-                q(r.load_nonuniformity.rear_log10)
+                q(t.load_nonuniformity.front_log10),
+                q(t.load_nonuniformity.rear_log10)
             ),
         ),
         (
             "sprocket torque front / rear",
             format!(
                 "{:.2} / {:.2} N·m",
-                r.sprocket_torque_n_m.front, r.sprocket_torque_n_m.rear
+                t.sprocket_torque_n_m.front, t.sprocket_torque_n_m.rear
             ),
         ),
         (
             "min pressure front / rear",
             format!(
                 "{:.2} / {:.2} kPa",
-                r.min_pressure_kpa.front, r.min_pressure_kpa.rear
+                t.min_pressure_kpa.front, t.min_pressure_kpa.rear
             ),
         ),
     ] {
@@ -356,11 +533,109 @@ fn table(r: &DriveReport) -> String {
     out
 }
 
-fn pull_or_push(force: f64) -> &'static str {
+/// Signed values joined with " / ", for table cells and headlines.
+fn joined(values: &[f64], decimals: usize) -> String {
+    values
+        .iter()
+        .map(|v| format!("{v:+.decimals$}"))
+        .collect::<Vec<_>>()
+        .join(" / ")
+}
+
+/// The table of a chain other than two units: every unit, then every joint, front to back.
+fn chain_table(vehicle: &Vehicle, r: &DriveReport) -> String {
+    let mut out = format!(
+        "{} mode, {} pressure, v = {:.3} m/s, a = {:+.3} m/s², stroke changes {} mm (chain order)\n\n",
+        r.mode,
+        r.pressure,
+        r.speed_m_s,
+        r.accel_m_s2,
+        joined(&r.stroke_changes_mm, 3)
+    );
+    let mut main = Table::new(["quantity", "value"]);
+    main.row(["slip".to_string(), format!("{:.4} %", r.slip_percent)]);
+    main.row([
+        "sprocket speed".to_string(),
+        format!("{:.4} rad/s", r.sprocket_speed_rad_s),
+    ]);
+    out.push_str(&main.render());
+    let q = |v: Option<f64>| v.map_or_else(|| "—".to_string(), |v| format!("{v:+.3}"));
+    let mut units = Table::new([
+        "unit",
+        "pitch",
+        "traction N",
+        "Q (log10)",
+        "sprocket torque N·m",
+        "min pressure kPa",
+    ]);
+    for (index, u) in r.units.iter().enumerate() {
+        units.row([
+            display_name(vehicle, index),
+            format!("{:.3}°", u.chain.pitch_deg),
+            fixed(u.traction_n, 2),
+            q(u.load_nonuniformity_log10),
+            fixed(u.sprocket_torque_n_m, 2),
+            u.min_pressure_kpa
+                .map_or_else(|| "—".to_string(), |p| fixed(p, 2)),
+        ]);
+    }
+    out.push('\n');
+    out.push_str(&units.render());
+    let mut joints = Table::new([
+        "joint",
+        "stroke changes mm",
+        "relative pitch",
+        "F_Ax N",
+        "F_Az N",
+        "M_A1 / M_A2 N·m",
+    ]);
+    for (index, j) in r.joints.iter().enumerate() {
+        joints.row([
+            (index + 1).to_string(),
+            format!(
+                "{:+.3} / {:+.3}",
+                j.chain.front_stroke_change_mm, j.chain.rear_stroke_change_mm
+            ),
+            format!("{:.3}°", j.chain.relative_pitch_deg),
+            format!(
+                "{:+.2} ({})",
+                j.chain.force_x_n,
+                pull_or_push(
+                    negligible_as_zero(j.chain.force_x_n),
+                    "ahead pull",
+                    "behind push"
+                )
+            ),
+            format!("{:+.2}", j.chain.force_z_n),
+            format!(
+                "{:.1} / {:.1}",
+                j.chain.pitch_moment_front_n_m, j.chain.pitch_moment_rear_n_m
+            ),
+        ]);
+    }
+    out.push('\n');
+    out.push_str(&joints.render());
+    out
+}
+
+fn table(vehicle: &Vehicle, r: &DriveReport) -> String {
+    match (&r.two_unit_attitude, &r.two_unit_tracks) {
+        (Some(a), Some(t)) => two_unit_table(r, a, t),
+        _ => chain_table(vehicle, r),
+    }
+}
+
+/// A joint force within round-off of zero (N) as zero, so that a locked or floating
+/// joint's -1e-12 N is not read as a pull.
+fn negligible_as_zero(force: f64) -> f64 {
+    if force.abs() < 1e-6 { 0.0 } else { force }
+}
+
+fn pull_or_push(force: f64, pull: &'static str, push: &'static str) -> &'static str {
     if force < 0.0 {
-        "front pulls"
+        pull
     } else if force > 0.0 {
-        "rear pushes"
+        push
     } else {
         "no longitudinal force"
     }
@@ -377,32 +652,39 @@ fn failure(error: DriveError, at: &str) -> Failure {
 }
 
 /// The flag behind a drive error, as a message prefix.
-fn flag_of(error: &DriveError, args: &DriveArgs) -> &'static str {
+fn flag_of(error: &DriveError, args: &DriveArgs) -> String {
     match error {
-        DriveError::BadCondition { what } if what.starts_with("speed") => "--speed-m-s: ",
-        DriveError::BadCondition { .. } | DriveError::TractionLimit { .. } => "--accel-m-s2: ",
-        DriveError::Stroke(_) | DriveError::Attitude(SolveError::Stroke(_))
-            if args.stroke_change_mm.is_some() =>
-        {
-            "--stroke-change-mm: "
+        DriveError::BadCondition { what } if what.starts_with("speed") => {
+            "--speed-m-s: ".to_string()
         }
-        DriveError::Stroke(_) | DriveError::Attitude(SolveError::Stroke(_)) => "--mode: ",
-        _ => "",
+        DriveError::BadCondition { .. } | DriveError::TractionLimit { .. } => {
+            "--accel-m-s2: ".to_string()
+        }
+        DriveError::Stroke(_) | DriveError::Attitude(SolveError::Stroke(_)) => {
+            match &args.strokes {
+                Some(strokes) => format!("{}: ", strokes.flag()),
+                None => "--mode: ".to_string(),
+            }
+        }
+        _ => String::new(),
     }
 }
 
 fn mode(vehicle: &Vehicle, args: &DriveArgs) -> Result<DriveMode, Failure> {
-    let set = args.stroke_change_mm.is_some()
-        || args.eta1_deg.is_some()
-        || args.relative_pitch_deg.is_some();
-    match args.mode {
-        ModeChoice::Locked | ModeChoice::Compliant if set => Err(bad_input(
-            "--stroke-change-mm, --eta1-deg and --relative-pitch-deg set the active mode's strokes; \
-             drop them or use --mode active",
-        )),
-        ModeChoice::Locked => Ok(DriveMode::Locked),
-        ModeChoice::Compliant => Ok(DriveMode::Compliant),
-        ModeChoice::Active => {
+    let given = match (&args.strokes, args.eta1_deg, args.relative_pitch_deg) {
+        (Some(strokes), _, _) => Some(strokes.flag()),
+        (None, Some(_), _) => Some("--eta1-deg"),
+        (None, None, Some(_)) => Some("--relative-pitch-deg"),
+        (None, None, None) => None,
+    };
+    match (args.mode, given) {
+        (ModeChoice::Locked | ModeChoice::Compliant, Some(flag)) => Err(bad_input(format!(
+            "{flag}: only the active mode takes strokes (the stroke flags, --eta1-deg, \
+             --relative-pitch-deg); drop it or use --mode active"
+        ))),
+        (ModeChoice::Locked, None) => Ok(DriveMode::Locked),
+        (ModeChoice::Compliant, None) => Ok(DriveMode::Compliant),
+        (ModeChoice::Active, _) => {
             let finite = |flag: &str, v: f64| {
                 if v.is_finite() {
                     Ok(v)
@@ -410,24 +692,25 @@ fn mode(vehicle: &Vehicle, args: &DriveArgs) -> Result<DriveMode, Failure> {
                     Err(bad_input(format!("{flag} {v}: must be a finite number")))
                 }
             };
-            let change = if let Some(d) = args.stroke_change_mm {
-                finite("--stroke-change-mm", d)? / MM
-            } else if let Some(eta) = args.eta1_deg {
-                stroke_change_for_front_pitch(vehicle, finite("--eta1-deg", eta)?.to_radians())
+            if let Some(strokes) = &args.strokes {
+                return Ok(DriveMode::Active {
+                    stroke_changes: strokes.changes(vehicle)?,
+                });
+            }
+            let change = if let Some(eta) = args.eta1_deg {
+                stroke_change_for_unit_pitch(vehicle, 0, finite("--eta1-deg", eta)?.to_radians())
                     .map_err(|e| failure(e, "--eta1-deg: "))?
             } else if let Some(eta) = args.relative_pitch_deg {
                 stroke_change_for_relative_pitch(
                     vehicle,
+                    0,
                     finite("--relative-pitch-deg", eta)?.to_radians(),
                 )
                 .map_err(|e| failure(e, "--relative-pitch-deg: "))?
             } else {
                 0.0
             };
-            Ok(DriveMode::Active {
-                front_stroke_change: change,
-                rear_stroke_change: change,
-            })
+            Ok(DriveMode::active_common(vehicle, change))
         }
     }
 }
@@ -449,6 +732,40 @@ fn accelerations(from: f64, to: f64, step: f64) -> Result<Vec<f64>, Failure> {
         .collect())
 }
 
+/// Where each joint's F_Ax changes sign, in words.
+fn sign_change_text(changes: &[Vec<f64>]) -> String {
+    let list = |changes: &[f64]| {
+        changes
+            .iter()
+            .map(|a| format!("{a:.4}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    if let [only] = changes {
+        return if only.is_empty() {
+            "F_A1x keeps its sign over the sweep".to_string()
+        } else {
+            format!("F_A1x changes sign at a = {} m/s²", list(only))
+        };
+    }
+    changes
+        .iter()
+        .enumerate()
+        .map(|(index, changes)| {
+            if changes.is_empty() {
+                format!("joint {} F_Ax keeps its sign over the sweep", index + 1)
+            } else {
+                format!(
+                    "joint {} F_Ax changes sign at a = {} m/s²",
+                    index + 1,
+                    list(changes)
+                )
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
 /// Runs `atv drive`.
 pub fn run(source: &VehicleSource, args: &DriveArgs) -> Result<String, Failure> {
     let loaded = source.load()?;
@@ -458,6 +775,8 @@ pub fn run(source: &VehicleSource, args: &DriveArgs) -> Result<String, Failure> 
         PressureChoice::Linear => PressureModel::Linear,
         PressureChoice::Quadratic => PressureModel::Quadratic,
     };
+    let header = csv_header(vehicle);
+    let header: Vec<&str> = header.iter().map(String::as_str).collect();
     let (Some(from), Some(to), Some(step)) = (args.accel_from, args.accel_to, args.accel_step)
     else {
         let condition = DriveCondition {
@@ -467,74 +786,105 @@ pub fn run(source: &VehicleSource, args: &DriveArgs) -> Result<String, Failure> 
         };
         let state = solve_drive(vehicle, mode, condition).map_err(|e| {
             let flag = flag_of(&e, args);
-            failure(e, flag)
+            failure(e, &flag)
         })?;
-        let report = report(&state);
+        let report = report(vehicle, &state);
         return match args.format {
             RowsFormat::Json => json(&report),
-            RowsFormat::Csv => Ok(csv(&CSV_HEADER, [csv_row(&report)])),
-            RowsFormat::Table => Ok(table(&report)),
+            RowsFormat::Csv => Ok(csv(&header, [csv_row(&report)])),
+            RowsFormat::Table => Ok(table(vehicle, &report)),
         };
     };
     let values = accelerations(from, to, step)?;
-    let results = acceleration_sweep(vehicle, mode, args.speed_m_s, pressure, &values);
+    let results = acceleration_sweep(vehicle, &mode, args.speed_m_s, pressure, &values);
     let mut sweep = Vec::with_capacity(values.len());
     for (a, result) in values.iter().zip(results) {
         let state = result.map_err(|e| failure(e, &format!("at {a} m/s²: ")))?;
         sweep.push((*a, Ok(state)));
     }
-    let changes = coupling_sign_changes(vehicle, mode, args.speed_m_s, pressure, &sweep, 1e-4);
+    let changes: Vec<Vec<f64>> = (0..vehicle.joints().len())
+        .map(|joint| {
+            coupling_sign_changes(
+                vehicle,
+                &mode,
+                joint,
+                args.speed_m_s,
+                pressure,
+                &sweep,
+                1e-4,
+            )
+        })
+        .collect();
     let rows: Vec<DriveReport> = sweep
         .iter()
         .filter_map(|(_, s)| s.as_ref().ok())
-        .map(report)
+        .map(|s| report(vehicle, s))
         .collect();
-    let changes_text = if changes.is_empty() {
-        "F_A1x keeps its sign over the sweep".to_string()
-    } else {
-        format!(
-            "F_A1x changes sign at a = {} m/s²",
-            changes
-                .iter()
-                .map(|a| format!("{a:.4}"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        )
-    };
+    let changes_text = sign_change_text(&changes);
     match args.format {
         RowsFormat::Csv => {
             eprintln!("note: {changes_text}");
-            Ok(csv(&CSV_HEADER, rows.iter().map(csv_row)))
+            Ok(csv(&header, rows.iter().map(csv_row)))
         }
         RowsFormat::Json => json(&SweepReport {
             mode: mode.name(),
             pressure: pressure_name(pressure),
             speed_m_s: args.speed_m_s,
-            coupling_force_x_sign_changes_m_s2: changes,
+            coupling_force_x_sign_changes_m_s2: (vehicle.unit_count() == 2)
+                .then(|| changes[0].clone()),
+            joint_force_x_sign_changes_m_s2: changes,
             rows,
         }),
-        RowsFormat::Table => {
-            let mut table = Table::new([
-                "accel_m_s2",
-                "eta1_deg",
-                "eta2_deg",
-                "traction_front_n",
-                "traction_rear_n",
-                "coupling_force_x_n",
-                "coupling_force_z_n",
-            ]);
-            for r in &rows {
+        RowsFormat::Table => Ok(format!(
+            "{}\n{changes_text}\n",
+            sweep_table(vehicle, &rows).render()
+        )),
+    }
+}
+
+/// The sweep's rows for people: today's columns for two units, every unit's pitch and
+/// traction and every joint's forces otherwise.
+fn sweep_table(vehicle: &Vehicle, rows: &[DriveReport]) -> Table {
+    if vehicle.unit_count() == 2 {
+        let mut table = Table::new([
+            "accel_m_s2",
+            "eta1_deg",
+            "eta2_deg",
+            "traction_front_n",
+            "traction_rear_n",
+            "coupling_force_x_n",
+            "coupling_force_z_n",
+        ]);
+        for r in rows {
+            if let (Some(a), Some(t)) = (&r.two_unit_attitude, &r.two_unit_tracks) {
                 table.row([
                     fixed(r.accel_m_s2, 3),
-                    fixed(r.eta1_deg, 3),
-                    fixed(r.eta2_deg, 3),
-                    fixed(r.traction_n.front, 2),
-                    fixed(r.traction_n.rear, 2),
-                    fixed(r.coupling_force_x_n, 2),
-                    fixed(r.coupling_force_z_n, 2),
+                    fixed(a.eta1_deg, 3),
+                    fixed(a.eta2_deg, 3),
+                    fixed(t.traction_n.front, 2),
+                    fixed(t.traction_n.rear, 2),
+                    fixed(t.coupling_force_x_n, 2),
+                    fixed(t.coupling_force_z_n, 2),
                 ]);
             }
-            Ok(format!("{}\n{changes_text}\n", table.render()))
         }
+        return table;
     }
+    let mut header = vec!["accel_m_s2".to_string()];
+    let units = 1..=vehicle.unit_count();
+    let joints = 1..=vehicle.joints().len();
+    header.extend(units.clone().map(|u| format!("unit{u}_pitch_deg")));
+    header.extend(units.map(|u| format!("unit{u}_traction_n")));
+    header.extend(joints.clone().map(|k| format!("joint{k}_force_x_n")));
+    header.extend(joints.map(|k| format!("joint{k}_force_z_n")));
+    let mut table = Table::new(header);
+    for r in rows {
+        let mut row = vec![fixed(r.accel_m_s2, 3)];
+        row.extend(r.units.iter().map(|u| fixed(u.chain.pitch_deg, 3)));
+        row.extend(r.units.iter().map(|u| fixed(u.traction_n, 2)));
+        row.extend(r.joints.iter().map(|j| fixed(j.chain.force_x_n, 2)));
+        row.extend(r.joints.iter().map(|j| fixed(j.chain.force_z_n, 2)));
+        table.row(row);
+    }
+    table
 }

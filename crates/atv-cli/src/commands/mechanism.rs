@@ -6,7 +6,7 @@ use atv_vehicle::Joint;
 use clap::Args;
 use serde::Serialize;
 
-use crate::failure::{BadInput, Failure};
+use crate::failure::{BadInput, Failure, bad_input};
 use crate::render::{RowsFormat, Table, csv, fixed, json};
 use crate::source::VehicleSource;
 
@@ -49,6 +49,10 @@ pub struct MechanismArgs {
         allow_negative_numbers = true
     )]
     step_mm: f64,
+
+    /// Which joint, 1-based front to back (joint k joins unit k to unit k + 1).
+    #[arg(long, value_name = "K", default_value_t = 1)]
+    joint: usize,
 }
 
 #[derive(Serialize)]
@@ -101,6 +105,8 @@ impl CurveRow {
 
 #[derive(Serialize)]
 struct Summary {
+    /// 1-based joint number.
+    joint: usize,
     relative_pitch_full_retraction_deg: f64,
     relative_pitch_full_extension_deg: f64,
     pitch_up_capacity_min_n_m: f64,
@@ -125,7 +131,7 @@ struct Summary {
     curve: Option<Vec<CurveRow>>,
 }
 
-fn summary(joint: &Joint) -> Summary {
+fn summary(number: usize, joint: &Joint) -> Summary {
     let range = mechanism_range(joint);
     let parts = |extreme: CapacityExtreme| {
         (
@@ -141,6 +147,7 @@ fn summary(joint: &Joint) -> Summary {
     use atv_kinematics::PitchDirection;
     use atv_kinematics::mechanism::cylinder_force;
     Summary {
+        joint: number,
         relative_pitch_full_retraction_deg: range.relative_pitch_full_retraction.to_degrees(),
         relative_pitch_full_extension_deg: range.relative_pitch_full_extension.to_degrees(),
         pitch_up_capacity_min_n_m: up_min,
@@ -165,14 +172,14 @@ fn summary(joint: &Joint) -> Summary {
     }
 }
 
-fn curve(joint: &Joint, args: &MechanismArgs) -> Result<Vec<CurveRow>, Failure> {
-    let (low, high) = crate::grid::default_range_mm(joint);
+fn curve(index: usize, joint: &Joint, args: &MechanismArgs) -> Result<Vec<CurveRow>, Failure> {
+    let (low, high) = crate::grid::default_range_mm(std::slice::from_ref(joint));
     let from = args.from_mm.unwrap_or(low);
     let to = args.to_mm.unwrap_or(high);
     crate::grid::stroke_changes_mm(from, to, args.step_mm)?
         .into_iter()
         .map(|change_mm| {
-            let state = MechanismState::at(joint, change_mm / MM, change_mm / MM)
+            let state = MechanismState::at(joint, index, change_mm / MM, change_mm / MM)
                 .map_err(|error| anyhow::anyhow!("--from-mm/--to-mm: {error}"))
                 .bad_input()?;
             Ok(CurveRow {
@@ -253,10 +260,18 @@ const CURVE_DECIMALS: [usize; 10] = [3, 3, 3, 4, 4, 4, 3, 3, 2, 2];
 /// Runs `atv mechanism`.
 pub fn run(source: &VehicleSource, args: &MechanismArgs) -> Result<String, Failure> {
     let loaded = source.load()?;
-    let joint = loaded.vehicle.joint();
-    let mut summary = summary(joint);
+    let joints = loaded.vehicle.joints();
+    let index = args.joint.wrapping_sub(1);
+    let Some(joint) = joints.get(index) else {
+        return Err(bad_input(format!(
+            "--joint {}: the vehicle has joints 1 to {}",
+            args.joint,
+            joints.len()
+        )));
+    };
+    let mut summary = summary(args.joint, joint);
     let rows = if args.curve {
-        Some(curve(joint, args)?)
+        Some(curve(index, joint, args)?)
     } else {
         None
     };

@@ -4,10 +4,14 @@
 use atv_contact::PressureModel;
 use atv_planning::capability::CapabilityError;
 use atv_planning::pchip::EndSlopes;
-use atv_planning::plan::{Check, Plan, PlanError, PlanRequest, TIMING_RULE, plan_wall_crossing};
+use atv_planning::plan::{
+    Check, Plan, PlanError, PlanPhase, PlanRequest, Sample, TIMING_RULE, plan_wall_crossing,
+};
+use atv_vehicle::Vehicle;
 use clap::{Args, ValueEnum};
 use serde::Serialize;
 
+use crate::chain::{self, ChainJoint, ChainUnit};
 use crate::commands::drive::PressureChoice;
 use crate::failure::{Failure, bad_input, internal};
 use crate::render::{RowsFormat, Table, csv, fixed, json};
@@ -28,16 +32,28 @@ pub enum EndSlopeChoice {
 /// `atv plan --wall-height-mm 400`.
 #[derive(Debug, Args)]
 #[command(after_help = "\
-Five phases: 1 front sprocket onto the wall, 2 front idler over the edge, 3 joint over the
-edge, 4 rear idler over the edge, 5 recovery to level. Each of phases 1-4 holds the
-smallest whole-millimetre stroke change that lifts its governing point above the wall top;
-phase durations follow from the timing rule printed with the plan (the front unit's first
-pivot moves at the reference speed; sprocket and idler envelopes of radius r + h_t meet the
-wall where they cross the wall-top height). Sprocket speeds at the six key moments come
-from the traction balance at each key attitude; stroke and sprocket speed are PCHIP
-trajectories through the key points, sampled every --sample-s and checked: stroke range,
-stroke rate (against --max-stroke-rate-mm-s if given), pitch moment against the
+A chain of N units crosses in 2N + 1 phases: the first unit's sprocket onto the wall, its
+idler over the edge, then for each joint k the joint over the edge and unit k + 1's idler
+over the edge, and the recovery to level. For two units these are the paper's five: 1 front
+sprocket onto the wall, 2 front idler over the edge, 3 joint over the edge, 4 rear idler
+over the edge, 5 recovery to level. Each crossing phase is driven by one joint (`joint`,
+1-based: joint 1 for the first unit's two phases, joint k for its own phase and for unit
+k + 1's idler), both of its cylinders held at the smallest whole-millimetre stroke change
+that lifts the governing point above the wall top, every other joint at neutral. Phase
+durations follow from the timing rule printed with the plan (the first unit's first pivot
+moves at the reference speed; sprocket and idler envelopes of radius r + h_t meet the wall
+where they cross the wall-top height). Sprocket speeds at the 2N + 2 key moments come from
+the traction balance at each key attitude; every cylinder's stroke and the sprocket speed
+are PCHIP trajectories through the key points, sampled every --sample-s and checked: stroke
+range, stroke rate (against --max-stroke-rate-mm-s if given), pitch moment against the
 mechanism's capacity, sprocket acceleration (against --max-sprocket-accel-rad-s2).
+
+Every phase carries its end attitude's units and joints (front to back) and every
+cylinder's stroke change (stroke_changes_mm, chain order: joint 1 front, joint 1 rear, …);
+key_cylinder_stroke_changes_mm lists every cylinder at each key moment, and every
+trajectory row has stroke_changes_mm and unit_pitches_deg (CSV: cylinder{c}_stroke_change_mm,
+unit{u}_pitch_deg, 1-based). A two-unit vehicle also gets its one joint's keys:
+key_stroke_changes_mm, and per phase and row eta1_deg, eta2_deg, stroke_change_mm, …
 
 A wall the vehicle cannot climb is refused (exit 2) naming the phase that limits and the
 best height it reaches. A plan that fails a check is still printed, with the check marked
@@ -56,7 +72,7 @@ pub struct PlanArgs {
     )]
     wall_width_mm: f64,
 
-    /// Gap from the front sprocket envelope to the wall face at the start, mm.
+    /// Gap from the first unit's sprocket envelope to the wall face at the start, mm.
     #[arg(
         long,
         value_name = "MM",
@@ -65,7 +81,7 @@ pub struct PlanArgs {
     )]
     start_distance_mm: f64,
 
-    /// Reference speed of the front unit, m/s.
+    /// Reference speed of the first unit, m/s.
     #[arg(
         long,
         value_name = "M_S",
@@ -74,7 +90,7 @@ pub struct PlanArgs {
     )]
     speed_m_s: f64,
 
-    /// Duration of phase 5, the recovery to level, s.
+    /// Duration of the last phase, the recovery to level (phase 5 for two units), s.
     #[arg(
         long,
         value_name = "S",
@@ -113,33 +129,65 @@ pub struct PlanArgs {
     format: RowsFormat,
 }
 
+/// A two-unit vehicle's unit pitches, kept per phase (scripts read them).
+#[derive(Serialize)]
+struct TwoUnitPitches {
+    eta1_deg: f64,
+    eta2_deg: f64,
+}
+
 #[derive(Serialize)]
 struct PhaseReport {
     phase: usize,
-    name: &'static str,
-    governing_point: Option<&'static str>,
+    name: String,
+    governing_point: Option<String>,
+    /// The driving joint, 1-based (None for the recovery).
+    joint: Option<usize>,
+    /// The driving joint's common stroke change.
     stroke_change_mm: f64,
-    eta1_deg: f64,
-    eta2_deg: f64,
+    #[serde(flatten)]
+    two_unit: Option<TwoUnitPitches>,
+    /// Every cylinder, chain order.
+    stroke_changes_mm: Vec<f64>,
     governing_height_mm: Option<f64>,
     start_s: f64,
     end_s: f64,
     duration_s: f64,
     distance_mm: f64,
+    units: Vec<ChainUnit>,
+    joints: Vec<ChainJoint>,
+}
+
+/// A two-unit vehicle's one joint's stroke and rate in a trajectory row.
+#[derive(Serialize)]
+struct TwoUnitStroke {
+    stroke_change_mm: f64,
+    stroke_rate_mm_s: f64,
+}
+
+/// A two-unit vehicle's pitches and one joint's moments in a trajectory row.
+#[derive(Serialize)]
+struct TwoUnitSample {
+    eta1_deg: f64,
+    eta2_deg: f64,
+    pitch_moment_front_n_m: f64,
+    pitch_moment_rear_n_m: f64,
 }
 
 #[derive(Serialize)]
 struct SampleReport {
     t_s: f64,
-    stroke_change_mm: f64,
-    stroke_rate_mm_s: f64,
+    #[serde(flatten)]
+    two_unit_stroke: Option<TwoUnitStroke>,
     sprocket_speed_rad_s: f64,
     sprocket_accel_rad_s2: f64,
-    eta1_deg: f64,
-    eta2_deg: f64,
-    pitch_moment_front_n_m: f64,
-    pitch_moment_rear_n_m: f64,
+    #[serde(flatten)]
+    two_unit: Option<TwoUnitSample>,
     capacity_ratio: f64,
+    /// Every cylinder, chain order.
+    stroke_changes_mm: Vec<f64>,
+    /// Every unit, front to back.
+    unit_pitches_deg: Vec<f64>,
 }
 
 #[derive(Serialize)]
@@ -164,7 +212,11 @@ struct PlanReport {
     phases: Vec<PhaseReport>,
     total_duration_s: f64,
     key_times_s: Vec<f64>,
-    key_stroke_changes_mm: Vec<f64>,
+    /// A two-unit vehicle's joint's common stroke change at each key moment.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    key_stroke_changes_mm: Option<Vec<f64>>,
+    /// Every cylinder at each key moment, chain order.
+    key_cylinder_stroke_changes_mm: Vec<Vec<f64>>,
     key_sprocket_speeds_rad_s: Vec<f64>,
     feasible: bool,
     checks: Vec<CheckReport>,
@@ -190,7 +242,63 @@ fn check_report(check: &Check) -> CheckReport {
     }
 }
 
-fn report(plan: &Plan, args: &PlanArgs) -> PlanReport {
+/// A stroke change in mm, rounded to 1e-6 mm: key strokes are whole millimetres, so this
+/// only strips the round-off of the m → mm conversion.
+fn key_mm(change: f64) -> f64 {
+    (change * MM * 1e6).round() / 1e6
+}
+
+fn phase_report(vehicle: &Vehicle, p: &PlanPhase) -> PhaseReport {
+    let a = &p.attitude;
+    PhaseReport {
+        phase: p.number,
+        name: p.name.clone(),
+        governing_point: p.governing.map(|g| g.governing_point()),
+        joint: p.governing.map(|g| g.joint + 1),
+        stroke_change_mm: key_mm(p.stroke_change),
+        two_unit: (vehicle.unit_count() == 2).then(|| TwoUnitPitches {
+            eta1_deg: a.units[0].pitch.to_degrees(),
+            eta2_deg: a.units[1].pitch.to_degrees(),
+        }),
+        stroke_changes_mm: p.stroke_changes.iter().map(|&c| key_mm(c)).collect(),
+        governing_height_mm: p.governing_height.map(|h| h * MM),
+        start_s: p.start,
+        end_s: p.end,
+        duration_s: p.end - p.start,
+        distance_mm: p.distance * MM,
+        units: chain::units(vehicle, &a.units),
+        joints: chain::joints(&a.joints),
+    }
+}
+
+fn sample_report(vehicle: &Vehicle, s: &Sample) -> SampleReport {
+    let two_units = vehicle.unit_count() == 2;
+    SampleReport {
+        t_s: (s.time * 1e9).round() / 1e9,
+        two_unit_stroke: two_units.then(|| TwoUnitStroke {
+            stroke_change_mm: s.stroke_changes[0] * MM,
+            stroke_rate_mm_s: s.stroke_rates[0] * MM,
+        }),
+        sprocket_speed_rad_s: s.sprocket_speed,
+        sprocket_accel_rad_s2: s.sprocket_acceleration,
+        two_unit: two_units.then(|| TwoUnitSample {
+            eta1_deg: s.unit_pitches[0].to_degrees(),
+            eta2_deg: s.unit_pitches[1].to_degrees(),
+            pitch_moment_front_n_m: s.pitch_moments[0].0,
+            pitch_moment_rear_n_m: s.pitch_moments[0].1,
+        }),
+        capacity_ratio: s.capacity_ratio,
+        stroke_changes_mm: s.stroke_changes.iter().map(|c| c * MM).collect(),
+        unit_pitches_deg: s.unit_pitches.iter().map(|p| p.to_degrees()).collect(),
+    }
+}
+
+fn report(vehicle: &Vehicle, plan: &Plan, args: &PlanArgs) -> PlanReport {
+    let key_cylinder_stroke_changes_mm: Vec<Vec<f64>> = plan
+        .key_stroke_changes
+        .iter()
+        .map(|key| key.iter().map(|&c| key_mm(c)).collect())
+        .collect();
     PlanReport {
         wall_height_mm: args.wall_height_mm,
         wall_width_mm: args.wall_width_mm,
@@ -204,50 +312,30 @@ fn report(plan: &Plan, args: &PlanArgs) -> PlanReport {
         phases: plan
             .phases
             .iter()
-            .map(|p| PhaseReport {
-                phase: p.number,
-                name: p.name,
-                governing_point: p.governing.map(|g| g.governing_point()),
-                stroke_change_mm: (p.stroke_change * MM * 1e6).round() / 1e6,
-                eta1_deg: p.attitude.front_pitch().to_degrees(),
-                eta2_deg: p.attitude.rear_pitch().to_degrees(),
-                governing_height_mm: p.governing_height.map(|h| h * MM),
-                start_s: p.start,
-                end_s: p.end,
-                duration_s: p.end - p.start,
-                distance_mm: p.distance * MM,
-            })
+            .map(|p| phase_report(vehicle, p))
             .collect(),
         total_duration_s: plan.total_duration(),
         key_times_s: plan.key_times.to_vec(),
-        key_stroke_changes_mm: plan
-            .key_stroke_changes
-            .iter()
-            .map(|s| (s * MM * 1e6).round() / 1e6)
-            .collect(),
+        key_stroke_changes_mm: (vehicle.unit_count() == 2).then(|| {
+            key_cylinder_stroke_changes_mm
+                .iter()
+                .map(|key| key[0])
+                .collect()
+        }),
+        key_cylinder_stroke_changes_mm,
         key_sprocket_speeds_rad_s: plan.key_sprocket_speeds.to_vec(),
         feasible: plan.feasible(),
         checks: plan.checks.iter().map(check_report).collect(),
         trajectory: plan
             .trajectory
             .iter()
-            .map(|s| SampleReport {
-                t_s: (s.time * 1e9).round() / 1e9,
-                stroke_change_mm: s.stroke_change * MM,
-                stroke_rate_mm_s: s.stroke_rate * MM,
-                sprocket_speed_rad_s: s.sprocket_speed,
-                sprocket_accel_rad_s2: s.sprocket_acceleration,
-                eta1_deg: s.front_pitch.to_degrees(),
-                eta2_deg: s.rear_pitch.to_degrees(),
-                pitch_moment_front_n_m: s.pitch_moment_front,
-                pitch_moment_rear_n_m: s.pitch_moment_rear,
-                capacity_ratio: s.capacity_ratio,
-            })
+            .map(|s| sample_report(vehicle, s))
             .collect(),
     }
 }
 
-const CSV_HEADER: [&str; 10] = [
+/// Today's columns of a two-unit vehicle, before the chain columns.
+const TWO_UNIT_HEADER: [&str; 10] = [
     "t_s",
     "stroke_change_mm",
     "stroke_rate_mm_s",
@@ -260,22 +348,50 @@ const CSV_HEADER: [&str; 10] = [
     "capacity_ratio",
 ];
 
-fn csv_rows(report: &PlanReport) -> String {
+/// Any other chain's leading columns.
+const COMMON_HEADER: [&str; 4] = [
+    "t_s",
+    "sprocket_speed_rad_s",
+    "sprocket_accel_rad_s2",
+    "capacity_ratio",
+];
+
+fn csv_rows(vehicle: &Vehicle, report: &PlanReport) -> String {
+    let leading: &[&str] = if vehicle.unit_count() == 2 {
+        &TWO_UNIT_HEADER
+    } else {
+        &COMMON_HEADER
+    };
+    let mut header: Vec<String> = leading.iter().map(|h| h.to_string()).collect();
+    header.extend((1..=vehicle.cylinder_count()).map(|c| format!("cylinder{c}_stroke_change_mm")));
+    header.extend((1..=vehicle.unit_count()).map(|u| format!("unit{u}_pitch_deg")));
+    let header: Vec<&str> = header.iter().map(String::as_str).collect();
     csv(
-        &CSV_HEADER,
+        &header,
         report.trajectory.iter().map(|s| {
-            vec![
-                fixed(s.t_s, 4),
-                fixed(s.stroke_change_mm, 6),
-                fixed(s.stroke_rate_mm_s, 6),
-                fixed(s.sprocket_speed_rad_s, 6),
-                fixed(s.sprocket_accel_rad_s2, 6),
-                fixed(s.eta1_deg, 6),
-                fixed(s.eta2_deg, 6),
-                fixed(s.pitch_moment_front_n_m, 4),
-                fixed(s.pitch_moment_rear_n_m, 4),
-                fixed(s.capacity_ratio, 6),
-            ]
+            let mut row = match (&s.two_unit_stroke, &s.two_unit) {
+                (Some(stroke), Some(two)) => vec![
+                    fixed(s.t_s, 4),
+                    fixed(stroke.stroke_change_mm, 6),
+                    fixed(stroke.stroke_rate_mm_s, 6),
+                    fixed(s.sprocket_speed_rad_s, 6),
+                    fixed(s.sprocket_accel_rad_s2, 6),
+                    fixed(two.eta1_deg, 6),
+                    fixed(two.eta2_deg, 6),
+                    fixed(two.pitch_moment_front_n_m, 4),
+                    fixed(two.pitch_moment_rear_n_m, 4),
+                    fixed(s.capacity_ratio, 6),
+                ],
+                _ => vec![
+                    fixed(s.t_s, 4),
+                    fixed(s.sprocket_speed_rad_s, 6),
+                    fixed(s.sprocket_accel_rad_s2, 6),
+                    fixed(s.capacity_ratio, 6),
+                ],
+            };
+            row.extend(s.stroke_changes_mm.iter().map(|c| fixed(*c, 6)));
+            row.extend(s.unit_pitches_deg.iter().map(|p| fixed(*p, 6)));
+            row
         }),
     )
 }
@@ -294,34 +410,10 @@ fn table(report: &PlanReport) -> String {
             "SOME CHECKS FAIL"
         }
     );
-    let mut phases = Table::new([
-        "phase",
-        "what",
-        "stroke mm",
-        "eta1 deg",
-        "eta2 deg",
-        "height mm",
-        "start s",
-        "end s",
-        "duration s",
-    ]);
-    for p in &report.phases {
-        phases.row([
-            p.phase.to_string(),
-            p.name.to_string(),
-            format!("{:+.0}", p.stroke_change_mm),
-            fixed(p.eta1_deg, 3),
-            fixed(p.eta2_deg, 3),
-            p.governing_height_mm
-                .map_or_else(|| "—".to_string(), |h| fixed(h, 2)),
-            fixed(p.start_s, 3),
-            fixed(p.end_s, 3),
-            fixed(p.duration_s, 3),
-        ]);
-    }
-    out.push_str(&phases.render());
+    out.push_str(&phase_table(report).render());
     out.push_str(&format!(
-        "\nsprocket speed at t0..t5: {} rad/s\n\n",
+        "\nsprocket speed at t0..t{}: {} rad/s\n\n",
+        report.key_sprocket_speeds_rad_s.len().saturating_sub(1),
         report
             .key_sprocket_speeds_rad_s
             .iter()
@@ -343,6 +435,74 @@ fn table(report: &PlanReport) -> String {
     out.push_str(&checks.render());
     out.push_str(&format!("\ntiming: {}\n", report.timing_rule));
     out
+}
+
+/// The phases for people: today's columns for two units; the driving joint and every
+/// unit's pitch for longer chains.
+fn phase_table(report: &PlanReport) -> Table {
+    let height = |p: &PhaseReport| {
+        p.governing_height_mm
+            .map_or_else(|| "—".to_string(), |h| fixed(h, 2))
+    };
+    let two_units = report.phases.iter().all(|p| p.two_unit.is_some());
+    if two_units {
+        let mut phases = Table::new([
+            "phase",
+            "what",
+            "stroke mm",
+            "eta1 deg",
+            "eta2 deg",
+            "height mm",
+            "start s",
+            "end s",
+            "duration s",
+        ]);
+        for p in &report.phases {
+            if let Some(two) = &p.two_unit {
+                phases.row([
+                    p.phase.to_string(),
+                    p.name.clone(),
+                    format!("{:+.0}", p.stroke_change_mm),
+                    fixed(two.eta1_deg, 3),
+                    fixed(two.eta2_deg, 3),
+                    height(p),
+                    fixed(p.start_s, 3),
+                    fixed(p.end_s, 3),
+                    fixed(p.duration_s, 3),
+                ]);
+            }
+        }
+        return phases;
+    }
+    let mut phases = Table::new([
+        "phase",
+        "what",
+        "joint",
+        "stroke mm",
+        "unit pitches deg (front to back)",
+        "height mm",
+        "start s",
+        "end s",
+        "duration s",
+    ]);
+    for p in &report.phases {
+        phases.row([
+            p.phase.to_string(),
+            p.name.clone(),
+            p.joint.map_or_else(|| "—".to_string(), |j| j.to_string()),
+            format!("{:+.0}", p.stroke_change_mm),
+            p.units
+                .iter()
+                .map(|u| format!("{:.3}", u.pitch_deg))
+                .collect::<Vec<_>>()
+                .join(" / "),
+            height(p),
+            fixed(p.start_s, 3),
+            fixed(p.end_s, 3),
+            fixed(p.duration_s, 3),
+        ]);
+    }
+    phases
 }
 
 fn failure(error: PlanError, wall_mm: f64) -> Failure {
@@ -416,10 +576,10 @@ pub fn run(source: &VehicleSource, args: &PlanArgs) -> Result<String, Failure> {
     };
     let plan = plan_wall_crossing(&loaded.vehicle, &request)
         .map_err(|e| failure(e, args.wall_height_mm))?;
-    let report = report(&plan, args);
+    let report = report(&loaded.vehicle, &plan, args);
     match args.format {
         RowsFormat::Json => json(&report),
-        RowsFormat::Csv => Ok(csv_rows(&report)),
+        RowsFormat::Csv => Ok(csv_rows(&loaded.vehicle, &report)),
         RowsFormat::Table => Ok(table(&report)),
     }
 }

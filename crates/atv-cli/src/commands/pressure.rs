@@ -1,11 +1,13 @@
 //! `atv pressure`: track–ground pressure under each unit at rest (Figures 7 and 21).
 
 use atv_contact::{Pressure, PressureModel};
-use atv_dynamics::{StaticSolver, UnitAttitude};
+use atv_dynamics::{StaticAttitude, StaticSolver, UnitAttitude};
+use atv_kinematics::Point;
+use atv_vehicle::Vehicle;
 use clap::{Args, ValueEnum};
 use serde::Serialize;
 
-use crate::commands::attitude::state_name;
+use crate::chain::{self, ChainJoint, display_name, state_name};
 use crate::failure::{Failure, bad_input};
 use crate::render::{RowsFormat, Table, csv, fixed, json};
 use crate::source::VehicleSource;
@@ -34,7 +36,17 @@ wheels' positions and loads and the pressure p(x) along the contact, x from the 
 midpoint (positive forward), in kPa. Both laws carry the side's force and moment exactly;
 either can go below zero where the load is very uneven (the quadratic one just before a
 wheel lifts off): the minimum and where it is are reported, negative values are printed
-as they are, never clipped.")]
+as they are, never clipped.
+
+Units are listed front to back, joints too (joint k joins unit k to unit k + 1). Each unit
+carries the chain's keys (name, mass_kg, pitch_deg, centre_of_mass_mm; each wheel's
+centre_mm, load_n, state; points [x, z] in mm in the ground frame of the solve) with its
+pressure; joints carry the chain's joint keys. A two-unit vehicle also gets its strokes and
+pitches at the top level (front_stroke_change_mm, eta1_deg, …).
+
+Strokes: --stroke-change-mm sets every cylinder; --cylinder-stroke-changes-mm A,B,… sets
+each in chain order (joint 1 front, joint 1 rear, joint 2 front, …); a two-unit vehicle
+also takes --front-stroke-change-mm with --rear-stroke-change-mm.")]
 pub struct PressureArgs {
     #[command(flatten)]
     strokes: StrokeArgs,
@@ -56,8 +68,11 @@ pub struct PressureArgs {
 struct WheelReport {
     wheel: usize,
     state: &'static str,
+    /// From the contact midpoint, forward positive.
     x_mm: f64,
     load_n: f64,
+    /// The chain's key: [x, z] in the ground frame of the solve.
+    centre_mm: [f64; 2],
 }
 
 #[derive(Serialize)]
@@ -77,9 +92,16 @@ struct DistributionReport {
     samples: Vec<SampleReport>,
 }
 
+/// One unit: the chain's unit keys (`name`, `mass_kg`, `pitch_deg`, `centre_of_mass_mm`, and
+/// per wheel `centre_mm`, `load_n`, `state`; see [`crate::chain`]) and its track's pressure.
+/// Written out rather than flattened from [`chain::ChainUnit`] because both have `wheels`.
 #[derive(Serialize)]
 struct UnitReport {
     unit: String,
+    name: String,
+    mass_kg: f64,
+    pitch_deg: f64,
+    centre_of_mass_mm: [f64; 2],
     contact_length_mm: f64,
     wheel_force_n: f64,
     wheels: Vec<WheelReport>,
@@ -87,13 +109,23 @@ struct UnitReport {
     distributions: Vec<DistributionReport>,
 }
 
+/// A two-unit vehicle's strokes and pitches at the top level (scripts read them).
 #[derive(Serialize)]
-struct PressureReport {
+struct TwoUnitKeys {
     front_stroke_change_mm: f64,
     rear_stroke_change_mm: f64,
     eta1_deg: f64,
     eta2_deg: f64,
+}
+
+#[derive(Serialize)]
+struct PressureReport {
+    #[serde(flatten)]
+    two_unit: Option<TwoUnitKeys>,
+    /// Every cylinder, chain order, as given.
+    stroke_changes_mm: Vec<f64>,
     units: Vec<UnitReport>,
+    joints: Vec<ChainJoint>,
 }
 
 fn model_name(model: PressureModel) -> &'static str {
@@ -103,8 +135,13 @@ fn model_name(model: PressureModel) -> &'static str {
     }
 }
 
+fn mm(point: Point) -> [f64; 2] {
+    [point.x * MM, point.y * MM]
+}
+
 fn unit_report(
-    name: &str,
+    vehicle: &Vehicle,
+    index: usize,
     unit: &UnitAttitude,
     width: f64,
     models: &[PressureModel],
@@ -139,7 +176,11 @@ fn unit_report(
         })
         .collect();
     UnitReport {
-        unit: name.to_string(),
+        unit: display_name(vehicle, index),
+        name: vehicle.units()[index].name.clone(),
+        mass_kg: vehicle.units()[index].mass,
+        pitch_deg: unit.pitch.to_degrees(),
+        centre_of_mass_mm: mm(unit.centre_of_mass),
         contact_length_mm: unit.contact_length * MM,
         wheel_force_n: unit.track_load,
         wheels: unit
@@ -151,6 +192,7 @@ fn unit_report(
                 state: state_name(w.state),
                 x_mm: (w.centre.x - middle) * MM,
                 load_n: w.load,
+                centre_mm: mm(w.centre),
             })
             .collect(),
         distributions,
@@ -158,13 +200,27 @@ fn unit_report(
 }
 
 fn table(report: &PressureReport) -> String {
-    let mut out = format!(
-        "Pressure at rest, stroke change {:+.3} / {:+.3} mm: eta1 {:.3}°, eta2 {:.3}°\n",
-        report.front_stroke_change_mm,
-        report.rear_stroke_change_mm,
-        report.eta1_deg,
-        report.eta2_deg
-    );
+    let mut out = match &report.two_unit {
+        Some(two) => format!(
+            "Pressure at rest, stroke change {:+.3} / {:+.3} mm: eta1 {:.3}°, eta2 {:.3}°\n",
+            two.front_stroke_change_mm, two.rear_stroke_change_mm, two.eta1_deg, two.eta2_deg
+        ),
+        None => format!(
+            "Pressure at rest, stroke changes {} mm (chain order): pitch {}\n",
+            report
+                .stroke_changes_mm
+                .iter()
+                .map(|c| format!("{c:+.3}"))
+                .collect::<Vec<_>>()
+                .join(" / "),
+            report
+                .units
+                .iter()
+                .map(|u| format!("{} {:.3}°", u.unit, u.pitch_deg))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    };
     for unit in &report.units {
         out.push_str(&format!(
             "\n{} track: contact {:.2} mm, {:.1} N\n",
@@ -181,7 +237,11 @@ fn table(report: &PressureReport) -> String {
         }
         out.push_str(&wheels.render());
         if unit.distributions.is_empty() {
-            out.push_str("  one wheel on the ground: a point contact, no distribution\n");
+            if unit.wheels.iter().all(|w| w.load_n <= 0.0) {
+                out.push_str("  no wheel on the ground: the unit is carried by its joints\n");
+            } else {
+                out.push_str("  one wheel on the ground: a point contact, no distribution\n");
+            }
             continue;
         }
         let mut summary = Table::new(["law", "min kPa", "at x mm", "negative"]);
@@ -244,6 +304,33 @@ fn csv_rows(report: &PressureReport) -> String {
     csv(&["unit", "series", "x_mm", "pressure_kpa", "load_n"], rows)
 }
 
+/// The report for an attitude solved at `changes_mm` (echoed as given).
+fn report(
+    vehicle: &Vehicle,
+    changes_mm: &[f64],
+    attitude: &StaticAttitude,
+    models: &[PressureModel],
+    points: usize,
+) -> PressureReport {
+    let width = vehicle.track().width;
+    PressureReport {
+        two_unit: (vehicle.unit_count() == 2).then(|| TwoUnitKeys {
+            front_stroke_change_mm: changes_mm[0],
+            rear_stroke_change_mm: changes_mm[1],
+            eta1_deg: attitude.units[0].pitch.to_degrees(),
+            eta2_deg: attitude.units[1].pitch.to_degrees(),
+        }),
+        stroke_changes_mm: changes_mm.to_vec(),
+        units: attitude
+            .units
+            .iter()
+            .enumerate()
+            .map(|(index, unit)| unit_report(vehicle, index, unit, width, models, points))
+            .collect(),
+        joints: chain::joints(&attitude.joints),
+    }
+}
+
 /// Runs `atv pressure`.
 pub fn run(source: &VehicleSource, args: &PressureArgs) -> Result<String, Failure> {
     if !(2..=100_000).contains(&args.points) {
@@ -252,41 +339,18 @@ pub fn run(source: &VehicleSource, args: &PressureArgs) -> Result<String, Failur
             args.points
         )));
     }
-    let (front_mm, rear_mm) = args.strokes.changes_mm()?;
-    let (front, rear) = args.strokes.changes()?;
     let loaded = source.load()?;
     let vehicle = &loaded.vehicle;
+    let changes_mm = args.strokes.changes_mm(vehicle)?;
     let attitude = StaticSolver::new(vehicle)
-        .solve(front, rear)
+        .solve(&args.strokes.changes(vehicle)?)
         .map_err(|error| solve_failure(error, args.strokes.flag()))?;
     let models: &[PressureModel] = match args.model {
         ModelChoice::Linear => &[PressureModel::Linear],
         ModelChoice::Quadratic => &[PressureModel::Quadratic],
         ModelChoice::Both => &[PressureModel::Linear, PressureModel::Quadratic],
     };
-    let width = vehicle.track().width;
-    let report = PressureReport {
-        front_stroke_change_mm: front_mm,
-        rear_stroke_change_mm: rear_mm,
-        eta1_deg: attitude.front_pitch().to_degrees(),
-        eta2_deg: attitude.rear_pitch().to_degrees(),
-        units: vec![
-            unit_report(
-                &vehicle.front().name,
-                &attitude.units[0],
-                width,
-                models,
-                args.points,
-            ),
-            unit_report(
-                &vehicle.rear().name,
-                &attitude.units[1],
-                width,
-                models,
-                args.points,
-            ),
-        ],
-    };
+    let report = report(vehicle, &changes_mm, &attitude, models, args.points);
     match args.format {
         RowsFormat::Json => json(&report),
         RowsFormat::Csv => Ok(csv_rows(&report)),

@@ -23,10 +23,12 @@ const WALL: f64 = 0.4;
 /// `atv report [--out DIR]`.
 #[derive(Debug, Args)]
 #[command(after_help = "\
-Prints: the pitch mechanism's reach and capacity, the climbable wall against the level
-sprocket height, and the plan for a 400 mm wall if the vehicle can climb it. For the
-paper's vehicle (no --vehicle, no --set) it adds how many of the paper's printed numbers
-the model reproduces.
+Prints: the pitch mechanism's reach and capacity (of joint 1 for a chain of more than two
+units), the climbable wall against the level first-unit sprocket height, and the plan for a
+400 mm wall if the vehicle can climb it (each crossing phase's stroke change, on the joint
+that drives it; for more than two units the driving joints are listed). For the paper's
+vehicle (no --vehicle, no --set) it adds how many of the paper's printed numbers the model
+reproduces.
 
 With --out DIR (created if missing) it also writes: summary.md; mechanism.csv,
 capability.csv, plan-phases.csv, plan-trajectory.csv; figures/*.svg (the paper's
@@ -45,15 +47,31 @@ struct Report {
     files: Vec<(String, String)>,
 }
 
-fn plan_summary(plan: &Result<Plan, PlanError>) -> String {
+fn plan_summary(vehicle: &Vehicle, plan: &Result<Plan, PlanError>) -> String {
     match plan {
         Ok(plan) => {
-            let strokes: Vec<String> = plan
+            // The crossing phases (every phase but the recovery), each on its driving joint.
+            let crossing: Vec<_> = plan
                 .phases
                 .iter()
-                .take(4)
+                .filter(|p| p.governing.is_some())
+                .collect();
+            let strokes: Vec<String> = crossing
+                .iter()
                 .map(|p| format!("{:+.0}", p.stroke_change * MM))
                 .collect();
+            let joints = if vehicle.unit_count() == 2 {
+                String::new()
+            } else {
+                format!(
+                    " (joints {})",
+                    crossing
+                        .iter()
+                        .filter_map(|p| p.governing.map(|g| (g.joint + 1).to_string()))
+                        .collect::<Vec<_>>()
+                        .join(" / ")
+                )
+            };
             let durations: Vec<String> = plan
                 .phases
                 .iter()
@@ -65,7 +83,7 @@ fn plan_summary(plan: &Result<Plan, PlanError>) -> String {
                 .find(|c| c.name == "pitch_moment")
                 .map_or(f64::NAN, |c| c.value);
             format!(
-                "400 mm wall: strokes {} mm, phases {} s ({:.3} s in all), peak moment {:.0} % of capacity, {}",
+                "400 mm wall: strokes {} mm{joints}, phases {} s ({:.3} s in all), peak moment {:.0} % of capacity, {}",
                 strokes.join(" / "),
                 durations.join(" / "),
                 plan.total_duration(),
@@ -82,7 +100,9 @@ fn plan_summary(plan: &Result<Plan, PlanError>) -> String {
 }
 
 fn build(vehicle: &Vehicle, with_files: bool) -> Result<Report, Failure> {
-    let range = mechanism_range(vehicle.joint());
+    // The paper's one joint; for longer chains, the first joint's.
+    let range = mechanism_range(&vehicle.joints()[0]);
+    let two_units = vehicle.unit_count() == 2;
     let reach = capability(vehicle, 0.5 / MM).map_err(internal)?;
     let plan = plan_wall_crossing(vehicle, &PlanRequest::paper(WALL));
     let is_paper = *vehicle == Vehicle::paper();
@@ -93,9 +113,14 @@ fn build(vehicle: &Vehicle, with_files: bool) -> Result<Report, Failure> {
     };
 
     let mut summary = format!("atv report: {}\n\n", vehicle.name());
+    let mechanism_name = if two_units {
+        "pitch mechanism".to_string()
+    } else {
+        format!("pitch mechanism of joint 1 (of {})", vehicle.joints().len())
+    };
     let _ = writeln!(
         summary,
-        "pitch mechanism: relative pitch {:.3}° (retracted) / {:.3}° (extended); capacity pitch-up {:.2}–{:.2} N·m, pitch-down {:.2}–{:.2} N·m",
+        "{mechanism_name}: relative pitch {:.3}° (retracted) / {:.3}° (extended); capacity pitch-up {:.2}–{:.2} N·m, pitch-down {:.2}–{:.2} N·m",
         range.relative_pitch_full_retraction.to_degrees(),
         range.relative_pitch_full_extension.to_degrees(),
         range.pitch_up.min.moment,
@@ -114,7 +139,7 @@ fn build(vehicle: &Vehicle, with_files: bool) -> Result<Report, Failure> {
         limiting.phase.governing_point(),
         limiting.phase.symbol()
     );
-    let _ = writeln!(summary, "{}", plan_summary(&plan));
+    let _ = writeln!(summary, "{}", plan_summary(vehicle, &plan));
     if let Some(rows) = &comparison {
         let (reproduced, close, off) = atv_report::rows::tally(rows);
         let _ = writeln!(
@@ -195,52 +220,10 @@ fn build(vehicle: &Vehicle, with_files: bool) -> Result<Report, Failure> {
         md.push_str(&markdown(&cap));
         if let Ok(plan) = &plan {
             md.push_str("\n## 400 mm wall plan\n\n");
-            let mut phases = Table::new(["phase", "what", "stroke change mm", "start s", "end s"]);
-            let phase_rows: Vec<Vec<String>> = plan
-                .phases
-                .iter()
-                .map(|p| {
-                    vec![
-                        p.number.to_string(),
-                        p.name.to_string(),
-                        fixed(p.stroke_change * MM, 0),
-                        fixed(p.start, 3),
-                        fixed(p.end, 3),
-                    ]
-                })
-                .collect();
-            for row in &phase_rows {
-                phases.row(row.iter().cloned());
-            }
-            md.push_str(&markdown(&phases));
-            files.push((
-                "plan-phases.csv".to_string(),
-                csv(
-                    &["phase", "name", "stroke_change_mm", "start_s", "end_s"],
-                    phase_rows,
-                ),
-            ));
-            files.push((
-                "plan-trajectory.csv".to_string(),
-                csv(
-                    &[
-                        "t_s",
-                        "stroke_change_mm",
-                        "stroke_rate_mm_s",
-                        "sprocket_speed_rad_s",
-                        "capacity_ratio",
-                    ],
-                    plan.trajectory.iter().map(|s| {
-                        vec![
-                            fixed(s.time, 4),
-                            fixed(s.stroke_change * MM, 6),
-                            fixed(s.stroke_rate * MM, 6),
-                            fixed(s.sprocket_speed, 6),
-                            fixed(s.capacity_ratio, 6),
-                        ]
-                    }),
-                ),
-            ));
+            let (table, phases, trajectory) = plan_files(vehicle, plan);
+            md.push_str(&markdown(&table));
+            files.push(("plan-phases.csv".to_string(), phases.csv()));
+            files.push(("plan-trajectory.csv".to_string(), trajectory.csv()));
         }
         if let Some(rows) = &comparison {
             files.push(("reproduction.md".to_string(), atv_report::markdown(rows)));
@@ -253,6 +236,107 @@ fn build(vehicle: &Vehicle, with_files: bool) -> Result<Report, Failure> {
         }
     }
     Ok(Report { summary, files })
+}
+
+/// A header and rows, for a Markdown table and a CSV file with the same columns.
+struct Rows {
+    header: Vec<String>,
+    rows: Vec<Vec<String>>,
+}
+
+impl Rows {
+    fn csv(&self) -> String {
+        let header: Vec<&str> = self.header.iter().map(String::as_str).collect();
+        csv(&header, self.rows.iter().cloned())
+    }
+}
+
+/// The plan's phases (table columns with spaces, CSV columns as identifiers) and its
+/// trajectory. A two-unit vehicle gets today's columns; a longer chain also the driving
+/// joint of each phase, and every cylinder's stroke and rate in the trajectory.
+fn plan_files(vehicle: &Vehicle, plan: &Plan) -> (Table, Rows, Rows) {
+    let two_units = vehicle.unit_count() == 2;
+    let mut table_header = vec!["phase", "what", "stroke change mm", "start s", "end s"];
+    let mut csv_header = vec!["phase", "name", "stroke_change_mm", "start_s", "end_s"];
+    if !two_units {
+        table_header.insert(2, "joint");
+        csv_header.insert(2, "joint");
+    }
+    let mut table = Table::new(table_header);
+    let mut phase_rows = Vec::new();
+    for p in &plan.phases {
+        let mut row = vec![
+            p.number.to_string(),
+            p.name.clone(),
+            fixed(p.stroke_change * MM, 0),
+            fixed(p.start, 3),
+            fixed(p.end, 3),
+        ];
+        if !two_units {
+            row.insert(
+                2,
+                p.governing
+                    .map_or_else(String::new, |g| (g.joint + 1).to_string()),
+            );
+        }
+        table.row(row.iter().cloned());
+        phase_rows.push(row);
+    }
+    let phases = Rows {
+        header: csv_header.iter().map(|h| h.to_string()).collect(),
+        rows: phase_rows,
+    };
+    let trajectory = if two_units {
+        Rows {
+            header: [
+                "t_s",
+                "stroke_change_mm",
+                "stroke_rate_mm_s",
+                "sprocket_speed_rad_s",
+                "capacity_ratio",
+            ]
+            .map(String::from)
+            .to_vec(),
+            rows: plan
+                .trajectory
+                .iter()
+                .map(|s| {
+                    vec![
+                        fixed(s.time, 4),
+                        fixed(s.stroke_changes[0] * MM, 6),
+                        fixed(s.stroke_rates[0] * MM, 6),
+                        fixed(s.sprocket_speed, 6),
+                        fixed(s.capacity_ratio, 6),
+                    ]
+                })
+                .collect(),
+        }
+    } else {
+        let cylinders = 1..=vehicle.cylinder_count();
+        let mut header = vec!["t_s".to_string()];
+        header.extend(
+            cylinders
+                .clone()
+                .map(|c| format!("cylinder{c}_stroke_change_mm")),
+        );
+        header.extend(cylinders.map(|c| format!("cylinder{c}_stroke_rate_mm_s")));
+        header.extend(["sprocket_speed_rad_s", "capacity_ratio"].map(String::from));
+        Rows {
+            header,
+            rows: plan
+                .trajectory
+                .iter()
+                .map(|s| {
+                    let mut row = vec![fixed(s.time, 4)];
+                    row.extend(s.stroke_changes.iter().map(|c| fixed(c * MM, 6)));
+                    row.extend(s.stroke_rates.iter().map(|r| fixed(r * MM, 6)));
+                    row.extend([fixed(s.sprocket_speed, 6), fixed(s.capacity_ratio, 6)]);
+                    row
+                })
+                .collect(),
+        }
+    };
+    (table, phases, trajectory)
 }
 
 /// A text table as Markdown.

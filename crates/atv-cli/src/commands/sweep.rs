@@ -3,14 +3,15 @@
 
 use std::fmt::Write as _;
 
-use atv_dynamics::{StaticAttitude, WheelState};
+use atv_dynamics::{SolveError, StaticAttitude, StaticSolver, WheelState};
 use clap::{Args, ValueEnum};
 
-use crate::commands::attitude::state_name;
+use crate::chain::state_name;
 use crate::failure::{Failure, bad_input};
-use crate::grid::{default_range_mm, stroke_changes_mm};
+use crate::grid::{default_range_mm, stroke_changes_mm, values_by_step};
 use crate::source::VehicleSource;
 use crate::strokes::solve_failure;
+use atv_numeric::GridError;
 
 const MM: f64 = 1e3;
 
@@ -27,18 +28,25 @@ pub enum SweepFormat {
 /// `atv sweep --from-mm -50 --to-mm 50 --step-mm 0.5`.
 #[derive(Debug, Args)]
 #[command(after_help = "\
-The same stroke change on both cylinders at every row, solved in parallel, rows in
-stroke order. Columns: stroke_change_mm, eta1_deg, eta2_deg, link_angle_deg,
-relative_pitch_deg, coupling_force_z_n, pitch moments and capacities, heights, then per
-unit (unit1 = front, unit2 = rear) pitch, unloaded wheels, contact length, sprocket /
-idler / hitch heights and per wheel (1 = front) load_n, arm_angle_deg and state
-(free / spring / stop). Signs as in `atv attitude --help`.
+The same stroke change on every cylinder at every row, solved in parallel, rows in
+stroke order. Columns for a two-unit vehicle: stroke_change_mm, eta_a1_deg, eta_a2_deg,
+eta1_deg, eta2_deg, link_angle_deg, relative_pitch_deg, coupling_force_z_n, pitch moments
+and capacities, heights; for a longer chain the joint columns come per joint, prefixed
+joint1_, joint2_, … front to back (force_z_n for coupling_force_z_n). Then per unit
+(unit1 = front, … front to back) pitch, unloaded wheels, contact length, sprocket / idler
+heights, the height of its lowest hitch, and per wheel (1 = front) load_n,
+arm_angle_deg and state (free / spring / stop). Signs as in `atv attitude --help`.
 
 Design sweeps: --over PATH=FROM:TO:STEP adds a vehicle-file field as an outer axis (its
 values lead each row, in a column named by the path); give it twice for a 2-D grid. Every
 combination is validated like a file (a value that makes the vehicle impossible exits 2
 naming it), then all solves run in parallel; a progress bar shows on a terminal (stderr)
-for long sweeps. --compact drops the per-wheel columns.")]
+for long sweeps. --compact drops the per-wheel columns.
+
+The last column, status, is ok, or no-equilibrium / below-ground for a stroke at which
+the vehicle has no physical attitude (a long chain bent far enough needs an end unit's
+arms past the vertical); such rows keep their stroke and leave the other values empty
+(null in JSON lines), and a note on stderr counts them.")]
 pub struct SweepArgs {
     /// First stroke change, mm. Default: full retraction.
     #[arg(long, value_name = "MM", allow_negative_numbers = true)]
@@ -79,6 +87,8 @@ enum Cell {
     Number(f64),
     Count(usize),
     Word(&'static str),
+    /// No value: the row's attitude could not be found.
+    Empty,
 }
 
 /// Collects one row's cells, and its column names only when asked (once per sweep: the
@@ -106,30 +116,80 @@ fn row(
     compact: bool,
     names: Option<&mut Vec<String>>,
 ) -> Vec<Cell> {
-    let capacities = a.capacities();
     let mut c = Columns {
         names,
         cells: Vec::with_capacity(128),
     };
-    let fixed_columns = [
-        ("stroke_change_mm", change_mm),
-        ("eta_a1_deg", a.mechanism.front.mechanism_angle.to_degrees()),
-        ("eta_a2_deg", a.mechanism.rear.mechanism_angle.to_degrees()),
-        ("eta1_deg", a.front_pitch().to_degrees()),
-        ("eta2_deg", a.rear_pitch().to_degrees()),
-        ("link_angle_deg", a.link_angle.to_degrees()),
-        ("relative_pitch_deg", a.relative_pitch().to_degrees()),
-        ("coupling_force_z_n", a.coupling_force_z),
-        ("pitch_moment_front_n_m", a.pitch_moment_front),
-        ("pitch_moment_rear_n_m", a.pitch_moment_rear),
-        ("capacity_front_n_m", capacities[0]),
-        ("capacity_rear_n_m", capacities[1]),
-        ("lowest_hitch_height_mm", a.lowest_hitch_height() * MM),
-        ("wall_height_mm", a.wall_height() * MM),
-    ];
-    for (name, value) in fixed_columns {
-        c.push(|| name.to_string(), Cell::Number(value));
+    c.push(|| "stroke_change_mm".to_string(), Cell::Number(change_mm));
+    // A two-unit vehicle keeps its one joint's columns unprefixed, as scripts expect;
+    // longer chains get them per joint, joint1_… front to back.
+    let two_units = a.units.len() == 2;
+    for (index, joint) in a.joints.iter().enumerate() {
+        let k = index + 1;
+        let (front, rear) = joint.capacities();
+        let name = |column: &'static str| {
+            move || {
+                if two_units {
+                    column.to_string()
+                } else {
+                    format!("joint{k}_{column}")
+                }
+            }
+        };
+        let mechanism = &joint.mechanism;
+        c.push(
+            name("eta_a1_deg"),
+            Cell::Number(mechanism.front.mechanism_angle.to_degrees()),
+        );
+        c.push(
+            name("eta_a2_deg"),
+            Cell::Number(mechanism.rear.mechanism_angle.to_degrees()),
+        );
+        if two_units {
+            c.push(
+                name("eta1_deg"),
+                Cell::Number(a.units[0].pitch.to_degrees()),
+            );
+            c.push(
+                name("eta2_deg"),
+                Cell::Number(a.units[1].pitch.to_degrees()),
+            );
+        }
+        c.push(
+            name("link_angle_deg"),
+            Cell::Number(joint.link_angle.to_degrees()),
+        );
+        c.push(
+            name("relative_pitch_deg"),
+            Cell::Number(joint.relative_pitch().to_degrees()),
+        );
+        c.push(
+            name(if two_units {
+                "coupling_force_z_n"
+            } else {
+                "force_z_n"
+            }),
+            Cell::Number(joint.loads.force_z),
+        );
+        c.push(
+            name("pitch_moment_front_n_m"),
+            Cell::Number(joint.loads.pitch_moment_front),
+        );
+        c.push(
+            name("pitch_moment_rear_n_m"),
+            Cell::Number(joint.loads.pitch_moment_rear),
+        );
+        c.push(name("capacity_front_n_m"), Cell::Number(front));
+        c.push(name("capacity_rear_n_m"), Cell::Number(rear));
     }
+    c.push(
+        || "lowest_hitch_height_mm".to_string(),
+        Cell::Number(a.lowest_hitch_height() * MM),
+    );
+    c.push(
+        || "wall_height_mm".to_string(),
+        Cell::Number(a.wall_height() * MM),
+    );
     for (index, unit) in a.units.iter().enumerate() {
         let u = index + 1;
         c.push(
@@ -180,6 +240,7 @@ fn row(
             );
         }
     }
+    c.push(|| "status".to_string(), Cell::Word("ok"));
     c.cells
 }
 
@@ -188,6 +249,7 @@ fn write_csv_cell(out: &mut String, cell: &Cell) {
         Cell::Number(value) => write!(out, "{value:.6}"),
         Cell::Count(count) => write!(out, "{count}"),
         Cell::Word(word) => write!(out, "{word}"),
+        Cell::Empty => Ok(()),
     };
 }
 
@@ -197,6 +259,7 @@ fn write_json_cell(out: &mut String, cell: &Cell) {
         Cell::Number(_) => write!(out, "null"),
         Cell::Count(count) => write!(out, "{count}"),
         Cell::Word(word) => write!(out, "\"{word}\""),
+        Cell::Empty => write!(out, "null"),
     };
 }
 
@@ -221,15 +284,13 @@ fn axis(spec: &str) -> Result<Axis, Failure> {
     let (Some(from), Some(to), Some(step)) = (number(from), number(to), number(step)) else {
         return Err(bad("FROM, TO and STEP must be finite numbers"));
     };
-    if step <= 0.0 || from > to {
-        return Err(bad("need STEP > 0 and FROM ≤ TO"));
-    }
-    let intervals = ((to - from) / step + 1e-9).floor();
-    if intervals >= 1e7 {
-        return Err(bad("more than 10 million values"));
-    }
-    let values = (0..=intervals as usize)
-        .map(|i| format!("{}", ((from + i as f64 * step) * 1e9).round() / 1e9))
+    let values = values_by_step(from, to, step, 10_000_000)
+        .map_err(|error| match error {
+            GridError::TooManyPoints { .. } => bad("more than 10 million values"),
+            _ => bad("need STEP > 0 and FROM ≤ TO"),
+        })?
+        .iter()
+        .map(|value| format!("{value}"))
         .collect();
     Ok(Axis {
         path: path.trim().to_string(),
@@ -237,9 +298,9 @@ fn axis(spec: &str) -> Result<Axis, Failure> {
     })
 }
 
-/// The column names and the formatted rows (one text, newline-terminated) of one
-/// vehicle's stroke sweep.
-type Block = (Vec<String>, String);
+/// The column names, the formatted rows (one text, newline-terminated) and the number of
+/// rows without an attitude of one vehicle's stroke sweep.
+type Block = (Vec<String>, String, usize);
 
 /// One vehicle's stroke sweep, formatted.
 fn lines(
@@ -250,18 +311,39 @@ fn lines(
     compact: bool,
     progress: &indicatif::ProgressBar,
 ) -> Result<Block, Failure> {
-    let points: Vec<(f64, f64)> = changes.iter().map(|&d| (d / MM, d / MM)).collect();
+    let points: Vec<Vec<f64>> = changes
+        .iter()
+        .map(|&d| vec![d / MM; vehicle.cylinder_count()])
+        .collect();
     let results = atv_dynamics::sweep::sweep_strokes_serial(vehicle, &points);
+    // The column names depend on the vehicle only; take them from the attitude at neutral
+    // so that a row without an attitude still has its columns.
     let mut header = Vec::new();
+    let neutral = StaticSolver::new(vehicle)
+        .solve_common(0.0)
+        .map_err(|error| solve_failure(error, "--vehicle (at neutral strokes)"))?;
+    row(0.0, &neutral, compact, Some(&mut header));
+    let columns = header.len();
     let mut out = String::with_capacity(changes.len() * if compact { 400 } else { 1600 });
-    for (index, (result, change_mm)) in results.into_iter().zip(changes).enumerate() {
-        let attitude = result.map_err(|error| solve_failure(error, "--from-mm/--to-mm"))?;
-        let cells = row(
-            *change_mm,
-            &attitude,
-            compact,
-            (index == 0).then_some(&mut header),
-        );
+    let mut failed = 0;
+    for (result, change_mm) in results.into_iter().zip(changes) {
+        let cells = match result {
+            Ok(attitude) => row(*change_mm, &attitude, compact, None),
+            // A stroke at which this vehicle has no attitude (a long chain bent so far that
+            // an end unit would need its arms past the vertical, or a part below the
+            // ground): the row says so and the sweep goes on.
+            Err(error) => {
+                failed += 1;
+                let mut cells = vec![Cell::Number(*change_mm)];
+                cells.resize_with(columns - 1, || Cell::Empty);
+                cells.push(Cell::Word(match error {
+                    SolveError::BelowGround { .. } => "below-ground",
+                    SolveError::Stroke(_) => "stroke-out-of-range",
+                    _ => "no-equilibrium",
+                }));
+                cells
+            }
+        };
         match format {
             SweepFormat::Csv => {
                 out.push_str(prefix);
@@ -288,7 +370,7 @@ fn lines(
         out.push('\n');
     }
     progress.inc(changes.len() as u64);
-    Ok((header, out))
+    Ok((header, out, failed))
 }
 
 /// Runs `atv sweep`.
@@ -346,13 +428,13 @@ pub fn run(source: &VehicleSource, args: &SweepArgs) -> Result<String, Failure> 
         .collect::<Result<Vec<_>, _>>()?;
     let mut changes_mm: Option<Vec<f64>> = None;
     for vehicle in &vehicles {
-        let (low, high) = default_range_mm(vehicle.joint());
+        let (low, high) = default_range_mm(vehicle.joints());
         let from = args.stroke_change_mm.or(args.from_mm).unwrap_or(low);
         let to = args.stroke_change_mm.or(args.to_mm).unwrap_or(high);
         for (flag, value) in [("--from-mm", from), ("--to-mm", to)] {
             if value < low - 1e-9 || value > high + 1e-9 {
                 return Err(bad_input(format!(
-                    "{flag} {value}: outside the stroke-change range both cylinders take, {low} to {high} mm"
+                    "{flag} {value}: outside the stroke-change range every cylinder takes, {low} to {high} mm"
                 )));
             }
         }
@@ -421,8 +503,10 @@ pub fn run(source: &VehicleSource, args: &SweepArgs) -> Result<String, Failure> 
     };
     progress.finish_and_clear();
     let mut out = String::new();
+    let mut failed = 0;
     for (index, block) in blocks.into_iter().enumerate() {
-        let (header, rows) = block?;
+        let (header, rows, block_failed) = block?;
+        failed += block_failed;
         if index == 0 && args.format == SweepFormat::Csv {
             let mut names: Vec<String> = axes.iter().map(|a| a.path.clone()).collect();
             names.extend(header);
@@ -430,6 +514,12 @@ pub fn run(source: &VehicleSource, args: &SweepArgs) -> Result<String, Failure> 
             out.push('\n');
         }
         out.push_str(&rows);
+    }
+    if failed > 0 {
+        eprintln!(
+            "atv sweep: {failed} of {total} rows have no attitude (status column: no-equilibrium or below-ground; \
+             their values are left empty)"
+        );
     }
     Ok(out)
 }

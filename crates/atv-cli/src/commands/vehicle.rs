@@ -3,11 +3,12 @@
 use std::path::PathBuf;
 
 use anyhow::anyhow;
-use atv_kinematics::{LevelAttitude, level_attitude};
-use atv_vehicle::RawVehicle;
+use atv_kinematics::{LevelAttitude, LevelHitch, LevelJoint, level_attitude};
+use atv_vehicle::{RawVehicle, Vehicle};
 use clap::{Args, Subcommand};
 use serde::Serialize;
 
+use crate::chain;
 use crate::failure::Failure;
 use crate::render::{SummaryFormat, Table, fixed, json};
 use crate::source::{VehicleSource, read_file};
@@ -18,8 +19,9 @@ const MM: f64 = 1e3;
 #[derive(Debug, Args)]
 #[command(
     args_conflicts_with_subcommands = true,
-    after_help = "Derived values are for the vehicle standing level: both units at zero pitch, every \
-                  arm at its static angle, cylinders at mid-stroke (the neutral strokes)."
+    after_help = "Derived values are for the vehicle standing level: every unit at zero pitch, every \
+                  arm at its static angle, cylinders at mid-stroke (the neutral strokes). Units are listed \
+                  front to back; a middle unit of a longer chain has a front and a rear hitch."
 )]
 pub struct VehicleArgs {
     #[command(subcommand)]
@@ -51,22 +53,42 @@ struct DerivedUnit {
     static_wheel_load_n: f64,
     level_sprocket_height_mm: f64,
     level_idler_height_mm: f64,
-    level_hitch_height_mm: f64,
+    /// The unit's one hitch (first and last units); `None` for a middle unit, which has two.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    level_hitch_height_mm: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    level_front_hitch_height_mm: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    level_rear_hitch_height_mm: Option<f64>,
     level_centre_of_mass_height_mm: f64,
-    centre_of_mass_to_hitch_mm: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    centre_of_mass_to_hitch_mm: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    centre_of_mass_to_front_hitch_mm: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    centre_of_mass_to_rear_hitch_mm: Option<f64>,
     level_contact_length_mm: f64,
+}
+
+#[derive(Serialize)]
+struct DerivedJoint {
+    front_cylinder_neutral_stroke_mm: f64,
+    rear_cylinder_neutral_stroke_mm: f64,
+    eta_a1_at_neutral_deg: f64,
+    eta_a2_at_neutral_deg: f64,
 }
 
 #[derive(Serialize)]
 struct Derived {
     total_mass_kg: f64,
-    /// The highest wall the vehicle can climb without pitching: the front sprocket.
+    unit_count: usize,
+    /// The highest wall the vehicle can climb without pitching: the first unit's sprocket.
     level_sprocket_height_mm: f64,
-    front_cylinder_neutral_stroke_mm: f64,
-    rear_cylinder_neutral_stroke_mm: f64,
-    eta_a1_at_neutral_deg: f64,
-    eta_a2_at_neutral_deg: f64,
+    /// A two-unit vehicle's one joint, at the top level as before.
+    #[serde(flatten)]
+    two_unit: Option<DerivedJoint>,
     units: Vec<DerivedUnit>,
+    joints: Vec<DerivedJoint>,
 }
 
 #[derive(Serialize)]
@@ -75,141 +97,189 @@ struct VehicleReport<'a> {
     derived: Derived,
 }
 
-fn derive(names: [&str; 2], mass: f64, level: &LevelAttitude) -> Derived {
+fn derive(vehicle: &Vehicle, level: &LevelAttitude) -> Derived {
+    let joint_of = |joint: &LevelJoint| DerivedJoint {
+        front_cylinder_neutral_stroke_mm: joint.neutral_strokes.0 * MM,
+        rear_cylinder_neutral_stroke_mm: joint.neutral_strokes.1 * MM,
+        eta_a1_at_neutral_deg: joint.neutral_mechanism_angles.0.to_degrees(),
+        eta_a2_at_neutral_deg: joint.neutral_mechanism_angles.1.to_degrees(),
+    };
+    let joints: Vec<DerivedJoint> = level.joints.iter().map(joint_of).collect();
+    let two_unit = (vehicle.unit_count() == 2).then(|| joint_of(&level.joints[0]));
     Derived {
-        total_mass_kg: mass,
+        total_mass_kg: vehicle.mass(),
+        unit_count: vehicle.unit_count(),
         level_sprocket_height_mm: level.units[0].sprocket_height * MM,
-        front_cylinder_neutral_stroke_mm: level.neutral_strokes[0] * MM,
-        rear_cylinder_neutral_stroke_mm: level.neutral_strokes[1] * MM,
-        eta_a1_at_neutral_deg: level.neutral_mechanism_angles[0].to_degrees(),
-        eta_a2_at_neutral_deg: level.neutral_mechanism_angles[1].to_degrees(),
+        two_unit,
         units: level
             .units
             .iter()
-            .zip(names)
-            .map(|(unit, name)| DerivedUnit {
-                name: name.to_string(),
-                theta0_deg: unit.free_arm_angle.to_degrees(),
-                static_wheel_load_n: unit.wheel_load,
-                level_sprocket_height_mm: unit.sprocket_height * MM,
-                level_idler_height_mm: unit.idler_height * MM,
-                level_hitch_height_mm: unit.hitch_height * MM,
-                level_centre_of_mass_height_mm: unit.centre_of_mass_height * MM,
-                centre_of_mass_to_hitch_mm: unit.centre_of_mass_to_hitch * MM,
-                level_contact_length_mm: unit.contact_length * MM,
+            .enumerate()
+            .map(|(index, unit)| {
+                let height = |h: Option<LevelHitch>| h.map(|h| h.height * MM);
+                let distance = |h: Option<LevelHitch>| h.map(|h| h.centre_of_mass_distance * MM);
+                // An end unit has one hitch: today's keys name it.
+                let only = match (unit.front_hitch, unit.rear_hitch) {
+                    (Some(_), Some(_)) => None,
+                    (front, rear) => front.or(rear),
+                };
+                DerivedUnit {
+                    name: chain::display_name(vehicle, index),
+                    theta0_deg: unit.free_arm_angle.to_degrees(),
+                    static_wheel_load_n: unit.wheel_load,
+                    level_sprocket_height_mm: unit.sprocket_height * MM,
+                    level_idler_height_mm: unit.idler_height * MM,
+                    level_hitch_height_mm: height(only),
+                    level_front_hitch_height_mm: height(unit.front_hitch),
+                    level_rear_hitch_height_mm: height(unit.rear_hitch),
+                    level_centre_of_mass_height_mm: unit.centre_of_mass_height * MM,
+                    centre_of_mass_to_hitch_mm: distance(only),
+                    centre_of_mass_to_front_hitch_mm: distance(unit.front_hitch),
+                    centre_of_mass_to_rear_hitch_mm: distance(unit.rear_hitch),
+                    level_contact_length_mm: unit.contact_length * MM,
+                }
             })
             .collect(),
+        joints,
     }
 }
 
+/// A cell for an optional value ("—" where the unit has no such hitch).
+fn maybe(value: Option<f64>, decimals: usize) -> String {
+    value.map_or_else(|| "—".to_string(), |v| fixed(v, decimals))
+}
+
 fn table(raw: &RawVehicle, derived: &Derived) -> String {
-    let [front, rear] = [&raw.units[0], &raw.units[1]];
-    let joint = &raw.joints[0];
     let mut out = format!("Vehicle: {}\n\n", raw.name);
 
-    let mut units = Table::new(["unit", front.name.as_str(), rear.name.as_str()]);
-    let both = |f: &dyn Fn(&atv_vehicle::RawUnit) -> f64, decimals: usize| {
-        [fixed(f(front), decimals), fixed(f(rear), decimals)]
+    let mut header = vec!["unit".to_string()];
+    header.extend(derived.units.iter().map(|u| u.name.clone()));
+    let mut units = Table::new(header);
+    let each = |f: &dyn Fn(&atv_vehicle::RawUnit) -> f64, decimals: usize| -> Vec<String> {
+        raw.units.iter().map(|u| fixed(f(u), decimals)).collect()
     };
-    let rows: [(&str, [String; 2]); 7] = [
-        ("mass_kg", both(&|u| u.mass_kg, 2)),
-        ("pitch_inertia_kg_m2", both(&|u| u.pitch_inertia_kg_m2, 3)),
+    let rows: [(&str, Vec<String>); 7] = [
+        ("mass_kg", each(&|u| u.mass_kg, 2)),
+        ("pitch_inertia_kg_m2", each(&|u| u.pitch_inertia_kg_m2, 3)),
         (
             "road_wheels_per_side",
-            both(&|u| f64::from(u.road_wheels_per_side), 0),
+            each(&|u| f64::from(u.road_wheels_per_side), 0),
         ),
-        ("pivot_span_mm", both(&|u| u.pivot_span_mm, 2)),
-        ("arm_length_mm", both(&|u| u.suspension.arm_length_mm, 2)),
+        ("pivot_span_mm", each(&|u| u.pivot_span_mm, 2)),
+        ("arm_length_mm", each(&|u| u.suspension.arm_length_mm, 2)),
         (
             "torsion_stiffness_n_m_per_rad",
-            both(&|u| u.suspension.torsion_stiffness_n_m_per_rad, 3),
+            each(&|u| u.suspension.torsion_stiffness_n_m_per_rad, 3),
         ),
         (
             "static_arm_angle_deg",
-            both(&|u| u.suspension.static_arm_angle_deg, 3),
+            each(&|u| u.suspension.static_arm_angle_deg, 3),
         ),
     ];
-    for (name, [a, b]) in rows {
-        units.row([name.to_string(), a, b]);
+    for (name, cells) in rows {
+        let mut row = vec![name.to_string()];
+        row.extend(cells);
+        units.row(row);
     }
-    let [d1, d2] = [&derived.units[0], &derived.units[1]];
-    let derived_rows = [
-        ("theta0_deg (derived)", d1.theta0_deg, d2.theta0_deg, 3),
-        (
-            "static_wheel_load_n",
-            d1.static_wheel_load_n,
-            d2.static_wheel_load_n,
-            3,
-        ),
+    let two_units = derived.units.len() == 2;
+    type Pick = fn(&DerivedUnit) -> Option<f64>;
+    let mut derived_rows: Vec<(&str, Pick, usize)> = vec![
+        ("theta0_deg (derived)", |d| Some(d.theta0_deg), 3),
+        ("static_wheel_load_n", |d| Some(d.static_wheel_load_n), 3),
         (
             "level_sprocket_height_mm",
-            d1.level_sprocket_height_mm,
-            d2.level_sprocket_height_mm,
+            |d| Some(d.level_sprocket_height_mm),
             2,
         ),
         (
             "level_idler_height_mm",
-            d1.level_idler_height_mm,
-            d2.level_idler_height_mm,
-            2,
-        ),
-        (
-            "level_hitch_height_mm",
-            d1.level_hitch_height_mm,
-            d2.level_hitch_height_mm,
-            2,
-        ),
-        (
-            "level_centre_of_mass_height_mm",
-            d1.level_centre_of_mass_height_mm,
-            d2.level_centre_of_mass_height_mm,
-            2,
-        ),
-        (
-            "centre_of_mass_to_hitch_mm",
-            d1.centre_of_mass_to_hitch_mm,
-            d2.centre_of_mass_to_hitch_mm,
-            2,
-        ),
-        (
-            "level_contact_length_mm",
-            d1.level_contact_length_mm,
-            d2.level_contact_length_mm,
+            |d| Some(d.level_idler_height_mm),
             2,
         ),
     ];
-    for (name, a, b, decimals) in derived_rows {
-        units.row([name.to_string(), fixed(a, decimals), fixed(b, decimals)]);
+    if two_units {
+        derived_rows.push(("level_hitch_height_mm", |d| d.level_hitch_height_mm, 2));
+    } else {
+        derived_rows.push((
+            "level_front_hitch_height_mm",
+            |d| d.level_front_hitch_height_mm,
+            2,
+        ));
+        derived_rows.push((
+            "level_rear_hitch_height_mm",
+            |d| d.level_rear_hitch_height_mm,
+            2,
+        ));
+    }
+    derived_rows.push((
+        "level_centre_of_mass_height_mm",
+        |d| Some(d.level_centre_of_mass_height_mm),
+        2,
+    ));
+    if two_units {
+        derived_rows.push((
+            "centre_of_mass_to_hitch_mm",
+            |d| d.centre_of_mass_to_hitch_mm,
+            2,
+        ));
+    } else {
+        derived_rows.push((
+            "centre_of_mass_to_front_hitch_mm",
+            |d| d.centre_of_mass_to_front_hitch_mm,
+            2,
+        ));
+        derived_rows.push((
+            "centre_of_mass_to_rear_hitch_mm",
+            |d| d.centre_of_mass_to_rear_hitch_mm,
+            2,
+        ));
+    }
+    derived_rows.push((
+        "level_contact_length_mm",
+        |d| Some(d.level_contact_length_mm),
+        2,
+    ));
+    for (name, pick, decimals) in derived_rows {
+        let mut row = vec![name.to_string()];
+        row.extend(derived.units.iter().map(|d| maybe(pick(d), decimals)));
+        units.row(row);
     }
     out.push_str(&units.render());
 
-    let mut cylinders = Table::new(["pitch cylinder", "front", "rear"]);
-    let (c1, c2) = (&joint.front_cylinder, &joint.rear_cylinder);
-    for (name, a, b) in [
-        ("a_mm", c1.a_mm, c2.a_mm),
-        ("b_mm", c1.b_mm, c2.b_mm),
-        ("phi_deg", c1.phi_deg, c2.phi_deg),
-        ("stroke_min_mm", c1.stroke_min_mm, c2.stroke_min_mm),
-        ("stroke_max_mm", c1.stroke_max_mm, c2.stroke_max_mm),
-        (
-            "neutral_stroke_mm",
-            derived.front_cylinder_neutral_stroke_mm,
-            derived.rear_cylinder_neutral_stroke_mm,
-        ),
-        (
-            "eta_a_at_neutral_deg",
-            derived.eta_a1_at_neutral_deg,
-            derived.eta_a2_at_neutral_deg,
-        ),
-    ] {
-        cylinders.row([name.to_string(), fixed(a, 3), fixed(b, 3)]);
+    for (index, (joint, neutral)) in raw.joints.iter().zip(&derived.joints).enumerate() {
+        let title = if two_units {
+            "pitch cylinder".to_string()
+        } else {
+            format!("joint {} pitch cylinder", index + 1)
+        };
+        let mut cylinders = Table::new([title.as_str(), "front", "rear"]);
+        let (c1, c2) = (&joint.front_cylinder, &joint.rear_cylinder);
+        for (name, a, b) in [
+            ("a_mm", c1.a_mm, c2.a_mm),
+            ("b_mm", c1.b_mm, c2.b_mm),
+            ("phi_deg", c1.phi_deg, c2.phi_deg),
+            ("stroke_min_mm", c1.stroke_min_mm, c2.stroke_min_mm),
+            ("stroke_max_mm", c1.stroke_max_mm, c2.stroke_max_mm),
+            (
+                "neutral_stroke_mm",
+                neutral.front_cylinder_neutral_stroke_mm,
+                neutral.rear_cylinder_neutral_stroke_mm,
+            ),
+            (
+                "eta_a_at_neutral_deg",
+                neutral.eta_a1_at_neutral_deg,
+                neutral.eta_a2_at_neutral_deg,
+            ),
+        ] {
+            cylinders.row([name.to_string(), fixed(a, 3), fixed(b, 3)]);
+        }
+        out.push('\n');
+        out.push_str(&cylinders.render());
+        out.push_str(&format!(
+            "\nlink_length_mm {:.2}, bore_mm {:.1}, rod_mm {:.1}, max_pressure_mpa {:.1}, efficiency {:.3}\n",
+            joint.link_length_mm, joint.bore_mm, joint.rod_mm, joint.max_pressure_mpa, joint.efficiency
+        ));
     }
-    out.push('\n');
-    out.push_str(&cylinders.render());
-    out.push_str(&format!(
-        "\nlink_length_mm {:.2}, bore_mm {:.1}, rod_mm {:.1}, max_pressure_mpa {:.1}, efficiency {:.3}\n",
-        joint.link_length_mm, joint.bore_mm, joint.rod_mm, joint.max_pressure_mpa, joint.efficiency
-    ));
     out.push_str(&format!(
         "total_mass_kg {:.2}; highest wall without pitching (level front sprocket) {:.2} mm\n",
         derived.total_mass_kg, derived.level_sprocket_height_mm
@@ -231,17 +301,21 @@ pub fn run(source: &VehicleSource, args: &VehicleArgs) -> Result<String, Failure
                     other => other,
                 })?;
         return Ok(format!(
-            "{origin}: valid vehicle \"{}\" ({} units, {} joint)\n",
+            "{origin}: valid vehicle \"{}\" ({} units, {} joint{})\n",
             loaded.vehicle.name(),
             loaded.raw.units.len(),
-            loaded.raw.joints.len()
+            loaded.raw.joints.len(),
+            if loaded.raw.joints.len() == 1 {
+                ""
+            } else {
+                "s"
+            }
         ));
     }
     let loaded = source.load()?;
     let vehicle = &loaded.vehicle;
     let level = level_attitude(vehicle);
-    let names = [vehicle.front().name.as_str(), vehicle.rear().name.as_str()];
-    let derived = derive(names, vehicle.mass(), &level);
+    let derived = derive(vehicle, &level);
     match args.format {
         SummaryFormat::Json => json(&VehicleReport {
             vehicle: &loaded.raw,

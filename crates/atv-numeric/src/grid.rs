@@ -1,0 +1,224 @@
+//! Evenly spaced values, streamed: by a number of intervals ([`by_count`]) or by a step
+//! ([`by_step`]). Both are iterators computing each point from its index, so round-off
+//! does not accumulate and a long sweep keeps memory flat (`.collect()` when a `Vec` is
+//! wanted).
+//!
+//! No rounding is applied: a caller printing values in file units rounds them itself,
+//! e.g. `.map(|x| (x * 1e9).round() / 1e9)` so that −49.7 does not print as
+//! −49.699999999999996.
+
+use thiserror::Error;
+
+/// The slack [`by_step`] adds to (to − from)/step before taking the floor, so that a
+/// range meant to be a whole number of steps (0 to 0.3 by 0.1: 2.9999999999999996
+/// intervals in floats) keeps its last point.
+pub const STEP_SLACK: f64 = 1e-9;
+
+/// Why a grid cannot be made.
+#[derive(Debug, Clone, Copy, PartialEq, Error)]
+#[non_exhaustive]
+pub enum GridError {
+    /// The step is not a positive finite number.
+    #[error("step {step}: must be a finite number > 0")]
+    BadStep {
+        /// The step given.
+        step: f64,
+    },
+    /// The ends are not finite, or `from > to`.
+    #[error("from {from} to {to}: need finite numbers with from ≤ to")]
+    BadRange {
+        /// The lower end given.
+        from: f64,
+        /// The upper end given.
+        to: f64,
+    },
+    /// More points than allowed (computed in floats, before anything is allocated).
+    #[error("{intervals} intervals: more than {max_points} points")]
+    TooManyPoints {
+        /// The number of intervals the grid would have (possibly infinite).
+        intervals: f64,
+        /// The most points allowed.
+        max_points: usize,
+    },
+}
+
+/// The points from + (to − from)·i/n for i = 0..=n, with the ends exactly `from` and
+/// `to`; see [`by_count`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct CountGrid {
+    from: f64,
+    to: f64,
+    intervals: usize,
+    front: usize,
+    back: usize,
+}
+
+impl CountGrid {
+    fn point(&self, i: usize) -> f64 {
+        if i == 0 {
+            self.from
+        } else if i == self.intervals {
+            self.to
+        } else {
+            self.from + (self.to - self.from) * i as f64 / self.intervals as f64
+        }
+    }
+}
+
+impl Iterator for CountGrid {
+    type Item = f64;
+    fn next(&mut self) -> Option<f64> {
+        (self.front < self.back).then(|| {
+            self.front += 1;
+            self.point(self.front - 1)
+        })
+    }
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        let n = self.back - self.front;
+        (n, Some(n))
+    }
+}
+
+impl DoubleEndedIterator for CountGrid {
+    fn next_back(&mut self) -> Option<f64> {
+        (self.front < self.back).then(|| {
+            self.back -= 1;
+            self.point(self.back)
+        })
+    }
+}
+
+impl ExactSizeIterator for CountGrid {}
+
+/// `intervals + 1` evenly spaced points from `from` to `to`: exactly `from`, then
+/// `from + (to - from) * i as f64 / intervals as f64` (in that order of operations), then
+/// exactly `to`. `intervals == 0` gives the one point `from`. The ends need not be
+/// ordered; no input is checked (non-finite ends give non-finite points).
+pub fn by_count(from: f64, to: f64, intervals: usize) -> CountGrid {
+    CountGrid {
+        from,
+        to,
+        intervals,
+        front: 0,
+        back: intervals.saturating_add(1),
+    }
+}
+
+/// The number of intervals of at most `step` that cover [from, to]:
+/// `((to - from) / step).ceil().max(1.0)`, for [`by_count`] (which then includes both
+/// ends whatever the step). A reversed range gives 1.
+///
+/// # Errors
+///
+/// [`GridError::BadStep`] unless the step is a positive finite number,
+/// [`GridError::BadRange`] for a non-finite end, [`GridError::TooManyPoints`] when the
+/// grid would have more than `max_points` points.
+pub fn count_for_step(
+    from: f64,
+    to: f64,
+    step: f64,
+    max_points: usize,
+) -> Result<usize, GridError> {
+    if !(step.is_finite() && step > 0.0) {
+        return Err(GridError::BadStep { step });
+    }
+    if !(from.is_finite() && to.is_finite()) {
+        return Err(GridError::BadRange { from, to });
+    }
+    let intervals = ((to - from) / step).ceil().max(1.0);
+    if intervals.is_nan() || intervals >= max_points as f64 {
+        return Err(GridError::TooManyPoints {
+            intervals,
+            max_points,
+        });
+    }
+    Ok(intervals as usize)
+}
+
+/// The points from + i·step for i = 0..=n; see [`by_step`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct StepGrid {
+    from: f64,
+    step: f64,
+    front: usize,
+    back: usize,
+}
+
+impl StepGrid {
+    fn point(&self, i: usize) -> f64 {
+        self.from + i as f64 * self.step
+    }
+}
+
+impl Iterator for StepGrid {
+    type Item = f64;
+    fn next(&mut self) -> Option<f64> {
+        (self.front < self.back).then(|| {
+            self.front += 1;
+            self.point(self.front - 1)
+        })
+    }
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        let n = self.back - self.front;
+        (n, Some(n))
+    }
+}
+
+impl DoubleEndedIterator for StepGrid {
+    fn next_back(&mut self) -> Option<f64> {
+        (self.front < self.back).then(|| {
+            self.back -= 1;
+            self.point(self.back)
+        })
+    }
+}
+
+impl ExactSizeIterator for StepGrid {}
+
+/// Points `from + i as f64 * step` for i = 0..=n, n = floor((to − from)/step +
+/// [`STEP_SLACK`]): `from` exactly, then steps that do not accumulate round-off; the last
+/// point is the last step not past `to` (within the slack), not `to` itself.
+///
+/// # Errors
+///
+/// [`GridError::BadStep`] unless the step is a positive finite number (checked first),
+/// [`GridError::BadRange`] unless both ends are finite with from ≤ to,
+/// [`GridError::TooManyPoints`] when n + 1 > `max_points` (a step of 1e-300 over a
+/// millimetre is refused, not allocated).
+pub fn by_step(from: f64, to: f64, step: f64, max_points: usize) -> Result<StepGrid, GridError> {
+    by_step_with_slack(from, to, step, STEP_SLACK, max_points)
+}
+
+/// [`by_step`] with another slack in n = floor((to − from)/step + slack) (0 for a plain
+/// floor). The slack should be a small non-negative number.
+///
+/// # Errors
+///
+/// As [`by_step`].
+pub fn by_step_with_slack(
+    from: f64,
+    to: f64,
+    step: f64,
+    slack: f64,
+    max_points: usize,
+) -> Result<StepGrid, GridError> {
+    if !(step.is_finite() && step > 0.0) {
+        return Err(GridError::BadStep { step });
+    }
+    if !(from.is_finite() && to.is_finite()) || from > to {
+        return Err(GridError::BadRange { from, to });
+    }
+    let intervals = ((to - from) / step + slack).floor();
+    if intervals.is_nan() || intervals >= max_points as f64 {
+        return Err(GridError::TooManyPoints {
+            intervals,
+            max_points,
+        });
+    }
+    Ok(StepGrid {
+        from,
+        step,
+        front: 0,
+        back: intervals as usize + 1,
+    })
+}
