@@ -46,7 +46,7 @@ pub struct StrokeArgs {
     #[arg(
         long,
         value_name = "MM,MM,…",
-        allow_negative_numbers = true,
+        allow_hyphen_values = true,
         value_delimiter = ','
     )]
     cylinder_stroke_changes_mm: Option<Vec<f64>>,

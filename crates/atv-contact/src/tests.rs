@@ -140,16 +140,10 @@ fn level_driving_at_half_a_metre_per_second() {
     let force = 450.0 * 9.81 / 2.0;
     let needed = external_resistance(force, track);
     // Bisection on the slip for uniform traction = resistance.
-    let (mut low, mut high) = (0.0, 0.1);
-    for _ in 0..200 {
-        let mid = 0.5 * (low + high);
-        if uniform_traction(force, 1.08, mid, ground) < needed {
-            low = mid
-        } else {
-            high = mid
-        }
-    }
-    let slip = 0.5 * (low + high);
+    let slip = atv_numeric::bisect_predicate(0.0, 0.1, atv_numeric::Stop::Halvings(200), |slip| {
+        Ok::<_, std::convert::Infallible>(uniform_traction(force, 1.08, slip, ground) >= needed)
+    })
+    .map_or(f64::NAN, |bracket| bracket.midpoint());
     assert_relative_eq!(100.0 * slip, 0.838, epsilon = 5e-4);
     let omega = 0.5 / (track.sprocket_radius * (1.0 - slip));
     assert_relative_eq!(omega, 7.4700, epsilon = 5e-5);

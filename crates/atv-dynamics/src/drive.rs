@@ -32,7 +32,10 @@ use thiserror::Error;
 
 use crate::assembly::{ArmMode, Assembly};
 use crate::joints::{JointLoads, UnitForces, joint_loads};
-use crate::statics::{JointAttitude, SolveError, StaticSolver, UnitAttitude, unit_attitudes};
+use crate::statics::{
+    JointAttitude, SolveError, StaticSolver, UnitAttitude, chain_stroke_changes, unit_attitudes,
+    worst_link_balance,
+};
 
 /// A joint force this small (N) is round-off, not a push or a pull.
 const NEGLIGIBLE_FORCE: f64 = 1e-6;
@@ -163,26 +166,11 @@ pub struct DriveState {
 impl DriveState {
     /// The stroke changes, m, one per cylinder in chain order.
     pub fn stroke_changes(&self) -> Vec<f64> {
-        self.joints
-            .iter()
-            .flat_map(|j| {
-                [
-                    j.mechanism.front.stroke_change,
-                    j.mechanism.rear.stroke_change,
-                ]
-            })
-            .collect()
+        chain_stroke_changes(&self.joints)
     }
     /// The largest |link balance| over the joints, N·m (zero for massless links).
     pub fn link_balance(&self, vehicle: &Vehicle) -> f64 {
-        self.joints
-            .iter()
-            .zip(vehicle.joints())
-            .map(|(attitude, joint)| attitude.link_balance(joint.link_length))
-            .fold(
-                0.0,
-                |worst: f64, b| if b.abs() > worst.abs() { b } else { worst },
-            )
+        worst_link_balance(&self.joints, vehicle)
     }
 }
 

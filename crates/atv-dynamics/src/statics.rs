@@ -26,7 +26,7 @@ use atv_numeric::{
 /// Most wheels on their stops at once. A third would make the rigid-stop problem
 /// statically indeterminate.
 pub const MAX_STOPS: usize = 2;
-const DIM: usize = 2 + MAX_STOPS;
+pub(crate) const DIM: usize = 2 + MAX_STOPS;
 const MAX_NEWTON_ITERATIONS: usize = 60;
 const MAX_ACTIVE_SET_ROUNDS: usize = 8;
 /// Converged when every scaled residual is below this (force / W, moment / (W l_p),
@@ -208,6 +208,31 @@ pub enum SolveMethod {
     Bracketed,
 }
 
+/// Every cylinder's stroke change, m, in chain order, from the joints front to back.
+pub fn chain_stroke_changes(joints: &[JointAttitude]) -> Vec<f64> {
+    joints
+        .iter()
+        .flat_map(|j| {
+            [
+                j.mechanism.front.stroke_change,
+                j.mechanism.rear.stroke_change,
+            ]
+        })
+        .collect()
+}
+
+/// The link balance of the joint where it is worst (signed), N·m: zero for massless links.
+pub fn worst_link_balance(joints: &[JointAttitude], vehicle: &Vehicle) -> f64 {
+    joints
+        .iter()
+        .zip(vehicle.joints())
+        .map(|(attitude, joint)| attitude.link_balance(joint.link_length))
+        .fold(
+            0.0,
+            |worst: f64, b| if b.abs() > worst.abs() { b } else { worst },
+        )
+}
+
 /// One joint at rest.
 #[derive(Debug, Clone, PartialEq)]
 pub struct JointAttitude {
@@ -286,15 +311,7 @@ pub struct StaticAttitude {
 impl StaticAttitude {
     /// The stroke changes, m, one per cylinder in chain order.
     pub fn stroke_changes(&self) -> Vec<f64> {
-        self.joints
-            .iter()
-            .flat_map(|j| {
-                [
-                    j.mechanism.front.stroke_change,
-                    j.mechanism.rear.stroke_change,
-                ]
-            })
-            .collect()
+        chain_stroke_changes(&self.joints)
     }
     /// Lowest hitch height over every joint, m (h_Amin).
     pub fn lowest_hitch_height(&self) -> f64 {
@@ -311,17 +328,12 @@ impl StaticAttitude {
             .map(|u| u.sprocket_height().min(u.idler_height()))
             .fold(self.lowest_hitch_height(), f64::min)
     }
-    /// The largest |M_A1 − M_A2 − l_A (F_Az cos η_A + F_Ax sin η_A)| over the joints, N·m.
+    /// The largest |M_A1 − M_A2 − l_A (F_Az cos η_A + F_Ax sin η_A)| over the joints, N·m
+    /// (signed).
     pub fn link_balance(&self, vehicle: &Vehicle) -> f64 {
-        self.joints
-            .iter()
-            .zip(vehicle.joints())
-            .map(|(attitude, joint)| attitude.link_balance(joint.link_length))
-            .fold(
-                0.0,
-                |worst: f64, b| if b.abs() > worst.abs() { b } else { worst },
-            )
+        worst_link_balance(&self.joints, vehicle)
     }
+
     /// The lowest of the rigid points of every unit (pivots, sprocket, idler, centre of
     /// mass, hitches — not the wheels, which stand on the ground) and its height, m.
     pub fn lowest_rigid_point(&self) -> Option<(String, f64)> {
@@ -384,7 +396,7 @@ impl StopSet {
             .filter_map(|(slot, id)| id.map(|id| (slot, id)))
     }
     /// The set with `id` added (unchanged when full or present).
-    fn with(mut self, id: WheelId) -> StopSet {
+    pub(crate) fn with(mut self, id: WheelId) -> StopSet {
         if self.slot(id).is_none() {
             if let Some(free) = self.ids.iter_mut().find(|slot| slot.is_none()) {
                 *free = Some(id);
@@ -417,10 +429,10 @@ pub struct Hint {
 }
 
 /// The linearised equations at one point.
-struct System {
-    residual: [f64; DIM],
-    jacobian: [[f64; DIM]; DIM],
-    dim: usize,
+pub(crate) struct System {
+    pub(crate) residual: [f64; DIM],
+    pub(crate) jacobian: [[f64; DIM]; DIM],
+    pub(crate) dim: usize,
     /// The non-stop wheel furthest past its stop, with how far.
     deepest: Option<(WheelId, f64)>,
 }
@@ -658,7 +670,12 @@ impl<'a> StaticSolver<'a> {
     }
 
     /// Assembles residual and Jacobian for a stop set at x = (ψ, Z_A, λ…).
-    fn evaluate(&self, rigid: &Rigid<'_>, stops: StopSet, x: &[f64; DIM]) -> Option<System> {
+    pub(crate) fn evaluate(
+        &self,
+        rigid: &Rigid<'_>,
+        stops: StopSet,
+        x: &[f64; DIM],
+    ) -> Option<System> {
         let asm = &self.assembly;
         let pose = asm.pose(&rigid.shape, x[0], x[1])?;
         let dim = 2 + stops.len();

@@ -363,6 +363,74 @@ fn the_bracketed_fallback_finds_the_newton_answer() {
     }
 }
 
+#[test]
+fn the_analytic_jacobian_matches_central_differences() {
+    // Every analytic derivative of the static system — wheel loads through the arm law,
+    // wheel-centre X, centres of mass, stop contacts — against central differences, for
+    // the paper vehicle and a four-unit chain, with no stop, one and two stops, near the
+    // solution and away from it. Points where a wheel changes state within a step (a kink
+    // of the piecewise-smooth system) are skipped.
+    use crate::statics::{DIM, StopSet};
+    use atv_numeric::jacobian_mismatch;
+    let four = load(
+        include_str!("../../../fixtures/vehicles/four-unit.json"),
+        &[],
+    )
+    .unwrap();
+    let paper = Vehicle::paper();
+    let mut checked = 0;
+    for vehicle in [&paper, &four] {
+        let solver = StaticSolver::new(vehicle);
+        let n = vehicle.unit_count();
+        let last = vehicle.units()[n - 1].road_wheels - 1;
+        for change in [-0.02, -0.005, 0.0, 0.01, 0.02] {
+            let Ok(solved) = solver.solve_common(change) else {
+                continue;
+            };
+            let rigid = solver.rigid(&solved.stroke_changes()).unwrap();
+            let hint = solved.hint();
+            let stop_sets = [
+                StopSet::default(),
+                StopSet::default().with(WheelId { unit: 0, wheel: 0 }),
+                StopSet::default()
+                    .with(WheelId { unit: 0, wheel: 0 })
+                    .with(WheelId {
+                        unit: n - 1,
+                        wheel: last,
+                    }),
+            ];
+            for stops in stop_sets {
+                for (dpsi, dz) in [(0.0, 0.0), (0.01, -0.003), (-0.02, 0.004)] {
+                    let x: [f64; DIM] =
+                        [hint.link_angle + dpsi, hint.hitch_height + dz, 120.0, 80.0];
+                    let Some(system) = solver.evaluate(&rigid, stops, &x) else {
+                        continue;
+                    };
+                    let steps = [1e-7, 1e-8, 1e-4, 1e-4];
+                    let mismatch =
+                        jacobian_mismatch(&system.jacobian, &x, system.dim, &steps, |p| {
+                            solver.evaluate(&rigid, stops, p).map(|s| s.residual)
+                        });
+                    // A kink inside the difference stencil shows as an O(1) mismatch.
+                    // At the solution itself a wheel sits exactly where it lands or meets
+                    // its stop, so those points are kinks (mismatch 0.03–0.7 there); the
+                    // smooth points agree to about 1e-8.
+                    if mismatch > 1e-2 {
+                        continue;
+                    }
+                    assert!(
+                        mismatch < 1e-6,
+                        "{} Δs {change}: mismatch {mismatch:e}",
+                        vehicle.name()
+                    );
+                    checked += 1;
+                }
+            }
+        }
+    }
+    assert!(checked >= 30, "only {checked} smooth points checked");
+}
+
 /// The driving checks of the drive issue: MODEL.md §7 and the paper's Sections 5.1–5.2.
 mod driving {
     use approx::assert_relative_eq;
@@ -470,17 +538,16 @@ mod driving {
             let d = stroke_change_for_unit_pitch(&vehicle, 0, eta.to_radians()).unwrap();
             solver.solve_common(d).unwrap().joints[0].loads.force_z
         };
-        let root = |mut low: f64, mut high: f64| {
-            let low_negative = force(low) < 0.0;
-            while high - low > 1e-4 {
-                let mid = 0.5 * (low + high);
-                if (force(mid) < 0.0) == low_negative {
-                    low = mid
-                } else {
-                    high = mid
-                }
-            }
-            0.5 * (low + high)
+        let root = |low: f64, high: f64| {
+            atv_numeric::bisect_sign_change(
+                low,
+                high,
+                force(low),
+                atv_numeric::Stop::Width(1e-4),
+                false,
+                |eta| Ok::<_, std::convert::Infallible>(force(eta)),
+            )
+            .map_or(f64::NAN, |bracket| bracket.midpoint())
         };
         assert!(force(-1.0) < 0.0 && force(-3.0) > 0.0 && force(0.0) > 0.0);
         assert!((root(-3.0, -1.0) - -2.26).abs() < 0.01);

@@ -6,13 +6,15 @@
 //! by unit through the joints (MODEL.md eq 8), with `UnitBody` alone: not with the
 //! `ChainShape` the solver uses.
 
+use std::convert::Infallible;
+
 use atv_dynamics::StaticSolver;
 use atv_kinematics::geometry::{Point, UnitBody};
 use atv_kinematics::{MechanismState, TorsionBar};
+use atv_numeric::{Stop, bisect_predicate, minimise_golden};
 use atv_vehicle::{Override, PAPER_VEHICLE_JSON, Vehicle, load};
 
 const MM: f64 = 1e-3;
-const GOLDEN: f64 = 0.618_033_988_749_894_9;
 
 struct Energy<'a> {
     vehicle: &'a Vehicle,
@@ -86,40 +88,17 @@ impl Energy<'_> {
 
     /// Lowest height at which no arm passes its stop, by bisection on feasibility.
     fn lowest_feasible(&self, link_angle: f64) -> f64 {
-        let (mut low, mut high) = (-2.0, 2.0);
-        for _ in 0..64 {
-            let mid = 0.5 * (low + high);
-            if self.at(link_angle, mid).is_some() {
-                high = mid
-            } else {
-                low = mid
-            }
-        }
-        high
+        bisect_predicate(-2.0, 2.0, Stop::Halvings(64), |z| {
+            Ok::<_, Infallible>(self.at(link_angle, z).is_some())
+        })
+        .map_or(f64::NAN, |bracket| bracket.b)
     }
 
-    /// Golden-section minimum of f on [a, b].
-    fn golden(mut a: f64, mut b: f64, f: impl Fn(f64) -> f64) -> f64 {
-        let mut c = b - GOLDEN * (b - a);
-        let mut d = a + GOLDEN * (b - a);
-        let (mut fc, mut fd) = (f(c), f(d));
-        // 0.618^90 ≈ 1e-19 of the bracket: below round-off.
-        for _ in 0..90 {
-            if fc < fd {
-                b = d;
-                d = c;
-                fd = fc;
-                c = b - GOLDEN * (b - a);
-                fc = f(c);
-            } else {
-                a = c;
-                c = d;
-                fc = fd;
-                d = a + GOLDEN * (b - a);
-                fd = f(d);
-            }
-        }
-        0.5 * (a + b)
+    /// Golden-section minimum of f on [a, b] (to round-off: 90 rounds shrink the bracket
+    /// by 0.618^90 ≈ 1e-19).
+    fn golden(a: f64, b: f64, f: impl Fn(f64) -> f64) -> f64 {
+        minimise_golden(a, b, 0.0, 90, |x| Ok::<_, Infallible>(f(x)))
+            .map_or(f64::NAN, |found| found.midpoint())
     }
 
     /// Minimum energy over the height for a link angle (convex in the height: the bar

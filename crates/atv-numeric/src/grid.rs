@@ -42,30 +42,44 @@ pub enum GridError {
     },
 }
 
-/// The points from + (to − from)·i/n for i = 0..=n, with the ends exactly `from` and
-/// `to`; see [`by_count`].
+/// How the points of a [`Grid`] are spaced.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Spacing {
+    /// from + (to − from)·i/n, the ends exactly `from` and `to`.
+    Count { to: f64, intervals: usize },
+    /// from + i·step.
+    Step { step: f64 },
+}
+
+/// Evenly spaced points, streamed front to back (or back to front): made by [`by_count`]
+/// or [`by_step`].
 #[derive(Debug, Clone, PartialEq)]
-pub struct CountGrid {
+pub struct Grid {
     from: f64,
-    to: f64,
-    intervals: usize,
+    spacing: Spacing,
     front: usize,
     back: usize,
 }
 
-impl CountGrid {
+/// The grid of [`by_count`].
+pub type CountGrid = Grid;
+/// The grid of [`by_step`].
+pub type StepGrid = Grid;
+
+impl Grid {
     fn point(&self, i: usize) -> f64 {
-        if i == 0 {
-            self.from
-        } else if i == self.intervals {
-            self.to
-        } else {
-            self.from + (self.to - self.from) * i as f64 / self.intervals as f64
+        match self.spacing {
+            Spacing::Count { to, intervals } if i == intervals && i > 0 => to,
+            Spacing::Count { .. } if i == 0 => self.from,
+            Spacing::Count { to, intervals } => {
+                self.from + (to - self.from) * i as f64 / intervals as f64
+            }
+            Spacing::Step { step } => self.from + i as f64 * step,
         }
     }
 }
 
-impl Iterator for CountGrid {
+impl Iterator for Grid {
     type Item = f64;
     fn next(&mut self) -> Option<f64> {
         (self.front < self.back).then(|| {
@@ -79,7 +93,7 @@ impl Iterator for CountGrid {
     }
 }
 
-impl DoubleEndedIterator for CountGrid {
+impl DoubleEndedIterator for Grid {
     fn next_back(&mut self) -> Option<f64> {
         (self.front < self.back).then(|| {
             self.back -= 1;
@@ -88,17 +102,28 @@ impl DoubleEndedIterator for CountGrid {
     }
 }
 
-impl ExactSizeIterator for CountGrid {}
+impl ExactSizeIterator for Grid {}
+
+/// A number of intervals, computed in f64, refused before anything is allocated when it
+/// is not a number or gives more than `max_points` points.
+fn checked_intervals(intervals: f64, max_points: usize) -> Result<usize, GridError> {
+    if intervals.is_nan() || intervals >= max_points as f64 {
+        return Err(GridError::TooManyPoints {
+            intervals,
+            max_points,
+        });
+    }
+    Ok(intervals as usize)
+}
 
 /// `intervals + 1` evenly spaced points from `from` to `to`: exactly `from`, then
 /// `from + (to - from) * i as f64 / intervals as f64` (in that order of operations), then
 /// exactly `to`. `intervals == 0` gives the one point `from`. The ends need not be
 /// ordered; no input is checked (non-finite ends give non-finite points).
 pub fn by_count(from: f64, to: f64, intervals: usize) -> CountGrid {
-    CountGrid {
+    Grid {
         from,
-        to,
-        intervals,
+        spacing: Spacing::Count { to, intervals },
         front: 0,
         back: intervals.saturating_add(1),
     }
@@ -125,55 +150,8 @@ pub fn count_for_step(
     if !(from.is_finite() && to.is_finite()) {
         return Err(GridError::BadRange { from, to });
     }
-    let intervals = ((to - from) / step).ceil().max(1.0);
-    if intervals.is_nan() || intervals >= max_points as f64 {
-        return Err(GridError::TooManyPoints {
-            intervals,
-            max_points,
-        });
-    }
-    Ok(intervals as usize)
+    checked_intervals(((to - from) / step).ceil().max(1.0), max_points)
 }
-
-/// The points from + i·step for i = 0..=n; see [`by_step`].
-#[derive(Debug, Clone, PartialEq)]
-pub struct StepGrid {
-    from: f64,
-    step: f64,
-    front: usize,
-    back: usize,
-}
-
-impl StepGrid {
-    fn point(&self, i: usize) -> f64 {
-        self.from + i as f64 * self.step
-    }
-}
-
-impl Iterator for StepGrid {
-    type Item = f64;
-    fn next(&mut self) -> Option<f64> {
-        (self.front < self.back).then(|| {
-            self.front += 1;
-            self.point(self.front - 1)
-        })
-    }
-    fn size_hint(&self) -> (usize, Option<usize>) {
-        let n = self.back - self.front;
-        (n, Some(n))
-    }
-}
-
-impl DoubleEndedIterator for StepGrid {
-    fn next_back(&mut self) -> Option<f64> {
-        (self.front < self.back).then(|| {
-            self.back -= 1;
-            self.point(self.back)
-        })
-    }
-}
-
-impl ExactSizeIterator for StepGrid {}
 
 /// Points `from + i as f64 * step` for i = 0..=n, n = floor((to − from)/step +
 /// [`STEP_SLACK`]): `from` exactly, then steps that do not accumulate round-off; the last
@@ -208,17 +186,11 @@ pub fn by_step_with_slack(
     if !(from.is_finite() && to.is_finite()) || from > to {
         return Err(GridError::BadRange { from, to });
     }
-    let intervals = ((to - from) / step + slack).floor();
-    if intervals.is_nan() || intervals >= max_points as f64 {
-        return Err(GridError::TooManyPoints {
-            intervals,
-            max_points,
-        });
-    }
-    Ok(StepGrid {
+    let intervals = checked_intervals(((to - from) / step + slack).floor(), max_points)?;
+    Ok(Grid {
         from,
-        step,
+        spacing: Spacing::Step { step },
         front: 0,
-        back: intervals as usize + 1,
+        back: intervals + 1,
     })
 }

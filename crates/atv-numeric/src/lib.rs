@@ -49,7 +49,7 @@ pub use bisect::{
     bisect_predicate, bisect_sign_change, safeguarded_newton_1d,
 };
 pub use golden::{GoldenSection, maximise_golden, minimise_golden};
-pub use grid::{GridError, by_count, by_step, count_for_step};
+pub use grid::{Grid, GridError, by_count, by_step, count_for_step};
 pub use linear::{LinearError, MAX_DIM, solve_dense, solve_small};
 pub use newton::{
     Evaluation, NewtonError, NewtonOptions, NewtonOutcome, Termination,

@@ -229,8 +229,19 @@ fn build(vehicle: &Vehicle, with_files: bool) -> Result<Report, Failure> {
             files.push(("reproduction.md".to_string(), atv_report::markdown(rows)));
             files.push(("reproduction.csv".to_string(), atv_report::csv(rows)));
         }
+        // The figures are the paper's (front and rear unit, Figures 7–30): drawn for a
+        // two-unit vehicle; a longer chain's data are in the tables and `atv sweep`.
+        let figures = if vehicle.unit_count() == 2 {
+            atv_report::figures::vehicle_figures(vehicle).map_err(internal)?
+        } else {
+            md.push_str(
+                "\nThe paper's figures are drawn for two-unit vehicles; for this chain use \
+                 `atv sweep` and `atv drive` for the curves.\n",
+            );
+            Vec::new()
+        };
         files.push(("summary.md".to_string(), md));
-        for figure in atv_report::figures::vehicle_figures(vehicle).map_err(internal)? {
+        for figure in figures {
             let svg = atv_report::figures::svg(&figure).map_err(internal)?;
             files.push((format!("figures/{}.svg", figure.name), svg));
         }
