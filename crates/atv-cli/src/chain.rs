@@ -9,7 +9,7 @@
 //! forward positive, z up, both in the ground frame of the solve (x = 0 at the first
 //! joint's front hitch, z = 0 on the ground).
 
-use atv_dynamics::{JointAttitude, UnitAttitude, WheelState};
+use atv_dynamics::{JointAttitude, UnitAttitude, WheelAttitude, WheelState};
 use atv_kinematics::Point;
 use atv_vehicle::Vehicle;
 use serde::Serialize;
@@ -25,28 +25,77 @@ pub fn state_name(state: WheelState) -> &'static str {
     }
 }
 
-fn mm(point: Point) -> [f64; 2] {
+/// A point as `[x, z]` in millimetres.
+pub fn mm(point: Point) -> [f64; 2] {
     [point.x * MM, point.y * MM]
 }
 
 /// One road wheel (per track side).
 #[derive(Debug, Serialize)]
 pub struct ChainWheel {
-    centre_mm: [f64; 2],
-    load_n: f64,
-    state: &'static str,
+    /// Wheel centre [x, z], mm.
+    pub centre_mm: [f64; 2],
+    /// Load per track side, N.
+    pub load_n: f64,
+    /// `free`, `spring` or `stop`.
+    pub state: &'static str,
 }
 
-/// What every command says of a unit.
+/// What every command says of a unit, but its wheels.
 #[derive(Debug, Serialize)]
-pub struct ChainUnit {
+pub struct ChainUnitHead {
     /// The unit's name from the vehicle file.
     pub name: String,
     mass_kg: f64,
     /// Pitch, degrees, nose-up positive.
     pub pitch_deg: f64,
     centre_of_mass_mm: [f64; 2],
+}
+
+/// What every command says of a unit.
+#[derive(Debug, Serialize)]
+pub struct ChainUnit {
+    /// Name, mass, pitch, centre of mass.
+    #[serde(flatten)]
+    pub head: ChainUnitHead,
     wheels: Vec<ChainWheel>,
+}
+
+/// One wheel of an attitude.
+pub fn wheel(w: &WheelAttitude) -> ChainWheel {
+    ChainWheel {
+        centre_mm: mm(w.centre),
+        load_n: w.load,
+        state: state_name(w.state),
+    }
+}
+
+/// Unit `index` of `vehicle` in an attitude, but its wheels.
+pub fn unit_head(vehicle: &Vehicle, index: usize, unit: &UnitAttitude) -> ChainUnitHead {
+    let data = &vehicle.units()[index];
+    ChainUnitHead {
+        name: data.name.clone(),
+        mass_kg: data.mass,
+        pitch_deg: unit.pitch.to_degrees(),
+        centre_of_mass_mm: mm(unit.centre_of_mass),
+    }
+}
+
+/// Unit `index` of `vehicle` in an attitude.
+pub fn unit(vehicle: &Vehicle, index: usize, unit: &UnitAttitude) -> ChainUnit {
+    ChainUnit {
+        head: unit_head(vehicle, index, unit),
+        wheels: unit.wheels.iter().map(wheel).collect(),
+    }
+}
+
+/// Every unit of an attitude, front to back.
+pub fn units(vehicle: &Vehicle, units: &[UnitAttitude]) -> Vec<ChainUnit> {
+    units
+        .iter()
+        .enumerate()
+        .map(|(index, attitude)| unit(vehicle, index, attitude))
+        .collect()
 }
 
 /// What every command says of a joint.
@@ -68,35 +117,6 @@ pub struct ChainJoint {
     pub pitch_moment_front_n_m: f64,
     /// M_A2, N·m.
     pub pitch_moment_rear_n_m: f64,
-}
-
-/// Unit `index` of `vehicle` in an attitude.
-pub fn unit(vehicle: &Vehicle, index: usize, unit: &UnitAttitude) -> ChainUnit {
-    let data = &vehicle.units()[index];
-    ChainUnit {
-        name: data.name.clone(),
-        mass_kg: data.mass,
-        pitch_deg: unit.pitch.to_degrees(),
-        centre_of_mass_mm: mm(unit.centre_of_mass),
-        wheels: unit
-            .wheels
-            .iter()
-            .map(|w| ChainWheel {
-                centre_mm: mm(w.centre),
-                load_n: w.load,
-                state: state_name(w.state),
-            })
-            .collect(),
-    }
-}
-
-/// Every unit of an attitude, front to back.
-pub fn units(vehicle: &Vehicle, units: &[UnitAttitude]) -> Vec<ChainUnit> {
-    units
-        .iter()
-        .enumerate()
-        .map(|(index, attitude)| unit(vehicle, index, attitude))
-        .collect()
 }
 
 /// Every joint of an attitude, front to back.

@@ -269,7 +269,7 @@ fn table(r: &AttitudeReport) -> String {
     for unit in &r.units {
         out.push_str(&format!(
             "\n{} unit: pitch {:.3}°, {} unloaded, contact {:.2} mm, sprocket {:.2} mm, idler {:.2} mm, hitch {:.2} mm\n",
-            unit.chain.name, unit.chain.pitch_deg, unit.unloaded_wheels, unit.contact_length_mm, unit.sprocket_height_mm,
+            unit.chain.head.name, unit.chain.head.pitch_deg, unit.unloaded_wheels, unit.contact_length_mm, unit.sprocket_height_mm,
             unit.idler_height_mm, unit.hitch_height_mm
         ));
         let mut wheels = Table::new([

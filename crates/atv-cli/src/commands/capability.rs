@@ -83,7 +83,7 @@ impl AttitudeReport {
     fn pitches(&self) -> String {
         self.units
             .iter()
-            .map(|u| format!("{:.3}", u.pitch_deg))
+            .map(|u| format!("{:.3}", u.head.pitch_deg))
             .collect::<Vec<_>>()
             .join(" / ")
     }

@@ -440,7 +440,7 @@ fn csv_row(r: &DriveReport) -> Vec<String> {
     };
     for u in &r.units {
         row.extend([
-            fixed(u.chain.pitch_deg, 6),
+            fixed(u.chain.head.pitch_deg, 6),
             fixed(u.traction_n, 6),
             optional(u.load_nonuniformity_log10),
             fixed(u.sprocket_torque_n_m, 6),
@@ -571,7 +571,7 @@ fn chain_table(vehicle: &Vehicle, r: &DriveReport) -> String {
     for (index, u) in r.units.iter().enumerate() {
         units.row([
             display_name(vehicle, index),
-            format!("{:.3}°", u.chain.pitch_deg),
+            format!("{:.3}°", u.chain.head.pitch_deg),
             fixed(u.traction_n, 2),
             q(u.load_nonuniformity_log10),
             fixed(u.sprocket_torque_n_m, 2),
@@ -880,7 +880,7 @@ fn sweep_table(vehicle: &Vehicle, rows: &[DriveReport]) -> Table {
     let mut table = Table::new(header);
     for r in rows {
         let mut row = vec![fixed(r.accel_m_s2, 3)];
-        row.extend(r.units.iter().map(|u| fixed(u.chain.pitch_deg, 3)));
+        row.extend(r.units.iter().map(|u| fixed(u.chain.head.pitch_deg, 3)));
         row.extend(r.units.iter().map(|u| fixed(u.traction_n, 2)));
         row.extend(r.joints.iter().map(|j| fixed(j.chain.force_x_n, 2)));
         row.extend(r.joints.iter().map(|j| fixed(j.chain.force_z_n, 2)));

@@ -493,7 +493,7 @@ fn phase_table(report: &PlanReport) -> Table {
             format!("{:+.0}", p.stroke_change_mm),
             p.units
                 .iter()
-                .map(|u| format!("{:.3}", u.pitch_deg))
+                .map(|u| format!("{:.3}", u.head.pitch_deg))
                 .collect::<Vec<_>>()
                 .join(" / "),
             height(p),

@@ -2,12 +2,11 @@
 
 use atv_contact::{Pressure, PressureModel};
 use atv_dynamics::{StaticAttitude, StaticSolver, UnitAttitude};
-use atv_kinematics::Point;
 use atv_vehicle::Vehicle;
 use clap::{Args, ValueEnum};
 use serde::Serialize;
 
-use crate::chain::{self, ChainJoint, display_name, state_name};
+use crate::chain::{self, ChainJoint, ChainUnitHead, ChainWheel, display_name};
 use crate::failure::{Failure, bad_input};
 use crate::render::{RowsFormat, Table, csv, fixed, json};
 use crate::source::VehicleSource;
@@ -67,12 +66,12 @@ pub struct PressureArgs {
 #[derive(Serialize)]
 struct WheelReport {
     wheel: usize,
-    state: &'static str,
     /// From the contact midpoint, forward positive.
     x_mm: f64,
-    load_n: f64,
-    /// The chain's key: [x, z] in the ground frame of the solve.
-    centre_mm: [f64; 2],
+    /// The chain's keys: `centre_mm` [x, z] in the ground frame of the solve, `load_n`,
+    /// `state`.
+    #[serde(flatten)]
+    chain: ChainWheel,
 }
 
 #[derive(Serialize)]
@@ -94,14 +93,11 @@ struct DistributionReport {
 
 /// One unit: the chain's unit keys (`name`, `mass_kg`, `pitch_deg`, `centre_of_mass_mm`, and
 /// per wheel `centre_mm`, `load_n`, `state`; see [`crate::chain`]) and its track's pressure.
-/// Written out rather than flattened from [`chain::ChainUnit`] because both have `wheels`.
 #[derive(Serialize)]
 struct UnitReport {
     unit: String,
-    name: String,
-    mass_kg: f64,
-    pitch_deg: f64,
-    centre_of_mass_mm: [f64; 2],
+    #[serde(flatten)]
+    head: ChainUnitHead,
     contact_length_mm: f64,
     wheel_force_n: f64,
     wheels: Vec<WheelReport>,
@@ -133,10 +129,6 @@ fn model_name(model: PressureModel) -> &'static str {
         PressureModel::Linear => "linear",
         PressureModel::Quadratic => "quadratic",
     }
-}
-
-fn mm(point: Point) -> [f64; 2] {
-    [point.x * MM, point.y * MM]
 }
 
 fn unit_report(
@@ -177,10 +169,7 @@ fn unit_report(
         .collect();
     UnitReport {
         unit: display_name(vehicle, index),
-        name: vehicle.units()[index].name.clone(),
-        mass_kg: vehicle.units()[index].mass,
-        pitch_deg: unit.pitch.to_degrees(),
-        centre_of_mass_mm: mm(unit.centre_of_mass),
+        head: chain::unit_head(vehicle, index, unit),
         contact_length_mm: unit.contact_length * MM,
         wheel_force_n: unit.track_load,
         wheels: unit
@@ -189,10 +178,8 @@ fn unit_report(
             .enumerate()
             .map(|(index, w)| WheelReport {
                 wheel: index + 1,
-                state: state_name(w.state),
                 x_mm: (w.centre.x - middle) * MM,
-                load_n: w.load,
-                centre_mm: mm(w.centre),
+                chain: chain::wheel(w),
             })
             .collect(),
         distributions,
@@ -216,7 +203,7 @@ fn table(report: &PressureReport) -> String {
             report
                 .units
                 .iter()
-                .map(|u| format!("{} {:.3}°", u.unit, u.pitch_deg))
+                .map(|u| format!("{} {:.3}°", u.unit, u.head.pitch_deg))
                 .collect::<Vec<_>>()
                 .join(", ")
         ),
@@ -230,14 +217,14 @@ fn table(report: &PressureReport) -> String {
         for w in &unit.wheels {
             wheels.row([
                 w.wheel.to_string(),
-                w.state.to_string(),
+                w.chain.state.to_string(),
                 fixed(w.x_mm, 2),
-                fixed(w.load_n, 1),
+                fixed(w.chain.load_n, 1),
             ]);
         }
         out.push_str(&wheels.render());
         if unit.distributions.is_empty() {
-            if unit.wheels.iter().all(|w| w.load_n <= 0.0) {
+            if unit.wheels.iter().all(|w| w.chain.load_n <= 0.0) {
                 out.push_str("  no wheel on the ground: the unit is carried by its joints\n");
             } else {
                 out.push_str("  one wheel on the ground: a point contact, no distribution\n");
@@ -286,7 +273,7 @@ fn csv_rows(report: &PressureReport) -> String {
                 "wheel".into(),
                 fixed(w.x_mm, 4),
                 String::new(),
-                fixed(w.load_n, 4),
+                fixed(w.chain.load_n, 4),
             ]);
         }
         for d in &unit.distributions {
