@@ -16,7 +16,7 @@ const MM: f64 = 1e-3;
 pub struct StrokeArgs {
     /// Stroke change of every cylinder from mid-stroke, mm: < 0 retracts (pitch-up), > 0
     /// extends (pitch-down). The paper vehicle takes -50 to 50.
-    #[arg(long, value_name = "MM", allow_negative_numbers = true,
+    #[arg(long, value_name = "MM", allow_hyphen_values = true,
           conflicts_with_all = ["front_stroke_change_mm", "rear_stroke_change_mm", "cylinder_stroke_changes_mm"])]
     stroke_change_mm: Option<f64>,
 
@@ -25,7 +25,7 @@ pub struct StrokeArgs {
     #[arg(
         long,
         value_name = "MM",
-        allow_negative_numbers = true,
+        allow_hyphen_values = true,
         requires = "rear_stroke_change_mm",
         conflicts_with = "cylinder_stroke_changes_mm"
     )]
@@ -36,7 +36,7 @@ pub struct StrokeArgs {
     #[arg(
         long,
         value_name = "MM",
-        allow_negative_numbers = true,
+        allow_hyphen_values = true,
         requires = "front_stroke_change_mm"
     )]
     rear_stroke_change_mm: Option<f64>,

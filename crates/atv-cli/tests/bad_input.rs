@@ -490,3 +490,45 @@ fn a_missing_vehicle_file_is_named() {
     assert_bad_input(&["vehicle", "check", dir], &[dir, "cannot read"]);
     assert_bad_input(&["mechanism", "--vehicle", dir], &[dir, "cannot read"]);
 }
+
+#[test]
+fn numbers_in_every_notation_and_physically_impossible_conditions() {
+    // A negative value in exponent notation is a value, not a flag.
+    let output = atv(&[
+        "attitude",
+        "--stroke-change-mm",
+        "-1e-1",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    // A grid too fine to allocate, a step that is not a length: the user's to fix.
+    assert_bad_input(
+        &["capability", "--step-mm", "1e-300"],
+        &["search step", "1e-303 m"],
+    );
+    assert_bad_input(
+        &["capability", "--step-mm", "1e-9"],
+        &["grid points", "at most"],
+    );
+    // No approach, no time for phase 1's stroke.
+    assert_bad_input(
+        &[
+            "plan",
+            "--wall-height-mm",
+            "300",
+            "--start-distance-mm",
+            "0",
+        ],
+        &["--start-distance-mm 0", "> 0"],
+    );
+    // Faster than any tracked vehicle; an acceleration that tips the vehicle over.
+    assert_bad_input(
+        &["drive", "--speed-m-s", "1e308"],
+        &["--speed-m-s", "at most 50"],
+    );
+    assert_bad_input(
+        &["drive", "--accel-m-s2", "30"],
+        &["--accel-m-s2", "cannot stay on its wheels"],
+    );
+}

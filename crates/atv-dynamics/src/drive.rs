@@ -37,6 +37,10 @@ use crate::statics::{
     worst_link_balance,
 };
 
+/// Fastest speed taken, m/s (180 km/h): far beyond any tracked vehicle, it keeps the
+/// sprocket speed and every output finite.
+pub const MAX_SPEED: f64 = 50.0;
+
 /// A joint force this small (N) is round-off, not a push or a pull.
 const NEGLIGIBLE_FORCE: f64 = 1e-6;
 
@@ -112,6 +116,15 @@ pub enum DriveError {
         needed: f64,
         /// The most the ground gives in that direction, N (signed).
         available: f64,
+    },
+    /// The vehicle stands at rest with these strokes, but not under this acceleration: the
+    /// inertia moment tips it beyond anything its wheels can balance.
+    #[error(
+        "at {acceleration} m/s² the vehicle cannot stay on its wheels: it stands at rest with these strokes, but the inertia moment pitches it over"
+    )]
+    Overturns {
+        /// The acceleration asked for, m/s².
+        acceleration: f64,
     },
     /// The compliant equilibrium did not converge.
     #[error("no compliant-mode equilibrium: {reason}; best scaled residual {residual:.3e}")]
@@ -275,9 +288,12 @@ fn nonuniformity(unit: &UnitAttitude) -> Option<f64> {
 }
 
 fn check(condition: &DriveCondition) -> Result<(), DriveError> {
-    if !(condition.speed.is_finite() && condition.speed > 0.0) {
+    if !(condition.speed.is_finite() && condition.speed > 0.0 && condition.speed <= MAX_SPEED) {
         return Err(DriveError::BadCondition {
-            what: format!("speed {} m/s: must be a number > 0", condition.speed),
+            what: format!(
+                "speed {} m/s: must be a number > 0 and at most {MAX_SPEED} m/s",
+                condition.speed
+            ),
         });
     }
     if !condition.acceleration.is_finite() {
@@ -360,8 +376,20 @@ pub fn solve_drive(
     check(&condition)?;
     let rule = GaussLegendre::new(QUADRATURE_POINTS);
     let rigid = |mode: DriveMode, changes: &[f64]| -> Result<DriveState, DriveError> {
-        let attitude =
-            StaticSolver::with_acceleration(vehicle, condition.acceleration).solve(changes)?;
+        let attitude = StaticSolver::with_acceleration(vehicle, condition.acceleration)
+            .solve(changes)
+            .map_err(|error| {
+                let at_rest = condition.acceleration != 0.0
+                    && matches!(error, SolveError::NoEquilibrium { .. })
+                    && StaticSolver::new(vehicle).solve(changes).is_ok();
+                if at_rest {
+                    DriveError::Overturns {
+                        acceleration: condition.acceleration,
+                    }
+                } else {
+                    DriveError::Attitude(error)
+                }
+            })?;
         let tracks = Tracks::of(vehicle, &attitude.units, condition.pressure);
         let slip = balancing_slip(vehicle, &tracks, &rule, condition.acceleration)?;
         Ok(finish(

@@ -186,10 +186,10 @@ pub enum CapabilityError {
         best_stroke_change: f64,
     },
     /// A search step that is not a positive length.
-    #[error("the search step must be > 0 m, got {0}")]
+    #[error("the search step must be a number > 0 m, got {0:e} m")]
     BadStep(f64),
     /// A search step so fine the grid would not fit in memory.
-    #[error("a search step of {step} m asks for {points:.3e} grid points; at most {max}")]
+    #[error("a search step of {step:e} m asks for {points:.3e} grid points; at most {max}")]
     TooFine {
         /// The step, m.
         step: f64,

@@ -266,14 +266,9 @@ fn validate(request: &PlanRequest) -> Result<(), PlanError> {
     positive("speed (m/s)", request.speed)?;
     positive("sample step (s)", request.sample_step)?;
     positive("search step (m)", request.search_step)?;
-    if !(request.start_distance.is_finite() && request.start_distance >= 0.0) {
-        return Err(PlanError::BadRequest {
-            what: format!(
-                "start distance {} m: must be a number ≥ 0",
-                request.start_distance
-            ),
-        });
-    }
+    // Phase 1 is the approach: with no distance to the wall it would have no time to
+    // reach its stroke (an infinite stroke rate).
+    positive("start distance (m)", request.start_distance)?;
     // The stroke must return to level in some time: zero would be an infinite rate.
     positive("recovery duration (s)", request.recovery_duration)?;
     for (name, limit) in [

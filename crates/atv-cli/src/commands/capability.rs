@@ -34,7 +34,7 @@ to H, exact and rounded out to whole millimetres. A wall higher than some phase 
 is refused (exit 2) with the phase and its best height.")]
 pub struct CapabilityArgs {
     /// A wall to plan for, mm.
-    #[arg(long, value_name = "MM", allow_negative_numbers = true)]
+    #[arg(long, value_name = "MM", allow_hyphen_values = true)]
     wall_height_mm: Option<f64>,
 
     /// Search grid over the stroke range, mm (each best is then refined between grid points).
@@ -42,7 +42,7 @@ pub struct CapabilityArgs {
         long,
         value_name = "MM",
         default_value_t = 0.5,
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     step_mm: f64,
 
@@ -138,7 +138,9 @@ fn joint_of(phase: Phase) -> usize {
 
 fn failure(error: CapabilityError) -> Failure {
     match error {
-        CapabilityError::NotClimbable { .. } | CapabilityError::BadStep(_) => bad_input(error),
+        CapabilityError::NotClimbable { .. }
+        | CapabilityError::BadStep(_)
+        | CapabilityError::TooFine { .. } => bad_input(error),
         other => internal(other),
     }
 }

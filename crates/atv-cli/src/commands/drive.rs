@@ -73,12 +73,12 @@ With --accel-from/--accel-to/--accel-step, one row per acceleration, and where e
 force_x_n changes sign (refined to 1e-4 m/s2): in the JSON and table output, and on stderr
 for CSV.")]
 pub struct DriveArgs {
-    /// First-unit speed, m/s.
+    /// First-unit speed, m/s (> 0, at most 50).
     #[arg(
         long,
         value_name = "M_S",
         default_value_t = 3.0,
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     speed_m_s: f64,
 
@@ -87,7 +87,7 @@ pub struct DriveArgs {
         long = "accel-m-s2",
         value_name = "M_S2",
         default_value_t = 0.0,
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     accel_m_s2: f64,
 
@@ -104,7 +104,7 @@ pub struct DriveArgs {
     #[arg(
         long,
         value_name = "DEG",
-        allow_negative_numbers = true,
+        allow_hyphen_values = true,
         conflicts_with_all = ["StrokeArgs", "relative_pitch_deg"]
     )]
     eta1_deg: Option<f64>,
@@ -114,7 +114,7 @@ pub struct DriveArgs {
     #[arg(
         long,
         value_name = "DEG",
-        allow_negative_numbers = true,
+        allow_hyphen_values = true,
         conflicts_with = "StrokeArgs"
     )]
     relative_pitch_deg: Option<f64>,
@@ -124,15 +124,15 @@ pub struct DriveArgs {
     pressure: PressureChoice,
 
     /// Sweep accelerations from this value, m/s² (with --accel-to and --accel-step).
-    #[arg(long, value_name = "M_S2", allow_negative_numbers = true, requires_all = ["accel_to", "accel_step"])]
+    #[arg(long, value_name = "M_S2", allow_hyphen_values = true, requires_all = ["accel_to", "accel_step"])]
     accel_from: Option<f64>,
 
     /// Sweep accelerations up to this value, m/s².
-    #[arg(long, value_name = "M_S2", allow_negative_numbers = true, requires_all = ["accel_from", "accel_step"])]
+    #[arg(long, value_name = "M_S2", allow_hyphen_values = true, requires_all = ["accel_from", "accel_step"])]
     accel_to: Option<f64>,
 
     /// Sweep step, m/s².
-    #[arg(long, value_name = "M_S2", allow_negative_numbers = true, requires_all = ["accel_from", "accel_to"])]
+    #[arg(long, value_name = "M_S2", allow_hyphen_values = true, requires_all = ["accel_from", "accel_to"])]
     accel_step: Option<f64>,
 
     /// Output format.
@@ -645,7 +645,8 @@ fn failure(error: DriveError, at: &str) -> Failure {
     match error {
         DriveError::BadCondition { .. }
         | DriveError::Stroke(_)
-        | DriveError::TractionLimit { .. } => bad_input(format!("{at}{error}")),
+        | DriveError::TractionLimit { .. }
+        | DriveError::Overturns { .. } => bad_input(format!("{at}{error}")),
         DriveError::Attitude(SolveError::Stroke(inner)) => bad_input(format!("{at}{inner}")),
         other => internal(anyhow::anyhow!("{at}{other}")),
     }
@@ -657,9 +658,9 @@ fn flag_of(error: &DriveError, args: &DriveArgs) -> String {
         DriveError::BadCondition { what } if what.starts_with("speed") => {
             "--speed-m-s: ".to_string()
         }
-        DriveError::BadCondition { .. } | DriveError::TractionLimit { .. } => {
-            "--accel-m-s2: ".to_string()
-        }
+        DriveError::BadCondition { .. }
+        | DriveError::TractionLimit { .. }
+        | DriveError::Overturns { .. } => "--accel-m-s2: ".to_string(),
         DriveError::Stroke(_) | DriveError::Attitude(SolveError::Stroke(_)) => {
             match &args.strokes {
                 Some(strokes) => format!("{}: ", strokes.flag()),

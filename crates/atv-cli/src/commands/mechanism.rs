@@ -34,11 +34,11 @@ pub struct MechanismArgs {
     curve: bool,
 
     /// First stroke change of the curve, mm. Default: full retraction of the shorter range.
-    #[arg(long, value_name = "MM", allow_negative_numbers = true)]
+    #[arg(long, value_name = "MM", allow_hyphen_values = true)]
     from_mm: Option<f64>,
 
     /// Last stroke change of the curve, mm. Default: full extension of the shorter range.
-    #[arg(long, value_name = "MM", allow_negative_numbers = true)]
+    #[arg(long, value_name = "MM", allow_hyphen_values = true)]
     to_mm: Option<f64>,
 
     /// Curve step, mm.
@@ -46,7 +46,7 @@ pub struct MechanismArgs {
         long,
         value_name = "MM",
         default_value_t = 1.0,
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     step_mm: f64,
 

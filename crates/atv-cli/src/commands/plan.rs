@@ -60,7 +60,7 @@ best height it reaches. A plan that fails a check is still printed, with the che
 failed (exit 0).")]
 pub struct PlanArgs {
     /// Wall height, mm.
-    #[arg(long, value_name = "MM", allow_negative_numbers = true)]
+    #[arg(long, value_name = "MM", allow_hyphen_values = true)]
     wall_height_mm: f64,
 
     /// Wall width along the travel, mm.
@@ -68,16 +68,16 @@ pub struct PlanArgs {
         long,
         value_name = "MM",
         default_value_t = 100.0,
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     wall_width_mm: f64,
 
-    /// Gap from the first unit's sprocket envelope to the wall face at the start, mm.
+    /// Gap from the first unit's sprocket envelope to the wall face at the start, mm (> 0).
     #[arg(
         long,
         value_name = "MM",
         default_value_t = 1000.0,
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     start_distance_mm: f64,
 
@@ -86,7 +86,7 @@ pub struct PlanArgs {
         long,
         value_name = "M_S",
         default_value_t = 0.5,
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     speed_m_s: f64,
 
@@ -95,7 +95,7 @@ pub struct PlanArgs {
         long,
         value_name = "S",
         default_value_t = 1.0,
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     recovery_s: f64,
 
@@ -104,7 +104,7 @@ pub struct PlanArgs {
         long,
         value_name = "S",
         default_value_t = 0.01,
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     sample_s: f64,
 
@@ -113,11 +113,11 @@ pub struct PlanArgs {
     end_slopes: EndSlopeChoice,
 
     /// Largest allowed |stroke rate|, mm/s.
-    #[arg(long, value_name = "MM_S", allow_negative_numbers = true)]
+    #[arg(long, value_name = "MM_S", allow_hyphen_values = true)]
     max_stroke_rate_mm_s: Option<f64>,
 
     /// Largest allowed |sprocket acceleration|, rad/s².
-    #[arg(long, value_name = "RAD_S2", allow_negative_numbers = true)]
+    #[arg(long, value_name = "RAD_S2", allow_hyphen_values = true)]
     max_sprocket_accel_rad_s2: Option<f64>,
 
     /// Pressure law for the traction balance.
@@ -528,9 +528,9 @@ pub fn run(source: &VehicleSource, args: &PlanArgs) -> Result<String, Failure> {
             return Err(bad_input(format!("{flag} {value}: must be a number > 0")));
         }
     }
-    if !(args.start_distance_mm.is_finite() && args.start_distance_mm >= 0.0) {
+    if !(args.start_distance_mm.is_finite() && args.start_distance_mm > 0.0) {
         return Err(bad_input(format!(
-            "--start-distance-mm {}: must be a number ≥ 0",
+            "--start-distance-mm {}: must be a number > 0 (phase 1, the approach, needs time to reach its stroke)",
             args.start_distance_mm
         )));
     }

@@ -49,11 +49,11 @@ arms past the vertical); such rows keep their stroke and leave the other values 
 (null in JSON lines), and a note on stderr counts them.")]
 pub struct SweepArgs {
     /// First stroke change, mm. Default: full retraction.
-    #[arg(long, value_name = "MM", allow_negative_numbers = true)]
+    #[arg(long, value_name = "MM", allow_hyphen_values = true)]
     from_mm: Option<f64>,
 
     /// Last stroke change, mm. Default: full extension.
-    #[arg(long, value_name = "MM", allow_negative_numbers = true)]
+    #[arg(long, value_name = "MM", allow_hyphen_values = true)]
     to_mm: Option<f64>,
 
     /// Step, mm.
@@ -61,12 +61,12 @@ pub struct SweepArgs {
         long,
         value_name = "MM",
         default_value_t = 0.5,
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     step_mm: f64,
 
     /// A single stroke change instead of a range, mm (for parameter sweeps).
-    #[arg(long, value_name = "MM", allow_negative_numbers = true, conflicts_with_all = ["from_mm", "to_mm"])]
+    #[arg(long, value_name = "MM", allow_hyphen_values = true, conflicts_with_all = ["from_mm", "to_mm"])]
     stroke_change_mm: Option<f64>,
 
     /// Sweep a vehicle-file field too: PATH=FROM:TO:STEP in the field's own unit, e.g.
