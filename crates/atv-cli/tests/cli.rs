@@ -719,9 +719,44 @@ fn report_out_writes_tables_and_figures_and_omits_the_paper_for_other_vehicles()
     let leftovers: Vec<_> = std::fs::read_dir(&directory)
         .unwrap()
         .filter_map(Result::ok)
-        .filter(|e| e.path().extension().is_some_and(|x| x == "partial"))
+        .filter(|e| {
+            e.path()
+                .extension()
+                .is_some_and(|x| x == "tmp" || x == "partial")
+        })
         .collect();
     assert!(leftovers.is_empty());
+    // Several runs into the same folder at once: every one succeeds, whole files only.
+    let alone = std::fs::read_to_string(directory.join("summary.md")).unwrap();
+    let runs: Vec<_> = (0..3)
+        .map(|_| {
+            std::process::Command::new(env!("CARGO_BIN_EXE_atv"))
+                .args(["report", "--out", out, "--set", "units[1].mass_kg=540"])
+                .stdout(std::process::Stdio::null())
+                .stderr(std::process::Stdio::piped())
+                .spawn()
+                .unwrap()
+        })
+        .collect();
+    for run in runs {
+        let done = run.wait_with_output().unwrap();
+        assert_eq!(
+            done.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&done.stderr)
+        );
+    }
+    for folder in [directory.clone(), directory.join("figures")] {
+        let names: Vec<String> = std::fs::read_dir(&folder)
+            .unwrap()
+            .filter_map(Result::ok)
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .collect();
+        assert!(names.iter().all(|n| !n.ends_with(".tmp")), "{names:?}");
+    }
+    let together = std::fs::read_to_string(directory.join("summary.md")).unwrap();
+    assert_eq!(together, alone);
     // A file where the directory should be: refused, nothing written.
     let blocker = directory.join("blocker");
     std::fs::write(&blocker, "x").unwrap();
