@@ -849,3 +849,24 @@ fn report_runs_for_a_vehicle_file_that_is_not_the_paper_one() {
     );
     assert!(!text.contains("paper comparison"), "{text}");
 }
+
+#[test]
+fn the_same_command_gives_the_same_bytes_on_any_number_of_threads() {
+    let run = |threads: &str, args: &[&str]| {
+        let output = std::process::Command::new(env!("CARGO_BIN_EXE_atv"))
+            .args(args)
+            .env("RAYON_NUM_THREADS", threads)
+            .output()
+            .expect("the atv binary runs");
+        assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+        output.stdout
+    };
+    for args in [
+        &["sweep", "--step-mm", "0.1", "--format", "jsonl"][..],
+        &["plan", "--wall-height-mm", "400", "--format", "json"][..],
+        &["capability", "--format", "json"][..],
+    ] {
+        let one = run("1", args);
+        assert_eq!(one, run("3", args), "{args:?}");
+    }
+}

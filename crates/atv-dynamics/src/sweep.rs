@@ -6,9 +6,12 @@ use rayon::prelude::*;
 
 use crate::statics::{Hint, SolveError, StaticAttitude, StaticSolver};
 
-/// Fewest points per parallel chunk: every chunk starts cold, so chunks are as long as
-/// keeping every thread busy (four chunks each) allows.
-const MIN_CHUNK: usize = 32;
+/// Points per parallel chunk. Every chunk starts cold and warm-starts the rest, so the
+/// chunk length decides the results' last digits: it is fixed, not derived from the thread
+/// count, so that a sweep gives the same bytes on any number of threads. 256 points (40
+/// chunks for 10,001 points) balance two cores as well as thread-sized chunks did (16.4 ms
+/// for that sweep; 64-point chunks took 20 ms).
+const CHUNK: usize = 256;
 
 /// One sweep point's result.
 pub type SweepResult = Result<StaticAttitude, SolveError>;
@@ -35,7 +38,7 @@ fn parallel<T: Sync>(
     solve: impl Fn(&T, Option<&Hint>) -> SweepResult + Sync,
 ) -> Vec<SweepResult> {
     let blocks: Vec<Vec<SweepResult>> = points
-        .par_chunks(chunk_size(points.len()))
+        .par_chunks(CHUNK)
         .map(|chunk| warm_started(chunk, &solve))
         .collect();
     blocks.into_iter().flatten().collect()
@@ -64,11 +67,4 @@ pub fn sweep_strokes_serial<P: AsRef<[f64]>>(vehicle: &Vehicle, points: &[P]) ->
     warm_started(points, &|point: &P, hint: Option<&Hint>| {
         solver.solve_from(point.as_ref(), hint)
     })
-}
-
-/// Chunk length for `points` points: four chunks per thread, at least [`MIN_CHUNK`].
-fn chunk_size(points: usize) -> usize {
-    points
-        .div_ceil(4 * rayon::current_num_threads())
-        .max(MIN_CHUNK)
 }
