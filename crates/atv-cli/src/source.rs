@@ -30,14 +30,31 @@ pub struct Loaded {
     pub vehicle: Vehicle,
 }
 
-/// Reads a file's text; a missing or unreadable file is bad input naming the path.
+/// Largest vehicle file read, bytes: a real one is a few kilobytes.
+pub const MAX_VEHICLE_FILE_BYTES: u64 = 1 << 20;
+
+/// Reads a file's text, at most [`MAX_VEHICLE_FILE_BYTES`]; a missing, unreadable or
+/// oversized file is bad input naming the path.
 pub fn read_file(path: &Path) -> Result<String, Failure> {
-    std::fs::read_to_string(path).map_err(|error| {
+    use std::io::Read as _;
+    let fail = |why: String| {
         Failure::BadInput(anyhow!(
-            "cannot read vehicle file {}: {error}",
+            "cannot read vehicle file {}: {why}",
             path.display()
         ))
-    })
+    };
+    let file = std::fs::File::open(path).map_err(|error| fail(error.to_string()))?;
+    let mut text = String::new();
+    // One byte past the cap tells an oversized file from one exactly at it.
+    file.take(MAX_VEHICLE_FILE_BYTES + 1)
+        .read_to_string(&mut text)
+        .map_err(|error| fail(error.to_string()))?;
+    if text.len() as u64 > MAX_VEHICLE_FILE_BYTES {
+        return Err(fail(format!(
+            "larger than {MAX_VEHICLE_FILE_BYTES} bytes, far beyond any vehicle file"
+        )));
+    }
+    Ok(text)
 }
 
 /// The message for a vehicle that cannot be loaded, naming the file.

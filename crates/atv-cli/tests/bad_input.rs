@@ -532,3 +532,14 @@ fn numbers_in_every_notation_and_physically_impossible_conditions() {
         &["--accel-m-s2", "cannot stay on its wheels"],
     );
 }
+
+#[test]
+fn an_oversized_vehicle_file_is_refused_before_it_is_parsed() {
+    let path = std::env::temp_dir().join(format!("atv-huge-{}.json", std::process::id()));
+    std::fs::write(&path, " ".repeat(2 << 20)).unwrap();
+    assert_bad_input(
+        &["vehicle", "--vehicle", path.to_str().unwrap()],
+        &["cannot read vehicle file", "larger than 1048576 bytes"],
+    );
+    let _ = std::fs::remove_file(&path);
+}

@@ -100,8 +100,58 @@ fn schema_error(
     }
 }
 
-/// Reads vehicle-file text into its raw form: JSON syntax and schema only.
+/// Where `input` has an array that the schema reads as a struct (serde would take a
+/// struct's fields from a list in order; a vehicle file names every field), by comparing
+/// it with the vehicle serialised back: the path of the first such array.
+fn struct_from_array(
+    input: &serde_json::Value,
+    parsed: &serde_json::Value,
+    path: &str,
+) -> Option<String> {
+    use serde_json::Value;
+    match (input, parsed) {
+        (Value::Array(_), Value::Object(_)) => Some(path.to_string()),
+        (Value::Object(fields), Value::Object(parsed)) => fields.iter().find_map(|(key, value)| {
+            let child = if path.is_empty() {
+                key.clone()
+            } else {
+                format!("{path}.{key}")
+            };
+            parsed
+                .get(key)
+                .and_then(|twin| struct_from_array(value, twin, &child))
+        }),
+        (Value::Array(items), Value::Array(parsed)) => items
+            .iter()
+            .zip(parsed)
+            .enumerate()
+            .find_map(|(index, (item, twin))| {
+                struct_from_array(item, twin, &format!("{path}[{index}]"))
+            }),
+        _ => None,
+    }
+}
+
+/// Reads vehicle-file text into its raw form: JSON syntax and schema only. A UTF-8
+/// byte-order mark at the start is skipped; every struct must be a JSON object.
 pub fn parse_raw(text: &str) -> Result<RawVehicle, VehicleError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let raw = parse_schema(text)?;
+    if let (Ok(input), Ok(parsed)) = (
+        serde_json::from_str::<serde_json::Value>(text),
+        serde_json::to_value(&raw),
+    ) && let Some(path) = struct_from_array(&input, &parsed, "")
+    {
+        return Err(VehicleError::Schema {
+            path,
+            position: None,
+            message: "expected a JSON object with named fields, found an array".to_string(),
+        });
+    }
+    Ok(raw)
+}
+
+fn parse_schema(text: &str) -> Result<RawVehicle, VehicleError> {
     let mut deserializer = serde_json::Deserializer::from_str(text);
     let raw: RawVehicle = serde_path_to_error::deserialize(&mut deserializer).map_err(|error| {
         match error.inner().classify() {

@@ -440,3 +440,35 @@ fn other_fields_are_range_checked() {
         ]
     );
 }
+
+#[test]
+fn a_byte_order_mark_is_skipped_and_structs_are_objects_only() {
+    let with_bom = format!("\u{feff}{PAPER_VEHICLE_JSON}");
+    assert_eq!(load(&with_bom, &[]).unwrap(), Vehicle::paper());
+    // serde would read a struct's fields from a list in order; a vehicle file names them.
+    let mut tree: Value = serde_json::from_str(PAPER_VEHICLE_JSON).unwrap();
+    tree["units"][1]["centre_of_mass"] = json!([678.75, 17.31]);
+    let error = load(&tree.to_string(), &[]).unwrap_err();
+    match &error {
+        VehicleError::Schema { path, message, .. } => {
+            assert_eq!(path, "units[1].centre_of_mass");
+            assert!(message.contains("JSON object"), "{message}");
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn names_with_control_characters_are_refused() {
+    let problems = problems_after(|v| {
+        v["name"] = json!("paper\u{1b}[2J");
+        v["units"][0]["name"] = json!("front\nunit");
+    });
+    assert_eq!(paths(&problems), ["name", "units[0].name"]);
+    assert!(
+        problems[0].value.contains("\\u{1b}"),
+        "{}",
+        problems[0].value
+    );
+    assert!(problems[0].expected.contains("control characters"));
+}

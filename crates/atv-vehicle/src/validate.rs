@@ -232,6 +232,18 @@ impl Checker {
         }
     }
 
+    /// A name shown in tables and reports: no control characters (they would reach the
+    /// terminal raw).
+    fn name(&mut self, path: &str, name: &str) {
+        if name.chars().any(char::is_control) {
+            self.report(
+                path,
+                format!("{name:?}"),
+                "must not contain control characters (tabs, newlines, escapes)",
+            );
+        }
+    }
+
     fn unit(
         &mut self,
         index: usize,
@@ -241,6 +253,7 @@ impl Checker {
         count: usize,
     ) -> (Unit, BodyOffset, BodyOffset) {
         let path = format!("units[{index}]");
+        self.name(&format!("{path}.name"), &raw.name);
         let mass = self.positive(
             &format!("{path}.mass_kg"),
             raw.mass_kg,
@@ -463,6 +476,7 @@ impl TryFrom<&RawVehicle> for Vehicle {
 
     fn try_from(raw: &RawVehicle) -> Result<Self, Self::Error> {
         let mut check = Checker::default();
+        check.name("name", &raw.name);
         let gravity = check.positive("gravity_m_s2", raw.gravity_m_s2, 100.0, "m/s²", 1.0);
 
         if raw.units.len() < 2 {
