@@ -10,6 +10,8 @@ pub enum Failure {
     BadInput(anyhow::Error),
     /// The model could not produce an answer for valid input. Exit code 1.
     Internal(anyhow::Error),
+    /// Output could not be written (a closed pipe is not a failure: `main` exits 0).
+    Write(std::io::Error),
 }
 
 impl Failure {
@@ -18,14 +20,20 @@ impl Failure {
         match self {
             Failure::BadInput(_) => ExitCode::from(2),
             Failure::Internal(_) => ExitCode::from(1),
+            Failure::Write(error) if error.kind() == std::io::ErrorKind::BrokenPipe => {
+                ExitCode::SUCCESS
+            }
+            Failure::Write(_) => ExitCode::from(1),
         }
     }
 }
 
 impl fmt::Display for Failure {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let (Failure::BadInput(error) | Failure::Internal(error)) = self;
-        write!(f, "error: {error:#}")
+        match self {
+            Failure::BadInput(error) | Failure::Internal(error) => write!(f, "error: {error:#}"),
+            Failure::Write(error) => write!(f, "error: cannot write output: {error}"),
+        }
     }
 }
 

@@ -23,7 +23,7 @@ mod source;
 mod strokes;
 
 use std::ffi::OsString;
-use std::io::Write as _;
+use std::io::Write;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
@@ -92,19 +92,22 @@ enum Command {
     Report(commands::report::ReportArgs),
 }
 
-/// Runs a parsed command line and returns what it prints on stdout.
-pub fn run(cli: &Cli) -> Result<String, Failure> {
-    match &cli.command {
+/// Runs a parsed command line, writing what it prints to `out`. Commands build their
+/// whole output before writing it (a failure leaves `out` untouched); `atv sweep` streams
+/// its rows after checking all of its input.
+pub fn run(cli: &Cli, out: &mut dyn Write) -> Result<(), Failure> {
+    let text = match &cli.command {
         Command::Vehicle(args) => commands::vehicle::run(&cli.source, args),
         Command::Mechanism(args) => commands::mechanism::run(&cli.source, args),
         Command::Attitude(args) => commands::attitude::run(&cli.source, args),
-        Command::Sweep(args) => commands::sweep::run(&cli.source, args),
+        Command::Sweep(args) => return commands::sweep::run(&cli.source, args, out),
         Command::Capability(args) => commands::capability::run(&cli.source, args),
         Command::Pressure(args) => commands::pressure::run(&cli.source, args),
         Command::Drive(args) => commands::drive::run(&cli.source, args),
         Command::Plan(args) => commands::plan::run(&cli.source, args),
         Command::Report(args) => commands::report::run(&cli.source, args),
-    }
+    }?;
+    out.write_all(text.as_bytes()).map_err(Failure::Write)
 }
 
 /// Parses `args` and runs them; for tests and embedding. Usage errors become
@@ -115,7 +118,9 @@ where
     T: Into<OsString> + Clone,
 {
     let cli = Cli::try_parse_from(args).map_err(|error| Failure::BadInput(error.into()))?;
-    run(&cli)
+    let mut out = Vec::new();
+    run(&cli, &mut out)?;
+    String::from_utf8(out).map_err(|error| Failure::Internal(error.into()))
 }
 
 /// The `atv` process: parse, run, print, exit.
@@ -123,23 +128,19 @@ pub fn main() -> ExitCode {
     // clap prints help and version to stdout with exit 0, and usage errors to stderr with
     // exit 2, which is the convention here too.
     let cli = Cli::parse();
-    match run(&cli) {
-        Ok(output) => {
-            let mut stdout = std::io::stdout().lock();
-            match stdout
-                .write_all(output.as_bytes())
-                .and_then(|()| stdout.flush())
-            {
-                Ok(()) => ExitCode::SUCCESS,
-                // A closed pipe (`atv ... | head`) is the reader's choice, not a failure.
-                Err(error) if error.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
-                Err(error) => {
-                    eprintln!("error: cannot write output: {error}");
-                    ExitCode::from(1)
-                }
-            }
+    let stdout = std::io::stdout();
+    // Rows leave in blocks, not line by line (stdout is line-buffered on a terminal).
+    let mut out = std::io::BufWriter::with_capacity(1 << 16, stdout.lock());
+    let result = run(&cli, &mut out).and_then(|()| out.flush().map_err(Failure::Write));
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        // A closed pipe (`atv ... | head`) is the reader's choice, not a failure.
+        Err(Failure::Write(error)) if error.kind() == std::io::ErrorKind::BrokenPipe => {
+            ExitCode::SUCCESS
         }
         Err(failure) => {
+            // Nothing more goes to stdout after a failure; what was written stays written.
+            let _ = out.flush();
             eprintln!("{failure}");
             failure.exit_code()
         }

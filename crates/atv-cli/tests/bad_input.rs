@@ -543,3 +543,19 @@ fn an_oversized_vehicle_file_is_refused_before_it_is_parsed() {
     );
     let _ = std::fs::remove_file(&path);
 }
+
+#[test]
+fn sweeps_are_sized_before_anything_is_built() {
+    assert_bad_input(
+        &[
+            "sweep",
+            "--step-mm",
+            "1",
+            "--over",
+            "units[*].mass_kg=1:100000:0.01",
+        ],
+        &["--over", "more than 10000000 rows"],
+    );
+    assert_bad_input(&["sweep", "--shard", "0/3"], &["--shard 0/3", "1 ≤ I ≤ N"]);
+    assert_bad_input(&["sweep", "--shard", "4/3"], &["--shard 4/3"]);
+}

@@ -870,3 +870,42 @@ fn the_same_command_gives_the_same_bytes_on_any_number_of_threads() {
         assert_eq!(one, run("3", args), "{args:?}");
     }
 }
+
+#[test]
+fn sweep_shards_concatenate_into_the_whole_sweep() {
+    let whole = atv(&["sweep", "--step-mm", "0.25", "--compact"]);
+    assert_eq!(whole.status.code(), Some(0), "{}", stderr(&whole));
+    let mut joined = Vec::new();
+    for part in ["1/3", "2/3", "3/3"] {
+        let output = atv(&["sweep", "--step-mm", "0.25", "--compact", "--shard", part]);
+        assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+        joined.extend(output.stdout);
+    }
+    assert_eq!(joined, whole.stdout);
+    // The header comes once, with part 1; every row once, in order.
+    let text = String::from_utf8(joined).unwrap();
+    assert_eq!(
+        text.lines()
+            .filter(|l| l.starts_with("stroke_change_mm"))
+            .count(),
+        1
+    );
+    assert_eq!(text.lines().count(), 402);
+    let design = [
+        "sweep",
+        "--step-mm",
+        "10",
+        "--over",
+        "units[*].mass_kg=400:500:25",
+        "--format",
+        "jsonl",
+    ];
+    let whole = atv(&design);
+    let mut joined = Vec::new();
+    for part in ["1/4", "2/4", "3/4", "4/4"] {
+        let mut args = design.to_vec();
+        args.extend(["--shard", part]);
+        joined.extend(atv(&args).stdout);
+    }
+    assert_eq!(joined, whole.stdout);
+}

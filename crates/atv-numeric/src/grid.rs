@@ -91,6 +91,12 @@ impl Iterator for Grid {
         let n = self.back - self.front;
         (n, Some(n))
     }
+    /// O(1): any point of a grid is computed from its index, so skipping costs nothing
+    /// (a long sweep reads its strokes chunk by chunk).
+    fn nth(&mut self, n: usize) -> Option<f64> {
+        self.front = self.front.saturating_add(n).min(self.back);
+        self.next()
+    }
 }
 
 impl DoubleEndedIterator for Grid {

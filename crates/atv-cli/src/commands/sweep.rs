@@ -2,13 +2,14 @@
 //! (the data of the paper's Figures 13-18 and 20).
 
 use std::fmt::Write as _;
+use std::io::Write;
 
 use atv_dynamics::{SolveError, StaticAttitude, StaticSolver, WheelState};
 use clap::{Args, ValueEnum};
 
 use crate::chain::state_name;
 use crate::failure::{Failure, bad_input};
-use crate::grid::{default_range_mm, stroke_changes_mm, values_by_step};
+use crate::grid::{default_range_mm, round_mm, stroke_grid_mm, values_by_step};
 use crate::source::VehicleSource;
 use crate::strokes::solve_failure;
 use atv_numeric::GridError;
@@ -41,7 +42,9 @@ Design sweeps: --over PATH=FROM:TO:STEP adds a vehicle-file field as an outer ax
 values lead each row, in a column named by the path); give it twice for a 2-D grid. Every
 combination is validated like a file (a value that makes the vehicle impossible exits 2
 naming it), then all solves run in parallel; a progress bar shows on a terminal (stderr)
-for long sweeps. --compact drops the per-wheel columns.
+for long sweeps. --compact drops the per-wheel columns. Rows are written as they are
+solved, in order, in constant memory; --shard I/N splits a long sweep into parts for a
+batch system (see the README).
 
 The last column, status, is ok, or no-equilibrium / below-ground for a stroke at which
 the vehicle has no physical attitude (a long chain bent far enough needs an end unit's
@@ -77,6 +80,11 @@ pub struct SweepArgs {
     /// Leave out the per-wheel columns.
     #[arg(long)]
     compact: bool,
+
+    /// Only part I of N (1-based), e.g. 2/8: the N parts, run anywhere, concatenate in
+    /// order into exactly the whole sweep (the CSV header comes with part 1).
+    #[arg(long, value_name = "I/N")]
+    shard: Option<String>,
 
     /// Output format.
     #[arg(long, value_enum, default_value_t)]
@@ -298,31 +306,45 @@ fn axis(spec: &str) -> Result<Axis, Failure> {
     })
 }
 
-/// The column names, the formatted rows (one text, newline-terminated) and the number of
-/// rows without an attitude of one vehicle's stroke sweep.
-type Block = (Vec<String>, String, usize);
+/// Rows solved together by one thread, warm-starting each from the one before: fixed, so
+/// the output is the same on any number of threads and in any shard.
+const CHUNK: usize = 256;
 
-/// One vehicle's stroke sweep, formatted.
+/// Chunks solved in parallel before their rows are written: bounds the memory a sweep
+/// holds (a few megabytes) whatever its length.
+const WINDOW: usize = 16;
+
+/// Most rows a sweep (every `--over` combination times every stroke) may have.
+const MAX_SWEEP_ROWS: usize = crate::grid::MAX_ROWS;
+
+/// The formatted rows (newline-terminated) of one chunk and how many have no attitude.
+type Block = (String, usize);
+
+/// The column names of a vehicle's rows: they depend on the vehicle only, so they come
+/// from its attitude at neutral.
+fn columns(vehicle: &atv_vehicle::Vehicle, compact: bool) -> Result<Vec<String>, Failure> {
+    let neutral = StaticSolver::new(vehicle)
+        .solve_common(0.0)
+        .map_err(|error| solve_failure(error, "--vehicle (at neutral strokes)"))?;
+    let mut header = Vec::new();
+    row(0.0, &neutral, compact, Some(&mut header));
+    Ok(header)
+}
+
+/// One chunk of one vehicle's stroke sweep, formatted.
 fn lines(
     vehicle: &atv_vehicle::Vehicle,
+    header: &[String],
     prefix: &str,
     changes: &[f64],
     format: SweepFormat,
     compact: bool,
-    progress: &indicatif::ProgressBar,
-) -> Result<Block, Failure> {
+) -> Block {
     let points: Vec<Vec<f64>> = changes
         .iter()
         .map(|&d| vec![d / MM; vehicle.cylinder_count()])
         .collect();
     let results = atv_dynamics::sweep::sweep_strokes_serial(vehicle, &points);
-    // The column names depend on the vehicle only; take them from the attitude at neutral
-    // so that a row without an attitude still has its columns.
-    let mut header = Vec::new();
-    let neutral = StaticSolver::new(vehicle)
-        .solve_common(0.0)
-        .map_err(|error| solve_failure(error, "--vehicle (at neutral strokes)"))?;
-    row(0.0, &neutral, compact, Some(&mut header));
     let columns = header.len();
     let mut out = String::with_capacity(changes.len() * if compact { 400 } else { 1600 });
     let mut failed = 0;
@@ -369,12 +391,69 @@ fn lines(
         }
         out.push('\n');
     }
-    progress.inc(changes.len() as u64);
-    Ok((header, out, failed))
+    (out, failed)
 }
 
-/// Runs `atv sweep`.
-pub fn run(source: &VehicleSource, args: &SweepArgs) -> Result<String, Failure> {
+/// `--shard I/N`: the I-th (1-based) of N parts.
+fn shard(spec: &str) -> Result<(usize, usize), Failure> {
+    let bad = || {
+        bad_input(format!(
+            "--shard {spec}: expected I/N with 1 ≤ I ≤ N, e.g. --shard 2/8"
+        ))
+    };
+    let (index, count) = spec.split_once('/').ok_or_else(bad)?;
+    let (Ok(index), Ok(count)) = (index.trim().parse::<usize>(), count.trim().parse::<usize>())
+    else {
+        return Err(bad());
+    };
+    if index == 0 || index > count {
+        return Err(bad());
+    }
+    Ok((index, count))
+}
+
+/// The `--over` values of combination `index` (first axis slowest).
+fn combination(axes: &[Axis], mut index: usize) -> Vec<(&str, &str)> {
+    let mut values = vec![("", ""); axes.len()];
+    for (slot, axis) in axes.iter().enumerate().rev() {
+        let count = axis.values.len();
+        values[slot] = (axis.path.as_str(), axis.values[index % count].as_str());
+        index /= count;
+    }
+    values
+}
+
+/// The vehicle of one `--over` combination, validated like a file.
+fn vehicle_of(
+    source: &VehicleSource,
+    values: &[(&str, &str)],
+) -> Result<atv_vehicle::Vehicle, Failure> {
+    let extra = values
+        .iter()
+        .map(|(path, value)| {
+            format!("{path}={value}")
+                .parse::<atv_vehicle::Override>()
+                .map_err(|error| bad_input(format!("--over: {error}")))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let named = values
+        .iter()
+        .map(|(path, value)| format!("{path}={value}"))
+        .collect::<Vec<_>>()
+        .join(" ");
+    source
+        .load_with(&extra)
+        .map(|loaded| loaded.vehicle)
+        .map_err(|failure| match failure {
+            Failure::BadInput(error) => bad_input(format!("--over {named}: {error:#}")),
+            other => other,
+        })
+}
+
+/// Runs `atv sweep`, writing rows to `out` as they are solved, in order, holding at most
+/// [`WINDOW`] chunks at a time. Everything that can be wrong with the input (flags, every
+/// `--over` combination, the strokes) is checked before the first byte is written.
+pub fn run(source: &VehicleSource, args: &SweepArgs, out: &mut dyn Write) -> Result<(), Failure> {
     use rayon::prelude::*;
 
     let axes = args
@@ -387,63 +466,66 @@ pub fn run(source: &VehicleSource, args: &SweepArgs) -> Result<String, Failure> 
             "--over: at most two parameters (a two-dimensional design sweep)",
         ));
     }
-    // Every combination of the axes' values, first axis slowest.
-    let mut combinations: Vec<Vec<(String, String)>> = vec![Vec::new()];
-    for axis in &axes {
-        combinations = combinations
-            .into_iter()
-            .flat_map(|done| {
-                axis.values.iter().map(move |value| {
-                    let mut next = done.clone();
-                    next.push((axis.path.clone(), value.clone()));
-                    next
-                })
-            })
-            .collect();
-    }
-    let vehicles = combinations
+    let (shard_index, shard_count) = match &args.shard {
+        Some(spec) => shard(spec)?,
+        None => (1, 1),
+    };
+    // Sized before anything is built: the product of the axes and the strokes.
+    let combinations = axes
         .iter()
-        .map(|combination| {
-            let extra = combination
-                .iter()
-                .map(|(path, value)| {
-                    format!("{path}={value}")
-                        .parse::<atv_vehicle::Override>()
-                        .map_err(|error| bad_input(format!("--over: {error}")))
-                })
-                .collect::<Result<Vec<_>, _>>()?;
-            let named = combination
-                .iter()
-                .map(|(path, value)| format!("{path}={value}"))
-                .collect::<Vec<_>>()
-                .join(" ");
-            source
-                .load_with(&extra)
-                .map(|loaded| loaded.vehicle)
-                .map_err(|failure| match failure {
-                    Failure::BadInput(error) => bad_input(format!("--over {named}: {error:#}")),
-                    other => other,
-                })
-        })
-        .collect::<Result<Vec<_>, _>>()?;
-    let mut changes_mm: Option<Vec<f64>> = None;
-    for vehicle in &vehicles {
+        .try_fold(1usize, |n, axis| n.checked_mul(axis.values.len()))
+        .filter(|&n| n <= MAX_SWEEP_ROWS)
+        .ok_or_else(|| {
+            bad_input(format!(
+                "--over: the combinations of {} values make more than {MAX_SWEEP_ROWS} rows",
+                axes.iter()
+                    .map(|a| a.values.len().to_string())
+                    .collect::<Vec<_>>()
+                    .join(" × ")
+            ))
+        })?;
+    // Every combination validated like a file, and its stroke range checked, before any
+    // output (the vehicles are rebuilt as they are solved, so memory stays flat).
+    let mut changes_mm: Option<atv_numeric::Grid> = None;
+    let mut headers: Vec<Vec<String>> = Vec::new();
+    for index in 0..combinations {
+        let values = combination(&axes, index);
+        let vehicle = vehicle_of(source, &values)?;
         let (low, high) = default_range_mm(vehicle.joints());
         let from = args.stroke_change_mm.or(args.from_mm).unwrap_or(low);
         let to = args.stroke_change_mm.or(args.to_mm).unwrap_or(high);
         for (flag, value) in [("--from-mm", from), ("--to-mm", to)] {
-            if value < low - 1e-9 || value > high + 1e-9 {
+            if !(value >= low - 1e-9 && value <= high + 1e-9) {
                 return Err(bad_input(format!(
                     "{flag} {value}: outside the stroke-change range every cylinder takes, {low} to {high} mm"
                 )));
             }
         }
         if changes_mm.is_none() {
-            changes_mm = Some(stroke_changes_mm(from, to, args.step_mm)?);
+            let changes = stroke_grid_mm(from, to, args.step_mm)?;
+            if changes.len().saturating_mul(combinations) > MAX_SWEEP_ROWS {
+                return Err(bad_input(format!(
+                    "--over with --step-mm {}: {combinations} combinations × {} strokes make more than {MAX_SWEEP_ROWS} rows",
+                    args.step_mm,
+                    changes.len()
+                )));
+            }
+            changes_mm = Some(changes);
+        }
+        if index == 0 {
+            headers.push(columns(&vehicle, args.compact)?);
         }
     }
-    let changes = changes_mm.unwrap_or_default();
-    let total = (changes.len() * vehicles.len()) as u64;
+    let Some(changes) = changes_mm else {
+        return Ok(());
+    };
+    let header = headers.pop().unwrap_or_default();
+    // The work: (combination, chunk of strokes), in output order, split into shards.
+    let chunks_per_vehicle = changes.len().div_ceil(CHUNK);
+    let items = combinations * chunks_per_vehicle;
+    let first = items * (shard_index - 1) / shard_count;
+    let last = items * shard_index / shard_count;
+    let total = ((last - first) * CHUNK).min(changes.len() * combinations) as u64;
     // A progress bar on a terminal only (indicatif hides it otherwise); stdout stays data.
     let progress = if total >= 20_000 {
         indicatif::ProgressBar::new(total).with_style(
@@ -455,71 +537,67 @@ pub fn run(source: &VehicleSource, args: &SweepArgs) -> Result<String, Failure> 
     } else {
         indicatif::ProgressBar::hidden()
     };
-    // What leads each row: the design values (CSV cells or JSON fields).
-    let prefixes: Vec<String> = combinations
-        .iter()
-        .map(|combination| match args.format {
-            SweepFormat::Csv => combination
+    let prefix_of = |values: &[(&str, &str)]| -> String {
+        match args.format {
+            SweepFormat::Csv => values
                 .iter()
                 .map(|(_, value)| format!("{value},"))
                 .collect(),
-            SweepFormat::Jsonl => combination
+            SweepFormat::Jsonl => values
                 .iter()
                 .map(|(path, value)| format!("\"{path}\":{value},"))
                 .collect(),
-        })
-        .collect();
-    let blocks: Vec<Result<Block, Failure>> = if vehicles.len() == 1 {
-        // One vehicle: parallel over chunks of the stroke grid.
-        let chunks: Vec<&[f64]> = changes.chunks(256).collect();
-        chunks
-            .par_iter()
-            .map(|chunk| {
-                lines(
-                    &vehicles[0],
-                    &prefixes[0],
-                    chunk,
-                    args.format,
-                    args.compact,
-                    &progress,
-                )
-            })
-            .collect()
-    } else {
-        vehicles
-            .par_iter()
-            .zip(prefixes.par_iter())
-            .map(|(vehicle, prefix)| {
-                lines(
-                    vehicle,
-                    prefix,
-                    &changes,
-                    args.format,
-                    args.compact,
-                    &progress,
-                )
-            })
-            .collect()
-    };
-    progress.finish_and_clear();
-    let mut out = String::new();
-    let mut failed = 0;
-    for (index, block) in blocks.into_iter().enumerate() {
-        let (header, rows, block_failed) = block?;
-        failed += block_failed;
-        if index == 0 && args.format == SweepFormat::Csv {
-            let mut names: Vec<String> = axes.iter().map(|a| a.path.clone()).collect();
-            names.extend(header);
-            out.push_str(&names.join(","));
-            out.push('\n');
         }
-        out.push_str(&rows);
+    };
+    let write = |out: &mut dyn Write, text: &str| -> Result<(), Failure> {
+        out.write_all(text.as_bytes()).map_err(Failure::Write)
+    };
+    if shard_index == 1 && args.format == SweepFormat::Csv {
+        let mut names: Vec<String> = axes.iter().map(|a| a.path.clone()).collect();
+        names.extend(header.iter().cloned());
+        write(out, &(names.join(",") + "\n"))?;
     }
+    let mut failed = 0;
+    let mut start = first;
+    while start < last {
+        let end = (start + WINDOW * rayon::current_num_threads().max(1)).min(last);
+        let blocks: Vec<Result<Block, Failure>> = (start..end)
+            .into_par_iter()
+            .map(|item| {
+                let values = combination(&axes, item / chunks_per_vehicle);
+                let chunk = item % chunks_per_vehicle;
+                let rows: Vec<f64> = changes
+                    .clone()
+                    .skip(chunk * CHUNK)
+                    .take(CHUNK)
+                    .map(round_mm)
+                    .collect();
+                let vehicle = vehicle_of(source, &values)?;
+                let block = lines(
+                    &vehicle,
+                    &header,
+                    &prefix_of(&values),
+                    &rows,
+                    args.format,
+                    args.compact,
+                );
+                progress.inc(rows.len() as u64);
+                Ok(block)
+            })
+            .collect();
+        for block in blocks {
+            let (rows, block_failed) = block?;
+            failed += block_failed;
+            write(out, &rows)?;
+        }
+        start = end;
+    }
+    progress.finish_and_clear();
     if failed > 0 {
         eprintln!(
-            "atv sweep: {failed} of {total} rows have no attitude (status column: no-equilibrium or below-ground; \
+            "atv sweep: {failed} rows have no attitude (status column: no-equilibrium or below-ground; \
              their values are left empty)"
         );
     }
-    Ok(out)
+    Ok(())
 }
