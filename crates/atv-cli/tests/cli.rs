@@ -909,3 +909,17 @@ fn sweep_shards_concatenate_into_the_whole_sweep() {
     }
     assert_eq!(joined, whole.stdout);
 }
+
+#[test]
+fn a_unit_on_one_wheel_has_a_contact_and_traction() {
+    // At full retraction the paper vehicle's front unit stands on its last wheel alone.
+    let out = json(&["drive", "--stroke-change-mm", "-50", "--format", "json"]);
+    for key in ["front", "rear"] {
+        let pressure = number(&out["min_pressure_kpa"], key);
+        assert!(pressure.is_finite(), "{key}: {pressure}");
+        assert!(number(&out["traction_n"], key) > 0.0, "{key}");
+    }
+    // One slip for both tracks, no longer the 27-32 % of a front track without traction.
+    let slip = number(&out, "slip");
+    assert!(slip > 0.0 && slip < 0.1, "slip {slip}");
+}

@@ -135,6 +135,35 @@ impl Pressure {
         })
     }
 
+    /// The distribution under a track's grounded wheels, (x m, load N) front to back, with
+    /// a lone wheel allowed: it carries its load uniformly over a patch of
+    /// `lone_wheel_patch` (m) centred on it — the track from half way to one neighbour to
+    /// half way to the other, one wheel spacing — where the paper's contact length is 0 and
+    /// its eq 38 would divide by it. Two or more wheels: [`Pressure::from_wheels`].
+    pub fn from_grounded(
+        model: PressureModel,
+        width: f64,
+        wheels: &[(f64, f64)],
+        lone_wheel_patch: f64,
+    ) -> Result<Pressure, ContactError> {
+        match wheels {
+            [(x, load)] if x.is_finite() && load.is_finite() && *load >= 0.0 => {
+                if !(lone_wheel_patch.is_finite() && lone_wheel_patch > 0.0) {
+                    return Err(ContactError::PointContact { wheels: 1 });
+                }
+                Ok(Pressure {
+                    model,
+                    width,
+                    length: lone_wheel_patch,
+                    coefficients: [load / (width * lone_wheel_patch), 0.0, 0.0],
+                    wheel_force: *load,
+                    wheel_moment: 0.0,
+                })
+            }
+            _ => Pressure::from_wheels(model, width, wheels),
+        }
+    }
+
     /// Pressure at x (m from the midpoint), Pa.
     pub fn at(&self, x: f64) -> f64 {
         let [c0, c1, c2] = self.coefficients;

@@ -162,3 +162,30 @@ fn sprocket_torque_adds_internal_resistance_and_inertia() {
     let inertia = 0.0056 * 10.0 + 6.0 * 0.011 * 0.0675 * 10.0 / 0.075;
     assert_relative_eq!(accelerating - steady, inertia, epsilon = 1e-12);
 }
+
+#[test]
+fn a_lone_wheel_spreads_its_load_over_one_wheel_spacing() {
+    let p =
+        Pressure::from_grounded(PressureModel::Quadratic, 0.23, &[(0.4, 2000.0)], 0.216).unwrap();
+    assert_relative_eq!(p.length, 0.216);
+    assert_relative_eq!(p.at(0.1), 2000.0 / (0.23 * 0.216), max_relative = 1e-12);
+    assert_relative_eq!(p.force(), 2000.0, max_relative = 1e-12);
+    assert_relative_eq!(p.moment(), 0.0);
+    assert!(!p.goes_negative());
+    // Its traction is the uniform closed form over the patch.
+    let ground = *Vehicle::paper().ground();
+    let rule = GaussLegendre::new(24);
+    assert_relative_eq!(
+        shear_traction(&p, 0.05, &ground, &rule),
+        uniform_traction(2000.0, 0.216, 0.05, &ground),
+        max_relative = 1e-12
+    );
+    // No wheel on the ground: no contact at all.
+    assert!(Pressure::from_grounded(PressureModel::Linear, 0.23, &[], 0.216).is_err());
+    // Two or more wheels: the paper's laws, unchanged.
+    let two = [(0.2, 100.0), (-0.2, 300.0)];
+    assert_eq!(
+        Pressure::from_grounded(PressureModel::Linear, 0.23, &two, 0.216).unwrap(),
+        Pressure::from_wheels(PressureModel::Linear, 0.23, &two).unwrap()
+    );
+}

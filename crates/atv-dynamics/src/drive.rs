@@ -141,7 +141,8 @@ pub enum DriveError {
 pub struct TrackDrive {
     /// Vertical load of the track side, N (Σq).
     pub wheel_force: f64,
-    /// The pressure distribution, or `None` with fewer than two grounded wheels.
+    /// The pressure distribution (a lone grounded wheel over one wheel spacing), or `None`
+    /// with no wheel on the ground.
     pub pressure: Option<Pressure>,
     /// Shear traction, N (F_J, per track).
     pub traction: f64,
@@ -197,9 +198,20 @@ impl Tracks {
     fn of(vehicle: &Vehicle, units: &[UnitAttitude], model: PressureModel) -> Tracks {
         let width = vehicle.track().width;
         Tracks {
+            // A unit on one wheel still has a contact (one wheel spacing under it); one
+            // with no wheel on the ground has none, and no traction.
             pressures: units
                 .iter()
-                .map(|unit| Pressure::from_wheels(model, width, &unit.grounded_wheels()).ok())
+                .zip(vehicle.units())
+                .map(|(unit, data)| {
+                    Pressure::from_grounded(
+                        model,
+                        width,
+                        &unit.grounded_wheels(),
+                        data.pivot_pitch(),
+                    )
+                    .ok()
+                })
                 .collect(),
             forces: units.iter().map(|unit| unit.track_load).collect(),
         }

@@ -177,7 +177,7 @@ struct TwoUnitTracks {
     pitch_moment_rear_n_m: f64,
     load_nonuniformity: Nonuniformity,
     sprocket_torque_n_m: PerTrack,
-    /// NaN (null in JSON) for a point contact.
+    /// NaN (null in JSON) for a unit with no wheel on the ground.
     min_pressure_kpa: PerTrack,
     wheel_loads_front_n: Vec<f64>,
     wheel_loads_rear_n: Vec<f64>,
@@ -193,7 +193,7 @@ struct UnitReport {
     track_load_n: f64,
     load_nonuniformity_log10: Option<f64>,
     sprocket_torque_n_m: f64,
-    /// None (null) for a point contact.
+    /// None (null) for a unit with no wheel on the ground.
     min_pressure_kpa: Option<f64>,
 }
 
@@ -248,7 +248,7 @@ fn pressure_name(model: PressureModel) -> &'static str {
     }
 }
 
-/// The track's lowest pressure, kPa; `None` for a point contact.
+/// The track's lowest pressure, kPa; `None` with no wheel on the ground.
 fn min_pressure_kpa(track: &TrackDrive) -> Option<f64> {
     track.pressure.map(|p| p.minimum().1 * KPA)
 }

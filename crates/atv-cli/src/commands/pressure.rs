@@ -101,7 +101,8 @@ struct UnitReport {
     contact_length_mm: f64,
     wheel_force_n: f64,
     wheels: Vec<WheelReport>,
-    /// Empty when fewer than two wheels are on the ground (a point contact).
+    /// Empty when no wheel is on the ground (a lone wheel spreads its load over one wheel
+    /// spacing).
     distributions: Vec<DistributionReport>,
 }
 
@@ -146,7 +147,10 @@ fn unit_report(
     };
     let distributions = models
         .iter()
-        .filter_map(|&model| Pressure::from_wheels(model, width, &grounded).ok())
+        .filter_map(|&model| {
+            let patch = vehicle.units()[index].pivot_pitch();
+            Pressure::from_grounded(model, width, &grounded, patch).ok()
+        })
         .map(|p| {
             let (x, minimum) = p.minimum();
             DistributionReport {
@@ -224,11 +228,7 @@ fn table(report: &PressureReport) -> String {
         }
         out.push_str(&wheels.render());
         if unit.distributions.is_empty() {
-            if unit.wheels.iter().all(|w| w.chain.load_n <= 0.0) {
-                out.push_str("  no wheel on the ground: the unit is carried by its joints\n");
-            } else {
-                out.push_str("  one wheel on the ground: a point contact, no distribution\n");
-            }
+            out.push_str("  no wheel on the ground: the unit is carried by its joints\n");
             continue;
         }
         let mut summary = Table::new(["law", "min kPa", "at x mm", "negative"]);
