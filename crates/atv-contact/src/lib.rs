@@ -27,6 +27,7 @@
 
 mod quadrature;
 
+use atv_kinematics::contact_length;
 use atv_vehicle::{Ground, Track};
 use thiserror::Error;
 
@@ -102,7 +103,9 @@ impl Pressure {
                 wheels: wheels.len(),
             });
         };
-        let length = front - back;
+        // The contact runs between the first and the last grounded wheel: the one
+        // definition of the contact length (`atv_kinematics::contact_length`).
+        let length = contact_length(wheels.iter().map(|&(x, _)| x));
         if wheels.len() < 2 || length <= 0.0 {
             return Err(ContactError::PointContact {
                 wheels: wheels.len(),
