@@ -262,3 +262,37 @@ fn stroke_flags_that_do_not_fit_the_chain_are_refused() {
         &["--joint 3", "1 to 2"],
     );
 }
+
+#[test]
+fn a_sweep_marks_strokes_without_an_attitude_and_leaves_their_numbers_out() {
+    // The four-unit chain has no attitude from +30 mm on (MODEL: an end unit's loaded arms
+    // would pass the vertical, or its sprocket the ground).
+    let vehicle = fixture("four-unit");
+    let output = atv(&[
+        "sweep",
+        "--vehicle",
+        &vehicle,
+        "--step-mm",
+        "10",
+        "--compact",
+        "--format",
+        "jsonl",
+    ]);
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    let text = stdout(&output);
+    assert!(!text.contains("null") && !text.contains("NaN"));
+    let rows: Vec<Value> = text
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("a JSON line"))
+        .collect();
+    assert_eq!(rows.len(), 11);
+    let status: Vec<&str> = rows
+        .iter()
+        .map(|r| r["status"].as_str().expect("a status"))
+        .collect();
+    assert_eq!(status[..8], ["ok"; 8]);
+    assert!(status[8..].iter().all(|s| *s != "ok"), "{status:?}");
+    assert_eq!(rows[10]["stroke_change_mm"], 50.0);
+    assert!(rows[10].get("unit1_pitch_deg").is_none());
+    assert!(stderr(&output).contains("3 rows have no attitude"));
+}

@@ -49,7 +49,7 @@ batch system (see the README).
 The last column, status, is ok, or no-equilibrium / below-ground for a stroke at which
 the vehicle has no physical attitude (a long chain bent far enough needs an end unit's
 arms past the vertical); such rows keep their stroke and leave the other values empty
-(null in JSON lines), and a note on stderr counts them.")]
+(left out in JSON lines), and a note on stderr counts them.")]
 pub struct SweepArgs {
     /// First stroke change, mm. Default: full retraction.
     #[arg(long, value_name = "MM", allow_hyphen_values = true)]
@@ -267,7 +267,8 @@ fn write_json_cell(out: &mut String, cell: &Cell) {
         Cell::Number(_) => write!(out, "null"),
         Cell::Count(count) => write!(out, "{count}"),
         Cell::Word(word) => write!(out, "\"{word}\""),
-        Cell::Empty => write!(out, "null"),
+        // Never written: JSON lines leave such keys out.
+        Cell::Empty => Ok(()),
     };
 }
 
@@ -379,10 +380,17 @@ fn lines(
             SweepFormat::Jsonl => {
                 out.push('{');
                 out.push_str(prefix);
+                // A row without an attitude has its stroke and status only: no key stands
+                // for a number that could not be computed.
+                let mut first = true;
                 for (i, cell) in cells.iter().enumerate() {
-                    if i > 0 {
+                    if matches!(cell, Cell::Empty) {
+                        continue;
+                    }
+                    if !first {
                         out.push(',');
                     }
+                    first = false;
                     let _ = write!(out, "\"{}\":", header.get(i).map_or("", String::as_str));
                     write_json_cell(&mut out, cell);
                 }
