@@ -6,12 +6,18 @@ use rayon::prelude::*;
 
 use crate::statics::{Hint, SolveError, StaticAttitude, StaticSolver};
 
-/// Points per parallel chunk. Every chunk starts cold and warm-starts the rest, so the
-/// chunk length decides the results' last digits: it is fixed, not derived from the thread
-/// count, so that a sweep gives the same bytes on any number of threads. 256 points (40
-/// chunks for 10,001 points) balance two cores as well as thread-sized chunks did (16.4 ms
-/// for that sweep; 64-point chunks took 20 ms).
-const CHUNK: usize = 256;
+/// Chunk lengths: every chunk starts cold and warm-starts the rest, so the chunk length
+/// decides the results' last digits. It depends on the number of points only, never on the
+/// thread count, so that a sweep gives the same bytes on any number of threads: about 16
+/// chunks, between 32 and 256 points each (a 201-point capability grid runs in 7 chunks,
+/// the 10,001-point sweep in 40).
+const MIN_CHUNK: usize = 32;
+const MAX_CHUNK: usize = 256;
+
+/// The chunk length for a sweep of `points` points.
+fn chunk_size(points: usize) -> usize {
+    points.div_ceil(16).clamp(MIN_CHUNK, MAX_CHUNK)
+}
 
 /// One sweep point's result.
 pub type SweepResult = Result<StaticAttitude, SolveError>;
@@ -38,7 +44,7 @@ fn parallel<T: Sync>(
     solve: impl Fn(&T, Option<&Hint>) -> SweepResult + Sync,
 ) -> Vec<SweepResult> {
     let blocks: Vec<Vec<SweepResult>> = points
-        .par_chunks(CHUNK)
+        .par_chunks(chunk_size(points.len()))
         .map(|chunk| warm_started(chunk, &solve))
         .collect();
     blocks.into_iter().flatten().collect()
