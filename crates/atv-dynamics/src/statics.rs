@@ -337,27 +337,26 @@ impl StaticAttitude {
     /// The lowest of the rigid points of every unit (pivots, sprocket, idler, centre of
     /// mass, hitches — not the wheels, which stand on the ground) and its height, m.
     pub fn lowest_rigid_point(&self) -> Option<(String, f64)> {
-        let mut lowest: Option<(String, f64)> = None;
-        let mut consider = |unit: usize, name: &str, point: Point| {
-            if lowest.as_ref().is_none_or(|(_, h)| point.y < *h) {
-                lowest = Some((format!("units[{unit}] {name}"), point.y));
-            }
-        };
+        let mut lowest: Option<(usize, &str, f64)> = None;
         for (index, unit) in self.units.iter().enumerate() {
-            consider(index, "sprocket centre", unit.sprocket);
-            consider(index, "idler centre", unit.idler);
-            consider(index, "centre of mass", unit.centre_of_mass);
-            if let Some(hitch) = unit.front_hitch {
-                consider(index, "front hitch", hitch);
-            }
-            if let Some(hitch) = unit.rear_hitch {
-                consider(index, "rear hitch", hitch);
-            }
-            for wheel in &unit.wheels {
-                consider(index, "suspension pivot", wheel.pivot);
+            let points = [
+                ("sprocket centre", Some(unit.sprocket)),
+                ("idler centre", Some(unit.idler)),
+                ("centre of mass", Some(unit.centre_of_mass)),
+                ("front hitch", unit.front_hitch),
+                ("rear hitch", unit.rear_hitch),
+            ]
+            .into_iter()
+            .filter_map(|(name, point)| point.map(|p| (name, p.y)))
+            .chain(unit.wheels.iter().map(|w| ("suspension pivot", w.pivot.y)));
+            for (name, height) in points {
+                if lowest.is_none_or(|(_, _, h)| height < h) {
+                    lowest = Some((index, name, height));
+                }
             }
         }
-        lowest
+        // Named only once, for the one point that is reported.
+        lowest.map(|(unit, name, height)| (format!("units[{unit}] {name}"), height))
     }
 
     /// Where the solve ended, to warm-start the next one.

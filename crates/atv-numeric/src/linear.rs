@@ -139,8 +139,10 @@ pub fn solve_small<const M: usize>(
     if n == 0 {
         return Ok(dx);
     }
-    // Column-major n×n copy, as faer's factorisation wants it.
-    let mut lu = [0.0; MAX_DIM * MAX_DIM];
+    // Column-major n×n copy, as faer's factorisation wants it, in an M×M buffer (not
+    // MAX_DIM², which would be zeroed on every call of a small system).
+    let mut buffer = [[0.0; M]; M];
+    let lu = buffer.as_flattened_mut();
     for j in 0..n {
         for i in 0..n {
             lu[j * n + i] = matrix[i][j];

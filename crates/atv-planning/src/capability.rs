@@ -261,50 +261,57 @@ pub struct PhaseClearance {
 /// The heights of every phase's point along a grid of stroke changes of its joint.
 struct Grid {
     changes: Vec<f64>,
-    /// Per phase, the heights and attitudes at each grid point.
+    /// Per phase, the heights at each grid point.
     heights: Vec<Vec<f64>>,
-    attitudes: Vec<Vec<StaticAttitude>>,
+    /// Per joint, the attitudes at each grid point (shared by the phases it drives).
+    by_joint: Vec<Vec<StaticAttitude>>,
+    /// Per phase, its joint.
+    joint_of: Vec<usize>,
+}
+
+impl Grid {
+    /// The attitude at grid point `index` for phase number `phase` (0-based).
+    fn attitude(&self, phase: usize, index: usize) -> &StaticAttitude {
+        &self.by_joint[self.joint_of[phase]][index]
+    }
 }
 
 fn grid(vehicle: &Vehicle, step: f64) -> Result<Grid, CapabilityError> {
     let (low, high) = stroke_range(vehicle);
-    let intervals =
-        count_for_step(low, high, step, MAX_GRID_POINTS).map_err(|error| match error {
-            GridError::TooManyPoints { intervals, .. } => CapabilityError::TooFine {
-                step,
-                points: intervals + 1.0,
-                max: MAX_GRID_POINTS,
-            },
-            _ => CapabilityError::BadStep(step),
-        })?;
+    let intervals = count_for_step(low, high, step, MAX_GRID_POINTS).map_err(|error| match error {
+        GridError::TooManyPoints { intervals, .. } => CapabilityError::TooFine {
+            step,
+            points: intervals + 1.0,
+            max: MAX_GRID_POINTS,
+        },
+        _ => CapabilityError::BadStep(step),
+    })?;
     // Evenly spaced, both ends included whatever the step.
     let changes: Vec<f64> = by_count(low, high, intervals).collect();
     let phases = phases(vehicle.unit_count());
     let cylinders = vehicle.cylinder_count();
     // One sweep per driving joint, shared by the phases it drives.
-    let mut by_joint: Vec<Option<Vec<StaticAttitude>>> = vec![None; vehicle.joints().len()];
-    let mut heights = Vec::with_capacity(phases.len());
-    let mut attitudes = Vec::with_capacity(phases.len());
+    let mut by_joint: Vec<Vec<StaticAttitude>> = vec![Vec::new(); vehicle.joints().len()];
     for phase in &phases {
-        if by_joint[phase.joint].is_none() {
+        if by_joint[phase.joint].is_empty() {
             let points: Vec<Vec<f64>> = changes
                 .iter()
                 .map(|&d| phase.stroke_changes(cylinders, d))
                 .collect();
-            by_joint[phase.joint] = Some(
-                sweep_strokes(vehicle, &points)
-                    .into_iter()
-                    .collect::<Result<Vec<_>, _>>()?,
-            );
+            by_joint[phase.joint] = sweep_strokes(vehicle, &points)
+                .into_iter()
+                .collect::<Result<Vec<_>, _>>()?;
         }
-        let swept = by_joint[phase.joint].clone().unwrap_or_default();
-        heights.push(swept.iter().map(|a| phase.height(a)).collect());
-        attitudes.push(swept);
     }
+    let heights = phases
+        .iter()
+        .map(|phase| by_joint[phase.joint].iter().map(|a| phase.height(a)).collect())
+        .collect();
     Ok(Grid {
         changes,
         heights,
-        attitudes,
+        joint_of: phases.iter().map(|phase| phase.joint).collect(),
+        by_joint,
     })
 }
 
@@ -350,7 +357,7 @@ pub fn capability(vehicle: &Vehicle, step: f64) -> Result<Capability, Capability
             .expect("a grid has points");
         let (change, attitude) = if best == 0 || best == last {
             // At a range end the best is the end itself (a maximum on the boundary).
-            (grid.changes[best], grid.attitudes[index][best].clone())
+            (grid.changes[best], grid.attitude(index, best).clone())
         } else {
             maximise_over_stroke(
                 &solver,
@@ -363,7 +370,7 @@ pub fn capability(vehicle: &Vehicle, step: f64) -> Result<Capability, Capability
         let (change, attitude) = if phase.height(&attitude) >= heights[best] {
             (change, attitude)
         } else {
-            (grid.changes[best], grid.attitudes[index][best].clone())
+            (grid.changes[best], grid.attitude(index, best).clone())
         };
         reaches.push(PhaseReach {
             phase,
