@@ -278,14 +278,15 @@ impl Grid {
 
 fn grid(vehicle: &Vehicle, step: f64) -> Result<Grid, CapabilityError> {
     let (low, high) = stroke_range(vehicle);
-    let intervals = count_for_step(low, high, step, MAX_GRID_POINTS).map_err(|error| match error {
-        GridError::TooManyPoints { intervals, .. } => CapabilityError::TooFine {
-            step,
-            points: intervals + 1.0,
-            max: MAX_GRID_POINTS,
-        },
-        _ => CapabilityError::BadStep(step),
-    })?;
+    let intervals =
+        count_for_step(low, high, step, MAX_GRID_POINTS).map_err(|error| match error {
+            GridError::TooManyPoints { intervals, .. } => CapabilityError::TooFine {
+                step,
+                points: intervals + 1.0,
+                max: MAX_GRID_POINTS,
+            },
+            _ => CapabilityError::BadStep(step),
+        })?;
     // Evenly spaced, both ends included whatever the step.
     let changes: Vec<f64> = by_count(low, high, intervals).collect();
     let phases = phases(vehicle.unit_count());
@@ -305,7 +306,12 @@ fn grid(vehicle: &Vehicle, step: f64) -> Result<Grid, CapabilityError> {
     }
     let heights = phases
         .iter()
-        .map(|phase| by_joint[phase.joint].iter().map(|a| phase.height(a)).collect())
+        .map(|phase| {
+            by_joint[phase.joint]
+                .iter()
+                .map(|a| phase.height(a))
+                .collect()
+        })
         .collect();
     Ok(Grid {
         changes,
