@@ -13,7 +13,7 @@ pub struct RawVehicle {
     pub gravity_m_s2: f64,
     /// The units front to back, at least two.
     pub units: Vec<RawUnit>,
-    /// The joints between neighbouring units: joint k joins units[k] to units[k + 1].
+    /// The joints between neighbouring units: joint k joins `units[k]` to `units[k + 1]`.
     pub joints: Vec<RawJoint>,
     /// Track and road-wheel data shared by every unit.
     pub track: RawTrack,
