@@ -9,19 +9,22 @@
 //! pass its stop, drop a stop pulling the wheel down (λ < 0); if that does not settle,
 //! every set of at most two end wheels (two per unit) is tried, and as a last resort a
 //! bracketed search on ψ alone (the height follows from the force balance, which is
-//! monotone in it).
+//! monotone in it). For more than two units the cold start is tried from each unit level
+//! in turn too. An equilibrium is accepted only where the potential energy has a minimum
+//! (not a chain balanced upright on one wheel), and refused as an answer when it puts a
+//! rigid part of a unit below the ground ([`SolveError::BelowGround`]).
 
 use atv_kinematics::geometry::{Point, contact_length};
 use atv_kinematics::{ChainPose, KinematicsError, MechanismState, PitchDirection};
+use atv_numeric::{
+    Evaluation, NewtonOptions, SafeguardedOptions, Sample, Side, Stop, Termination, bisect,
+    damped_newton, safeguarded_newton_1d,
+};
 use atv_vehicle::Vehicle;
 use thiserror::Error;
 
 use crate::assembly::{ArmMode, Assembly, Rigid, WheelEval, WheelId};
 use crate::joints::{JointLoads, UnitForces, joint_loads};
-use atv_numeric::{
-    Evaluation, NewtonOptions, SafeguardedOptions, Sample, Side, Stop, Termination, bisect,
-    damped_newton, safeguarded_newton_1d,
-};
 
 /// Most wheels on their stops at once. A third would make the rigid-stop problem
 /// statically indeterminate.
