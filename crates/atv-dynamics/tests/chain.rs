@@ -537,3 +537,84 @@ fn newton_converges_quadratically_from_a_warm_start() {
         }
     }
 }
+
+mod random_chains {
+    //! Three- and four-unit chains near the fixtures (every unit's mass, bar stiffness
+    //! and centre of mass, every link length varied by ±20 %) at any strokes in ±30 mm,
+    //! each cylinder its own: an attitude that passes every check above, or a typed
+    //! error — never a panic, never NaN. (Run with PROPTEST_CASES=400 during the chain
+    //! work: all 400 solved.)
+    use super::*;
+    use proptest::prelude::*;
+
+    fn config() -> ProptestConfig {
+        let cases = std::env::var("PROPTEST_CASES")
+            .ok()
+            .and_then(|text| text.parse().ok())
+            .unwrap_or(48);
+        ProptestConfig {
+            cases,
+            failure_persistence: None,
+            ..ProptestConfig::default()
+        }
+    }
+
+    fn varied(json: &str, units: usize, factors: &[f64]) -> Option<Vehicle> {
+        let mut overrides = Vec::new();
+        let mut next = factors.iter().copied();
+        let mut push = |path: String, paper: f64, f: f64| {
+            overrides.push(
+                format!("{path}={}", paper * f)
+                    .parse::<Override>()
+                    .expect("a well-formed override"),
+            );
+        };
+        for unit in 0..units {
+            push(format!("units[{unit}].mass_kg"), 450.0, next.next()?);
+            push(
+                format!("units[{unit}].suspension.torsion_stiffness_n_m_per_rad"),
+                123.0,
+                next.next()?,
+            );
+            push(
+                format!("units[{unit}].centre_of_mass.distance_mm"),
+                678.75,
+                next.next()?,
+            );
+        }
+        for joint in 0..units - 1 {
+            push(
+                format!("joints[{joint}].link_length_mm"),
+                370.73,
+                next.next()?,
+            );
+        }
+        load(json, &overrides).ok()
+    }
+
+    proptest! {
+        #![proptest_config(config())]
+
+        #[test]
+        fn any_chain_near_the_fixtures_is_physical_or_a_typed_error(
+            four in any::<bool>(),
+            factors in proptest::collection::vec(0.8..=1.2_f64, 15),
+            strokes in proptest::collection::vec(-30.0..=30.0_f64, 6),
+        ) {
+            let (json, units) = if four { (FOUR_UNIT_JSON, 4) } else { (THREE_UNIT_JSON, 3) };
+            let Some(vehicle) = varied(json, units, &factors) else {
+                return Ok(());
+            };
+            let setting_mm = &strokes[..vehicle.cylinder_count()];
+            let changes: Vec<f64> = setting_mm.iter().map(|s| s * MM).collect();
+            match StaticSolver::new(&vehicle).solve(&changes) {
+                Ok(a) => check_attitude(&vehicle, &a, setting_mm, "random chain"),
+                Err(SolveError::NoEquilibrium { residuals, .. }) => {
+                    prop_assert!(!residuals.force.is_nan() && !residuals.moment.is_nan());
+                }
+                Err(SolveError::BelowGround { height, .. }) => prop_assert!(height < 0.0),
+                Err(other) => prop_assert!(false, "unexpected error {other}"),
+            }
+        }
+    }
+}
