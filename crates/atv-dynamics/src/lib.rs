@@ -40,8 +40,8 @@ pub use assembly::WheelId;
 pub use drive::{DriveCondition, DriveError, DriveMode, DriveState, TrackDrive, solve_drive};
 pub use joints::{JointLoads, UnitForces, joint_loads};
 pub use statics::{
-    Hint, JointAttitude, Residuals, SolveError, SolveMethod, StaticAttitude, StaticSolver, StopSet,
-    UnitAttitude, WheelAttitude, WheelState,
+    Hint, JointAttitude, Residuals, RigidPoint, SolveError, SolveMethod, StaticAttitude,
+    StaticSolver, StopSet, UnitAttitude, WheelAttitude, WheelState,
 };
 pub use sweep::{sweep_common, sweep_strokes};
 

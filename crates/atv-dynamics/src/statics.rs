@@ -236,6 +236,22 @@ pub fn worst_link_balance(joints: &[JointAttitude], vehicle: &Vehicle) -> f64 {
         )
 }
 
+/// A rigid point of a unit, by unit index and name ("rear hitch", "sprocket centre", …);
+/// displayed as `units[1] front hitch`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RigidPoint {
+    /// Unit index, 0-based.
+    pub unit: usize,
+    /// Which point of the unit.
+    pub part: &'static str,
+}
+
+impl std::fmt::Display for RigidPoint {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "units[{}] {}", self.unit, self.part)
+    }
+}
+
 /// One joint at rest.
 #[derive(Debug, Clone, PartialEq)]
 pub struct JointAttitude {
@@ -339,8 +355,8 @@ impl StaticAttitude {
 
     /// The lowest of the rigid points of every unit (pivots, sprocket, idler, centre of
     /// mass, hitches — not the wheels, which stand on the ground) and its height, m.
-    pub fn lowest_rigid_point(&self) -> Option<(String, f64)> {
-        let mut lowest: Option<(usize, &str, f64)> = None;
+    pub fn lowest_rigid_point(&self) -> Option<(RigidPoint, f64)> {
+        let mut lowest: Option<(usize, &'static str, f64)> = None;
         for (index, unit) in self.units.iter().enumerate() {
             let points = [
                 ("sprocket centre", Some(unit.sprocket)),
@@ -358,8 +374,7 @@ impl StaticAttitude {
                 }
             }
         }
-        // Named only once, for the one point that is reported.
-        lowest.map(|(unit, name, height)| (format!("units[{unit}] {name}"), height))
+        lowest.map(|(unit, part, height)| (RigidPoint { unit, part }, height))
     }
 
     /// Where the solve ended, to warm-start the next one.
@@ -541,8 +556,9 @@ impl<'a> StaticSolver<'a> {
         stroke_change: f64,
         hint: Option<&Hint>,
     ) -> Result<StaticAttitude, SolveError> {
-        let changes = vec![stroke_change; self.vehicle().cylinder_count()];
-        self.solve_from(&changes, hint)
+        // On the stack: a sweep calls this for every point.
+        let changes = [stroke_change; 2 * (atv_vehicle::MAX_UNITS - 1)];
+        self.solve_from(&changes[..self.vehicle().cylinder_count()], hint)
     }
 
     /// The rigid chain at `stroke_changes` (m, chain order).
@@ -563,7 +579,7 @@ impl<'a> StaticSolver<'a> {
         match attitude.lowest_rigid_point() {
             Some((point, height)) if height < -GROUND_CLEARANCE => Err(SolveError::BelowGround {
                 stroke_changes: stroke_changes.to_vec(),
-                point,
+                point: point.to_string(),
                 height,
             }),
             _ => Ok(attitude),
