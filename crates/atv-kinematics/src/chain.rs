@@ -103,19 +103,9 @@ impl<'a> ChainShape<'a> {
         }
     }
 
-    /// The vehicle.
-    pub fn vehicle(&self) -> &'a Vehicle {
-        self.vehicle
-    }
-
     /// The units in the chain frame, front to back.
     pub fn units(&self) -> &[ShapedUnit] {
         &self.units
-    }
-
-    /// Link k's angle minus the first link's, rad.
-    pub fn link_offset(&self, joint: usize) -> f64 {
-        self.link_offsets[joint]
     }
 
     /// The chain turned to first-link angle `link_angle` (rad, nose-up) with joint 0's
@@ -154,11 +144,6 @@ pub struct ChainPose<'s, 'a> {
 }
 
 impl<'s, 'a> ChainPose<'s, 'a> {
-    /// The shape this pose places.
-    pub fn shape(&self) -> &'s ChainShape<'a> {
-        self.shape
-    }
-
     /// A chain-frame vector turned into the ground frame.
     pub fn rotate(&self, v: Vector2<f64>) -> Vector2<f64> {
         Vector2::new(

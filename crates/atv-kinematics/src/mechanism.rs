@@ -34,13 +34,6 @@ pub struct CylinderId {
     pub side: CylinderSide,
 }
 
-impl CylinderId {
-    /// Position in chain order (joint 0 front, joint 0 rear, joint 1 front, …).
-    pub fn chain_index(self) -> usize {
-        2 * self.joint + usize::from(self.side == CylinderSide::Rear)
-    }
-}
-
 impl fmt::Display for CylinderId {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "joints[{}] {}", self.joint, self.side)

@@ -110,7 +110,6 @@ impl TorsionBar {
         let (stop_sin, stop_cos) = stop.sin_cos();
         Some(PitchedBar {
             bar: *self,
-            pitch,
             free_angle: free,
             free_sin,
             free_cos,
@@ -177,7 +176,6 @@ pub enum ArmKind {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PitchedBar {
     bar: TorsionBar,
-    pitch: f64,
     free_angle: f64,
     free_sin: f64,
     free_cos: f64,
@@ -209,11 +207,6 @@ pub struct Arm {
 }
 
 impl PitchedBar {
-    /// The unit pitch, rad.
-    pub fn pitch(&self) -> f64 {
-        self.pitch
-    }
-
     /// sin(θx + η): a pivot reach below this pushes the arm past its stop.
     pub fn stop_reach(&self) -> f64 {
         self.stop_sin

@@ -173,24 +173,13 @@ fn table(report: &CapabilityReport) -> String {
         let point = format!("{} {}", p.governing_point, p.symbol);
         let height = format!("{:.2}", p.best_height_mm);
         let stroke = format!("{:+.2}", p.best_stroke_change_mm);
-        match &p.attitude.two_unit {
-            Some(two) if two_units => phases.row([
-                p.phase.to_string(),
-                point,
-                height,
-                stroke,
-                format!("{:.3}", two.eta1_deg),
-                format!("{:.3}", two.eta2_deg),
-            ]),
-            _ => phases.row([
-                p.phase.to_string(),
-                point,
-                p.joint.to_string(),
-                height,
-                stroke,
-                p.attitude.pitches(),
-            ]),
-        }
+        phases.row(phase_row(
+            &p.attitude,
+            two_units,
+            [p.phase.to_string(), point],
+            p.joint,
+            [height, stroke],
+        ));
     }
     out.push_str(&phases.render());
     out.push_str(&format!(
@@ -228,30 +217,44 @@ fn table(report: &CapabilityReport) -> String {
             let stroke = format!("{:+.3}", c.stroke_change_mm);
             let whole = format!("{:+.0}", c.whole_mm_stroke_change_mm);
             let height = format!("{:.2}", c.governing_height_mm);
-            match &c.attitude.two_unit {
-                Some(two) if two_units => table.row([
-                    c.phase.to_string(),
-                    c.governing_point.clone(),
-                    stroke,
-                    whole,
-                    height,
-                    format!("{:.3}", two.eta1_deg),
-                    format!("{:.3}", two.eta2_deg),
-                ]),
-                _ => table.row([
-                    c.phase.to_string(),
-                    c.governing_point.clone(),
-                    c.joint.to_string(),
-                    stroke,
-                    whole,
-                    height,
-                    c.attitude.pitches(),
-                ]),
-            }
+            table.row(phase_row(
+                &c.attitude,
+                two_units,
+                [c.phase.to_string(), c.governing_point.clone()],
+                c.joint,
+                [stroke, whole, height],
+            ));
         }
         out.push_str(&table.render());
     }
     out
+}
+
+/// One table row: the phase and its point, the driving joint for a chain (a two-unit
+/// vehicle has one), the phase's own values, then the unit pitches (eta1, eta2 for two units).
+fn phase_row<const N: usize>(
+    attitude: &AttitudeReport,
+    two_units: bool,
+    lead: [String; 2],
+    joint: usize,
+    values: [String; N],
+) -> Vec<String> {
+    let mut row = lead.to_vec();
+    match &attitude.two_unit {
+        Some(two) if two_units => {
+            row.extend(values);
+            row.extend([
+                format!("{:.3}", two.eta1_deg),
+                format!("{:.3}", two.eta2_deg),
+            ]);
+        }
+        _ => {
+            row.push(joint.to_string());
+            row.extend(values);
+            row.push(attitude.pitches());
+        }
+    }
+    row
 }
 
 /// Runs `atv capability`.

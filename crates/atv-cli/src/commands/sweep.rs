@@ -495,7 +495,7 @@ pub fn run(source: &VehicleSource, args: &SweepArgs, out: &mut dyn Write) -> Res
     // Every combination validated like a file, and its stroke range checked, before any
     // output (the vehicles are rebuilt as they are solved, so memory stays flat).
     let mut changes_mm: Option<atv_numeric::Grid> = None;
-    let mut headers: Vec<Vec<String>> = Vec::new();
+    let mut header: Option<Vec<String>> = None;
     for index in 0..combinations {
         let values = combination(&axes, index);
         let vehicle = vehicle_of(source, &values)?;
@@ -520,14 +520,14 @@ pub fn run(source: &VehicleSource, args: &SweepArgs, out: &mut dyn Write) -> Res
             }
             changes_mm = Some(changes);
         }
-        if index == 0 {
-            headers.push(columns(&vehicle, args.compact)?);
+        if header.is_none() {
+            header = Some(columns(&vehicle, args.compact)?);
         }
     }
     let Some(changes) = changes_mm else {
         return Ok(());
     };
-    let header = headers.pop().unwrap_or_default();
+    let header = header.unwrap_or_default();
     // The work: (combination, chunk of strokes), in output order, split into shards.
     let chunks_per_vehicle = changes.len().div_ceil(CHUNK);
     let items = combinations * chunks_per_vehicle;
