@@ -120,7 +120,10 @@ pub fn solve_failure(error: SolveError, flag: &str) -> Failure {
     match error {
         SolveError::Stroke(error) => Failure::BadInput(anyhow!("{flag}: {error}")),
         // The strokes asked for put the vehicle through the ground: the user's to change.
-        error @ SolveError::BelowGround { .. } => Failure::BadInput(anyhow!("{flag}: {error}")),
+        // …or beyond what its suspension can carry: the vehicle design's, at these strokes.
+        error @ (SolveError::BelowGround { .. } | SolveError::CannotStand { .. }) => {
+            Failure::BadInput(anyhow!("{flag}: {error}"))
+        }
         other => Failure::Internal(anyhow!(other)),
     }
 }

@@ -161,6 +161,91 @@ fn vehicle_check_accepts_the_paper_vehicle() {
 }
 
 #[test]
+fn vehicle_check_lists_where_the_vehicle_stands() {
+    let paper = fixtures().join("paper.json");
+    let output = atv(&["vehicle", "check", paper.to_str().unwrap()]);
+    assert!(
+        stdout(&output)
+            .contains("common stroke changes -50.00 to 50.00 mm: stands on its road wheels"),
+        "{}",
+        stdout(&output)
+    );
+    // Soft torsion bars: retracted or extended far, the chain tips until the front or
+    // rear unit's arms reach the vertical.
+    let output = atv(&[
+        "vehicle",
+        "check",
+        paper.to_str().unwrap(),
+        "--set",
+        "units[*].suspension.torsion_stiffness_n_m_per_rad=61.5",
+    ]);
+    assert_eq!(output.status.code(), Some(0));
+    let text = stdout(&output);
+    assert!(
+        text.contains("-50.00 to -36.87 mm: cannot stand on its road wheels"),
+        "{text}"
+    );
+    assert!(
+        text.contains("-35.86 to 41.92 mm: stands on its road wheels"),
+        "{text}"
+    );
+}
+
+#[test]
+fn a_vehicle_outside_the_design_space_is_refused_in_engineering_terms() {
+    let paper = fixtures().join("paper.json");
+    let paper = paper.to_str().unwrap();
+    // The front cylinder's anchor angle puts its mechanism 33° from level at mid-stroke.
+    common::assert_bad_input(
+        &[
+            "vehicle",
+            "check",
+            paper,
+            "--set",
+            "joints[0].front_cylinder.phi_deg=40",
+        ],
+        &[
+            "joints[0]: at mid-stroke the pitch mechanism sits 33.4° from level",
+            "at most 30°",
+            "outside the model's design space",
+        ],
+    );
+}
+
+#[test]
+fn a_stroke_at_which_the_vehicle_cannot_stand_is_refused_naming_the_unit() {
+    let soft = "units[*].suspension.torsion_stiffness_n_m_per_rad=61.5";
+    common::assert_bad_input(
+        &["attitude", "--stroke-change-mm", "-50", "--set", soft],
+        &[
+            "--stroke-change-mm",
+            "cannot stand on its road wheels",
+            "units[0] pitches past 19.19° nose-up",
+        ],
+    );
+    let output = atv(&[
+        "sweep",
+        "--set",
+        soft,
+        "--step-mm",
+        "10",
+        "--compact",
+        "--format",
+        "csv",
+    ]);
+    assert_eq!(output.status.code(), Some(0));
+    let text = stdout(&output);
+    let statuses: Vec<&str> = text
+        .lines()
+        .skip(1)
+        .map(|line| line.rsplit(',').next().unwrap_or(""))
+        .collect();
+    assert_eq!(statuses.first(), Some(&"cannot-stand"));
+    assert_eq!(statuses.last(), Some(&"cannot-stand"));
+    assert_eq!(statuses.iter().filter(|s| **s == "ok").count(), 8);
+}
+
+#[test]
 fn vehicle_check_names_every_problem() {
     let file = fixtures().join("invalid/several-problems.json");
     let file = file.to_str().unwrap();

@@ -20,6 +20,17 @@ pub struct WheelId {
     pub wheel: usize,
 }
 
+/// One end of the first-link angles at which every arm can carry its wheel.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct LinkAngleBound {
+    /// The first link's angle there, rad.
+    pub link_angle: f64,
+    /// The unit whose arms reach the vertical there, front = 0.
+    pub unit: usize,
+    /// That unit's pitch there, rad, nose-up positive.
+    pub unit_pitch: f64,
+}
+
 /// The vehicle's constants the equilibrium needs, computed once per vehicle.
 #[derive(Debug, Clone)]
 pub(crate) struct Assembly<'a> {
@@ -113,11 +124,41 @@ impl<'a> Assembly<'a> {
     /// ±90° of the ground: (low, high), empty when low ≥ high. Outside it a unit may still
     /// stand if it is clear of the ground; inside it no arm can pass the vertical.
     pub fn reachable_link_angles(&self, shape: &ChainShape<'_>) -> (f64, f64) {
-        let mut low = f64::NEG_INFINITY;
-        let mut high = f64::INFINITY;
-        for (bar, unit) in self.bars.iter().zip(shape.units()) {
-            high = high.min(FRAC_PI_2 - bar.free_angle - unit.pitch_offset);
-            low = low.max(-FRAC_PI_2 - bar.stop_angle - unit.pitch_offset);
+        let (low, high) = self.link_angle_bounds(shape);
+        (low.link_angle, high.link_angle)
+    }
+
+    /// [`Self::reachable_link_angles`] with the unit that sets each end: at the low end
+    /// (nose-down) that unit's arms on their stops reach −90° from the ground, at the high
+    /// end (nose-up) its hanging arms reach +90°.
+    pub fn link_angle_bounds(&self, shape: &ChainShape<'_>) -> (LinkAngleBound, LinkAngleBound) {
+        let mut low = LinkAngleBound {
+            link_angle: f64::NEG_INFINITY,
+            unit: 0,
+            unit_pitch: f64::NEG_INFINITY,
+        };
+        let mut high = LinkAngleBound {
+            link_angle: f64::INFINITY,
+            unit: 0,
+            unit_pitch: f64::INFINITY,
+        };
+        for (index, (bar, unit)) in self.bars.iter().zip(shape.units()).enumerate() {
+            let nose_up = FRAC_PI_2 - bar.free_angle;
+            if nose_up - unit.pitch_offset < high.link_angle {
+                high = LinkAngleBound {
+                    link_angle: nose_up - unit.pitch_offset,
+                    unit: index,
+                    unit_pitch: nose_up,
+                };
+            }
+            let nose_down = -FRAC_PI_2 - bar.stop_angle;
+            if nose_down - unit.pitch_offset > low.link_angle {
+                low = LinkAngleBound {
+                    link_angle: nose_down - unit.pitch_offset,
+                    unit: index,
+                    unit_pitch: nose_down,
+                };
+            }
         }
         (low, high)
     }

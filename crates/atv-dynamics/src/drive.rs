@@ -392,7 +392,10 @@ pub fn solve_drive(
             .solve(changes)
             .map_err(|error| {
                 let at_rest = condition.acceleration != 0.0
-                    && matches!(error, SolveError::NoEquilibrium { .. })
+                    && matches!(
+                        error,
+                        SolveError::NoEquilibrium { .. } | SolveError::CannotStand { .. }
+                    )
                     && StaticSolver::new(vehicle).solve(changes).is_ok();
                 if at_rest {
                     DriveError::Overturns {

@@ -11,7 +11,8 @@
 //!   its pressure distribution, the joint forces; active, locked and compliant modes.
 //! - [`joints`]: what each joint carries (forces, pitch moments), the one law for statics
 //!   and driving;
-//! - [`sweep`]: many strokes in parallel (rayon), results in order.
+//! - [`sweep`]: many strokes in parallel (rayon), results in order;
+//! - [`design`]: whether a vehicle stands on its wheels at mid-stroke, and where it does.
 //!
 //! Its Newton runs, root finders and linear solves are `atv-numeric`'s (which holds the
 //! workspace's one faer call); no faer type appears here. No file or terminal I/O. SI
@@ -31,12 +32,16 @@
 //! ```
 
 mod assembly;
+pub mod design;
 pub mod drive;
 pub mod joints;
 pub mod statics;
 pub mod sweep;
 
 pub use assembly::WheelId;
+pub use design::{
+    DesignError, DesignSpace, MAX_MID_STROKE_MECHANISM_ANGLE, StandOutcome, check_design,
+};
 pub use drive::{DriveCondition, DriveError, DriveMode, DriveState, TrackDrive, solve_drive};
 pub use joints::{JointLoads, UnitForces, joint_loads};
 pub use statics::{

@@ -14,11 +14,13 @@
 //! (not a chain balanced upright on one wheel), and refused as an answer when it puts a
 //! rigid part of a unit below the ground ([`SolveError::BelowGround`]).
 
+use std::f64::consts::FRAC_PI_2;
+
 use atv_kinematics::geometry::{Point, contact_length};
 use atv_kinematics::{ChainPose, KinematicsError, MechanismState, PitchDirection};
 use atv_numeric::{
     Evaluation, NewtonOptions, SafeguardedOptions, Sample, Side, Stop, Termination, bisect,
-    damped_newton, safeguarded_newton_1d,
+    damped_newton, grid, safeguarded_newton_1d,
 };
 use atv_vehicle::Vehicle;
 use thiserror::Error;
@@ -37,6 +39,8 @@ const MAX_ACTIVE_SET_ROUNDS: usize = 8;
 const TOLERANCE: f64 = 1e-13;
 /// A Newton run that stalls below this is accepted (round-off in the sums).
 const ACCEPTABLE: f64 = 1e-12;
+/// The same for Newton polishing a bisected root in the last-resort scan.
+const POLISH_ACCEPTABLE: f64 = 1e-10;
 /// An arm this far past its stop (in units of sin θ) counts as passing it.
 const PENETRATION_TOLERANCE: f64 = 1e-12;
 /// During the active-set search, an iterate that pushes a wheel this far past its stop
@@ -85,6 +89,30 @@ pub enum SolveError {
         reason: String,
         /// The smallest residual any attempt reached.
         residuals: Residuals,
+    },
+    /// The chain tips until a unit's road-wheel arms would pass the vertical: the
+    /// trailing-arm suspension cannot carry it there, so the model has no attitude (the
+    /// vehicle would come to rest on its hull or topple). The pitch moment has one sign
+    /// over every attitude in which all arms can carry their wheels.
+    #[error(
+        "at stroke changes {} mm the vehicle cannot stand on its road wheels: it tips until units[{unit}] \
+         pitches past {:.2}° {}, where its {} road-wheel arms would pass the vertical and no trailing arm can \
+         carry a wheel",
+        show_mm(stroke_changes),
+        pitch_limit.abs().to_degrees(),
+        if *pitch_limit >= 0.0 { "nose-up" } else { "nose-down" },
+        if *free_arms { "hanging" } else { "stopped" }
+    )]
+    CannotStand {
+        /// The stroke changes, m, one per cylinder in chain order.
+        stroke_changes: Vec<f64>,
+        /// The unit whose arms reach the vertical first, front = 0.
+        unit: usize,
+        /// Its pitch there, rad, nose-up positive.
+        pitch_limit: f64,
+        /// Whether its free (hanging) arms reach the vertical (the unit tips nose-up);
+        /// otherwise the arms on their bump stops do (nose-down).
+        free_arms: bool,
     },
     /// The equilibrium puts a rigid part below the ground: not a physical answer.
     #[error(
@@ -490,6 +518,25 @@ impl System {
     }
 }
 
+/// How Newton from a bisected sign change ended.
+enum Polish {
+    /// At an equilibrium the vehicle rests in.
+    AtRest(Converged),
+    /// Converged, but not at rest: a stop that pulls, a wheel through the ground, or an
+    /// energy that is not a minimum.
+    NotAtRest,
+    /// Did not converge.
+    Failed,
+}
+
+/// Where a chain that cannot stand on its wheels tips to (see `StaticSolver::tipping`).
+#[derive(Debug, Clone, Copy)]
+struct Tipping {
+    unit: usize,
+    pitch_limit: f64,
+    free_arms: bool,
+}
+
 /// A converged Newton run for one stop set.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Converged {
@@ -652,27 +699,36 @@ impl<'a> StaticSolver<'a> {
         // 3. Bracketed search on the link angle.
         match self.bracketed(&rigid, &mut best) {
             Some(done) => Ok(self.attitude(&rigid, &done, SolveMethod::Bracketed)),
-            None => {
-                let (low, high) = self.assembly.reachable_link_angles(&rigid.shape);
-                let reason = if best.force.is_finite() {
-                    format!(
-                        "neither Newton on any stop set from any start nor the bracketed search converged (every \
+            None => match self.scan_reachable(&rigid, &mut best) {
+                Ok(done) => Ok(self.attitude(&rigid, &done, SolveMethod::Bracketed)),
+                Err(Some(tipping)) => Err(SolveError::CannotStand {
+                    stroke_changes: stroke_changes.to_vec(),
+                    unit: tipping.unit,
+                    pitch_limit: tipping.pitch_limit,
+                    free_arms: tipping.free_arms,
+                }),
+                Err(None) => {
+                    let (low, high) = self.assembly.reachable_link_angles(&rigid.shape);
+                    let reason = if best.force.is_finite() {
+                        format!(
+                            "neither Newton on any stop set from any start nor the bracketed search converged (every \
                          arm stays within ±90° of the ground for first-link angles from {:.2}° to {:.2}° here; beyond, \
                          a unit can only stand clear of the ground, since an arm past the vertical cannot carry a wheel)",
-                        low.to_degrees(),
-                        high.to_degrees()
-                    )
-                } else {
-                    format!(
-                        "every attitude tried puts a suspension arm past the vertical where it would have to carry \
+                            low.to_degrees(),
+                            high.to_degrees()
+                        )
+                    } else {
+                        format!(
+                            "every attitude tried puts a suspension arm past the vertical where it would have to carry \
                          a wheel (the trailing-arm model needs θ0 + η < 90° and θx + η > −90° for a wheel on the \
                          ground; here that holds for first-link angles from {:.2}° to {:.2}° only)",
-                        low.to_degrees(),
-                        high.to_degrees()
-                    )
-                };
-                Err(fail(&reason, best))
-            }
+                            low.to_degrees(),
+                            high.to_degrees()
+                        )
+                    };
+                    Err(fail(&reason, best))
+                }
+            },
         }
     }
 
@@ -767,7 +823,20 @@ impl<'a> StaticSolver<'a> {
         x: [f64; DIM],
         best: &mut Residuals,
     ) -> Option<Converged> {
-        self.newton_with(rigid, stops, x, best, false)
+        self.newton_with(rigid, stops, x, best, false, ACCEPTABLE)
+    }
+
+    /// [`Self::newton`], accepting a stalled run whose scaled residual is at most
+    /// `acceptable`.
+    fn newton_accepting(
+        &self,
+        rigid: &Rigid<'_>,
+        stops: StopSet,
+        x: [f64; DIM],
+        best: &mut Residuals,
+        acceptable: f64,
+    ) -> Option<Converged> {
+        self.newton_with(rigid, stops, x, best, false, acceptable)
     }
 
     /// Newton for one stop set. With `early`, return as soon as an iterate pushes a wheel
@@ -780,6 +849,7 @@ impl<'a> StaticSolver<'a> {
         x: [f64; DIM],
         best: &mut Residuals,
         early: bool,
+        acceptable: f64,
     ) -> Option<Converged> {
         let arm = self.assembly.bars[0].arm_length;
         let mut options = NewtonOptions::new(
@@ -787,7 +857,7 @@ impl<'a> StaticSolver<'a> {
             [self.assembly.weight, self.moment_scale, arm, arm],
         );
         options.tolerance = TOLERANCE;
-        options.acceptable = ACCEPTABLE;
+        options.acceptable = acceptable;
         options.max_iterations = MAX_NEWTON_ITERATIONS;
         // Keep each step local: the equations are only piecewise smooth (wheels lift off
         // and land), so a long step can jump to another piece.
@@ -858,7 +928,7 @@ impl<'a> StaticSolver<'a> {
                 return None;
             }
             visited.push(stops);
-            let done = self.newton_with(rigid, stops, x, best, true)?;
+            let done = self.newton_with(rigid, stops, x, best, true, ACCEPTABLE)?;
             x = done.x;
             if let Some((id, _)) = done.deepest.filter(|(_, d)| *d > PENETRATION_TOLERANCE) {
                 if stops.len() == MAX_STOPS {
@@ -1058,6 +1128,151 @@ impl<'a> StaticSolver<'a> {
         Some((system.residual[1], support))
     }
 
+    /// The final search, over every link angle at which all arms can carry a wheel and
+    /// on, nose-up, to a unit upright (sampled finely): each sign change of the pitch moment is bisected
+    /// and polished; an equilibrium is returned. Failing that, when the moment keeps one
+    /// sign throughout, the potential energy falls all the way to the end where a unit's
+    /// arms reach the vertical: the chain tips out of the model (`Err(Some(tipping))`).
+    /// `Err(None)`: a sign change that gave no equilibrium, or nothing to evaluate.
+    fn scan_reachable(
+        &self,
+        rigid: &Rigid<'_>,
+        best: &mut Residuals,
+    ) -> Result<Converged, Option<Tipping>> {
+        let (low_end, high_end) = self.assembly.link_angle_bounds(&rigid.shape);
+        let tips = |free_arms: bool| {
+            let end = if free_arms { high_end } else { low_end };
+            Some(Tipping {
+                unit: end.unit,
+                pitch_limit: end.unit_pitch,
+                free_arms,
+            })
+        };
+        let (low, high) = (low_end.link_angle, high_end.link_angle);
+        if low >= high {
+            // No attitude keeps every arm able to carry: one unit's nose-up limit lies
+            // below another's nose-down limit.
+            return Err(tips(true));
+        }
+        // Past the nose-up end a unit whose hanging arms point past the vertical may still
+        // stand, on other wheels with those in the air: scan on until a unit would stand
+        // upright (where the evaluation fails, the sample is skipped).
+        let upright = rigid
+            .shape
+            .units()
+            .iter()
+            .map(|unit| FRAC_PI_2 - unit.pitch_offset)
+            .fold(f64::INFINITY, f64::min);
+        let end = upright.max(high);
+        const SAMPLES: usize = 512;
+        let inside = 1e-9 * (end - low);
+        let mut previous: Option<(f64, f64)> = None;
+        let mut arm_at_vertical: Option<Option<Tipping>> = None;
+        let mut unexplained = 0;
+        // The moment nearest the cold start says which way the chain tips from there.
+        let start = self.start_angle(rigid);
+        let mut nearest_start: Option<(f64, f64)> = None;
+        for angle in grid::by_count(low, end, SAMPLES) {
+            // Just inside the ends: at them an arm or a unit is exactly vertical.
+            let angle = angle.clamp(low + inside, end - inside);
+            let Some((moment, _)) = self.moment_at(rigid, angle) else {
+                // No attitude at this angle (an arm on the ground past the vertical): no
+                // bracket spans the gap.
+                previous = None;
+                continue;
+            };
+            if nearest_start.is_none_or(|(at, _)| (angle - start).abs() < (at - start).abs()) {
+                nearest_start = Some((angle, moment));
+            }
+            // M from + to − as ψ grows: the energy has a minimum in between (from − to +,
+            // a maximum: a chain balanced on its wheels, not at rest).
+            if let Some((last_angle, last_moment)) = previous
+                && last_moment > 0.0
+                && moment <= 0.0
+            {
+                // Where bisection fails, the moment cannot be evaluated somewhere between
+                // the samples (an arm on the ground past the vertical): a gap, as above.
+                if let Some((a, b)) = self.bisect_moment(rigid, last_angle, angle) {
+                    match self.polish_bracket(rigid, a, b, best) {
+                        Polish::AtRest(done) => return Ok(done),
+                        // Converged on the stops either side, but not at rest (a stop that
+                        // pulls, a balance that is not a minimum): no equilibrium here.
+                        Polish::NotAtRest => {}
+                        // A jump, not a root, with the same support either side: across it
+                        // a wheel the chain stood on has its arm past the vertical and
+                        // drops its load. The balance needs that arm at the vertical,
+                        // beyond the trailing-arm model.
+                        Polish::Failed if self.is_arm_jump(rigid, a, b) => {
+                            arm_at_vertical.get_or_insert_with(|| {
+                                self.past_vertical(rigid, b)
+                                    .or_else(|| self.past_vertical(rigid, a))
+                            });
+                        }
+                        Polish::Failed => unexplained += 1,
+                    }
+                }
+            }
+            previous = Some((angle, moment));
+        }
+        match nearest_start {
+            _ if unexplained > 0 => Err(None),
+            _ if let Some(Some(tipping)) = arm_at_vertical => Err(Some(tipping)),
+            // No minimum (or only at an arm's vertical): M = −∂V/∂ψ > 0, the chain tips
+            // towards larger ψ, nose-up.
+            Some((_, moment)) => Err(tips(moment > 0.0)),
+            None => Err(None),
+        }
+    }
+
+    /// Whether the bisected sign change (a, b) is a jump of the moment with the same
+    /// support on both sides (not the stop passing from one end wheel to another, which
+    /// is the two-stop attitude).
+    fn is_arm_jump(&self, rigid: &Rigid<'_>, a: f64, b: f64) -> bool {
+        let (Some((m_a, at_a)), Some((m_b, at_b))) =
+            (self.moment_at(rigid, a), self.moment_at(rigid, b))
+        else {
+            return false;
+        };
+        let jump = m_a.abs().min(m_b.abs()) > 1e-6 * self.moment_scale;
+        let same_support = match (at_a.stop, at_b.stop) {
+            (Some((wheel_a, _)), Some((wheel_b, _))) => wheel_a == wheel_b,
+            _ => true,
+        };
+        jump && same_support
+    }
+
+    /// The first unit with a wheel whose arm points past the vertical at this link angle
+    /// (the height from the force balance), as a [`Tipping`] at that unit's limit.
+    fn past_vertical(&self, rigid: &Rigid<'_>, link_angle: f64) -> Option<Tipping> {
+        let asm = &self.assembly;
+        let support = self.support(rigid, link_angle, 1e-12)?;
+        let pose = asm.pose(&rigid.shape, link_angle, support.hitch_height)?;
+        (0..asm.unit_count()).find_map(|unit| {
+            let mut past = false;
+            asm.unit_wheels(
+                &pose,
+                unit,
+                |_| false,
+                |_, wheel| {
+                    past |= wheel.mode == ArmMode::PastVertical;
+                },
+            );
+            // Reported at the unit's own limit (its hanging or stopped arms vertical), a
+            // property of the design, not of where the search met the jump.
+            let bar = &asm.bars[unit];
+            let free_arms = pose.unit_pitch(unit) >= 0.0;
+            past.then_some(Tipping {
+                unit,
+                pitch_limit: if free_arms {
+                    FRAC_PI_2 - bar.free_angle
+                } else {
+                    -FRAC_PI_2 - bar.stop_angle
+                },
+                free_arms,
+            })
+        })
+    }
+
     /// The last resort: bisection on ψ for the moment balance. A sign change across a
     /// jump (the stop moving from one end wheel to another) is the two-stop attitude.
     pub(crate) fn bracketed(&self, rigid: &Rigid<'_>, best: &mut Residuals) -> Option<Converged> {
@@ -1085,6 +1300,28 @@ impl<'a> StaticSolver<'a> {
             step *= 1.5;
         }
         let (low, high) = bracket?;
+        self.solve_in_bracket(rigid, low, high, best)
+    }
+
+    /// The equilibrium between two link angles at which the pitch moment has opposite
+    /// signs: bisection, then Newton on the stop set found.
+    fn solve_in_bracket(
+        &self,
+        rigid: &Rigid<'_>,
+        low: f64,
+        high: f64,
+        best: &mut Residuals,
+    ) -> Option<Converged> {
+        let (low, high) = self.bisect_moment(rigid, low, high)?;
+        match self.polish_bracket(rigid, low, high, best) {
+            Polish::AtRest(done) => Some(done),
+            Polish::NotAtRest | Polish::Failed => None,
+        }
+    }
+
+    /// Bisects the pitch moment's sign change between two link angles to round-off: the
+    /// final (low, high).
+    fn bisect_moment(&self, rigid: &Rigid<'_>, low: f64, high: f64) -> Option<(f64, f64)> {
         let (m_low, _) = self.moment_at(rigid, low)?;
         let low_negative = m_low < 0.0;
         let found = bisect(low, high, Stop::RelativeWidth(1e-15), |angle| {
@@ -1098,9 +1335,22 @@ impl<'a> StaticSolver<'a> {
             })
         })
         .ok()?;
-        let (low, high) = (found.a, found.b);
-        let (_, at_low) = self.moment_at(rigid, low)?;
-        let (_, at_high) = self.moment_at(rigid, high)?;
+        Some((found.a, found.b))
+    }
+
+    /// Newton from a bisected sign change, on the stop set either side of it has.
+    fn polish_bracket(
+        &self,
+        rigid: &Rigid<'_>,
+        low: f64,
+        high: f64,
+        best: &mut Residuals,
+    ) -> Polish {
+        let (Some((_, at_low)), Some((_, at_high))) =
+            (self.moment_at(rigid, low), self.moment_at(rigid, high))
+        else {
+            return Polish::Failed;
+        };
         let mut stops = StopSet::default();
         let mut x = [
             0.5 * (low + high),
@@ -1117,8 +1367,14 @@ impl<'a> StaticSolver<'a> {
             x[2 + slot] = 0.25 * self.assembly.weight / stops.len() as f64;
         }
         // Polish with Newton on the set the bracket found.
-        let done = self.newton(rigid, stops, x, best)?;
-        self.feasible(&done).then_some(done)
+        // A bisected root is exact to round-off; Newton may stall just short of the
+        // tolerance on a non-smooth piece (an arm near the vertical), which still balances
+        // to 1e-10 of the weight.
+        match self.newton_accepting(rigid, stops, x, best, POLISH_ACCEPTABLE) {
+            Some(done) if self.feasible(&done) => Polish::AtRest(done),
+            Some(_) => Polish::NotAtRest,
+            None => Polish::Failed,
+        }
     }
 
     /// The full attitude from a converged state.

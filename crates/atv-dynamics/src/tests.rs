@@ -1,5 +1,7 @@
 //! The seven rows of MODEL.md §10 and the invariants every attitude must satisfy.
 
+use std::f64::consts::FRAC_PI_2;
+
 use approx::assert_relative_eq;
 use atv_vehicle::{Override, PAPER_VEHICLE_JSON, Vehicle, load};
 
@@ -322,10 +324,26 @@ fn arms_past_the_vertical_are_a_typed_error_with_the_reason() {
     let error = StaticSolver::new(&vehicle)
         .solve_common(-50.0 * MM)
         .unwrap_err();
-    let SolveError::NoEquilibrium { reason, .. } = &error else {
+    // Fully retracted, the soft-sprung vehicle tips nose-up until the front unit's hanging
+    // arms reach the vertical, at 90° − θ0.
+    let SolveError::CannotStand {
+        unit,
+        pitch_limit,
+        free_arms,
+        ..
+    } = &error
+    else {
         panic!("{error:?}")
     };
-    assert!(reason.contains("past the vertical"), "{reason}");
+    assert_eq!((*unit, *free_arms), (0, true));
+    let theta0 = atv_kinematics::TorsionBar::of(&vehicle.units()[0]).free_angle;
+    assert_relative_eq!(*pitch_limit, FRAC_PI_2 - theta0, epsilon = 1e-12);
+    assert!(
+        error
+            .to_string()
+            .contains("cannot stand on its road wheels"),
+        "{error}"
+    );
 }
 
 #[test]

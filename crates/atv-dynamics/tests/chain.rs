@@ -33,7 +33,7 @@ fn vehicle(json: &str, overrides: &[Override]) -> Vehicle {
 /// the air (which the model allows at any pitch); extended, they stand on their outer stop
 /// wheels with the middle ones in the air. An end unit standing nose-up past
 /// 90° − θ0 ≈ 38° would have its free arms past the vertical, where a trailing arm cannot
-/// carry a wheel (`SolveError::NoEquilibrium`, "…past the vertical"), and pitched further,
+/// carry a wheel (`SolveError::CannotStand`), and pitched further,
 /// a unit's sprocket would be below the ground (`SolveError::BelowGround`). A setting
 /// listed here is checked in full should it solve; every other setting must solve.
 fn vehicles() -> [(&'static str, Vehicle, &'static [f64]); 3] {
@@ -257,8 +257,8 @@ fn chains_balance_globally_and_at_every_joint() {
                 Err(error) => {
                     assert!(expected_failure, "{label}: {error}");
                     match &error {
-                        SolveError::NoEquilibrium { reason, .. } => {
-                            assert!(reason.contains("past the vertical"), "{label}: {error}");
+                        SolveError::CannotStand { free_arms, .. } => {
+                            assert!(*free_arms, "{label}: {error}");
                         }
                         SolveError::BelowGround { height, .. } => assert!(*height < 0.0),
                         other => panic!("{label}: {other:?}"),
@@ -609,8 +609,8 @@ mod random_chains {
             let changes: Vec<f64> = setting_mm.iter().map(|s| s * MM).collect();
             match StaticSolver::new(&vehicle).solve(&changes) {
                 Ok(a) => check_attitude(&vehicle, &a, setting_mm, "random chain"),
-                Err(SolveError::NoEquilibrium { residuals, .. }) => {
-                    prop_assert!(!residuals.force.is_nan() && !residuals.moment.is_nan());
+                Err(SolveError::CannotStand { pitch_limit, .. }) => {
+                    prop_assert!(pitch_limit.is_finite());
                 }
                 Err(SolveError::BelowGround { height, .. }) => prop_assert!(height < 0.0),
                 Err(other) => prop_assert!(false, "unexpected error {other}"),

@@ -214,6 +214,17 @@ fn check_solve(vehicle: &Vehicle, front: f64, rear: f64) -> Result<(), TestCaseE
                         "{residuals:?}"
                     );
                 }
+                // Tipped until a unit's arms pass the vertical: no attitude in the model.
+                SolveError::CannotStand {
+                    stroke_changes,
+                    unit,
+                    pitch_limit,
+                    ..
+                } => {
+                    prop_assert_eq!(stroke_changes.len(), 2);
+                    prop_assert!(*unit < 2);
+                    prop_assert!(pitch_limit.is_finite());
+                }
                 // An equilibrium with a body point under the ground is no attitude.
                 SolveError::BelowGround {
                     stroke_changes,

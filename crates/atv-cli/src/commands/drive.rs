@@ -648,6 +648,11 @@ fn failure(error: DriveError, at: &str) -> Failure {
         | DriveError::TractionLimit { .. }
         | DriveError::Overturns { .. } => bad_input(format!("{at}{error}")),
         DriveError::Attitude(SolveError::Stroke(inner)) => bad_input(format!("{at}{inner}")),
+        // The strokes put the vehicle through the ground or beyond what its suspension
+        // can carry: the user's to change, as in `atv attitude`.
+        DriveError::Attitude(
+            inner @ (SolveError::BelowGround { .. } | SolveError::CannotStand { .. }),
+        ) => bad_input(format!("{at}{inner}")),
         other => internal(anyhow::anyhow!("{at}{other}")),
     }
 }
@@ -661,12 +666,13 @@ fn flag_of(error: &DriveError, args: &DriveArgs) -> String {
         DriveError::BadCondition { .. }
         | DriveError::TractionLimit { .. }
         | DriveError::Overturns { .. } => "--accel-m-s2: ".to_string(),
-        DriveError::Stroke(_) | DriveError::Attitude(SolveError::Stroke(_)) => {
-            match &args.strokes {
-                Some(strokes) => format!("{}: ", strokes.flag()),
-                None => "--mode: ".to_string(),
-            }
-        }
+        DriveError::Stroke(_)
+        | DriveError::Attitude(
+            SolveError::Stroke(_) | SolveError::BelowGround { .. } | SolveError::CannotStand { .. },
+        ) => match &args.strokes {
+            Some(strokes) => format!("{}: ", strokes.flag()),
+            None => "--mode: ".to_string(),
+        },
         _ => String::new(),
     }
 }

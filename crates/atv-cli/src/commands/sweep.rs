@@ -46,10 +46,12 @@ for long sweeps. --compact drops the per-wheel columns. Rows are written as they
 solved, in order, in constant memory; --shard I/N splits a long sweep into parts for a
 batch system (see the README).
 
-The last column, status, is ok, or no-equilibrium / below-ground for a stroke at which
-the vehicle has no physical attitude (a long chain bent far enough needs an end unit's
-arms past the vertical); such rows keep their stroke and leave the other values empty
-(left out in JSON lines), and a note on stderr counts them.")]
+The last column, status, is ok, or, for a stroke at which the vehicle has no physical
+attitude: cannot-stand (the chain tips until a unit's road-wheel arms pass the vertical, as
+a long chain bent far enough does), below-ground (it would rest with a rigid part in the
+ground: interference) or no-equilibrium (the solver failed); such rows keep their stroke
+and leave the other values empty (left out in JSON lines), and a note on stderr counts
+them. `atv vehicle check FILE` lists the common strokes at which a vehicle stands.")]
 pub struct SweepArgs {
     /// First stroke change, mm. Default: full retraction.
     #[arg(long, value_name = "MM", allow_hyphen_values = true)]
@@ -361,6 +363,7 @@ fn lines(
                 cells.resize_with(columns - 1, || Cell::Empty);
                 cells.push(Cell::Word(match error {
                     SolveError::BelowGround { .. } => "below-ground",
+                    SolveError::CannotStand { .. } => "cannot-stand",
                     SolveError::Stroke(_) => "stroke-out-of-range",
                     _ => "no-equilibrium",
                 }));
@@ -603,8 +606,8 @@ pub fn run(source: &VehicleSource, args: &SweepArgs, out: &mut dyn Write) -> Res
     progress.finish_and_clear();
     if failed > 0 {
         eprintln!(
-            "atv sweep: {failed} rows have no attitude (status column: no-equilibrium or below-ground; \
-             their values are left empty)"
+            "atv sweep: {failed} rows have no attitude (status column: cannot-stand, below-ground or \
+             no-equilibrium; their values are left empty)"
         );
     }
     Ok(())

@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use anyhow::anyhow;
+use atv_dynamics::{DesignSpace, StandOutcome, check_design};
 use atv_kinematics::{LevelAttitude, LevelHitch, LevelJoint, level_attitude};
 use atv_vehicle::{RawVehicle, Vehicle};
 use clap::{Args, Subcommand};
@@ -287,6 +288,35 @@ fn table(raw: &RawVehicle, derived: &Derived) -> String {
     out
 }
 
+/// The common strokes at which the vehicle stands, in runs of one outcome.
+fn design_summary(space: &DesignSpace) -> String {
+    let what = |outcome: StandOutcome| match outcome {
+        StandOutcome::Stands => "stands on its road wheels",
+        StandOutcome::CannotStand => {
+            "cannot stand on its road wheels (a unit tips until its arms pass the vertical)"
+        }
+        StandOutcome::Interference => "interference (a rigid part would be below the ground)",
+        StandOutcome::NoAttitude => "no attitude found",
+    };
+    let mut runs: Vec<(f64, f64, StandOutcome)> = Vec::new();
+    for &(change, outcome) in &space.samples {
+        match runs.last_mut() {
+            Some(run) if run.2 == outcome => run.1 = change,
+            _ => runs.push((change, change, outcome)),
+        }
+    }
+    runs.iter()
+        .map(|(from, to, outcome)| {
+            format!(
+                "  common stroke changes {:.2} to {:.2} mm: {}\n",
+                from * 1e3,
+                to * 1e3,
+                what(*outcome)
+            )
+        })
+        .collect()
+}
+
 /// Runs `atv vehicle [check FILE]`.
 pub fn run(source: &VehicleSource, args: &VehicleArgs) -> Result<String, Failure> {
     if let Some(VehicleAction::Check { file }) = &args.action {
@@ -300,8 +330,13 @@ pub fn run(source: &VehicleSource, args: &VehicleArgs) -> Result<String, Failure
                     )),
                     other => other,
                 })?;
+        let space = check_design(&loaded.vehicle).map_err(|error| {
+            Failure::BadInput(anyhow!(
+                "{origin}: {error}\n{origin} is outside the model's design space"
+            ))
+        })?;
         return Ok(format!(
-            "{origin}: valid vehicle \"{}\" ({} units, {} joint{})\n",
+            "{origin}: valid vehicle \"{}\" ({} units, {} joint{})\n{}",
             loaded.vehicle.name(),
             loaded.raw.units.len(),
             loaded.raw.joints.len(),
@@ -309,7 +344,8 @@ pub fn run(source: &VehicleSource, args: &VehicleArgs) -> Result<String, Failure
                 ""
             } else {
                 "s"
-            }
+            },
+            design_summary(&space)
         ));
     }
     let loaded = source.load()?;
