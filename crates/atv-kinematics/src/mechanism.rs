@@ -131,15 +131,38 @@ pub fn lever_arm(cylinder: &Cylinder, stroke: f64) -> f64 {
     cylinder.a * cylinder.b * hitch_angle(cylinder, stroke).sin() / stroke
 }
 
-/// Largest cylinder force (N) in a direction: pressure × working area × efficiency.
-pub fn cylinder_force(joint: &Joint, direction: PitchDirection) -> f64 {
-    let area = match direction {
+/// The area the oil pushes on in a direction, m²: the annulus π/4 (d_bore² − d_rod²)
+/// retracting (pitch-up), the full bore π/4 d_bore² extending (pitch-down).
+pub fn working_area(joint: &Joint, direction: PitchDirection) -> f64 {
+    match direction {
         PitchDirection::Up => {
             std::f64::consts::FRAC_PI_4 * (joint.bore.powi(2) - joint.rod.powi(2))
         }
         PitchDirection::Down => std::f64::consts::FRAC_PI_4 * joint.bore.powi(2),
-    };
-    area * joint.max_pressure * joint.efficiency
+    }
+}
+
+/// Largest cylinder force (N) in a direction: pressure × working area × efficiency.
+pub fn cylinder_force(joint: &Joint, direction: PitchDirection) -> f64 {
+    working_area(joint, direction) * joint.max_pressure * joint.efficiency
+}
+
+/// Fastest stroke speed (m/s, magnitude) of a cylinder in a direction, `None` when the
+/// vehicle gives no limit: the cylinder's `max_speed`, and its pump flow over the working
+/// area of that direction ([`working_area`]: a pump extends a cylinder more slowly than
+/// it retracts it), the smaller of the two when both are given.
+pub fn stroke_speed_limit(
+    joint: &Joint,
+    cylinder: &Cylinder,
+    direction: PitchDirection,
+) -> Option<f64> {
+    let by_flow = cylinder
+        .pump_flow
+        .map(|flow| flow / working_area(joint, direction));
+    match (cylinder.max_speed, by_flow) {
+        (Some(a), Some(b)) => Some(a.min(b)),
+        (a, b) => a.or(b),
+    }
 }
 
 /// Largest pitch moment (N·m, magnitude) one cylinder can hold at a stroke (m).

@@ -97,6 +97,39 @@ fn cylinder_forces_use_annulus_to_retract_and_bore_to_extend() {
 }
 
 #[test]
+fn pump_flow_extends_slower_than_it_retracts() {
+    let flow: Override = "joints[0].front_cylinder.pump_flow_l_min=5"
+        .parse()
+        .unwrap();
+    let vehicle = load(PAPER_VEHICLE_JSON, &[flow]).unwrap();
+    let joint = vehicle.joints()[0];
+    let limit = |cylinder, direction| mechanism::stroke_speed_limit(&joint, cylinder, direction);
+    // 5 L/min = 83 333 mm³/s over 1963.50 mm² (bore: 42.44 mm/s) and 1472.62 mm²
+    // (annulus: 56.59 mm/s); the file's 50 mm/s caps the retraction.
+    assert_relative_eq!(
+        limit(&joint.front_cylinder, PitchDirection::Down).unwrap(),
+        0.042_441,
+        epsilon = 1e-6
+    );
+    assert_relative_eq!(
+        limit(&joint.front_cylinder, PitchDirection::Up).unwrap(),
+        0.05
+    );
+    // The rear cylinder has only the file's speed.
+    assert_relative_eq!(
+        limit(&joint.rear_cylinder, PitchDirection::Down).unwrap(),
+        0.05
+    );
+    let none: Override = "joints[0].rear_cylinder.max_speed_mm_s=null"
+        .parse()
+        .unwrap();
+    assert!(
+        load(PAPER_VEHICLE_JSON, &[none]).is_err(),
+        "null is not a number"
+    );
+}
+
+#[test]
 fn mechanism_angles_vanish_near_mid_stroke_and_grow_with_retraction() {
     let joint = paper().joints()[0];
     let neutral = MechanismState::at(&joint, 0, 0.0, 0.0).unwrap();

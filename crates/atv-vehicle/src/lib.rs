@@ -29,13 +29,16 @@ mod overrides;
 mod raw;
 mod validate;
 
-pub use model::{BodyOffset, Cylinder, Ground, Joint, Suspension, Track, Unit, Vehicle};
+pub use model::{
+    BodyOffset, Cylinder, DriveLimits, Ground, Joint, Suspension, Track, Unit, Vehicle,
+};
 pub use overrides::{Override, OverrideError};
 pub use raw::{
     RawCylinder, RawGround, RawJoint, RawOffset, RawSuspension, RawTrack, RawUnit, RawVehicle,
 };
 pub use validate::{
-    MAX_LENGTH_MM, MAX_MASS_KG, MAX_ROAD_WHEELS, MAX_UNITS, Problem, ValidationErrors,
+    MAX_CYLINDER_SPEED_MM_S, MAX_LENGTH_MM, MAX_MASS_KG, MAX_ROAD_WHEELS,
+    MAX_SPROCKET_ACCEL_RAD_S2, MAX_SPROCKET_SPEED_RAD_S, MAX_UNITS, Problem, ValidationErrors,
 };
 
 use thiserror::Error;

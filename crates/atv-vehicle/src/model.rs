@@ -52,6 +52,21 @@ pub struct Unit {
     pub idler: BodyOffset,
     /// Suspension of every road wheel.
     pub suspension: Suspension,
+    /// The unit's drive limits (each optional).
+    pub drive_limits: DriveLimits,
+}
+
+/// What a unit's drive can give, each limit optional (`None`: not given, so not checked).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct DriveLimits {
+    /// Largest |sprocket angular acceleration|, rad/s².
+    pub max_sprocket_acceleration: Option<f64>,
+    /// Fastest sprocket speed, rad/s.
+    pub max_sprocket_speed: Option<f64>,
+    /// Largest |torque| on each of the unit's two sprockets, N·m.
+    pub max_sprocket_torque: Option<f64>,
+    /// Largest |power| of the drive, both sprockets together, W.
+    pub max_motor_power: Option<f64>,
 }
 
 impl Unit {
@@ -75,6 +90,12 @@ pub struct Cylinder {
     pub stroke_min: f64,
     /// Eye-to-eye length fully extended, m.
     pub stroke_max: f64,
+    /// Largest stroke speed in either direction, m/s (`None`: not given).
+    pub max_speed: Option<f64>,
+    /// Flow of the pump feeding the cylinder, m³/s (`None`: not given); the speeds it
+    /// gives through the piston and annulus areas are
+    /// `atv_kinematics::mechanism::stroke_speed_limit`.
+    pub pump_flow: Option<f64>,
 }
 
 impl Cylinder {

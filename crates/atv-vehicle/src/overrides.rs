@@ -4,7 +4,9 @@
 //! `joints[0].front_cylinder.a_mm`, with `[*]` for every element of an array
 //! (`units[*].suspension.torsion_stiffness_n_m_per_rad`). An override may only replace a
 //! field that exists, and only with a value of the same kind; the result is then validated
-//! like any file.
+//! like any file. The optional actuator limits (`joints[*].front_cylinder.max_speed_mm_s`,
+//! `units[*].max_sprocket_torque_n_m`, …) exist in every vehicle, as `null` when the file
+//! leaves them out, so they can be set on any file.
 
 use std::fmt;
 use std::str::FromStr;
@@ -236,7 +238,18 @@ impl Override {
                 )));
             }
             Value::Array(_) => return Err(bad("this is a list; index it, e.g. [0] or [*]")),
-            Value::Bool(_) | Value::Null => {
+            // An optional limit the file leaves out (serialised as null) takes a number.
+            Value::Null => {
+                let number: f64 = self
+                    .value_text
+                    .parse()
+                    .map_err(|_| bad("the field is an optional limit; it takes a number"))?;
+                if !number.is_finite() {
+                    return Err(bad("the field takes a finite number"));
+                }
+                Value::from(number)
+            }
+            Value::Bool(_) => {
                 return Err(bad("the file has no such value to replace"));
             }
         };

@@ -49,6 +49,20 @@ pub struct RawUnit {
     pub rear_hitch: Option<RawOffset>,
     /// Torsion-bar trailing-arm suspension, the same on every wheel of the unit.
     pub suspension: RawSuspension,
+    /// Largest |sprocket angular acceleration| the unit's drive gives, rad/s² (optional;
+    /// `null` or absent: not checked). Every sprocket turns at one ω, so the chain is held
+    /// to the smallest of these.
+    #[serde(default)]
+    pub max_sprocket_accel_rad_s2: Option<f64>,
+    /// Fastest sprocket speed of the unit's drive, rad/s (optional).
+    #[serde(default)]
+    pub max_sprocket_speed_rad_s: Option<f64>,
+    /// Largest |torque| on each of the unit's two sprockets, N·m (optional).
+    #[serde(default)]
+    pub max_sprocket_torque_n_m: Option<f64>,
+    /// Largest |power| of the unit's drive, both sprockets together, W (optional).
+    #[serde(default)]
+    pub max_motor_power_w: Option<f64>,
 }
 
 /// A point on the unit body given by distance and angle from a pivot.
@@ -111,6 +125,15 @@ pub struct RawCylinder {
     pub stroke_min_mm: f64,
     /// Eye-to-eye length fully extended, mm.
     pub stroke_max_mm: f64,
+    /// Largest stroke speed in either direction, mm/s (optional; `null` or absent: not
+    /// checked unless `pump_flow_l_min` is given).
+    #[serde(default)]
+    pub max_speed_mm_s: Option<f64>,
+    /// Flow of the pump feeding the cylinder, L/min (optional): it extends at most at
+    /// flow / piston area and retracts at most at flow / annulus area (the joint's bore
+    /// and rod), each also held to `max_speed_mm_s` when both are given.
+    #[serde(default)]
+    pub pump_flow_l_min: Option<f64>,
 }
 
 /// Track, wheel and resistance data.

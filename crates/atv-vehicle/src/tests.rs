@@ -472,3 +472,99 @@ fn names_with_control_characters_are_refused() {
     );
     assert!(problems[0].expected.contains("control characters"));
 }
+
+#[test]
+fn the_paper_file_states_its_assumed_limits_in_si() {
+    let vehicle = Vehicle::paper();
+    for joint in vehicle.joints() {
+        for cylinder in [joint.front_cylinder, joint.rear_cylinder] {
+            assert_relative_eq!(cylinder.max_speed.unwrap(), 0.05);
+            assert_eq!(cylinder.pump_flow, None);
+        }
+    }
+    for unit in vehicle.units() {
+        let limits = unit.drive_limits;
+        assert_eq!(limits.max_sprocket_acceleration, Some(20.0));
+        assert_eq!(limits.max_sprocket_speed, Some(30.0));
+        assert_eq!(limits.max_sprocket_torque, Some(60.0));
+        assert_eq!(limits.max_motor_power, Some(1500.0));
+    }
+}
+
+#[test]
+fn limits_are_optional_and_settable_on_a_file_without_them() {
+    let text = include_str!("../../../fixtures/vehicles/three-unit.json");
+    let bare = load(text, &[]).unwrap();
+    assert!(
+        bare.joints()
+            .iter()
+            .all(|j| j.front_cylinder.max_speed.is_none())
+    );
+    assert!(
+        bare.units()
+            .iter()
+            .all(|u| u.drive_limits == DriveLimits::default())
+    );
+    let sets: Vec<Override> = [
+        "joints[*].front_cylinder.max_speed_mm_s=12",
+        "joints[1].rear_cylinder.pump_flow_l_min=6",
+        "units[*].max_sprocket_torque_n_m=80",
+    ]
+    .iter()
+    .map(|s| s.parse().unwrap())
+    .collect();
+    let limited = load(text, &sets).unwrap();
+    for joint in limited.joints() {
+        assert_relative_eq!(joint.front_cylinder.max_speed.unwrap(), 0.012);
+        assert_eq!(joint.rear_cylinder.max_speed, None);
+    }
+    assert_eq!(limited.joints()[0].rear_cylinder.pump_flow, None);
+    // 6 L/min = 1e-4 m³/s.
+    assert_relative_eq!(limited.joints()[1].rear_cylinder.pump_flow.unwrap(), 1e-4);
+    assert!(
+        limited
+            .units()
+            .iter()
+            .all(|u| u.drive_limits.max_sprocket_torque == Some(80.0))
+    );
+    let error = load(
+        text,
+        &["joints[0].front_cylinder.max_speed_mm_s=fast"
+            .parse()
+            .unwrap()],
+    )
+    .unwrap_err();
+    assert!(error.to_string().contains("takes a number"), "{error}");
+}
+
+#[test]
+fn limits_are_validated_with_their_paths() {
+    let problems = problems_after(|tree| {
+        tree["joints"][0]["front_cylinder"]["max_speed_mm_s"] = json!(-5.0);
+        tree["joints"][0]["rear_cylinder"]["pump_flow_l_min"] = json!(0.0);
+        tree["units"][1]["max_sprocket_accel_rad_s2"] = json!(1e9);
+        tree["units"][0]["max_motor_power_w"] = json!(-1.0);
+    });
+    assert_eq!(
+        paths(&problems),
+        [
+            "units[0].max_motor_power_w",
+            "units[1].max_sprocket_accel_rad_s2",
+            "joints[0].front_cylinder.max_speed_mm_s",
+            "joints[0].rear_cylinder.pump_flow_l_min",
+        ]
+    );
+    assert_eq!(problems[2].value, "-5");
+    assert_eq!(problems[2].expected, "must be > 0");
+    // Overridden, the same check names the same path.
+    let set: Override = "joints[*].front_cylinder.max_speed_mm_s=-1"
+        .parse()
+        .unwrap();
+    let error = load(PAPER_VEHICLE_JSON, &[set]).unwrap_err();
+    assert!(
+        error
+            .to_string()
+            .contains("joints[0].front_cylinder.max_speed_mm_s = -1: must be > 0"),
+        "{error}"
+    );
+}

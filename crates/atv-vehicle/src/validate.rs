@@ -4,7 +4,9 @@
 use std::f64::consts::FRAC_PI_2;
 use std::fmt;
 
-use crate::model::{BodyOffset, Cylinder, Ground, Joint, Suspension, Track, Unit, Vehicle};
+use crate::model::{
+    BodyOffset, Cylinder, DriveLimits, Ground, Joint, Suspension, Track, Unit, Vehicle,
+};
 use crate::raw::{RawCylinder, RawJoint, RawOffset, RawSuspension, RawTrack, RawUnit, RawVehicle};
 
 /// Largest length accepted, mm. Far beyond any tracked vehicle, it keeps squares and
@@ -14,6 +16,12 @@ pub const MAX_LENGTH_MM: f64 = 1.0e5;
 pub const MAX_MASS_KG: f64 = 1.0e6;
 /// Most road wheels per side accepted.
 pub const MAX_ROAD_WHEELS: u32 = 64;
+/// Fastest cylinder speed accepted, mm/s (10 m/s: far beyond any hydraulic cylinder).
+pub const MAX_CYLINDER_SPEED_MM_S: f64 = 1.0e4;
+/// Largest sprocket acceleration limit accepted, rad/s².
+pub const MAX_SPROCKET_ACCEL_RAD_S2: f64 = 1.0e4;
+/// Fastest sprocket speed limit accepted, rad/s.
+pub const MAX_SPROCKET_SPEED_RAD_S: f64 = 1.0e4;
 /// Most units in a chain. The solvers keep their per-solve state on the stack, sized by
 /// this (a myriapod of eight segments is already far beyond any built vehicle).
 pub const MAX_UNITS: usize = 8;
@@ -114,6 +122,19 @@ impl Checker {
             self.report(path, show(value), format!("must be ≤ {max} {unit}"));
         }
         value * scale
+    }
+
+    /// An optional limit: absent stays absent; given, a finite value in (0, max], returned
+    /// times `scale`.
+    fn limit(
+        &mut self,
+        path: &str,
+        value: Option<f64>,
+        max: f64,
+        unit: &str,
+        scale: f64,
+    ) -> Option<f64> {
+        value.map(|value| self.positive(path, value, max, unit, scale))
     }
 
     /// A positive length in mm; returns metres.
@@ -314,7 +335,38 @@ impl Checker {
         };
         let suspension =
             self.suspension(&format!("{path}.suspension"), &raw.suspension, wheel_load);
+        let drive_limits = DriveLimits {
+            max_sprocket_acceleration: self.limit(
+                &format!("{path}.max_sprocket_accel_rad_s2"),
+                raw.max_sprocket_accel_rad_s2,
+                MAX_SPROCKET_ACCEL_RAD_S2,
+                "rad/s²",
+                1.0,
+            ),
+            max_sprocket_speed: self.limit(
+                &format!("{path}.max_sprocket_speed_rad_s"),
+                raw.max_sprocket_speed_rad_s,
+                MAX_SPROCKET_SPEED_RAD_S,
+                "rad/s",
+                1.0,
+            ),
+            max_sprocket_torque: self.limit(
+                &format!("{path}.max_sprocket_torque_n_m"),
+                raw.max_sprocket_torque_n_m,
+                1.0e7,
+                "N·m",
+                1.0,
+            ),
+            max_motor_power: self.limit(
+                &format!("{path}.max_motor_power_w"),
+                raw.max_motor_power_w,
+                1.0e9,
+                "W",
+                1.0,
+            ),
+        };
         let unit = Unit {
+            drive_limits,
             name: raw.name.clone(),
             mass,
             pitch_inertia,
@@ -381,6 +433,21 @@ impl Checker {
             phi,
             stroke_min,
             stroke_max,
+            max_speed: self.limit(
+                &format!("{path}.max_speed_mm_s"),
+                raw.max_speed_mm_s,
+                MAX_CYLINDER_SPEED_MM_S,
+                "mm/s",
+                1e-3,
+            ),
+            // L/min → m³/s.
+            pump_flow: self.limit(
+                &format!("{path}.pump_flow_l_min"),
+                raw.pump_flow_l_min,
+                1.0e5,
+                "L/min",
+                1e-3 / 60.0,
+            ),
         }
     }
 
