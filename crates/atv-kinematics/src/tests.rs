@@ -105,7 +105,7 @@ fn pump_flow_extends_slower_than_it_retracts() {
     let joint = vehicle.joints()[0];
     let limit = |cylinder, direction| mechanism::stroke_speed_limit(&joint, cylinder, direction);
     // 5 L/min = 83 333 mm³/s over 1963.50 mm² (bore: 42.44 mm/s) and 1472.62 mm²
-    // (annulus: 56.59 mm/s); the file's 50 mm/s caps the retraction.
+    // (annulus: 56.59 mm/s), both below the file's 100 mm/s.
     assert_relative_eq!(
         limit(&joint.front_cylinder, PitchDirection::Down).unwrap(),
         0.042_441,
@@ -113,12 +113,13 @@ fn pump_flow_extends_slower_than_it_retracts() {
     );
     assert_relative_eq!(
         limit(&joint.front_cylinder, PitchDirection::Up).unwrap(),
-        0.05
+        0.056_588,
+        epsilon = 1e-6
     );
     // The rear cylinder has only the file's speed.
     assert_relative_eq!(
         limit(&joint.rear_cylinder, PitchDirection::Down).unwrap(),
-        0.05
+        0.1
     );
     let none: Override = "joints[0].rear_cylinder.max_speed_mm_s=null"
         .parse()

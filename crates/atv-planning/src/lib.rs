@@ -24,8 +24,10 @@
 //! ```
 
 pub mod capability;
+pub mod limits;
 pub mod pchip;
 pub mod plan;
+pub mod timing;
 
 #[cfg(test)]
 mod tests;

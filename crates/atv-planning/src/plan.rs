@@ -6,37 +6,174 @@
 //!    of its driving joint (both cylinders together, every other joint at neutral) that
 //!    lifts the phase's governing point above the wall top
 //!    ([`crate::capability::clearances`]); the last phase recovers to level.
-//! 2. **Timing.** The first unit's first suspension pivot p_11 moves at the reference
-//!    speed. Sprocket and idler are wrapped by envelopes of radius r + h_t (the track
+//! 2. **Timing.** The path of the first unit's first suspension pivot p_11 is fixed by
+//!    events; the time along it by [`Timing`]. With [`Timing::Reference`] p_11 moves at the
+//!    reference speed. Sprocket and idler are wrapped by envelopes of radius r + h_t (the track
 //!    around the wheel); an envelope meets the wall where it crosses the wall-top height,
 //!    dx = √((r + h_t)² − (h − h_w)²) ahead of (or behind) its centre at height h. Each
 //!    phase ends at an event evaluated in that phase's end-state attitude: the first
 //!    sprocket phase when that sprocket's envelope reaches the wall face (it starts
 //!    `start_distance` away); an idler phase when the idler's envelope leaves the far edge
 //!    (face + wall width); a joint phase when the sprocket envelope of the unit behind the
-//!    joint reaches the face; the recovery lasts `recovery_duration`.
+//!    joint reaches the face; the recovery covers what the reference speed covers in
+//!    `recovery_duration`. [`Timing::Fastest`] moves p_11 along that same path as fast as
+//!    every actuator limit allows ([`crate::timing::fastest`]); [`Timing::TotalTime`]
+//!    cruises at the one speed that makes the crossing take the time asked for, slowed
+//!    wherever a limit binds.
 //! 3. **Sprocket speeds** at the key moments from the ground traction balance at the
-//!    key attitude (common ω, v = reference speed, a = 0).
-//! 4. **Trajectories.** PCHIP through the key (time, stroke) points of every cylinder and
-//!    the key (time, ω) points.
-//! 5. **Checks** along the sampled trajectory, each solving the static attitude: stroke
-//!    range, stroke rate, pitch moment against mechanism capacity, sprocket acceleration.
+//!    key attitude (common ω, v = reference speed, a = 0). The slip does not depend on the
+//!    speed, so ω / v at each key state holds at any speed.
+//! 4. **Trajectories.** PCHIP through the key (path, stroke) points of every cylinder and
+//!    the key (path, ω / v) points: at the reference speed, the same curves as PCHIP
+//!    through the key (time, stroke) and (time, ω) points (PCHIP is unchanged by scaling its
+//!    abscissa). A stroke's rate is its path slope times the speed; ω = v (ω / v) and
+//!    ω̇ = a (ω / v) + v² d(ω / v)/dx.
+//! 5. **Checks** along the sampled trajectory, each solving the static attitude and the
+//!    driving equilibrium (at the sample's speed and acceleration): stroke range, stroke
+//!    rate, pitch moment against mechanism capacity, sprocket acceleration, sprocket speed,
+//!    sprocket torque, motor power. Each has a [`Status`]: a limit the vehicle does not
+//!    give is [`Status::Unchecked`], never a pass.
 
 use atv_contact::PressureModel;
-use atv_dynamics::drive::solve_drive;
+use atv_dynamics::drive::{MAX_SPEED, solve_drive};
 use atv_dynamics::{
     DriveCondition, DriveError, DriveMode, StaticAttitude, StaticSolver, sweep_strokes,
 };
 use atv_kinematics::mechanism::common_stroke_change_range;
+use atv_numeric::grid::{by_count, by_step_with_slack, count_for_step};
+use atv_numeric::{Stop, bisect_sign_change};
 use atv_vehicle::Vehicle;
+use rayon::prelude::*;
 use thiserror::Error;
 
 use crate::capability::{CapabilityError, Governing, Phase, clearances};
-use atv_numeric::grid::by_step_with_slack;
+use crate::limits::{Bound, Limit, Limits};
+use crate::pchip::{EndSlopes, Pchip, PchipError};
+use crate::timing::{AccelerationBounds, Infeasible, SpeedProfile, fastest};
 
 /// Most trajectory samples a plan takes (a 10 ms step over a day).
 const MAX_SAMPLES: usize = 10_000_000;
-use crate::pchip::{EndSlopes, Pchip, PchipError};
+
+/// Spacing of the speed-profile nodes along the path, m.
+const PROFILE_STEP: f64 = 2e-3;
+
+/// Spacing along the path of the driving equilibria the torque and power bounds are
+/// linearised from (in between, linear interpolation), m.
+const DRIVE_MODEL_STEP: f64 = 25e-3;
+
+/// Acceleration (and braking) of the driving equilibria each torque linearisation is
+/// taken from, m/s².
+const PROBE_ACCELERATION: f64 = 0.5;
+
+/// Most times a timed plan is built: the profile is built on nodes and the torque bound
+/// on a linear model, so the plan is checked on its samples and, while a speed-dependent
+/// check fails, built again with that limit planned for as far below it as it was
+/// exceeded.
+const MAX_ATTEMPTS: usize = 8;
+
+/// The fraction of each limit the first profile is planned to.
+const FIRST_KEEP: f64 = 0.999;
+
+/// How much of each failing torque or power check's acceleration allowance the next
+/// attempt keeps.
+const ALLOWANCE_STEP: f64 = 0.7;
+
+/// The fraction of each kind of limit a profile is planned to; for torque and power, the
+/// fraction of the acceleration allowance (limit minus steady demand) it uses, since the
+/// steady demand is what the linear model gets right and a discontinuity (a wheel
+/// touching down) what it misses.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Keep {
+    stroke: f64,
+    sprocket_speed: f64,
+    sprocket_acceleration: f64,
+    torque: f64,
+    power: f64,
+}
+
+impl Keep {
+    fn first() -> Keep {
+        Keep {
+            stroke: FIRST_KEEP,
+            sprocket_speed: FIRST_KEEP,
+            sprocket_acceleration: FIRST_KEEP,
+            torque: 1.0,
+            power: 1.0,
+        }
+    }
+
+    /// Tightens the kind of limit a failing check is held to: by how far it was exceeded
+    /// (and 1 % more), or for torque and power by [`ALLOWANCE_STEP`]; false when no
+    /// speed-dependent check failed.
+    fn tighten(&mut self, checks: &[Check]) -> bool {
+        let mut any = false;
+        for check in checks.iter().filter(|c| c.status == Status::Fail) {
+            let ratio = check.limit.map_or(0.5, |limit| {
+                (limit / check.value).abs().min(FIRST_KEEP) * 0.99
+            });
+            let (kind, factor) = match check.name {
+                "stroke_rate" => (&mut self.stroke, ratio),
+                "sprocket_speed" => (&mut self.sprocket_speed, ratio),
+                "sprocket_acceleration" => (&mut self.sprocket_acceleration, ratio),
+                "sprocket_torque" => (&mut self.torque, ALLOWANCE_STEP),
+                "motor_power" => (&mut self.power, ALLOWANCE_STEP),
+                _ => continue,
+            };
+            *kind *= factor;
+            any = true;
+        }
+        any
+    }
+}
+
+/// A value within this fraction of its limit passes (round-off).
+const PASS_TOLERANCE: f64 = 1e-9;
+
+/// How the time along the path is chosen.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Timing {
+    /// p_11 moves at the reference speed throughout (the paper's Section 5.3).
+    Reference,
+    /// The crossing takes this long, s: the speed cruises at the one value that makes it
+    /// so, lower wherever a limit binds (the paper's step (2), the trajectory parameterised
+    /// by a crossing time T).
+    TotalTime(f64),
+    /// As fast as every limit allows.
+    Fastest,
+}
+
+impl Timing {
+    /// Short name for output.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Timing::Reference => "reference",
+            Timing::TotalTime(_) => "total_time",
+            Timing::Fastest => "fastest",
+        }
+    }
+}
+
+/// The outcome of a check.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Status {
+    /// Every sample within every limit.
+    Pass,
+    /// Some sample beyond its limit.
+    Fail,
+    /// No sample beyond a limit, but some quantity has no limit to be held to.
+    Unchecked,
+}
+
+impl Status {
+    /// `pass`, `fail`, `unchecked`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Status::Pass => "pass",
+            Status::Fail => "fail",
+            Status::Unchecked => "unchecked",
+        }
+    }
+}
 
 /// The timing rule, as reported with every plan.
 pub const TIMING_RULE: &str = "the first unit's first pivot p_11 moves at the reference speed; sprocket and idler \
@@ -62,14 +199,18 @@ pub struct PlanRequest {
     pub sample_step: f64,
     /// End slopes of the PCHIP trajectories.
     pub end_slopes: EndSlopes,
-    /// Largest allowed |stroke rate|, m/s (None: not checked against a limit).
+    /// Largest allowed |stroke rate| of every cylinder, m/s, in place of the vehicle's
+    /// limits (None: the vehicle's `max_speed_mm_s` / `pump_flow_l_min`).
     pub max_stroke_rate: Option<f64>,
-    /// Largest allowed |sprocket acceleration|, rad/s² (None: not checked).
+    /// Largest allowed |sprocket acceleration|, rad/s², in place of the vehicle's (None:
+    /// the vehicle's `max_sprocket_accel_rad_s2`).
     pub max_sprocket_acceleration: Option<f64>,
     /// Pressure law for the traction balance.
     pub pressure: PressureModel,
     /// Stroke grid for the key-state search, m.
     pub search_step: f64,
+    /// How the time along the path is chosen.
+    pub timing: Timing,
 }
 
 impl PlanRequest {
@@ -88,6 +229,7 @@ impl PlanRequest {
             max_sprocket_acceleration: None,
             pressure: PressureModel::Quadratic,
             search_step: 0.5e-3,
+            timing: Timing::Reference,
         }
     }
 }
@@ -126,6 +268,47 @@ pub enum PlanError {
         /// Hint.
         why: &'static str,
     },
+    /// The driving equilibrium at a trajectory sample could not be solved.
+    #[error("driving equilibrium at t = {time:.3} s: {source}")]
+    SampleDrive {
+        /// Sample time, s.
+        time: f64,
+        /// The drive solver's error.
+        source: DriveError,
+    },
+    /// The crossing time asked for is shorter than the limits allow.
+    #[error(
+        "a crossing in {asked} s is impossible: {} binds, and the shortest crossing under every limit takes {shortest:.3} s",
+        limit.map_or_else(|| "no single limit".to_string(), |l| l.describe())
+    )]
+    TooShort {
+        /// The time asked for, s.
+        asked: f64,
+        /// The shortest feasible time, s.
+        shortest: f64,
+        /// The limit that holds the fastest crossing for the longest time.
+        limit: Option<Limit>,
+    },
+    /// No speed satisfies a limit at some point of the path (a steady demand already
+    /// beyond it).
+    #[error(
+        "no speed satisfies {} {position:.3} m into the crossing",
+        limit.map_or_else(|| "the limits".to_string(), |l| l.describe())
+    )]
+    NoFeasibleSpeed {
+        /// Path travelled by p_11, m.
+        position: f64,
+        /// The limit.
+        limit: Option<Limit>,
+    },
+    /// Nothing bounds the speed somewhere on the path, so there is no fastest crossing.
+    #[error(
+        "no limit bounds the speed {position:.3} m into the crossing: give the vehicle a sprocket speed, acceleration, torque or motor power limit (units[*].max_sprocket_speed_rad_s, …)"
+    )]
+    Unbounded {
+        /// Path travelled by p_11, m.
+        position: f64,
+    },
     /// Internal: the interpolant could not be built.
     #[error(transparent)]
     Interpolation(#[from] PchipError),
@@ -154,6 +337,9 @@ pub struct PlanPhase {
     pub end: f64,
     /// Distance p_11 travels in the phase, m.
     pub distance: f64,
+    /// The limit that holds the speed for the longest time in the phase (None at the
+    /// reference speed, or where nothing binds).
+    pub limiting: Option<Limit>,
 }
 
 /// One trajectory sample.
@@ -161,6 +347,12 @@ pub struct PlanPhase {
 pub struct Sample {
     /// Time, s.
     pub time: f64,
+    /// Path travelled by p_11, m.
+    pub position: f64,
+    /// Speed of p_11, m/s.
+    pub speed: f64,
+    /// Acceleration of p_11, m/s².
+    pub acceleration: f64,
     /// Every cylinder's stroke change, m, chain order.
     pub stroke_changes: Vec<f64>,
     /// Their rates, m/s.
@@ -175,6 +367,11 @@ pub struct Sample {
     pub pitch_moments: Vec<(f64, f64)>,
     /// The largest |M| / capacity over every cylinder, in the demanded directions.
     pub capacity_ratio: f64,
+    /// Every unit's torque on each of its sprockets, N·m, from the driving equilibrium at
+    /// the sample's speed and acceleration.
+    pub sprocket_torques: Vec<f64>,
+    /// Every unit's drive power, both sprockets, W.
+    pub motor_powers: Vec<f64>,
 }
 
 /// One feasibility check over the sampled trajectory.
@@ -184,11 +381,18 @@ pub struct Check {
     pub name: &'static str,
     /// What it checks.
     pub description: &'static str,
-    /// The worst value over the samples (SI: m, m/s, rad/s², ratio).
+    /// The worst value over the samples (SI: m, m/s, rad/s, rad/s², N·m, W, ratio): where
+    /// the quantities have different limits, the one closest to (or furthest beyond) its
+    /// own limit.
     pub value: f64,
     /// The limit it is held to, if any.
     pub limit: Option<f64>,
-    /// Whether every sample is within the limit (true without a limit).
+    /// Which limit (None for the geometric checks and where none is given).
+    pub limiting: Option<Limit>,
+    /// Pass, fail or unchecked (no limit given for some quantity).
+    pub status: Status,
+    /// Whether the check passed: `status == Status::Pass` (an unchecked quantity is not a
+    /// pass).
     pub passed: bool,
     /// Time of the worst sample, s.
     pub worst_time: f64,
@@ -211,6 +415,12 @@ pub struct Plan {
     pub trajectory: Vec<Sample>,
     /// Feasibility checks.
     pub checks: Vec<Check>,
+    /// The limits the plan was held to.
+    pub limits: Limits,
+    /// The speed profile along the path.
+    pub profile: SpeedProfile,
+    /// Duration of the same crossing at the reference speed, s.
+    pub reference_duration: f64,
 }
 
 impl Plan {
@@ -218,9 +428,24 @@ impl Plan {
     pub fn total_duration(&self) -> f64 {
         self.key_times.last().copied().unwrap_or(0.0)
     }
-    /// Whether every check passed.
+    /// Whether every check passed (an unchecked one is not a pass).
     pub fn feasible(&self) -> bool {
-        self.checks.iter().all(|c| c.passed)
+        self.checks.iter().all(|c| c.status == Status::Pass)
+    }
+    /// Fail if any check fails, else unchecked if any is, else pass.
+    pub fn status(&self) -> Status {
+        let any = |status| self.checks.iter().any(|c| c.status == status);
+        if any(Status::Fail) {
+            Status::Fail
+        } else if any(Status::Unchecked) {
+            Status::Unchecked
+        } else {
+            Status::Pass
+        }
+    }
+    /// Time saved against the reference-speed plan, s (negative: slower).
+    pub fn time_saved(&self) -> f64 {
+        self.reference_duration - self.total_duration()
     }
 }
 
@@ -271,6 +496,9 @@ fn validate(request: &PlanRequest) -> Result<(), PlanError> {
     positive("start distance (m)", request.start_distance)?;
     // The stroke must return to level in some time: zero would be an infinite rate.
     positive("recovery duration (s)", request.recovery_duration)?;
+    if let Timing::TotalTime(total) = request.timing {
+        positive("total time (s)", total)?;
+    }
     for (name, limit) in [
         ("stroke-rate limit (m/s)", request.max_stroke_rate),
         (
@@ -285,9 +513,31 @@ fn validate(request: &PlanRequest) -> Result<(), PlanError> {
     Ok(())
 }
 
-/// Plans the crossing of a vertical wall.
-pub fn plan_wall_crossing(vehicle: &Vehicle, request: &PlanRequest) -> Result<Plan, PlanError> {
-    validate(request)?;
+/// The crossing's geometry and key states, before any timing: everything a speed profile
+/// is chosen over.
+struct Path {
+    /// PCHIP abscissae: p_11's travel at each key moment, m (the recovery's length is
+    /// what the reference speed covers in `recovery_duration`).
+    knots: Vec<f64>,
+    /// Phase lengths, m (the crossing phases; the recovery's last).
+    distances: Vec<f64>,
+    key_stroke_changes: Vec<Vec<f64>>,
+    key_sprocket_speeds: Vec<f64>,
+    /// One stroke change per cylinder over the path, m.
+    strokes: Vec<Pchip>,
+    /// ω / v over the path, rad/m.
+    kappa: Pchip,
+    key: Vec<crate::capability::PhaseClearance>,
+    level: StaticAttitude,
+}
+
+impl Path {
+    fn length(&self) -> f64 {
+        self.knots.last().copied().unwrap_or(0.0)
+    }
+}
+
+fn path(vehicle: &Vehicle, request: &PlanRequest) -> Result<Path, PlanError> {
     let radius = vehicle.track().wheel_centre_height();
     let key = clearances(vehicle, request.wall_height, request.search_step)?;
     let solver = StaticSolver::new(vehicle);
@@ -323,11 +573,11 @@ pub fn plan_wall_crossing(vehicle: &Vehicle, request: &PlanRequest) -> Result<Pl
             });
         }
     }
-    let mut key_times = vec![0.0; crossing + 2];
-    for phase in 0..crossing {
-        key_times[phase + 1] = key_times[phase] + distances[phase] / request.speed;
+    distances.push(request.speed * request.recovery_duration);
+    let mut knots = vec![0.0; crossing + 2];
+    for phase in 0..=crossing {
+        knots[phase + 1] = knots[phase] + distances[phase];
     }
-    key_times[crossing + 1] = key_times[crossing] + request.recovery_duration;
     let neutral = vec![0.0; cylinders];
     let mut key_stroke_changes = vec![neutral.clone()];
     key_stroke_changes.extend(
@@ -352,14 +602,405 @@ pub fn plan_wall_crossing(vehicle: &Vehicle, request: &PlanRequest) -> Result<Pl
         )?;
         key_sprocket_speeds.push(state.sprocket_speed);
     }
-
     let strokes: Vec<Pchip> = (0..cylinders)
         .map(|c| {
-            let knots: Vec<f64> = key_stroke_changes.iter().map(|k| k[c]).collect();
-            Pchip::new(&key_times, &knots, request.end_slopes)
+            let values: Vec<f64> = key_stroke_changes.iter().map(|k| k[c]).collect();
+            Pchip::new(&knots, &values, request.end_slopes)
         })
         .collect::<Result<_, _>>()?;
-    let omega = Pchip::new(&key_times, &key_sprocket_speeds, request.end_slopes)?;
+    let ratios: Vec<f64> = key_sprocket_speeds
+        .iter()
+        .map(|w| w / request.speed)
+        .collect();
+    let kappa = Pchip::new(&knots, &ratios, request.end_slopes)?;
+    Ok(Path {
+        knots,
+        distances,
+        key_stroke_changes,
+        key_sprocket_speeds,
+        strokes,
+        kappa,
+        key,
+        level,
+    })
+}
+
+/// Every cylinder's stroke change at a path position, clamped to the common range
+/// against round-off at the ends (PCHIP never leaves the range of its knots).
+fn stroke_changes_at(path: &Path, x: f64, (low, high): (f64, f64)) -> Vec<f64> {
+    path.strokes
+        .iter()
+        .map(|stroke| stroke.value(x).clamp(low, high))
+        .collect()
+}
+
+/// Per unit, the sprocket torque (N·m, each sprocket) linearised about the reference
+/// speed at a = 0: T ≈ t0 + t_v v + t_a a, with one slope t_a accelerating and another
+/// braking (the inertia moment moves the load, and with it the traction, between units),
+/// from four driving equilibria.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct TorqueModel {
+    t0: f64,
+    t_v: f64,
+    t_accelerating: f64,
+    t_braking: f64,
+}
+
+impl TorqueModel {
+    fn lerp(a: &TorqueModel, b: &TorqueModel, f: f64) -> TorqueModel {
+        let mix = |p: f64, q: f64| p + (q - p) * f;
+        TorqueModel {
+            t0: mix(a.t0, b.t0),
+            t_v: mix(a.t_v, b.t_v),
+            t_accelerating: mix(a.t_accelerating, b.t_accelerating),
+            t_braking: mix(a.t_braking, b.t_braking),
+        }
+    }
+}
+
+fn torques(
+    vehicle: &Vehicle,
+    changes: &[f64],
+    speed: f64,
+    acceleration: f64,
+    pressure: PressureModel,
+) -> Result<(Vec<f64>, f64), DriveError> {
+    let state = solve_drive(
+        vehicle,
+        DriveMode::Active {
+            stroke_changes: changes.to_vec(),
+        },
+        DriveCondition {
+            speed,
+            acceleration,
+            pressure,
+        },
+    )?;
+    Ok((
+        state.tracks.iter().map(|t| t.sprocket_torque).collect(),
+        state.sprocket_speed,
+    ))
+}
+
+/// The torque models at every profile node (one Vec of units per node).
+fn torque_models(
+    vehicle: &Vehicle,
+    request: &PlanRequest,
+    path: &Path,
+    nodes: &[f64],
+    range: (f64, f64),
+) -> Result<Vec<Vec<TorqueModel>>, PlanError> {
+    let length = path.length();
+    let intervals =
+        count_for_step(0.0, length, DRIVE_MODEL_STEP, MAX_SAMPLES).map_err(|error| {
+            PlanError::BadRequest {
+                what: format!("path of {length} m: {error}"),
+            }
+        })?;
+    let points: Vec<f64> = by_count(0.0, length, intervals).collect();
+    let v = request.speed;
+    let coarse: Vec<Vec<TorqueModel>> = points
+        .par_iter()
+        .map(|&x| {
+            let changes = stroke_changes_at(path, x, range);
+            let (base, _) = torques(vehicle, &changes, v, 0.0, request.pressure)?;
+            let (fast, _) = torques(vehicle, &changes, 2.0 * v, 0.0, request.pressure)?;
+            let (push, _) = torques(vehicle, &changes, v, PROBE_ACCELERATION, request.pressure)?;
+            let (pull, _) = torques(vehicle, &changes, v, -PROBE_ACCELERATION, request.pressure)?;
+            Ok((0..base.len())
+                .map(|u| {
+                    let t_v = (fast[u] - base[u]) / v;
+                    TorqueModel {
+                        t0: base[u] - t_v * v,
+                        t_v,
+                        t_accelerating: (push[u] - base[u]) / PROBE_ACCELERATION,
+                        t_braking: (base[u] - pull[u]) / PROBE_ACCELERATION,
+                    }
+                })
+                .collect())
+        })
+        .collect::<Result<_, DriveError>>()?;
+    Ok(nodes
+        .iter()
+        .map(|&x| {
+            let at = (x / length * intervals as f64).clamp(0.0, intervals as f64);
+            let i = (at.floor() as usize).min(intervals.saturating_sub(1));
+            let f = at - i as f64;
+            coarse[i]
+                .iter()
+                .zip(&coarse[(i + 1).min(intervals)])
+                .map(|(a, b)| TorqueModel::lerp(a, b, f))
+                .collect()
+        })
+        .collect())
+}
+
+/// What the speed profile is built from at each node: stroke slopes, ω / v and its slope,
+/// the torque models.
+struct NodeData {
+    positions: Vec<f64>,
+    stroke_slopes: Vec<Vec<f64>>,
+    kappa: Vec<f64>,
+    kappa_slope: Vec<f64>,
+    torque: Option<Vec<Vec<TorqueModel>>>,
+}
+
+fn node_data(
+    vehicle: &Vehicle,
+    request: &PlanRequest,
+    path: &Path,
+    limits: &Limits,
+    range: (f64, f64),
+) -> Result<NodeData, PlanError> {
+    let length = path.length();
+    let intervals = count_for_step(0.0, length, PROFILE_STEP, MAX_SAMPLES).map_err(|error| {
+        PlanError::BadRequest {
+            what: format!("path of {length} m: {error}"),
+        }
+    })?;
+    let positions: Vec<f64> = by_count(0.0, length, intervals).collect();
+    let torque = if limits.drive_limited() {
+        Some(torque_models(vehicle, request, path, &positions, range)?)
+    } else {
+        None
+    };
+    Ok(NodeData {
+        stroke_slopes: positions
+            .iter()
+            .map(|&x| path.strokes.iter().map(|s| s.derivative(x)).collect())
+            .collect(),
+        kappa: positions.iter().map(|&x| path.kappa.value(x)).collect(),
+        kappa_slope: positions
+            .iter()
+            .map(|&x| path.kappa.derivative(x))
+            .collect(),
+        torque,
+        positions,
+    })
+}
+
+/// The fastest profile with every limit scaled by its `keep` fraction, cruising at most
+/// at `cruise` (m/s) when given.
+fn limited_profile(
+    data: &NodeData,
+    limits: &Limits,
+    keep: Keep,
+    cruise: Option<f64>,
+) -> Result<SpeedProfile, PlanError> {
+    let cap = |j: usize| -> (f64, Limit) {
+        let mut best = (MAX_SPEED, Limit::ModelSpeed);
+        let mut lower = |speed: f64, limit: Limit| {
+            if speed < best.0 {
+                best = (speed, limit);
+            }
+        };
+        for (c, &slope) in data.stroke_slopes[j].iter().enumerate() {
+            if slope != 0.0
+                && let Some(bound) = limits.stroke_speed(c, slope)
+            {
+                lower(keep.stroke * bound.value / slope.abs(), bound.limit);
+            }
+        }
+        if let Some(bound) = limits.sprocket_speed {
+            lower(
+                keep.sprocket_speed * bound.value / data.kappa[j],
+                bound.limit,
+            );
+        }
+        if let Some(cruise) = cruise {
+            lower(cruise, Limit::TimeTarget);
+        }
+        best
+    };
+    let bounds = |j: usize, v: f64| -> AccelerationBounds {
+        let mut b = AccelerationBounds::free();
+        let (k, slope) = (data.kappa[j], data.kappa_slope[j]);
+        if let Some(bound) = limits.sprocket_acceleration {
+            let alpha = keep.sprocket_acceleration * bound.value;
+            b.narrow(
+                (-alpha - v * v * slope) / k,
+                (alpha - v * v * slope) / k,
+                bound.limit,
+            );
+        }
+        if let Some(models) = &data.torque {
+            for (unit, model) in models[j].iter().enumerate() {
+                let mut allowed: Option<(f64, Limit, f64)> = limits.sprocket_torques[unit]
+                    .map(|b: Bound| (FIRST_KEEP * b.value, b.limit, keep.torque));
+                if let Some(power) = limits.motor_powers[unit] {
+                    let torque = FIRST_KEEP * power.value / (2.0 * v * k);
+                    if allowed.is_none_or(|(t, ..)| torque < t) {
+                        allowed = Some((torque, power.limit, keep.power));
+                    }
+                }
+                let Some((torque, limit, allowance)) = allowed else {
+                    continue;
+                };
+                let steady = model.t0 + model.t_v * v;
+                if steady.abs() > torque {
+                    b.narrow(f64::INFINITY, f64::NEG_INFINITY, limit);
+                    continue;
+                }
+                // Torque grows with the acceleration (both slopes > 0 for a vehicle whose
+                // tracks drive it); a slope ≤ 0 leaves that side unbounded.
+                let high = if model.t_accelerating > 0.0 {
+                    allowance * (torque - steady) / model.t_accelerating
+                } else {
+                    f64::INFINITY
+                };
+                let low = if model.t_braking > 0.0 {
+                    allowance * (-torque - steady) / model.t_braking
+                } else {
+                    f64::NEG_INFINITY
+                };
+                b.narrow(low, high, limit);
+            }
+        }
+        b
+    };
+    let profile = fastest(&data.positions, cap, bounds)
+        .map_err(|Infeasible { position, limit }| PlanError::NoFeasibleSpeed { position, limit })?;
+    if profile.binding_between(0.0, profile.length()) == Some(Limit::ModelSpeed)
+        || profile.top_speed() >= MAX_SPEED * (1.0 - 1e-9)
+    {
+        let position = (0..data.positions.len())
+            .find(|&j| cap(j).1 == Limit::ModelSpeed)
+            .map_or(0.0, |j| data.positions[j]);
+        return Err(PlanError::Unbounded { position });
+    }
+    Ok(profile)
+}
+
+/// The cruise speed (m/s) at which the profile takes `total` (s), at least `shortest`
+/// (the fastest profile's time, whose top speed is `top`).
+fn cruise_for(
+    data: &NodeData,
+    limits: &Limits,
+    keep: Keep,
+    length: f64,
+    total: f64,
+    top: f64,
+) -> Result<Option<f64>, PlanError> {
+    // Cruising at c the crossing takes longer the lower c is: at the path's length over
+    // the time asked for it takes at least that time, at the fastest profile's top speed
+    // the shortest time.
+    let slowest = length / total;
+    if top <= slowest {
+        return Ok(None);
+    }
+    let excess = |cruise: f64| -> Result<f64, PlanError> {
+        Ok(limited_profile(data, limits, keep, Some(cruise))?.total_time() - total)
+    };
+    let at_slowest = excess(slowest)?;
+    let found = bisect_sign_change(
+        slowest,
+        top,
+        at_slowest,
+        Stop::RelativeWidth(1e-12),
+        true,
+        excess,
+    )
+    .map_err(|stopped| stopped.error)?;
+    // The slower end: never quicker than asked for.
+    Ok(Some(found.a.min(found.b)))
+}
+
+/// Plans the crossing of a vertical wall.
+pub fn plan_wall_crossing(vehicle: &Vehicle, request: &PlanRequest) -> Result<Plan, PlanError> {
+    validate(request)?;
+    let path = path(vehicle, request)?;
+    let limits = Limits::of(
+        vehicle,
+        request.max_stroke_rate,
+        request.max_sprocket_acceleration,
+    );
+    let range = common_stroke_change_range(vehicle.joints());
+    let crossing = path.key.len();
+    // The reference plan's key times, phase by phase.
+    let mut reference_times = vec![0.0; crossing + 2];
+    for phase in 0..crossing {
+        reference_times[phase + 1] = reference_times[phase] + path.distances[phase] / request.speed;
+    }
+    reference_times[crossing + 1] = reference_times[crossing] + request.recovery_duration;
+    let reference_duration = reference_times[crossing + 1];
+
+    let data = match request.timing {
+        Timing::Reference => None,
+        _ => Some(node_data(vehicle, request, &path, &limits, range)?),
+    };
+    let assemble_with = |profile: SpeedProfile| {
+        let key_times = match request.timing {
+            Timing::Reference => reference_times.clone(),
+            _ => path.knots.iter().map(|&x| profile.time_at(x)).collect(),
+        };
+        assemble(
+            vehicle,
+            request,
+            &path,
+            &limits,
+            profile,
+            key_times,
+            reference_duration,
+            range,
+        )
+    };
+    let Some(data) = data else {
+        return assemble_with(SpeedProfile::constant(path.length(), request.speed));
+    };
+    // The fastest plan, tightened until its speed-dependent checks pass.
+    let quickest = |keep: Keep| limited_profile(&data, &limits, keep, None);
+    let (fastest, keep) = attempts(Keep::first(), &quickest, &assemble_with)?;
+    let Timing::TotalTime(total) = request.timing else {
+        return Ok(fastest);
+    };
+    let shortest = fastest.total_duration();
+    if total < shortest * (1.0 - PASS_TOLERANCE) {
+        return Err(PlanError::TooShort {
+            asked: total,
+            shortest,
+            limit: fastest.profile.binding_between(0.0, path.length()),
+        });
+    }
+    let timed = |keep: Keep| {
+        let top = limited_profile(&data, &limits, keep, None)?.top_speed();
+        let cruise = cruise_for(&data, &limits, keep, path.length(), total, top)?;
+        limited_profile(&data, &limits, keep, cruise)
+    };
+    Ok(attempts(keep, &timed, &assemble_with)?.0)
+}
+
+/// Builds the plan for the profile `profile(keep)`, and again with tightened limits
+/// while a speed-dependent check fails ([`MAX_ATTEMPTS`] in all; the last is returned as
+/// it is, its failing check shown).
+fn attempts(
+    mut keep: Keep,
+    profile: &dyn Fn(Keep) -> Result<SpeedProfile, PlanError>,
+    assemble_with: &dyn Fn(SpeedProfile) -> Result<Plan, PlanError>,
+) -> Result<(Plan, Keep), PlanError> {
+    let mut attempt = 1;
+    loop {
+        let plan = assemble_with(profile(keep)?)?;
+        let used = keep;
+        if attempt == MAX_ATTEMPTS || !keep.tighten(&plan.checks) {
+            return Ok((plan, used));
+        }
+        attempt += 1;
+    }
+}
+
+/// The plan for one speed profile: samples, checks, phases.
+#[allow(clippy::too_many_arguments)]
+fn assemble(
+    vehicle: &Vehicle,
+    request: &PlanRequest,
+    path: &Path,
+    limits: &Limits,
+    profile: SpeedProfile,
+    key_times: Vec<f64>,
+    reference_duration: f64,
+    range: (f64, f64),
+) -> Result<Plan, PlanError> {
+    let crossing = path.key.len();
     let total = key_times[crossing + 1];
     let mut times: Vec<f64> = by_step_with_slack(0.0, total, request.sample_step, 0.0, MAX_SAMPLES)
         .map_err(|error| PlanError::BadRequest {
@@ -369,20 +1010,35 @@ pub fn plan_wall_crossing(vehicle: &Vehicle, request: &PlanRequest) -> Result<Pl
     if total - times[times.len() - 1] > 1e-9 {
         times.push(total);
     }
-    // PCHIP never leaves the range of its knots, but clamp against round-off at the ends.
-    let (low, high) = common_stroke_change_range(vehicle.joints());
-    let points: Vec<Vec<f64>> = times
+    let motions: Vec<_> = times.iter().map(|&t| profile.at_time(t)).collect();
+    let points: Vec<Vec<f64>> = motions
         .iter()
-        .map(|&t| {
-            strokes
-                .iter()
-                .map(|stroke| stroke.value(t).clamp(low, high))
-                .collect()
-        })
+        .map(|m| stroke_changes_at(path, m.position, range))
         .collect();
     let attitudes = sweep_strokes(vehicle, &points);
+    let drives: Vec<(Vec<f64>, f64)> = motions
+        .par_iter()
+        .zip(&points)
+        .zip(&times)
+        .map(|((m, changes), &time)| {
+            torques(
+                vehicle,
+                changes,
+                m.speed.max(crate::timing::MIN_SPEED),
+                m.acceleration,
+                request.pressure,
+            )
+            .map_err(|source| PlanError::SampleDrive { time, source })
+        })
+        .collect::<Result<_, _>>()?;
     let mut trajectory = Vec::with_capacity(times.len());
-    for ((&time, changes), attitude) in times.iter().zip(points).zip(attitudes) {
+    for ((((&time, changes), attitude), motion), (torques, omega)) in times
+        .iter()
+        .zip(points)
+        .zip(attitudes)
+        .zip(&motions)
+        .zip(drives)
+    {
         let a = attitude.map_err(|source| PlanError::Sample { time, source })?;
         let capacity_ratio = a
             .joints
@@ -393,12 +1049,18 @@ pub fn plan_wall_crossing(vehicle: &Vehicle, request: &PlanRequest) -> Result<Pl
                     .max(joint.loads.pitch_moment_rear.abs() / rear)
             })
             .fold(0.0, f64::max);
+        let x = motion.position;
+        let (v, acc) = (motion.speed, motion.acceleration);
+        let kappa = path.kappa.value(x);
         trajectory.push(Sample {
             time,
+            position: x,
+            speed: v,
+            acceleration: acc,
             stroke_changes: changes,
-            stroke_rates: strokes.iter().map(|s| s.derivative(time)).collect(),
-            sprocket_speed: omega.value(time),
-            sprocket_acceleration: omega.derivative(time),
+            stroke_rates: path.strokes.iter().map(|s| s.derivative(x) * v).collect(),
+            sprocket_speed: v * kappa,
+            sprocket_acceleration: acc * kappa + v * v * path.kappa.derivative(x),
             unit_pitches: a.units.iter().map(|u| u.pitch).collect(),
             pitch_moments: a
                 .joints
@@ -406,20 +1068,28 @@ pub fn plan_wall_crossing(vehicle: &Vehicle, request: &PlanRequest) -> Result<Pl
                 .map(|j| (j.loads.pitch_moment_front, j.loads.pitch_moment_rear))
                 .collect(),
             capacity_ratio,
+            motor_powers: torques.iter().map(|t| 2.0 * t * omega).collect(),
+            sprocket_torques: torques,
         });
     }
-    let checks = checks(&trajectory, &strokes, request, (low, high));
+    let checks = checks(&trajectory, path, limits, range);
 
     let mut phases = Vec::with_capacity(crossing + 1);
+    let timed = request.timing != Timing::Reference;
     for index in 0..=crossing {
-        let (name, governing, change, attitude) = match key.get(index) {
+        let (name, governing, change, attitude) = match path.key.get(index) {
             Some(k) => (
                 k.phase.description(),
                 Some(k.phase),
                 k.whole_mm_stroke_change,
                 k.attitude.clone(),
             ),
-            None => ("recovery to level".to_string(), None, 0.0, level.clone()),
+            None => (
+                "recovery to level".to_string(),
+                None,
+                0.0,
+                path.level.clone(),
+            ),
         };
         phases.push(PlanPhase {
             number: index + 1,
@@ -427,14 +1097,15 @@ pub fn plan_wall_crossing(vehicle: &Vehicle, request: &PlanRequest) -> Result<Pl
             governing,
             governing_height: governing.map(|p| p.height(&attitude)),
             stroke_change: change,
-            stroke_changes: key_stroke_changes[index + 1].clone(),
+            stroke_changes: path.key_stroke_changes[index + 1].clone(),
             attitude,
             start: key_times[index],
             end: key_times[index + 1],
-            distance: if index < crossing {
-                distances[index]
+            distance: path.distances[index],
+            limiting: if timed {
+                profile.binding_between(path.knots[index], path.knots[index + 1])
             } else {
-                request.speed * request.recovery_duration
+                None
             },
         });
     }
@@ -442,19 +1113,76 @@ pub fn plan_wall_crossing(vehicle: &Vehicle, request: &PlanRequest) -> Result<Pl
         request: *request,
         phases,
         key_times,
-        key_stroke_changes,
-        key_sprocket_speeds,
+        key_stroke_changes: path.key_stroke_changes.clone(),
+        key_sprocket_speeds: path.key_sprocket_speeds.clone(),
         trajectory,
         checks,
+        limits: limits.clone(),
+        profile,
+        reference_duration,
     })
 }
 
-fn checks(
-    samples: &[Sample],
-    strokes: &[Pchip],
-    request: &PlanRequest,
-    (low, high): (f64, f64),
-) -> Vec<Check> {
+/// The worst element of a check over every sample: each sample gives (value, its bound)
+/// per element (cylinder, unit); the worst is the one furthest towards (or past) its
+/// bound, or without any bound the largest value.
+fn worst_of<'a>(
+    samples: &'a [Sample],
+    elements: impl Fn(&'a Sample) -> Vec<(f64, Option<Bound>)>,
+) -> (f64, Option<Bound>, Status, f64) {
+    let mut unbounded = false;
+    let mut bounded: Option<(f64, f64, Bound, f64)> = None; // (ratio, value, bound, time)
+    let mut peak = (0.0, 0.0);
+    for sample in samples {
+        for (value, bound) in elements(sample) {
+            let value = value.abs();
+            if value > peak.0 {
+                peak = (value, sample.time);
+            }
+            match bound {
+                None => unbounded = true,
+                Some(bound) => {
+                    let ratio = value / bound.value;
+                    if bounded.is_none_or(|(r, ..)| ratio > r) {
+                        bounded = Some((ratio, value, bound, sample.time));
+                    }
+                }
+            }
+        }
+    }
+    match bounded {
+        Some((ratio, value, bound, time)) => {
+            let status = if ratio > 1.0 + PASS_TOLERANCE {
+                Status::Fail
+            } else if unbounded {
+                Status::Unchecked
+            } else {
+                Status::Pass
+            };
+            (value, Some(bound), status, time)
+        }
+        None => (peak.0, None, Status::Unchecked, peak.1),
+    }
+}
+
+fn check_of(
+    name: &'static str,
+    description: &'static str,
+    (value, bound, status, worst_time): (f64, Option<Bound>, Status, f64),
+) -> Check {
+    Check {
+        name,
+        description,
+        value,
+        limit: bound.map(|b| b.value),
+        limiting: bound.map(|b| b.limit),
+        status,
+        passed: status == Status::Pass,
+        worst_time,
+    }
+}
+
+fn checks(samples: &[Sample], path: &Path, limits: &Limits, (low, high): (f64, f64)) -> Vec<Check> {
     let worst = |value: &dyn Fn(&Sample) -> f64| -> (f64, f64) {
         samples
             .iter()
@@ -467,50 +1195,75 @@ fn checks(
     let (excursion, excursion_time, raw) = samples
         .iter()
         .flat_map(|s| {
-            strokes.iter().map(move |stroke| {
-                let v = stroke.value(s.time);
+            path.strokes.iter().map(move |stroke| {
+                let v = stroke.value(s.position);
                 (excursion_of(v), s.time, v)
             })
         })
         .max_by(|a, b| a.0.total_cmp(&b.0))
         .unwrap_or((0.0, 0.0, 0.0));
-    let (rate, rate_time) = worst(&|s| s.stroke_rates.iter().fold(0.0, |m: f64, r| m.max(r.abs())));
     let (ratio, ratio_time) = worst(&|s| s.capacity_ratio);
-    let (accel, accel_time) = worst(&|s| s.sprocket_acceleration.abs());
+    let geometric = |passed: bool| if passed { Status::Pass } else { Status::Fail };
+    let range_status = geometric(excursion <= 1.0 + 1e-12);
+    let moment_status = geometric(ratio <= 1.0);
+    let per_unit = |values: &[f64], bounds: &[Option<Bound>]| -> Vec<(f64, Option<Bound>)> {
+        values.iter().zip(bounds).map(|(&v, &b)| (v, b)).collect()
+    };
     vec![
         Check {
             name: "stroke_range",
             description: "every cylinder's stroke change within the cylinders' common range",
             value: raw,
             limit: Some(if raw < 0.0 { low } else { high }),
-            passed: excursion <= 1.0 + 1e-12,
+            limiting: None,
+            status: range_status,
+            passed: range_status == Status::Pass,
             worst_time: excursion_time,
         },
-        Check {
-            name: "stroke_rate",
-            description: "peak |stroke rate| over every cylinder",
-            value: rate,
-            limit: request.max_stroke_rate,
-            passed: request.max_stroke_rate.is_none_or(|limit| rate <= limit),
-            worst_time: rate_time,
-        },
+        check_of(
+            "stroke_rate",
+            "peak |stroke rate| over every cylinder (against its limit in that direction)",
+            worst_of(samples, |s| {
+                s.stroke_rates
+                    .iter()
+                    .enumerate()
+                    .map(|(c, &rate)| (rate, limits.stroke_speed(c, rate)))
+                    .collect()
+            }),
+        ),
         Check {
             name: "pitch_moment",
             description: "peak pitch moment over mechanism capacity (each cylinder, demanded direction)",
             value: ratio,
             limit: Some(1.0),
-            passed: ratio <= 1.0,
+            limiting: None,
+            status: moment_status,
+            passed: moment_status == Status::Pass,
             worst_time: ratio_time,
         },
-        Check {
-            name: "sprocket_acceleration",
-            description: "peak |sprocket acceleration|",
-            value: accel,
-            limit: request.max_sprocket_acceleration,
-            passed: request
-                .max_sprocket_acceleration
-                .is_none_or(|limit| accel <= limit),
-            worst_time: accel_time,
-        },
+        check_of(
+            "sprocket_acceleration",
+            "peak |sprocket acceleration|",
+            worst_of(samples, |s| {
+                vec![(s.sprocket_acceleration, limits.sprocket_acceleration)]
+            }),
+        ),
+        check_of(
+            "sprocket_speed",
+            "peak sprocket speed",
+            worst_of(samples, |s| vec![(s.sprocket_speed, limits.sprocket_speed)]),
+        ),
+        check_of(
+            "sprocket_torque",
+            "peak |sprocket torque| of every unit (driving equilibrium at the plan's speed and acceleration)",
+            worst_of(samples, |s| {
+                per_unit(&s.sprocket_torques, &limits.sprocket_torques)
+            }),
+        ),
+        check_of(
+            "motor_power",
+            "peak |drive power| of every unit (both sprockets)",
+            worst_of(samples, |s| per_unit(&s.motor_powers, &limits.motor_powers)),
+        ),
     ]
 }

@@ -303,3 +303,308 @@ mod wall_crossing {
         assert!(error.to_string().contains("speed"), "{error}");
     }
 }
+
+mod timing {
+    use atv_vehicle::{Override, PAPER_VEHICLE_JSON, Vehicle, load};
+
+    use crate::limits::Limit;
+    use crate::plan::{Plan, PlanError, PlanRequest, Status, Timing, plan_wall_crossing};
+
+    const MM: f64 = 1e-3;
+
+    fn paper_with(sets: &[&str]) -> Vehicle {
+        let sets: Vec<Override> = sets.iter().map(|s| s.parse().unwrap()).collect();
+        load(PAPER_VEHICLE_JSON, &sets).unwrap()
+    }
+
+    fn plan(vehicle: &Vehicle, timing: Timing) -> Result<Plan, PlanError> {
+        plan_wall_crossing(
+            vehicle,
+            &PlanRequest {
+                timing,
+                ..PlanRequest::paper(400.0 * MM)
+            },
+        )
+    }
+
+    fn check<'a>(plan: &'a Plan, name: &str) -> &'a crate::plan::Check {
+        plan.checks.iter().find(|c| c.name == name).unwrap()
+    }
+
+    fn assert_rates_within(plan: &Plan, limit: f64) {
+        for sample in &plan.trajectory {
+            for rate in &sample.stroke_rates {
+                assert!(
+                    rate.abs() <= limit * (1.0 + 1e-9),
+                    "{rate} at {}",
+                    sample.time
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_reference_plan_reports_the_paper_limits() {
+        let plan = plan(&Vehicle::paper(), Timing::Reference).unwrap();
+        assert!((plan.total_duration() - 10.076).abs() < 1e-3);
+        assert!((plan.reference_duration - plan.total_duration()).abs() < 1e-12);
+        let rate = check(&plan, "stroke_rate");
+        assert!((rate.value / MM - 36.842).abs() < 1e-3 && rate.limit == Some(0.1));
+        assert_eq!(rate.status, Status::Pass);
+        let torque = check(&plan, "sprocket_torque");
+        // At the reference speed and a = 0: 7–11 N·m per sprocket (Table 8's states).
+        assert!(
+            torque.value > 7.0 && torque.value < 12.0,
+            "{}",
+            torque.value
+        );
+        assert_eq!(torque.status, Status::Pass);
+        assert!(plan.feasible() && plan.status() == Status::Pass);
+        assert!(plan.phases.iter().all(|p| p.limiting.is_none()));
+        // The speed is the reference speed throughout.
+        assert!(
+            plan.trajectory
+                .iter()
+                .all(|s| (s.speed - 0.5).abs() < 1e-12 && s.acceleration == 0.0)
+        );
+    }
+
+    #[test]
+    fn a_limit_the_vehicle_does_not_give_is_unchecked_not_passed() {
+        let text = include_str!("../../../fixtures/vehicles/three-unit.json");
+        let vehicle = load(text, &[]).unwrap();
+        let plan = plan_wall_crossing(&vehicle, &PlanRequest::paper(300.0 * MM)).unwrap();
+        for name in [
+            "stroke_rate",
+            "sprocket_acceleration",
+            "sprocket_speed",
+            "sprocket_torque",
+            "motor_power",
+        ] {
+            let c = check(&plan, name);
+            assert_eq!(c.status, Status::Unchecked, "{name}");
+            assert!(!c.passed && c.limit.is_none(), "{name}");
+            assert!(c.value > 0.0, "{name}: the demand is still reported");
+        }
+        assert!(!plan.feasible());
+        // One cylinder limited, the others not: still unchecked, with that one's limit.
+        let one = load(
+            text,
+            &["joints[0].front_cylinder.max_speed_mm_s=500"
+                .parse()
+                .unwrap()],
+        )
+        .unwrap();
+        let plan = plan_wall_crossing(&one, &PlanRequest::paper(300.0 * MM)).unwrap();
+        let rate = check(&plan, "stroke_rate");
+        assert_eq!(rate.status, Status::Unchecked);
+        assert_eq!(rate.limit, Some(0.5));
+    }
+
+    #[test]
+    fn generous_limits_make_the_fastest_crossing_quicker_and_feasible() {
+        let paper = Vehicle::paper();
+        let fast = plan(&paper, Timing::Fastest).unwrap();
+        let reference = plan(&paper, Timing::Reference).unwrap();
+        // 2.64 s against 10.08 s: the sprocket speed limit (30 rad/s, about 2 m/s) holds
+        // the crossing phases, the acceleration limit the recovery.
+        assert!(
+            (fast.total_duration() - 2.639).abs() < 0.01,
+            "{}",
+            fast.total_duration()
+        );
+        assert!(
+            (fast.time_saved() - (reference.total_duration() - fast.total_duration())).abs()
+                < 1e-12
+        );
+        assert!(fast.feasible(), "{:?}", fast.checks);
+        assert_eq!(
+            fast.phases[0].limiting,
+            Some(Limit::SprocketSpeed { unit: 0 })
+        );
+        assert!(fast.phases.iter().all(|p| p.limiting.is_some()));
+        // Same key states, same path.
+        assert_eq!(fast.key_stroke_changes, reference.key_stroke_changes);
+        for (a, b) in fast.phases.iter().zip(&reference.phases) {
+            assert!((a.distance - b.distance).abs() < 1e-12);
+        }
+        assert_rates_within(&fast, 0.1);
+        let top = fast
+            .trajectory
+            .iter()
+            .map(|s| s.sprocket_speed)
+            .fold(0.0, f64::max);
+        assert!(top <= 30.0 && top > 29.0, "{top}");
+    }
+
+    #[test]
+    fn a_slow_cylinder_slows_the_plan_and_every_stroke_rate_stays_within() {
+        let slow = paper_with(&[
+            "joints[*].front_cylinder.max_speed_mm_s=20",
+            "joints[*].rear_cylinder.max_speed_mm_s=20",
+        ]);
+        let reference = plan(&slow, Timing::Reference).unwrap();
+        let rate = check(&reference, "stroke_rate");
+        assert_eq!(
+            rate.status,
+            Status::Fail,
+            "36.8 mm/s at the reference speed"
+        );
+        let fast = plan(&slow, Timing::Fastest).unwrap();
+        assert!(fast.feasible(), "{:?}", fast.checks);
+        assert_rates_within(&fast, 0.020);
+        assert!(
+            fast.phases
+                .iter()
+                .any(|p| matches!(p.limiting, Some(Limit::StrokeSpeed { cylinder: 0, .. })))
+        );
+        // Quicker overall than 0.5 m/s, but slower than it where the cylinder moves.
+        let slowest = fast
+            .trajectory
+            .iter()
+            .map(|s| s.speed)
+            .fold(f64::INFINITY, f64::min);
+        assert!(slowest < 0.3, "{slowest}");
+        let timed = plan(&slow, Timing::TotalTime(12.0)).unwrap();
+        assert!(
+            (timed.total_duration() - 12.0).abs() < 1e-6,
+            "{}",
+            timed.total_duration()
+        );
+        assert!(timed.feasible(), "{:?}", timed.checks);
+        assert_rates_within(&timed, 0.020);
+        // 5 s is impossible: the shortest is the fastest plan's time.
+        match plan(&slow, Timing::TotalTime(5.0)) {
+            Err(PlanError::TooShort {
+                asked,
+                shortest,
+                limit,
+            }) => {
+                assert!((asked - 5.0).abs() < 1e-12);
+                assert!((shortest - fast.total_duration()).abs() < 1e-9);
+                assert!(
+                    matches!(limit, Some(Limit::StrokeSpeed { .. })),
+                    "{limit:?}"
+                );
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn a_very_slow_cylinder_makes_even_the_fastest_plan_slower_than_the_reference() {
+        let slow = paper_with(&[
+            "joints[*].front_cylinder.max_speed_mm_s=5",
+            "joints[*].rear_cylinder.max_speed_mm_s=5",
+        ]);
+        let fast = plan(&slow, Timing::Fastest).unwrap();
+        assert!(fast.feasible(), "{:?}", fast.checks);
+        assert!(fast.time_saved() < -10.0, "{}", fast.time_saved());
+        assert_rates_within(&fast, 0.005);
+    }
+
+    #[test]
+    fn a_pump_limits_extension_more_than_retraction() {
+        let pumped = paper_with(&[
+            "joints[*].front_cylinder.pump_flow_l_min=1.5",
+            "joints[*].rear_cylinder.pump_flow_l_min=1.5",
+        ]);
+        let fast = plan(&pumped, Timing::Fastest).unwrap();
+        assert!(fast.feasible(), "{:?}", fast.checks);
+        // 1.5 L/min: 12.73 mm/s extending, 16.98 mm/s retracting.
+        for sample in &fast.trajectory {
+            for &rate in &sample.stroke_rates {
+                let limit = if rate > 0.0 { 0.012_732 } else { 0.016_977 };
+                assert!(rate.abs() <= limit * (1.0 + 1e-4), "{rate}");
+            }
+        }
+        let limits: Vec<String> = fast
+            .phases
+            .iter()
+            .filter_map(|p| p.limiting)
+            .map(|l| l.describe())
+            .collect();
+        assert!(
+            limits.contains(&"joints[0].front_cylinder.pump_flow_l_min (extending)".to_string()),
+            "{limits:?}"
+        );
+    }
+
+    #[test]
+    fn a_torque_limit_is_planned_for_and_checked() {
+        let weak = paper_with(&["units[*].max_sprocket_torque_n_m=13"]);
+        let fast = plan(&weak, Timing::Fastest).unwrap();
+        assert!(fast.feasible(), "{:?}", fast.checks);
+        let torque = check(&fast, "sprocket_torque");
+        assert!(
+            torque.value <= 13.0 && torque.value > 11.0,
+            "{}",
+            torque.value
+        );
+        let generous = plan(&Vehicle::paper(), Timing::Fastest).unwrap();
+        assert!(fast.total_duration() > generous.total_duration());
+        // Below the steady demand (about 10.8 N·m) no speed will do.
+        let weaker = paper_with(&["units[*].max_sprocket_torque_n_m=5"]);
+        let error = plan(&weaker, Timing::Fastest).unwrap_err();
+        assert!(
+            error
+                .to_string()
+                .contains("units[0].max_sprocket_torque_n_m"),
+            "{error}"
+        );
+    }
+
+    #[test]
+    fn without_a_speed_bound_there_is_no_fastest_crossing() {
+        let text = include_str!("../../../fixtures/vehicles/three-unit.json");
+        let vehicle = load(text, &[]).unwrap();
+        let request = PlanRequest {
+            timing: Timing::Fastest,
+            ..PlanRequest::paper(300.0 * MM)
+        };
+        let error = plan_wall_crossing(&vehicle, &request).unwrap_err();
+        assert!(matches!(error, PlanError::Unbounded { .. }), "{error:?}");
+    }
+
+    #[test]
+    fn chains_of_three_and_four_units_cross_fastest() {
+        let sets: Vec<Override> = [
+            "joints[*].front_cylinder.max_speed_mm_s=40",
+            "joints[*].rear_cylinder.max_speed_mm_s=40",
+            "units[*].max_sprocket_speed_rad_s=20",
+            "units[*].max_sprocket_accel_rad_s2=10",
+        ]
+        .iter()
+        .map(|s| s.parse().unwrap())
+        .collect();
+        for text in [
+            include_str!("../../../fixtures/vehicles/three-unit.json"),
+            include_str!("../../../fixtures/vehicles/four-unit.json"),
+        ] {
+            let vehicle = load(text, &sets).unwrap();
+            let request = PlanRequest {
+                timing: Timing::Fastest,
+                ..PlanRequest::paper(300.0 * MM)
+            };
+            let fast = plan_wall_crossing(&vehicle, &request).unwrap();
+            assert_eq!(fast.phases.len(), 2 * vehicle.unit_count() + 1);
+            assert!(fast.time_saved() > 0.0);
+            assert_rates_within(&fast, 0.040);
+            for name in ["stroke_rate", "sprocket_speed", "sprocket_acceleration"] {
+                assert_eq!(check(&fast, name).status, Status::Pass, "{name}");
+            }
+            // Torque and power are not given: unchecked.
+            assert_eq!(check(&fast, "sprocket_torque").status, Status::Unchecked);
+            let total = fast.total_duration();
+            let timed = plan_wall_crossing(
+                &vehicle,
+                &PlanRequest {
+                    timing: Timing::TotalTime(total + 3.0),
+                    ..request
+                },
+            )
+            .unwrap();
+            assert!((timed.total_duration() - total - 3.0).abs() < 1e-6);
+        }
+    }
+}

@@ -478,7 +478,7 @@ fn the_paper_file_states_its_assumed_limits_in_si() {
     let vehicle = Vehicle::paper();
     for joint in vehicle.joints() {
         for cylinder in [joint.front_cylinder, joint.rear_cylinder] {
-            assert_relative_eq!(cylinder.max_speed.unwrap(), 0.05);
+            assert_relative_eq!(cylinder.max_speed.unwrap(), 0.1);
             assert_eq!(cylinder.pump_flow, None);
         }
     }
