@@ -671,6 +671,195 @@ fn plan_csv_and_refusals() {
 }
 
 #[test]
+fn plan_checks_have_a_status_and_the_paper_limits() {
+    let out = json(&["plan", "--wall-height-mm", "400", "--format", "json"]);
+    assert_eq!(out["timing"], "reference");
+    assert_eq!(out["status"], "pass");
+    assert!(number(&out, "time_saved_s").abs() < 1e-9);
+    let checks = out["checks"].as_array().unwrap();
+    let names: Vec<&str> = checks.iter().map(|c| c["name"].as_str().unwrap()).collect();
+    assert_eq!(
+        names,
+        [
+            "stroke_range",
+            "stroke_rate",
+            "pitch_moment",
+            "sprocket_acceleration",
+            "sprocket_speed",
+            "sprocket_torque",
+            "motor_power"
+        ]
+    );
+    let rate = &checks[1];
+    assert_eq!(rate["status"], "pass");
+    assert!((number(rate, "value") - 36.842).abs() < 1e-3);
+    assert!((number(rate, "limit") - 100.0).abs() < 1e-9);
+    assert_eq!(
+        rate["limiting"],
+        "joints[0].front_cylinder.max_speed_mm_s (extending)"
+    );
+    let torque = &checks[5];
+    assert_eq!(torque["unit"], "N·m");
+    assert!((number(torque, "value") - 10.761).abs() < 1e-3, "{torque}");
+    let row = &out["trajectory"][0];
+    for key in ["position_mm", "speed_m_s", "acceleration_m_s2"] {
+        assert!(row[key].is_number(), "trajectory {key} missing");
+    }
+    assert_eq!(row["sprocket_torques_n_m"].as_array().unwrap().len(), 2);
+    // A vehicle without limits: the rates are measured but unchecked, never passed.
+    let three = fixtures().join("three-unit.json");
+    let out = json(&[
+        "plan",
+        "--vehicle",
+        three.to_str().unwrap(),
+        "--wall-height-mm",
+        "300",
+        "--sample-s",
+        "0.1",
+        "--format",
+        "json",
+    ]);
+    let rate = &out["checks"][1];
+    assert_eq!(rate["status"], "unchecked");
+    assert_eq!(rate["passed"], false);
+    assert!(rate["limit"].is_null() && number(rate, "value") > 0.0);
+    assert_eq!(out["feasible"], false);
+}
+
+#[test]
+fn plan_fastest_is_quicker_and_passes_every_check() {
+    let out = json(&[
+        "plan",
+        "--wall-height-mm",
+        "400",
+        "--fastest",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out["timing"], "fastest");
+    assert_eq!(out["status"], "pass");
+    assert_eq!(out["feasible"], true);
+    let total = number(&out, "total_duration_s");
+    assert!((total - 2.639).abs() < 0.01, "{total}");
+    assert!((number(&out, "reference_duration_s") - 10.076).abs() < 1e-3);
+    assert!((number(&out, "time_saved_s") - (10.076 - total)).abs() < 1e-3);
+    for phase in out["phases"].as_array().unwrap() {
+        assert!(phase["limiting"].is_string(), "{phase}");
+        assert!(number(phase, "mean_speed_m_s") > 0.5);
+    }
+    assert_eq!(
+        out["phases"][0]["limiting"],
+        "units[0].max_sprocket_speed_rad_s"
+    );
+    // A cylinder limit below today's peak (36.8 mm/s) slows the plan where the cylinder
+    // moves, and every rate stays within it.
+    let out = json(&[
+        "plan",
+        "--wall-height-mm",
+        "400",
+        "--fastest",
+        "--set",
+        "joints[*].front_cylinder.max_speed_mm_s=12",
+        "--set",
+        "joints[*].rear_cylinder.max_speed_mm_s=12",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out["status"], "pass");
+    let rows = out["trajectory"].as_array().unwrap();
+    for row in rows {
+        for rate in [number(row, "stroke_rate_mm_s")] {
+            assert!(rate.abs() <= 12.0 + 1e-6, "{rate}");
+        }
+    }
+    assert!(rows.iter().any(|row| number(row, "speed_m_s") < 0.5));
+    let text = stdout(&atv(&[
+        "plan",
+        "--wall-height-mm",
+        "400",
+        "--fastest",
+        "--set",
+        "joints[*].front_cylinder.max_speed_mm_s=12",
+    ]));
+    assert!(
+        text.contains("joints[0].front_cylinder.max_speed_mm_s (retracting)"),
+        "{text}"
+    );
+    // 12 mm/s is a third of the reference plan's peak: even the fastest crossing is slower.
+    assert!(
+        text.contains(
+            "fastest crossing under every limit: 12.395 s, 2.319 s slower than at the reference speed (10.076 s)"
+        ),
+        "{text}"
+    );
+}
+
+#[test]
+fn plan_total_time_takes_that_long_or_says_why_not() {
+    let out = json(&[
+        "plan",
+        "--wall-height-mm",
+        "400",
+        "--total-time-s",
+        "6",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out["timing"], "total_time");
+    assert!((number(&out, "total_duration_s") - 6.0).abs() < 1e-6);
+    assert_eq!(out["status"], "pass");
+    let keys = out["key_times_s"].as_array().unwrap();
+    assert!((keys.last().unwrap().as_f64().unwrap() - 6.0).abs() < 1e-6);
+    assert_bad_input(
+        &["plan", "--wall-height-mm", "400", "--total-time-s", "2"],
+        "--total-time-s 2: a crossing in 2 s is impossible: units[0].max_sprocket_speed_rad_s binds, and the shortest crossing under every limit takes 2.639 s",
+    );
+    assert_bad_input(
+        &[
+            "plan",
+            "--wall-height-mm",
+            "400",
+            "--total-time-s",
+            "6",
+            "--set",
+            "joints[*].front_cylinder.max_speed_mm_s=12",
+        ],
+        "joints[0].front_cylinder.max_speed_mm_s",
+    );
+    assert_bad_input(
+        &["plan", "--wall-height-mm", "400", "--total-time-s", "-1"],
+        "--total-time-s -1: must be a number > 0",
+    );
+    assert_bad_input(
+        &["plan", "--wall-height-mm", "400", "--total-time-s", "inf"],
+        "--total-time-s",
+    );
+    assert_bad_input(
+        &[
+            "plan",
+            "--wall-height-mm",
+            "400",
+            "--total-time-s",
+            "5",
+            "--fastest",
+        ],
+        "cannot be used with",
+    );
+    let three = fixtures().join("three-unit.json");
+    assert_bad_input(
+        &[
+            "plan",
+            "--vehicle",
+            three.to_str().unwrap(),
+            "--wall-height-mm",
+            "300",
+            "--fastest",
+        ],
+        "no limit bounds the acceleration",
+    );
+}
+
+#[test]
 fn report_summarises_the_paper_vehicle() {
     let output = atv(&["report"]);
     assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));

@@ -182,6 +182,14 @@ sprocket envelope reaches the wall face (start_distance after the start), each i
 leaves the far edge, each joint phase when the sprocket envelope of the unit behind the joint reaches the face, each \
 in that phase's end-state attitude; the last phase (recovery to level) lasts recovery_duration";
 
+/// How a timed plan ([`Timing::Fastest`], [`Timing::TotalTime`]) chooses its speed, as
+/// reported with it after [`TIMING_RULE`].
+pub const TIMED_RULE: &str = "the same path of p_11 (each phase ending at the same event; the recovery covers what \
+the reference speed covers in recovery_duration), with the speed along it as high as every actuator limit allows: \
+time-optimal, accelerating and braking as hard as the limits allow below each point's speed cap (stroke speeds over \
+the strokes' path slopes, the sprocket speed), with sprocket torque and power from driving equilibria linearised in \
+speed and acceleration; for a total time, capped at the one cruise speed that makes the crossing take that long";
+
 /// What to plan for.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PlanRequest {
@@ -269,12 +277,12 @@ pub enum PlanError {
         why: &'static str,
     },
     /// The driving equilibrium at a trajectory sample could not be solved.
-    #[error("driving equilibrium at t = {time:.3} s: {source}")]
+    #[error("driving equilibrium at t = {time:.3} s: {error}")]
     SampleDrive {
         /// Sample time, s.
         time: f64,
         /// The drive solver's error.
-        source: DriveError,
+        error: DriveError,
     },
     /// The crossing time asked for is shorter than the limits allow.
     #[error(
@@ -301,13 +309,18 @@ pub enum PlanError {
         /// The limit.
         limit: Option<Limit>,
     },
-    /// Nothing bounds the speed somewhere on the path, so there is no fastest crossing.
+    /// Nothing bounds the speed somewhere on the path, or the acceleration anywhere, so
+    /// there is no fastest crossing.
     #[error(
-        "no limit bounds the speed {position:.3} m into the crossing: give the vehicle a sprocket speed, acceleration, torque or motor power limit (units[*].max_sprocket_speed_rad_s, …)"
+        "no limit bounds the {what} {position:.3} m into the crossing: give the vehicle {hint}"
     )]
     Unbounded {
+        /// "speed" or "acceleration".
+        what: &'static str,
         /// Path travelled by p_11, m.
         position: f64,
+        /// Which fields would bound it.
+        hint: &'static str,
     },
     /// Internal: the interpolant could not be built.
     #[error(transparent)]
@@ -409,7 +422,7 @@ pub struct Plan {
     pub key_times: Vec<f64>,
     /// Every cylinder's stroke change at each key moment, m (chain order).
     pub key_stroke_changes: Vec<Vec<f64>>,
-    /// Sprocket speeds at the key moments, rad/s.
+    /// Sprocket speeds at the key moments, rad/s (at the speed the profile has there).
     pub key_sprocket_speeds: Vec<f64>,
     /// The sampled trajectory.
     pub trajectory: Vec<Sample>,
@@ -787,6 +800,15 @@ fn limited_profile(
     keep: Keep,
     cruise: Option<f64>,
 ) -> Result<SpeedProfile, PlanError> {
+    // Without one the speed could jump between nodes: an acceleration the ground cannot give.
+    if limits.sprocket_acceleration.is_none() && !limits.drive_limited() {
+        return Err(PlanError::Unbounded {
+            what: "acceleration",
+            position: 0.0,
+            hint: "a sprocket acceleration, torque or motor power limit (units[*].max_sprocket_accel_rad_s2, \
+                   units[*].max_sprocket_torque_n_m, units[*].max_motor_power_w)",
+        });
+    }
     let cap = |j: usize| -> (f64, Limit) {
         let mut best = (MAX_SPEED, Limit::ModelSpeed);
         let mut lower = |speed: f64, limit: Limit| {
@@ -866,7 +888,11 @@ fn limited_profile(
         let position = (0..data.positions.len())
             .find(|&j| cap(j).1 == Limit::ModelSpeed)
             .map_or(0.0, |j| data.positions[j]);
-        return Err(PlanError::Unbounded { position });
+        return Err(PlanError::Unbounded {
+            what: "speed",
+            position,
+            hint: "a sprocket speed, acceleration, torque or motor power limit (units[*].max_sprocket_speed_rad_s, …)",
+        });
     }
     Ok(profile)
 }
@@ -1028,7 +1054,7 @@ fn assemble(
                 m.acceleration,
                 request.pressure,
             )
-            .map_err(|source| PlanError::SampleDrive { time, source })
+            .map_err(|error| PlanError::SampleDrive { time, error })
         })
         .collect::<Result<_, _>>()?;
     let mut trajectory = Vec::with_capacity(times.len());
@@ -1109,12 +1135,24 @@ fn assemble(
             },
         });
     }
+    // At the key moments' speeds (the reference speed's ω scaled: ω / v is speed-free).
+    let key_sprocket_speeds = key_times
+        .iter()
+        .zip(&path.key_sprocket_speeds)
+        .map(|(&t, &omega)| {
+            if timed {
+                omega * profile.at_time(t).speed / request.speed
+            } else {
+                omega
+            }
+        })
+        .collect();
     Ok(Plan {
         request: *request,
         phases,
         key_times,
         key_stroke_changes: path.key_stroke_changes.clone(),
-        key_sprocket_speeds: path.key_sprocket_speeds.clone(),
+        key_sprocket_speeds,
         trajectory,
         checks,
         limits: limits.clone(),

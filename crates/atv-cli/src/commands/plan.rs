@@ -5,7 +5,8 @@ use atv_contact::PressureModel;
 use atv_planning::capability::CapabilityError;
 use atv_planning::pchip::EndSlopes;
 use atv_planning::plan::{
-    Check, Plan, PlanError, PlanPhase, PlanRequest, Sample, TIMING_RULE, plan_wall_crossing,
+    Check, Plan, PlanError, PlanPhase, PlanRequest, Sample, TIMED_RULE, TIMING_RULE, Timing,
+    plan_wall_crossing,
 };
 use atv_vehicle::Vehicle;
 use clap::{Args, ValueEnum};
@@ -45,8 +46,27 @@ moves at the reference speed; sprocket and idler envelopes of radius r + h_t mee
 where they cross the wall-top height). Sprocket speeds at the 2N + 2 key moments come from
 the traction balance at each key attitude; every cylinder's stroke and the sprocket speed
 are PCHIP trajectories through the key points, sampled every --sample-s and checked: stroke
-range, stroke rate (against --max-stroke-rate-mm-s if given), pitch moment against the
-mechanism's capacity, sprocket acceleration (against --max-sprocket-accel-rad-s2).
+range, stroke rate, pitch moment against the mechanism's capacity, sprocket acceleration,
+sprocket speed, sprocket torque and drive power (from the driving equilibrium at each
+sample's speed and acceleration).
+
+Limits come from the vehicle file, each optional: per cylinder max_speed_mm_s and
+pump_flow_l_min (flow over the piston area extending, over the annulus retracting), per unit
+max_sprocket_accel_rad_s2, max_sprocket_speed_rad_s, max_sprocket_torque_n_m and
+max_motor_power_w; set them with --set, e.g.
+  --set 'joints[*].front_cylinder.max_speed_mm_s=12'
+Every check has a status: pass, fail, or unchecked when the vehicle gives no limit for
+something it measures (never a pass); `feasible` is true only when every check passes.
+
+Timing. Without a timing flag the first unit moves at --speed-m-s throughout (the paper's
+plan). The path and the key states stay the same with
+  --total-time-s T  the crossing takes T s: the speed cruises at the one value that makes it
+                    so, slowed wherever a limit binds; a T shorter than every limit allows is
+                    refused (exit 2) naming the binding limit and the shortest T;
+  --fastest         the minimum-time crossing under every limit, with each phase's limiting
+                    actuator and the time saved against the reference-speed plan.
+Both print the speed along the path (trajectory speed_m_s, acceleration_m_s2) and, per phase,
+mean_speed_m_s and limiting. The recovery covers what --speed-m-s covers in --recovery-s.
 
 Every phase carries its end attitude's units and joints (front to back) and every
 cylinder's stroke change (stroke_changes_mm, chain order: joint 1 front, joint 1 rear, …);
@@ -112,13 +132,28 @@ pub struct PlanArgs {
     #[arg(long, value_enum, default_value_t)]
     end_slopes: EndSlopeChoice,
 
-    /// Largest allowed |stroke rate|, mm/s.
+    /// Largest allowed |stroke rate| of every cylinder, mm/s, in place of the vehicle
+    /// file's limits (a what-if; `--set` changes one cylinder).
     #[arg(long, value_name = "MM_S", allow_hyphen_values = true)]
     max_stroke_rate_mm_s: Option<f64>,
 
-    /// Largest allowed |sprocket acceleration|, rad/s².
+    /// Largest allowed |sprocket acceleration|, rad/s², in place of the vehicle file's.
     #[arg(long, value_name = "RAD_S2", allow_hyphen_values = true)]
     max_sprocket_accel_rad_s2: Option<f64>,
+
+    /// Make the crossing take this long, s, every limit held (exit 2 naming the binding
+    /// limit and the shortest time when it cannot).
+    #[arg(
+        long,
+        value_name = "S",
+        allow_hyphen_values = true,
+        conflicts_with = "fastest"
+    )]
+    total_time_s: Option<f64>,
+
+    /// The fastest crossing every limit allows.
+    #[arg(long)]
+    fastest: bool,
 
     /// Pressure law for the traction balance.
     #[arg(long, value_enum, default_value_t)]
@@ -154,6 +189,10 @@ struct PhaseReport {
     end_s: f64,
     duration_s: f64,
     distance_mm: f64,
+    /// distance / duration.
+    mean_speed_m_s: f64,
+    /// The limit holding the speed longest in the phase (timed plans only).
+    limiting: Option<String>,
     units: Vec<ChainUnit>,
     joints: Vec<ChainJoint>,
 }
@@ -188,6 +227,14 @@ struct SampleReport {
     stroke_changes_mm: Vec<f64>,
     /// Every unit, front to back.
     unit_pitches_deg: Vec<f64>,
+    /// Path travelled by the first unit's first pivot.
+    position_mm: f64,
+    speed_m_s: f64,
+    acceleration_m_s2: f64,
+    /// Every unit, each sprocket.
+    sprocket_torques_n_m: Vec<f64>,
+    /// Every unit, both sprockets.
+    motor_powers_w: Vec<f64>,
 }
 
 #[derive(Serialize)]
@@ -199,6 +246,9 @@ struct CheckReport {
     limit: Option<f64>,
     passed: bool,
     worst_time_s: f64,
+    status: &'static str,
+    /// The limit's field path, where the vehicle gives one.
+    limiting: Option<String>,
 }
 
 #[derive(Serialize)]
@@ -208,7 +258,7 @@ struct PlanReport {
     start_distance_mm: f64,
     speed_m_s: f64,
     end_slopes: &'static str,
-    timing_rule: &'static str,
+    timing_rule: String,
     phases: Vec<PhaseReport>,
     total_duration_s: f64,
     key_times_s: Vec<f64>,
@@ -221,6 +271,14 @@ struct PlanReport {
     feasible: bool,
     checks: Vec<CheckReport>,
     trajectory: Vec<SampleReport>,
+    /// reference, total_time or fastest.
+    timing: &'static str,
+    /// fail if any check fails, else unchecked if any is, else pass.
+    status: &'static str,
+    /// The same crossing at the reference speed.
+    reference_duration_s: f64,
+    /// reference_duration_s − total_duration_s.
+    time_saved_s: f64,
 }
 
 /// A check's value and limit in output units.
@@ -229,6 +287,9 @@ fn check_report(check: &Check) -> CheckReport {
         "stroke_range" => ("mm", MM),
         "stroke_rate" => ("mm/s", MM),
         "sprocket_acceleration" => ("rad/s²", 1.0),
+        "sprocket_speed" => ("rad/s", 1.0),
+        "sprocket_torque" => ("N·m", 1.0),
+        "motor_power" => ("W", 1.0),
         _ => ("ratio", 1.0),
     };
     CheckReport {
@@ -239,6 +300,8 @@ fn check_report(check: &Check) -> CheckReport {
         limit: check.limit.map(|l| l * scale),
         passed: check.passed,
         worst_time_s: check.worst_time,
+        status: check.status.name(),
+        limiting: check.limiting.map(|l| l.describe()),
     }
 }
 
@@ -266,6 +329,8 @@ fn phase_report(vehicle: &Vehicle, p: &PlanPhase) -> PhaseReport {
         end_s: p.end,
         duration_s: p.end - p.start,
         distance_mm: p.distance * MM,
+        mean_speed_m_s: p.distance / (p.end - p.start),
+        limiting: p.limiting.map(|l| l.describe()),
         units: chain::units(vehicle, &a.units),
         joints: chain::joints(&a.joints),
     }
@@ -290,6 +355,11 @@ fn sample_report(vehicle: &Vehicle, s: &Sample) -> SampleReport {
         capacity_ratio: s.capacity_ratio,
         stroke_changes_mm: s.stroke_changes.iter().map(|c| c * MM).collect(),
         unit_pitches_deg: s.unit_pitches.iter().map(|p| p.to_degrees()).collect(),
+        position_mm: s.position * MM,
+        speed_m_s: s.speed,
+        acceleration_m_s2: s.acceleration,
+        sprocket_torques_n_m: s.sprocket_torques.clone(),
+        motor_powers_w: s.motor_powers.clone(),
     }
 }
 
@@ -308,7 +378,10 @@ fn report(vehicle: &Vehicle, plan: &Plan, args: &PlanArgs) -> PlanReport {
             EndSlopeChoice::Pchip => "pchip",
             EndSlopeChoice::Zero => "zero",
         },
-        timing_rule: TIMING_RULE,
+        timing_rule: match plan.request.timing {
+            Timing::Reference => TIMING_RULE.to_string(),
+            _ => format!("{TIMING_RULE}. Timed: {TIMED_RULE}"),
+        },
         phases: plan
             .phases
             .iter()
@@ -331,6 +404,10 @@ fn report(vehicle: &Vehicle, plan: &Plan, args: &PlanArgs) -> PlanReport {
             .iter()
             .map(|s| sample_report(vehicle, s))
             .collect(),
+        timing: plan.request.timing.name(),
+        status: plan.status().name(),
+        reference_duration_s: plan.reference_duration,
+        time_saved_s: plan.time_saved(),
     }
 }
 
@@ -365,6 +442,8 @@ fn csv_rows(vehicle: &Vehicle, report: &PlanReport) -> String {
     let mut header: Vec<String> = leading.iter().map(|h| h.to_string()).collect();
     header.extend((1..=vehicle.cylinder_count()).map(|c| format!("cylinder{c}_stroke_change_mm")));
     header.extend((1..=vehicle.unit_count()).map(|u| format!("unit{u}_pitch_deg")));
+    header.extend(["speed_m_s".to_string(), "acceleration_m_s2".to_string()]);
+    header.extend((1..=vehicle.unit_count()).map(|u| format!("unit{u}_sprocket_torque_n_m")));
     let header: Vec<&str> = header.iter().map(String::as_str).collect();
     csv(
         &header,
@@ -391,6 +470,8 @@ fn csv_rows(vehicle: &Vehicle, report: &PlanReport) -> String {
             };
             row.extend(s.stroke_changes_mm.iter().map(|c| fixed(*c, 6)));
             row.extend(s.unit_pitches_deg.iter().map(|p| fixed(*p, 6)));
+            row.extend([fixed(s.speed_m_s, 6), fixed(s.acceleration_m_s2, 6)]);
+            row.extend(s.sprocket_torques_n_m.iter().map(|t| fixed(*t, 4)));
             row
         }),
     )
@@ -404,13 +485,39 @@ fn table(report: &PlanReport) -> String {
         report.start_distance_mm,
         report.speed_m_s,
         report.total_duration_s,
-        if report.feasible {
-            "every check passes"
-        } else {
-            "SOME CHECKS FAIL"
+        match report.status {
+            "pass" => "every check passes",
+            "fail" => "SOME CHECKS FAIL",
+            _ => "no check fails, but some are unchecked (the vehicle gives no limit)",
         }
     );
+    match report.timing {
+        "fastest" => out.push_str(&format!(
+            "fastest crossing under every limit: {:.3} s, {:.3} s {} than at the reference speed ({:.3} s)\n\n",
+            report.total_duration_s,
+            report.time_saved_s.abs(),
+            if report.time_saved_s >= 0.0 { "quicker" } else { "slower" },
+            report.reference_duration_s
+        )),
+        "total_time" => out.push_str(&format!(
+            "timed to {:.3} s under every limit ({:.3} s at the reference speed)\n\n",
+            report.total_duration_s, report.reference_duration_s
+        )),
+        _ => {}
+    }
     out.push_str(&phase_table(report).render());
+    if report.timing != "reference" {
+        let mut speeds = Table::new(["phase", "mean speed m/s", "limited by"]);
+        for p in &report.phases {
+            speeds.row([
+                p.phase.to_string(),
+                fixed(p.mean_speed_m_s, 3),
+                p.limiting.clone().unwrap_or_else(|| "—".to_string()),
+            ]);
+        }
+        out.push('\n');
+        out.push_str(&speeds.render());
+    }
     out.push_str(&format!(
         "\nsprocket speed at t0..t{}: {} rad/s\n\n",
         report.key_sprocket_speeds_rad_s.len().saturating_sub(1),
@@ -428,7 +535,11 @@ fn table(report: &PlanReport) -> String {
             format!("{:.3} {}", c.value, c.unit),
             c.limit
                 .map_or_else(|| "—".to_string(), |l| format!("{l:.3} {}", c.unit)),
-            if c.passed { "pass" } else { "FAIL" }.to_string(),
+            match c.status {
+                "fail" => "FAIL",
+                other => other,
+            }
+            .to_string(),
             fixed(c.worst_time_s, 2),
         ]);
     }
@@ -505,10 +616,19 @@ fn phase_table(report: &PlanReport) -> Table {
     phases
 }
 
-fn failure(error: PlanError, wall_mm: f64) -> Failure {
+fn failure(error: PlanError, args: &PlanArgs) -> Failure {
     match error {
         PlanError::Capability(CapabilityError::NotClimbable { .. }) => {
-            bad_input(format!("--wall-height-mm {wall_mm}: {error}"))
+            bad_input(format!("--wall-height-mm {}: {error}", args.wall_height_mm))
+        }
+        PlanError::TooShort { asked, .. } => bad_input(format!("--total-time-s {asked}: {error}")),
+        PlanError::Unbounded { .. } | PlanError::NoFeasibleSpeed { .. } => {
+            let flag = if args.fastest {
+                "--fastest"
+            } else {
+                "--total-time-s"
+            };
+            bad_input(format!("{flag}: {error}"))
         }
         PlanError::BadRequest { .. } => bad_input(error),
         other => internal(other),
@@ -540,6 +660,7 @@ pub fn run(source: &VehicleSource, args: &PlanArgs) -> Result<String, Failure> {
             "--max-sprocket-accel-rad-s2",
             args.max_sprocket_accel_rad_s2,
         ),
+        ("--total-time-s", args.total_time_s),
     ] {
         if let Some(value) = value
             && !(value.is_finite() && value > 0.0)
@@ -547,7 +668,10 @@ pub fn run(source: &VehicleSource, args: &PlanArgs) -> Result<String, Failure> {
             return Err(bad_input(format!("{flag} {value}: must be a number > 0")));
         }
     }
-    let samples = 1.0 + (args.start_distance_mm / MM / args.speed_m_s + 10.0) / args.sample_s;
+    let duration = args
+        .total_time_s
+        .unwrap_or(args.start_distance_mm / MM / args.speed_m_s + 10.0);
+    let samples = 1.0 + duration / args.sample_s;
     if samples > 2e6 {
         return Err(bad_input(format!(
             "--sample-s {}: about {samples:.0} samples; use a coarser step",
@@ -573,9 +697,13 @@ pub fn run(source: &VehicleSource, args: &PlanArgs) -> Result<String, Failure> {
             PressureChoice::Quadratic => PressureModel::Quadratic,
         },
         search_step: 0.5e-3,
+        timing: match (args.total_time_s, args.fastest) {
+            (Some(total), _) => Timing::TotalTime(total),
+            (None, true) => Timing::Fastest,
+            (None, false) => Timing::Reference,
+        },
     };
-    let plan = plan_wall_crossing(&loaded.vehicle, &request)
-        .map_err(|e| failure(e, args.wall_height_mm))?;
+    let plan = plan_wall_crossing(&loaded.vehicle, &request).map_err(|e| failure(e, args))?;
     let report = report(&loaded.vehicle, &plan, args);
     match args.format {
         RowsFormat::Json => json(&report),
