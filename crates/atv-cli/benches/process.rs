@@ -25,7 +25,7 @@ fn processes(c: &mut Criterion) {
     group
         .sample_size(20)
         .measurement_time(Duration::from_secs(3));
-    let commands: [&[&str]; 7] = [
+    let commands: [&[&str]; 9] = [
         &["mechanism", "--format", "json"],
         &["attitude", "--stroke-change-mm", "-26", "--format", "json"],
         &["sweep", "--step-mm", "0.01"],
@@ -44,6 +44,23 @@ fn processes(c: &mut Criterion) {
             "csv",
         ],
         &["plan", "--wall-height-mm", "400", "--format", "json"],
+        &[
+            "plan",
+            "--wall-height-mm",
+            "400",
+            "--fastest",
+            "--format",
+            "json",
+        ],
+        &[
+            "plan",
+            "--wall-height-mm",
+            "400",
+            "--total-time-s",
+            "6",
+            "--format",
+            "json",
+        ],
         &["report"],
     ];
     for args in commands {

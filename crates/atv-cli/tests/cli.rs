@@ -768,9 +768,9 @@ fn plan_fastest_is_quicker_and_passes_every_check() {
     assert_eq!(out["status"], "pass");
     let rows = out["trajectory"].as_array().unwrap();
     for row in rows {
-        for rate in [number(row, "stroke_rate_mm_s")] {
-            assert!(rate.abs() <= 12.0 + 1e-6, "{rate}");
-        }
+        // Both cylinders of the one joint move by the same change.
+        let rate = number(row, "stroke_rate_mm_s");
+        assert!(rate.abs() <= 12.0 + 1e-6, "{rate}");
     }
     assert!(rows.iter().any(|row| number(row, "speed_m_s") < 0.5));
     let text = stdout(&atv(&[

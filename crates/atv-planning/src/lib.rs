@@ -7,7 +7,12 @@
 //!
 //! - [`plan`]: the five-phase crossing of Section 5.3 — key states, phase timing from the
 //!   sprocket and idler envelopes, sprocket speeds at the key moments, PCHIP trajectories
-//!   for the stroke and the sprocket speed, and feasibility checks along them.
+//!   for the stroke and the sprocket speed, and feasibility checks along them (pass, fail
+//!   or unchecked), at the reference speed, in a given total time or as fast as the
+//!   actuator limits allow.
+//! - [`limits`]: the vehicle's actuator limits, each named by its vehicle-file field.
+//! - [`timing`]: speed profiles along the path and the time-optimal one under speed caps
+//!   and acceleration bounds.
 //! - [`pchip`]: monotone piecewise cubic Hermite interpolation (Fritsch–Carlson).
 //!
 //! Builds on `atv-dynamics` for every attitude; no file or terminal I/O; SI units.
