@@ -559,3 +559,43 @@ fn sweeps_are_sized_before_anything_is_built() {
     assert_bad_input(&["sweep", "--shard", "0/3"], &["--shard 0/3", "1 ≤ I ≤ N"]);
     assert_bad_input(&["sweep", "--shard", "4/3"], &["--shard 4/3"]);
 }
+
+#[test]
+fn actuator_limits_are_validated_in_files_and_overrides() {
+    let scratch = Scratch::new("limits");
+    let path = scratch.file(
+        "slow.json",
+        &paper_with(r#""max_speed_mm_s": 100.0"#, r#""max_speed_mm_s": -3"#),
+    );
+    assert_bad_file(
+        &path,
+        &["joints[0].front_cylinder.max_speed_mm_s = -3: must be > 0"],
+    );
+    for command in ["plan", "mechanism"] {
+        let mut args = vec![command];
+        if command == "plan" {
+            args.extend(["--wall-height-mm", "400", "--fastest"]);
+        }
+        args.extend(["--set", "units[*].max_sprocket_torque_n_m=0"]);
+        assert_bad_input(
+            &args,
+            &[
+                "units[0].max_sprocket_torque_n_m = 0: must be > 0",
+                "units[1].max_sprocket_torque_n_m = 0: must be > 0",
+            ],
+        );
+    }
+    assert_bad_input(
+        &[
+            "plan",
+            "--wall-height-mm",
+            "400",
+            "--set",
+            "joints[*].rear_cylinder.pump_flow_l_min=lots",
+        ],
+        &[
+            "joints[*].rear_cylinder.pump_flow_l_min=lots",
+            "takes a number",
+        ],
+    );
+}
