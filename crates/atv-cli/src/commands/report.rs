@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use anyhow::anyhow;
 use atv_kinematics::mechanism::mechanism_range;
 use atv_planning::capability::capability;
-use atv_planning::plan::{Plan, PlanError, PlanRequest, plan_wall_crossing};
+use atv_planning::plan::{Plan, PlanError, PlanRequest, Status, plan_wall_crossing};
 use atv_vehicle::Vehicle;
 use clap::Args;
 
@@ -88,10 +88,10 @@ fn plan_summary(vehicle: &Vehicle, plan: &Result<Plan, PlanError>) -> String {
                 durations.join(" / "),
                 plan.total_duration(),
                 100.0 * ratio,
-                if plan.feasible() {
-                    "every check passes"
-                } else {
-                    "SOME CHECKS FAIL"
+                match plan.status() {
+                    Status::Pass => "every check passes",
+                    Status::Fail => "SOME CHECKS FAIL",
+                    _ => "no check fails, some unchecked (no limit given)",
                 }
             )
         }
