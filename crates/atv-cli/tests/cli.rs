@@ -516,6 +516,64 @@ fn table_6_stiffness_study_runs_through_set() {
     assert_eq!(out["units"][0]["unloaded_wheels"], 4);
 }
 
+/// Every null in a JSON value, by path.
+fn nulls(value: &Value, path: &str, out: &mut Vec<String>) {
+    match value {
+        Value::Null => out.push(path.to_string()),
+        Value::Array(items) => {
+            for (i, item) in items.iter().enumerate() {
+                nulls(item, &format!("{path}[{i}]"), out);
+            }
+        }
+        Value::Object(fields) => {
+            for (key, item) in fields {
+                nulls(item, &format!("{path}.{key}"), out);
+            }
+        }
+        _ => {}
+    }
+}
+
+#[test]
+fn a_unit_with_a_free_end_wheel_has_no_null_but_a_reason() {
+    // Fully retracted, the front unit's first wheel and the rear unit's last hang free:
+    // log10(q_1 / q_n) is unbounded.
+    let out = json(&["drive", "--stroke-change-mm", "-50", "--format", "json"]);
+    let mut found = Vec::new();
+    nulls(&out, "", &mut found);
+    assert!(found.is_empty(), "nulls at {found:?}");
+    let undefined = &out["load_nonuniformity"];
+    assert_eq!(
+        undefined["front_undefined"],
+        "wheel 1 carries no load (hangs free), so log10(q_1 / q_6) is unbounded"
+    );
+    assert_eq!(
+        undefined["rear_undefined"],
+        "wheel 6 carries no load (hangs free), so log10(q_1 / q_6) is unbounded"
+    );
+    assert!(undefined.get("front_log10").is_none());
+    assert!(out["units"][0].get("load_nonuniformity_log10").is_none());
+    assert_eq!(
+        out["units"][0]["not_computed"][0],
+        "load_nonuniformity_log10: wheel 1 carries no load (hangs free), so log10(q_1 / q_6) is unbounded"
+    );
+    // Each unit still has a pressure (a lone end wheel spreads over one wheel spacing).
+    assert!(out["min_pressure_kpa"]["front"].is_number());
+    assert!(out["min_pressure_kpa"]["rear"].is_number());
+    // At the paper's driving example every key is a number.
+    let out = json(&[
+        "drive",
+        "--speed-m-s",
+        "3",
+        "--eta1-deg",
+        "-3",
+        "--format",
+        "json",
+    ]);
+    assert!(number(&out["load_nonuniformity"], "front_log10").is_finite());
+    assert!(out["units"][0].get("not_computed").is_none());
+}
+
 #[test]
 fn drive_json_keeps_the_contract_keys_and_section_5_1_values() {
     let out = json(&[

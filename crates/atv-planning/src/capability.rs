@@ -167,9 +167,22 @@ impl fmt::Display for Phase {
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
 pub enum CapabilityError {
-    /// An attitude in the stroke range could not be solved.
+    /// An attitude in the stroke range could not be solved (the solver's failure; a
+    /// stroke at which the vehicle cannot stand or interferes is left out instead).
     #[error(transparent)]
     Solve(#[from] SolveError),
+    /// The vehicle has no attitude anywhere in the stroke range of a phase's joint.
+    #[error(
+        "{phase}: the vehicle has no attitude at any stroke change of joints[{}] from {:+.2} to {:+.2} mm \
+         (it cannot stand on its road wheels, or a rigid part would be below the ground)",
+        phase.joint, range.0 * 1e3, range.1 * 1e3
+    )]
+    NowhereStands {
+        /// The phase.
+        phase: Phase,
+        /// The stroke range searched, m.
+        range: (f64, f64),
+    },
     /// The wall is higher than some phase's point can reach anywhere in the stroke range.
     #[error(
         "a {:.2} mm wall is not climbable: {phase} reaches at most {:.2} mm (at stroke change {:+.2} mm)",
@@ -263,16 +276,31 @@ struct Grid {
     changes: Vec<f64>,
     /// Per phase, the heights at each grid point.
     heights: Vec<Vec<f64>>,
-    /// Per joint, the attitudes at each grid point (shared by the phases it drives).
-    by_joint: Vec<Vec<StaticAttitude>>,
+    /// Per joint, the attitudes at each grid point (shared by the phases it drives);
+    /// `None` where the vehicle has none (see [`standing`]).
+    by_joint: Vec<Vec<Option<StaticAttitude>>>,
     /// Per phase, its joint.
     joint_of: Vec<usize>,
 }
 
 impl Grid {
     /// The attitude at grid point `index` for phase number `phase` (0-based).
-    fn attitude(&self, phase: usize, index: usize) -> &StaticAttitude {
-        &self.by_joint[self.joint_of[phase]][index]
+    fn attitude(&self, phase: usize, index: usize) -> Option<&StaticAttitude> {
+        self.by_joint[self.joint_of[phase]][index].as_ref()
+    }
+}
+
+/// The attitude, or `None` at a stroke where the vehicle has none a user could act on —
+/// it cannot stand on its road wheels, or would rest with a rigid part in the ground: such
+/// strokes are not part of any crossing, so the searches leave them out (their height is
+/// −∞). A solver failure stays an error.
+fn standing(
+    result: Result<StaticAttitude, SolveError>,
+) -> Result<Option<StaticAttitude>, SolveError> {
+    match result {
+        Ok(attitude) => Ok(Some(attitude)),
+        Err(SolveError::CannotStand { .. } | SolveError::BelowGround { .. }) => Ok(None),
+        Err(error) => Err(error),
     }
 }
 
@@ -292,7 +320,7 @@ fn grid(vehicle: &Vehicle, step: f64) -> Result<Grid, CapabilityError> {
     let phases = phases(vehicle.unit_count());
     let cylinders = vehicle.cylinder_count();
     // One sweep per driving joint, shared by the phases it drives.
-    let mut by_joint: Vec<Vec<StaticAttitude>> = vec![Vec::new(); vehicle.joints().len()];
+    let mut by_joint: Vec<Vec<Option<StaticAttitude>>> = vec![Vec::new(); vehicle.joints().len()];
     for phase in &phases {
         if by_joint[phase.joint].is_empty() {
             let points: Vec<Vec<f64>> = changes
@@ -301,6 +329,7 @@ fn grid(vehicle: &Vehicle, step: f64) -> Result<Grid, CapabilityError> {
                 .collect();
             by_joint[phase.joint] = sweep_strokes(vehicle, &points)
                 .into_iter()
+                .map(standing)
                 .collect::<Result<Vec<_>, _>>()?;
         }
     }
@@ -309,7 +338,7 @@ fn grid(vehicle: &Vehicle, step: f64) -> Result<Grid, CapabilityError> {
         .map(|phase| {
             by_joint[phase.joint]
                 .iter()
-                .map(|a| phase.height(a))
+                .map(|a| a.as_ref().map_or(f64::NEG_INFINITY, |a| phase.height(a)))
                 .collect()
         })
         .collect();
@@ -361,22 +390,33 @@ pub fn capability(vehicle: &Vehicle, step: f64) -> Result<Capability, Capability
         let best = (0..=last)
             .max_by(|&i, &j| heights[i].total_cmp(&heights[j]))
             .expect("a grid has points");
-        let (change, attitude) = if best == 0 || best == last {
-            // At a range end the best is the end itself (a maximum on the boundary).
-            (grid.changes[best], grid.attitude(index, best).clone())
-        } else {
-            maximise_over_stroke(
+        let Some(at_best) = grid.attitude(index, best) else {
+            return Err(CapabilityError::NowhereStands {
+                phase,
+                range: (grid.changes[0], grid.changes[last]),
+            });
+        };
+        let at_best = (grid.changes[best], at_best.clone());
+        let interior = best > 0
+            && best < last
+            && heights[best - 1].is_finite()
+            && heights[best + 1].is_finite();
+        // At a range end, or next to a stroke without attitude, the best is the grid
+        // point itself (a maximum on the boundary).
+        let refined = if interior {
+            standing_refinement(maximise_over_stroke(
                 &solver,
                 phase,
                 grid.changes[best - 1],
                 grid.changes[best + 1],
                 |a| phase.height(a),
-            )?
-        };
-        let (change, attitude) = if phase.height(&attitude) >= heights[best] {
-            (change, attitude)
+            ))?
         } else {
-            (grid.changes[best], grid.attitude(index, best).clone())
+            None
+        };
+        let (change, attitude) = match refined {
+            Some(refined) if phase.height(&refined.1) >= heights[best] => refined,
+            _ => at_best,
         };
         reaches.push(PhaseReach {
             phase,
@@ -392,6 +432,18 @@ pub fn capability(vehicle: &Vehicle, step: f64) -> Result<Capability, Capability
     })
 }
 
+/// A refinement that met a stroke without attitude is dropped (`None`); a solver failure
+/// stays an error.
+fn standing_refinement(
+    result: Result<(f64, StaticAttitude), SolveError>,
+) -> Result<Option<(f64, StaticAttitude)>, SolveError> {
+    match result {
+        Ok(found) => Ok(Some(found)),
+        Err(SolveError::CannotStand { .. } | SolveError::BelowGround { .. }) => Ok(None),
+        Err(error) => Err(error),
+    }
+}
+
 /// For each phase, the smallest stroke change of its joint (either sign) with which its
 /// point clears `wall_height` (m), searched on a grid of `step` (m) and refined by
 /// bisection; an error naming the first phase that cannot clear it anywhere in the range.
@@ -403,10 +455,12 @@ pub fn clearances(
     let grid = grid(vehicle, step)?;
     let solver = StaticSolver::new(vehicle);
     let cylinders = vehicle.cylinder_count();
+    // The height a phase's point reaches at d, −∞ where the vehicle has no attitude.
     let height = |phase: Phase, d: f64| {
-        solver
-            .solve(&phase.stroke_changes(cylinders, d))
-            .map(|a| (phase.height(&a), a))
+        standing(solver.solve(&phase.stroke_changes(cylinders, d))).map(|a| match a {
+            Some(a) => (phase.height(&a), Some(a)),
+            None => (f64::NEG_INFINITY, None),
+        })
     };
     let (low, high) = (grid.changes[0], grid.changes[grid.changes.len() - 1]);
     let phases = phases(vehicle.unit_count());
@@ -420,6 +474,12 @@ pub fn clearances(
             let best = (0..grid.changes.len())
                 .max_by(|&i, &j| heights[i].total_cmp(&heights[j]))
                 .expect("a grid has points");
+            if !heights[best].is_finite() {
+                return Err(CapabilityError::NowhereStands {
+                    phase,
+                    range: (low, high),
+                });
+            }
             return Err(CapabilityError::NotClimbable {
                 wall_height,
                 phase,
@@ -453,11 +513,25 @@ pub fn clearances(
             whole += sign * 1e-3;
             attitude = height(phase, whole.clamp(low, high))?;
         }
+        // The whole millimetre clears or is the range end; without an attitude there
+        // (no stroke beyond the bisected one stands), the bisected stroke itself.
+        let (whole, attitude) = match attitude.1 {
+            Some(attitude) => (whole.clamp(low, high), attitude),
+            None => match height(phase, clear)?.1 {
+                Some(attitude) => (clear, attitude),
+                None => {
+                    return Err(CapabilityError::NowhereStands {
+                        phase,
+                        range: (low, high),
+                    });
+                }
+            },
+        };
         out.push(PhaseClearance {
             phase,
             stroke_change: clear,
-            whole_mm_stroke_change: whole.clamp(low, high),
-            attitude: attitude.1,
+            whole_mm_stroke_change: whole,
+            attitude,
         });
     }
     Ok(out)

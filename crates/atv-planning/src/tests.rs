@@ -608,3 +608,32 @@ mod timing {
         }
     }
 }
+
+#[test]
+fn strokes_at_which_the_vehicle_cannot_stand_are_left_out_of_the_search() {
+    // With half the paper's torsion stiffness the vehicle cannot stand on its wheels
+    // beyond about -36 and +42 mm (its arms pass the vertical): the capability is the
+    // best over the strokes at which it stands, found at those edges of the 0.5 mm grid.
+    let soft: atv_vehicle::Override = "units[*].suspension.torsion_stiffness_n_m_per_rad=61.5"
+        .parse()
+        .unwrap();
+    let vehicle = atv_vehicle::load(atv_vehicle::PAPER_VEHICLE_JSON, &[soft]).unwrap();
+    let solver = atv_dynamics::StaticSolver::new(&vehicle);
+    assert!(matches!(
+        solver.solve_common(-40.0 * MM),
+        Err(atv_dynamics::SolveError::CannotStand { .. })
+    ));
+    let reach = capability(&vehicle, 0.5 * MM).unwrap();
+    let at: Vec<f64> = reach
+        .phases
+        .iter()
+        .map(|p| (p.best_stroke_change / MM * 2.0).round() / 2.0)
+        .collect();
+    assert_eq!(at, [-36.0, 42.0, 42.0, -36.0]);
+    for phase in &reach.phases {
+        assert!(solver.solve_common(phase.best_stroke_change).is_ok());
+    }
+    assert_relative_eq!(reach.wall_height() / MM, 480.35, epsilon = 0.01);
+    // A wall below it still gets its clearances.
+    assert!(clearances(&vehicle, 0.45, 0.5 * MM).is_ok());
+}

@@ -140,7 +140,8 @@ fn failure(error: CapabilityError) -> Failure {
     match error {
         CapabilityError::NotClimbable { .. }
         | CapabilityError::BadStep(_)
-        | CapabilityError::TooFine { .. } => bad_input(error),
+        | CapabilityError::TooFine { .. }
+        | CapabilityError::NowhereStands { .. } => bad_input(error),
         other => internal(other),
     }
 }

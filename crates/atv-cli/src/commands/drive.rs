@@ -8,7 +8,7 @@ use atv_dynamics::drive::{
 };
 use atv_dynamics::{
     DriveCondition, DriveError, DriveMode, DriveState, JointAttitude, SolveError, TrackDrive,
-    solve_drive,
+    UnitAttitude, solve_drive,
 };
 use atv_vehicle::Vehicle;
 use clap::{Args, ValueEnum};
@@ -55,7 +55,8 @@ i = 1 - v/(r_d w); the ground balance (traction = external resistance + m a) fix
 track's Janosi-Wong traction comes from its pressure distribution; what the traction of the
 units ahead of a joint cannot do, the joint carries: its force_x_n < 0 means the units ahead
 pull those behind, > 0 those behind push. load_nonuniformity is log10(q_1 / q_n), first over
-last wheel of a unit.
+last wheel of a unit; when an end wheel hangs free it is unbounded and left out of the JSON,
+and the unit's not_computed list says why (as for min_pressure_kpa of a unit in the air).
 
 Active mode takes the strokes (--stroke-change-mm D sets every cylinder;
 --cylinder-stroke-changes-mm A,B,… each in chain order, joint 1 front, joint 1 rear, …; a
@@ -148,9 +149,49 @@ struct PerTrack {
 
 #[derive(Serialize)]
 struct Nonuniformity {
+    /// Left out when an end wheel carries nothing, with `front_undefined` saying why.
+    #[serde(skip_serializing_if = "Option::is_none")]
     front_log10: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     rear_log10: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    front_undefined: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    rear_undefined: Option<String>,
 }
+
+/// Minimum pressure of each unit's track; left out for a unit with no wheel on the
+/// ground, with `front_undefined` saying so.
+#[derive(Serialize)]
+struct MinPressure {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    front: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    rear: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    front_undefined: Option<&'static str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    rear_undefined: Option<&'static str>,
+}
+
+/// Why a unit's load non-uniformity log10(q_1 / q_n) is not a number: an end wheel hangs
+/// free (the ratio would be 0 or infinite).
+fn nonuniformity_undefined(unit: &UnitAttitude) -> Option<String> {
+    let n = unit.wheels.len();
+    let free = |index: usize| unit.wheels.get(index).is_none_or(|w| w.load <= 0.0);
+    let wheels = match (free(0), free(n.saturating_sub(1))) {
+        (false, false) => return None,
+        (true, false) => "wheel 1 carries".to_string(),
+        (false, true) => format!("wheel {n} carries"),
+        (true, true) => format!("wheels 1 and {n} carry"),
+    };
+    Some(format!(
+        "{wheels} no load (hangs free), so log10(q_1 / q_{n}) is unbounded"
+    ))
+}
+
+/// Why a unit has no minimum pressure.
+const NO_CONTACT: &str = "no wheel on the ground: the track bears on nothing";
 
 /// A two-unit vehicle's one joint and its units' pitches, at the top level (scripts read
 /// them); longer chains have them per joint and unit only.
@@ -177,8 +218,7 @@ struct TwoUnitTracks {
     pitch_moment_rear_n_m: f64,
     load_nonuniformity: Nonuniformity,
     sprocket_torque_n_m: PerTrack,
-    /// NaN (null in JSON) for a unit with no wheel on the ground.
-    min_pressure_kpa: PerTrack,
+    min_pressure_kpa: MinPressure,
     wheel_loads_front_n: Vec<f64>,
     wheel_loads_rear_n: Vec<f64>,
 }
@@ -191,10 +231,17 @@ struct UnitReport {
     traction_n: f64,
     external_resistance_n: f64,
     track_load_n: f64,
+    /// Left out when an end wheel carries nothing (`not_computed` says why).
+    #[serde(skip_serializing_if = "Option::is_none")]
     load_nonuniformity_log10: Option<f64>,
     sprocket_torque_n_m: f64,
-    /// None (null) for a unit with no wheel on the ground.
+    /// Left out for a unit with no wheel on the ground (`not_computed` says why).
+    #[serde(skip_serializing_if = "Option::is_none")]
     min_pressure_kpa: Option<f64>,
+    /// For each key left out, the key and why, e.g. "load_nonuniformity_log10: wheel 6
+    /// carries no load (hangs free): …".
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    not_computed: Vec<String>,
 }
 
 /// One joint under way: the chain keys (force_x_n is the longitudinal force) and its
@@ -293,9 +340,16 @@ fn report(vehicle: &Vehicle, state: &DriveState) -> DriveReport {
             load_nonuniformity: Nonuniformity {
                 front_log10: front.load_nonuniformity,
                 rear_log10: rear.load_nonuniformity,
+                front_undefined: nonuniformity_undefined(&state.units[0]),
+                rear_undefined: nonuniformity_undefined(&state.units[1]),
             },
             sprocket_torque_n_m: track(&|t| t.sprocket_torque),
-            min_pressure_kpa: track(&|t| min_pressure_kpa(t).unwrap_or(f64::NAN)),
+            min_pressure_kpa: MinPressure {
+                front: min_pressure_kpa(front),
+                rear: min_pressure_kpa(rear),
+                front_undefined: front.pressure.is_none().then_some(NO_CONTACT),
+                rear_undefined: rear.pressure.is_none().then_some(NO_CONTACT),
+            },
             wheel_loads_front_n: state.units[0].wheels.iter().map(|w| w.load).collect(),
             wheel_loads_rear_n: state.units[1].wheels.iter().map(|w| w.load).collect(),
         }
@@ -325,6 +379,16 @@ fn report(vehicle: &Vehicle, state: &DriveState) -> DriveReport {
                 load_nonuniformity_log10: track.load_nonuniformity,
                 sprocket_torque_n_m: track.sprocket_torque,
                 min_pressure_kpa: min_pressure_kpa(track),
+                not_computed: nonuniformity_undefined(unit)
+                    .map(|why| format!("load_nonuniformity_log10: {why}"))
+                    .into_iter()
+                    .chain(
+                        track
+                            .pressure
+                            .is_none()
+                            .then(|| format!("min_pressure_kpa: {NO_CONTACT}")),
+                    )
+                    .collect(),
             })
             .collect(),
         joints: state.joints.iter().map(joint_report).collect(),
@@ -398,13 +462,6 @@ fn csv_header(vehicle: &Vehicle) -> Vec<String> {
 
 fn csv_row(r: &DriveReport) -> Vec<String> {
     let optional = |v: Option<f64>| v.map_or_else(String::new, |v| fixed(v, 6));
-    let finite = |v: f64| {
-        if v.is_finite() {
-            fixed(v, 6)
-        } else {
-            String::new()
-        }
-    };
     let external_total: f64 = r.units.iter().map(|u| 2.0 * u.external_resistance_n).sum();
     let mut row = match (&r.two_unit_attitude, &r.two_unit_tracks) {
         (Some(a), Some(t)) => vec![
@@ -424,8 +481,8 @@ fn csv_row(r: &DriveReport) -> Vec<String> {
             optional(t.load_nonuniformity.rear_log10),
             fixed(t.sprocket_torque_n_m.front, 6),
             fixed(t.sprocket_torque_n_m.rear, 6),
-            finite(t.min_pressure_kpa.front),
-            finite(t.min_pressure_kpa.rear),
+            optional(t.min_pressure_kpa.front),
+            optional(t.min_pressure_kpa.rear),
             fixed(
                 2.0 * (t.external_resistance_n.front + t.external_resistance_n.rear),
                 6,
@@ -519,13 +576,14 @@ fn two_unit_table(r: &DriveReport, a: &TwoUnitAttitude, t: &TwoUnitTracks) -> St
                 t.sprocket_torque_n_m.front, t.sprocket_torque_n_m.rear
             ),
         ),
-        (
-            "min pressure front / rear",
+        ("min pressure front / rear", {
+            let kpa = |v: Option<f64>| v.map_or_else(|| "—".to_string(), |v| format!("{v:.2}"));
             format!(
-                "{:.2} / {:.2} kPa",
-                t.min_pressure_kpa.front, t.min_pressure_kpa.rear
-            ),
-        ),
+                "{} / {} kPa",
+                kpa(t.min_pressure_kpa.front),
+                kpa(t.min_pressure_kpa.rear)
+            )
+        }),
     ] {
         main.row([name.to_string(), value]);
     }

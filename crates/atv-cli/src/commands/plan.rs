@@ -630,7 +630,8 @@ fn failure(error: PlanError, args: &PlanArgs) -> Failure {
             };
             bad_input(format!("{flag}: {error}"))
         }
-        PlanError::BadRequest { .. } => bad_input(error),
+        PlanError::BadRequest { .. }
+        | PlanError::Capability(CapabilityError::NowhereStands { .. }) => bad_input(error),
         other => internal(other),
     }
 }

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::anyhow;
 use atv_kinematics::mechanism::mechanism_range;
-use atv_planning::capability::capability;
+use atv_planning::capability::{CapabilityError, capability};
 use atv_planning::plan::{Plan, PlanError, PlanRequest, Status, plan_wall_crossing};
 use atv_vehicle::Vehicle;
 use clap::Args;
@@ -103,7 +103,10 @@ fn build(vehicle: &Vehicle, with_files: bool) -> Result<Report, Failure> {
     // The paper's one joint; for longer chains, the first joint's.
     let range = mechanism_range(&vehicle.joints()[0]);
     let two_units = vehicle.unit_count() == 2;
-    let reach = capability(vehicle, 0.5 / MM).map_err(internal)?;
+    let reach = capability(vehicle, 0.5 / MM).map_err(|error| match error {
+        CapabilityError::NowhereStands { .. } => bad_input(error),
+        other => internal(other),
+    })?;
     let plan = plan_wall_crossing(vehicle, &PlanRequest::paper(WALL));
     let is_paper = *vehicle == Vehicle::paper();
     let comparison = if is_paper {
