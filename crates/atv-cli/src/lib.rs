@@ -17,6 +17,7 @@
 mod chain;
 mod commands;
 mod failure;
+mod flags;
 mod grid;
 mod render;
 mod source;

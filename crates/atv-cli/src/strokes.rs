@@ -16,13 +16,13 @@ const MM: f64 = 1e-3;
 pub struct StrokeArgs {
     /// Stroke change of every cylinder from mid-stroke, mm: < 0 retracts (pitch-up), > 0
     /// extends (pitch-down). The paper vehicle takes -50 to 50.
-    #[arg(long, value_name = "MM", allow_hyphen_values = true,
+    #[arg(value_parser = crate::flags::STROKE_MM.parser(), long, value_name = "MM", allow_hyphen_values = true,
           conflicts_with_all = ["front_stroke_change_mm", "rear_stroke_change_mm", "cylinder_stroke_changes_mm"])]
     stroke_change_mm: Option<f64>,
 
     /// Stroke change of the front cylinder alone, mm (two-unit vehicles; needs
     /// --rear-stroke-change-mm).
-    #[arg(
+    #[arg(value_parser = crate::flags::STROKE_MM.parser(),
         long,
         value_name = "MM",
         allow_hyphen_values = true,
@@ -33,7 +33,7 @@ pub struct StrokeArgs {
 
     /// Stroke change of the rear cylinder alone, mm (two-unit vehicles; needs
     /// --front-stroke-change-mm).
-    #[arg(
+    #[arg(value_parser = crate::flags::STROKE_MM.parser(),
         long,
         value_name = "MM",
         allow_hyphen_values = true,
@@ -43,7 +43,7 @@ pub struct StrokeArgs {
 
     /// Stroke change of every cylinder in chain order, mm, comma-separated: joint 1 front,
     /// joint 1 rear, joint 2 front, … (2 per joint, 2(N − 1) in all).
-    #[arg(
+    #[arg(value_parser = crate::flags::STROKE_MM.parser(),
         long,
         value_name = "MM,MM,…",
         allow_hyphen_values = true,

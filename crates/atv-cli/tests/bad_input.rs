@@ -447,34 +447,116 @@ fn an_unclimbable_wall_is_refused() {
 
 #[test]
 fn a_negative_speed_is_refused() {
-    assert_bad_input(
-        &["plan", "--wall-height-mm", "400", "--speed-m-s", "-1"],
-        &["--speed-m-s -1", "must be a number > 0"],
-    );
-    assert_bad_input(
-        &["plan", "--wall-height-mm", "400", "--speed-m-s", "0"],
-        &["--speed-m-s 0", "must be a number > 0"],
-    );
-    // `drive` reports the value but (today) not the flag; see the ignored test below.
-    assert_bad_input(
-        &["drive", "--speed-m-s", "-1"],
-        &["speed -1 m/s", "must be a number > 0"],
-    );
-    assert_bad_input(
-        &["drive", "--speed-m-s", "NaN"],
-        &["speed NaN m/s", "must be a number > 0"],
-    );
+    // Checked where clap parses it: the flag and the value as typed, and the range.
+    for (command, value) in [
+        ("plan", "-1"),
+        ("plan", "0"),
+        ("drive", "-1"),
+        ("drive", "NaN"),
+    ] {
+        let mut args = vec![command, "--speed-m-s", value];
+        if command == "plan" {
+            args.extend(["--wall-height-mm", "400"]);
+        }
+        assert_bad_input(
+            &args,
+            &[
+                &format!("invalid value '{value}' for '--speed-m-s <M_S>'"),
+                "must be a number ≥ 0.001 and ≤ 50 m/s",
+            ],
+        );
+    }
 }
 
 #[test]
 fn drive_names_the_flag_at_fault() {
     assert_bad_input(
         &["drive", "--speed-m-s", "-1"],
-        &["--speed-m-s", "must be a number > 0"],
+        &["--speed-m-s", "must be a number ≥ 0.001"],
     );
     assert_bad_input(
         &["drive", "--stroke-change-mm", "51"],
         &["--stroke-change-mm", "outside its range"],
+    );
+}
+
+/// Every numeric flag, each with values no engineer could mean: refused where parsed,
+/// naming the flag and the value as typed (exit 2, nothing on stdout).
+#[test]
+fn every_numeric_flag_is_range_checked_where_it_is_parsed() {
+    let plan = ["plan", "--wall-height-mm", "300"];
+    let cases: &[(&[&str], &str, &[&str])] = &[
+        (
+            &["attitude"],
+            "--stroke-change-mm",
+            &["nan", "inf", "-inf", "abc"],
+        ),
+        (
+            &["attitude"],
+            "--cylinder-stroke-changes-mm",
+            &["nan", "inf"],
+        ),
+        (&["drive"], "--speed-m-s", &["0", "1e308", "1e-300", "inf"]),
+        (&["drive"], "--accel-m-s2", &["1e308", "-101", "nan"]),
+        (&["drive"], "--eta1-deg", &["91", "-1e308", "nan"]),
+        (&["drive"], "--relative-pitch-deg", &["181", "inf"]),
+        (
+            &["capability"],
+            "--wall-height-mm",
+            &["0", "-5", "1e308", "nan"],
+        ),
+        (&["capability"], "--step-mm", &["0", "-1", "1e308", "nan"]),
+        (&plan, "--wall-width-mm", &["0", "1e308", "nan"]),
+        (&plan, "--start-distance-mm", &["0", "1e308"]),
+        (&plan, "--speed-m-s", &["1e308", "1e-300"]),
+        (&plan, "--recovery-s", &["1e-300", "1e308", "0"]),
+        (&plan, "--sample-s", &["1e-300", "11"]),
+        (&plan, "--max-stroke-rate-mm-s", &["0", "inf"]),
+        (&plan, "--max-sprocket-accel-rad-s2", &["-1", "nan"]),
+        (&plan, "--total-time-s", &["0", "1e308"]),
+        (&["mechanism"], "--from-mm", &["nan", "inf"]),
+        (&["mechanism"], "--step-mm", &["0", "1e308"]),
+        (&["sweep"], "--to-mm", &["nan", "-inf"]),
+        (&["sweep"], "--step-mm", &["0", "-0.5", "1e308"]),
+        (&["sweep"], "--stroke-change-mm", &["nan"]),
+    ];
+    for (command, flag, values) in cases {
+        for value in *values {
+            let mut args: Vec<&str> = command.to_vec();
+            args.extend([*flag, *value]);
+            assert_bad_input(&args, &[&format!("invalid value '{value}' for '{flag} ")]);
+        }
+    }
+    // Integers: a negative one is a value (named), not an unknown flag.
+    assert_bad_input(&["pressure", "--points", "-1"], &["'--points <POINTS>'"]);
+    assert_bad_input(&["mechanism", "--joint", "-1"], &["'--joint <K>'"]);
+    // Values at the ends of each range are answers.
+    for args in [
+        &["plan", "--wall-height-mm", "300", "--recovery-s", "0.001"][..],
+        &["plan", "--wall-height-mm", "300", "--speed-m-s", "50"],
+        &[
+            "plan",
+            "--wall-height-mm",
+            "300",
+            "--start-distance-mm",
+            "100000",
+        ],
+        &["drive", "--accel-m-s2", "-100"],
+    ] {
+        let output = atv(args);
+        assert!(
+            output.status.code() == Some(0) || output.status.code() == Some(2),
+            "{args:?}: {}",
+            stderr(&output)
+        );
+    }
+}
+
+#[test]
+fn a_wall_too_wide_for_the_wall_plan_names_the_width() {
+    assert_bad_input(
+        &["plan", "--wall-height-mm", "300", "--wall-width-mm", "500"],
+        &["--wall-width-mm 500", "a step up followed by a step down"],
     );
 }
 
@@ -505,11 +587,11 @@ fn numbers_in_every_notation_and_physically_impossible_conditions() {
     // A grid too fine to allocate, a step that is not a length: the user's to fix.
     assert_bad_input(
         &["capability", "--step-mm", "1e-300"],
-        &["search step", "1e-303 m"],
+        &["--step-mm 0.000", "search step", "1e-303 m"],
     );
     assert_bad_input(
         &["capability", "--step-mm", "1e-9"],
-        &["grid points", "at most"],
+        &["--step-mm", "grid points", "at most"],
     );
     // No approach, no time for phase 1's stroke.
     assert_bad_input(
@@ -520,12 +602,12 @@ fn numbers_in_every_notation_and_physically_impossible_conditions() {
             "--start-distance-mm",
             "0",
         ],
-        &["--start-distance-mm 0", "> 0"],
+        &["'0' for '--start-distance-mm <MM>'", "> 0"],
     );
     // Faster than any tracked vehicle; an acceleration that tips the vehicle over.
     assert_bad_input(
         &["drive", "--speed-m-s", "1e308"],
-        &["--speed-m-s", "at most 50"],
+        &["--speed-m-s", "≤ 50 m/s"],
     );
     assert_bad_input(
         &["drive", "--accel-m-s2", "30"],

@@ -664,7 +664,10 @@ fn drive_sweep_reports_the_sign_changes() {
 
 #[test]
 fn drive_refuses_impossible_conditions() {
-    assert_bad_input(&["drive", "--speed-m-s", "-1"], "speed -1 m/s");
+    assert_bad_input(
+        &["drive", "--speed-m-s", "-1"],
+        "invalid value '-1' for '--speed-m-s <M_S>'",
+    );
     assert_bad_input(
         &["drive", "--accel-m-s2", "12", "--mode", "locked"],
         "traction",
@@ -971,7 +974,7 @@ fn plan_total_time_takes_that_long_or_says_why_not() {
     );
     assert_bad_input(
         &["plan", "--wall-height-mm", "400", "--total-time-s", "-1"],
-        "--total-time-s -1: must be a number > 0",
+        "invalid value '-1' for '--total-time-s <S>': must be a number > 0",
     );
     assert_bad_input(
         &["plan", "--wall-height-mm", "400", "--total-time-s", "inf"],

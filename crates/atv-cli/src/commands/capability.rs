@@ -34,11 +34,11 @@ to H, exact and rounded out to whole millimetres. A wall higher than some phase 
 is refused (exit 2) with the phase and its best height.")]
 pub struct CapabilityArgs {
     /// A wall to plan for, mm.
-    #[arg(long, value_name = "MM", allow_hyphen_values = true)]
+    #[arg(value_parser = crate::flags::HEIGHT_MM.parser(), long, value_name = "MM", allow_hyphen_values = true)]
     wall_height_mm: Option<f64>,
 
     /// Search grid over the stroke range, mm (each best is then refined between grid points).
-    #[arg(
+    #[arg(value_parser = crate::flags::STEP_MM.parser(),
         long,
         value_name = "MM",
         default_value_t = 0.5,
@@ -138,10 +138,12 @@ fn joint_of(phase: Phase) -> usize {
 
 fn failure(error: CapabilityError) -> Failure {
     match error {
-        CapabilityError::NotClimbable { .. }
-        | CapabilityError::BadStep(_)
-        | CapabilityError::TooFine { .. }
-        | CapabilityError::NowhereStands { .. } => bad_input(error),
+        CapabilityError::BadStep(step) | CapabilityError::TooFine { step, .. } => {
+            bad_input(format!("--step-mm {}: {error}", step * 1e3))
+        }
+        CapabilityError::NotClimbable { .. } | CapabilityError::NowhereStands { .. } => {
+            bad_input(error)
+        }
         other => internal(other),
     }
 }

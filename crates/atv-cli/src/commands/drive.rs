@@ -75,7 +75,7 @@ force_x_n changes sign (refined to 1e-4 m/s2): in the JSON and table output, and
 for CSV.")]
 pub struct DriveArgs {
     /// First-unit speed, m/s (> 0, at most 50).
-    #[arg(
+    #[arg(value_parser = crate::flags::SPEED_M_S.parser(),
         long,
         value_name = "M_S",
         default_value_t = 3.0,
@@ -84,7 +84,7 @@ pub struct DriveArgs {
     speed_m_s: f64,
 
     /// Longitudinal acceleration, m/s² (< 0 brakes).
-    #[arg(
+    #[arg(value_parser = crate::flags::ACCEL_M_S2.parser(),
         long = "accel-m-s2",
         value_name = "M_S2",
         default_value_t = 0.0,
@@ -102,7 +102,7 @@ pub struct DriveArgs {
 
     /// Active mode: the common stroke (every cylinder) giving the first unit this pitch at
     /// rest, degrees.
-    #[arg(
+    #[arg(value_parser = crate::flags::PITCH_DEG.parser(),
         long,
         value_name = "DEG",
         allow_hyphen_values = true,
@@ -112,7 +112,7 @@ pub struct DriveArgs {
 
     /// Active mode: the common stroke (every cylinder) giving joint 1 this inter-unit angle
     /// eta_A1 + eta_A2 (eta1 - eta2 for two units), degrees.
-    #[arg(
+    #[arg(value_parser = crate::flags::RELATIVE_PITCH_DEG.parser(),
         long,
         value_name = "DEG",
         allow_hyphen_values = true,
@@ -125,15 +125,15 @@ pub struct DriveArgs {
     pressure: PressureChoice,
 
     /// Sweep accelerations from this value, m/s² (with --accel-to and --accel-step).
-    #[arg(long, value_name = "M_S2", allow_hyphen_values = true, requires_all = ["accel_to", "accel_step"])]
+    #[arg(value_parser = crate::flags::ACCEL_M_S2.parser(), long, value_name = "M_S2", allow_hyphen_values = true, requires_all = ["accel_to", "accel_step"])]
     accel_from: Option<f64>,
 
     /// Sweep accelerations up to this value, m/s².
-    #[arg(long, value_name = "M_S2", allow_hyphen_values = true, requires_all = ["accel_from", "accel_step"])]
+    #[arg(value_parser = crate::flags::ACCEL_M_S2.parser(), long, value_name = "M_S2", allow_hyphen_values = true, requires_all = ["accel_from", "accel_step"])]
     accel_to: Option<f64>,
 
     /// Sweep step, m/s².
-    #[arg(long, value_name = "M_S2", allow_hyphen_values = true, requires_all = ["accel_from", "accel_to"])]
+    #[arg(value_parser = crate::flags::ACCEL_STEP_M_S2.parser(), long, value_name = "M_S2", allow_hyphen_values = true, requires_all = ["accel_from", "accel_to"])]
     accel_step: Option<f64>,
 
     /// Output format.

@@ -34,15 +34,15 @@ pub struct MechanismArgs {
     curve: bool,
 
     /// First stroke change of the curve, mm. Default: full retraction of the shorter range.
-    #[arg(long, value_name = "MM", allow_hyphen_values = true)]
+    #[arg(value_parser = crate::flags::STROKE_MM.parser(), long, value_name = "MM", allow_hyphen_values = true)]
     from_mm: Option<f64>,
 
     /// Last stroke change of the curve, mm. Default: full extension of the shorter range.
-    #[arg(long, value_name = "MM", allow_hyphen_values = true)]
+    #[arg(value_parser = crate::flags::STROKE_MM.parser(), long, value_name = "MM", allow_hyphen_values = true)]
     to_mm: Option<f64>,
 
     /// Curve step, mm.
-    #[arg(
+    #[arg(value_parser = crate::flags::STEP_MM.parser(),
         long,
         value_name = "MM",
         default_value_t = 1.0,
@@ -51,7 +51,12 @@ pub struct MechanismArgs {
     step_mm: f64,
 
     /// Which joint, 1-based front to back (joint k joins unit k to unit k + 1).
-    #[arg(long, value_name = "K", default_value_t = 1)]
+    #[arg(
+        long,
+        value_name = "K",
+        default_value_t = 1,
+        allow_hyphen_values = true
+    )]
     joint: usize,
 }
 

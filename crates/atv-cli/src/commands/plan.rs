@@ -80,11 +80,11 @@ best height it reaches. A plan that fails a check is still printed, with the che
 failed (exit 0).")]
 pub struct PlanArgs {
     /// Wall height, mm.
-    #[arg(long, value_name = "MM", allow_hyphen_values = true)]
+    #[arg(value_parser = crate::flags::HEIGHT_MM.parser(), long, value_name = "MM", allow_hyphen_values = true)]
     wall_height_mm: f64,
 
     /// Wall width along the travel, mm.
-    #[arg(
+    #[arg(value_parser = crate::flags::LENGTH_MM.parser(),
         long,
         value_name = "MM",
         default_value_t = 100.0,
@@ -93,7 +93,7 @@ pub struct PlanArgs {
     wall_width_mm: f64,
 
     /// Gap from the first unit's sprocket envelope to the wall face at the start, mm (> 0).
-    #[arg(
+    #[arg(value_parser = crate::flags::LENGTH_MM.parser(),
         long,
         value_name = "MM",
         default_value_t = 1000.0,
@@ -102,7 +102,7 @@ pub struct PlanArgs {
     start_distance_mm: f64,
 
     /// Reference speed of the first unit, m/s.
-    #[arg(
+    #[arg(value_parser = crate::flags::SPEED_M_S.parser(),
         long,
         value_name = "M_S",
         default_value_t = 0.5,
@@ -111,7 +111,7 @@ pub struct PlanArgs {
     speed_m_s: f64,
 
     /// Duration of the last phase, the recovery to level (phase 5 for two units), s.
-    #[arg(
+    #[arg(value_parser = crate::flags::RECOVERY_S.parser(),
         long,
         value_name = "S",
         default_value_t = 1.0,
@@ -120,7 +120,7 @@ pub struct PlanArgs {
     recovery_s: f64,
 
     /// Trajectory sample spacing, s.
-    #[arg(
+    #[arg(value_parser = crate::flags::SAMPLE_S.parser(),
         long,
         value_name = "S",
         default_value_t = 0.01,
@@ -134,16 +134,16 @@ pub struct PlanArgs {
 
     /// Largest allowed |stroke rate| of every cylinder, mm/s, in place of the vehicle
     /// file's limits (a what-if; `--set` changes one cylinder).
-    #[arg(long, value_name = "MM_S", allow_hyphen_values = true)]
+    #[arg(value_parser = crate::flags::STROKE_RATE_MM_S.parser(), long, value_name = "MM_S", allow_hyphen_values = true)]
     max_stroke_rate_mm_s: Option<f64>,
 
     /// Largest allowed |sprocket acceleration|, rad/s², in place of the vehicle file's.
-    #[arg(long, value_name = "RAD_S2", allow_hyphen_values = true)]
+    #[arg(value_parser = crate::flags::SPROCKET_ACCEL_RAD_S2.parser(), long, value_name = "RAD_S2", allow_hyphen_values = true)]
     max_sprocket_accel_rad_s2: Option<f64>,
 
     /// Make the crossing take this long, s, every limit held (exit 2 naming the binding
     /// limit and the shortest time when it cannot).
-    #[arg(
+    #[arg(value_parser = crate::flags::DURATION_S.parser(),
         long,
         value_name = "S",
         allow_hyphen_values = true,
@@ -632,43 +632,21 @@ fn failure(error: PlanError, args: &PlanArgs) -> Failure {
         }
         PlanError::BadRequest { .. }
         | PlanError::Capability(CapabilityError::NowhereStands { .. }) => bad_input(error),
+        // The wall plan's phases assume each unit is over the far edge before the next
+        // reaches the face; a wider wall is a step up and a step down.
+        PlanError::PhaseOrder { .. } => bad_input(format!(
+            "--wall-width-mm {}: {error}; a wall this wide (or a vehicle this short) is a step up followed by a \
+             step down, which the wall-crossing plan's phase order does not cover",
+            args.wall_width_mm
+        )),
         other => internal(other),
     }
 }
 
 /// Runs `atv plan`.
 pub fn run(source: &VehicleSource, args: &PlanArgs) -> Result<String, Failure> {
-    for (flag, value) in [
-        ("--wall-height-mm", args.wall_height_mm),
-        ("--wall-width-mm", args.wall_width_mm),
-        ("--speed-m-s", args.speed_m_s),
-        ("--recovery-s", args.recovery_s),
-        ("--sample-s", args.sample_s),
-    ] {
-        if !(value.is_finite() && value > 0.0) {
-            return Err(bad_input(format!("{flag} {value}: must be a number > 0")));
-        }
-    }
-    if !(args.start_distance_mm.is_finite() && args.start_distance_mm > 0.0) {
-        return Err(bad_input(format!(
-            "--start-distance-mm {}: must be a number > 0 (phase 1, the approach, needs time to reach its stroke)",
-            args.start_distance_mm
-        )));
-    }
-    for (flag, value) in [
-        ("--max-stroke-rate-mm-s", args.max_stroke_rate_mm_s),
-        (
-            "--max-sprocket-accel-rad-s2",
-            args.max_sprocket_accel_rad_s2,
-        ),
-        ("--total-time-s", args.total_time_s),
-    ] {
-        if let Some(value) = value
-            && !(value.is_finite() && value > 0.0)
-        {
-            return Err(bad_input(format!("{flag} {value}: must be a number > 0")));
-        }
-    }
+    // Every numeric flag was range-checked by clap (crate::flags); what is left depends
+    // on several flags at once.
     let duration = args
         .total_time_s
         .unwrap_or(args.start_distance_mm / MM / args.speed_m_s + 10.0);

@@ -55,7 +55,7 @@ pub struct PressureArgs {
     model: ModelChoice,
 
     /// Samples along each contact.
-    #[arg(long, default_value_t = 201)]
+    #[arg(long, default_value_t = 201, allow_hyphen_values = true)]
     points: usize,
 
     /// Output format (csv: one row per sample and per wheel).

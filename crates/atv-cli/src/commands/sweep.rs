@@ -54,15 +54,15 @@ and leave the other values empty (left out in JSON lines), and a note on stderr 
 them. `atv vehicle check FILE` lists the common strokes at which a vehicle stands.")]
 pub struct SweepArgs {
     /// First stroke change, mm. Default: full retraction.
-    #[arg(long, value_name = "MM", allow_hyphen_values = true)]
+    #[arg(value_parser = crate::flags::STROKE_MM.parser(), long, value_name = "MM", allow_hyphen_values = true)]
     from_mm: Option<f64>,
 
     /// Last stroke change, mm. Default: full extension.
-    #[arg(long, value_name = "MM", allow_hyphen_values = true)]
+    #[arg(value_parser = crate::flags::STROKE_MM.parser(), long, value_name = "MM", allow_hyphen_values = true)]
     to_mm: Option<f64>,
 
     /// Step, mm.
-    #[arg(
+    #[arg(value_parser = crate::flags::STEP_MM.parser(),
         long,
         value_name = "MM",
         default_value_t = 0.5,
@@ -71,7 +71,7 @@ pub struct SweepArgs {
     step_mm: f64,
 
     /// A single stroke change instead of a range, mm (for parameter sweeps).
-    #[arg(long, value_name = "MM", allow_hyphen_values = true, conflicts_with_all = ["from_mm", "to_mm"])]
+    #[arg(value_parser = crate::flags::STROKE_MM.parser(), long, value_name = "MM", allow_hyphen_values = true, conflicts_with_all = ["from_mm", "to_mm"])]
     stroke_change_mm: Option<f64>,
 
     /// Sweep a vehicle-file field too: PATH=FROM:TO:STEP in the field's own unit, e.g.
@@ -505,7 +505,12 @@ pub fn run(source: &VehicleSource, args: &SweepArgs, out: &mut dyn Write) -> Res
         let (low, high) = default_range_mm(vehicle.joints());
         let from = args.stroke_change_mm.or(args.from_mm).unwrap_or(low);
         let to = args.stroke_change_mm.or(args.to_mm).unwrap_or(high);
-        for (flag, value) in [("--from-mm", from), ("--to-mm", to)] {
+        let flags = if args.stroke_change_mm.is_some() {
+            ["--stroke-change-mm", "--stroke-change-mm"]
+        } else {
+            ["--from-mm", "--to-mm"]
+        };
+        for (flag, value) in flags.into_iter().zip([from, to]) {
             if !(value >= low - 1e-9 && value <= high + 1e-9) {
                 return Err(bad_input(format!(
                     "{flag} {value}: outside the stroke-change range every cylinder takes, {low} to {high} mm"
