@@ -40,11 +40,11 @@ impl Range {
 
     /// Any finite number (the vehicle bounds it later).
     pub const fn finite(unit: &'static str) -> Range {
-        Range::between(f64::MIN, f64::MAX, unit)
+        Range::between(f64::NEG_INFINITY, f64::INFINITY, unit)
     }
 
     fn describe(&self) -> String {
-        if self.low == f64::MIN {
+        if self.low.is_infinite() {
             return "must be a finite number".to_string();
         }
         let low = if self.low_included { "≥" } else { ">" };
