@@ -58,3 +58,11 @@ pub fn bad_input(message: impl fmt::Display) -> Failure {
 pub fn internal(error: impl Into<anyhow::Error>) -> Failure {
     Failure::Internal(error.into())
 }
+
+/// Writes one line to stderr. A stderr that cannot be written (a full disk, a closed
+/// pipe) loses the message but never panics, as `eprintln!` would; the exit code still
+/// says what happened.
+pub fn note(message: impl fmt::Display) {
+    use std::io::Write as _;
+    let _ = writeln!(std::io::stderr().lock(), "{message}");
+}

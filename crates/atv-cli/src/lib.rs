@@ -142,7 +142,7 @@ pub fn main() -> ExitCode {
         Err(failure) => {
             // Nothing more goes to stdout after a failure; what was written stays written.
             let _ = out.flush();
-            eprintln!("{failure}");
+            failure::note(&failure);
             failure.exit_code()
         }
     }

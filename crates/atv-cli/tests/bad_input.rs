@@ -681,3 +681,43 @@ fn actuator_limits_are_validated_in_files_and_overrides() {
         ],
     );
 }
+
+/// A stdout or stderr that cannot be written (here a full disk, /dev/full) ends the run
+/// with its exit code, never a panic (exit 101).
+#[test]
+fn an_unwritable_stdout_or_stderr_is_an_exit_code_not_a_panic() {
+    use std::process::{Command, Stdio};
+    let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else {
+        println!("no /dev/full here: skipped");
+        return;
+    };
+    let run = |args: &[&str], stdout_full: bool| {
+        let full = full.try_clone().expect("a second handle");
+        let (stdout, stderr) = if stdout_full {
+            (Stdio::from(full), Stdio::null())
+        } else {
+            (Stdio::null(), Stdio::from(full))
+        };
+        Command::new(env!("CARGO_BIN_EXE_atv"))
+            .args(args)
+            .stdout(stdout)
+            .stderr(stderr)
+            .status()
+            .expect("atv runs")
+            .code()
+    };
+    // Bad input with its message lost: still exit 2.
+    assert_eq!(
+        run(&["attitude", "--stroke-change-mm", "99"], false),
+        Some(2)
+    );
+    // A sweep's note on stderr lost: the sweep still succeeds.
+    let soft = "units[*].suspension.torsion_stiffness_n_m_per_rad=61.5";
+    assert_eq!(
+        run(&["sweep", "--set", soft, "--step-mm", "10"], false),
+        Some(0)
+    );
+    // Output that cannot be written: exit 1.
+    assert_eq!(run(&["attitude", "--stroke-change-mm", "0"], true), Some(1));
+    assert_eq!(run(&["sweep", "--step-mm", "0.01"], true), Some(1));
+}

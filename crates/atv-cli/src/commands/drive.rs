@@ -888,7 +888,7 @@ pub fn run(source: &VehicleSource, args: &DriveArgs) -> Result<String, Failure> 
     let changes_text = sign_change_text(&changes);
     match args.format {
         RowsFormat::Csv => {
-            eprintln!("note: {changes_text}");
+            crate::failure::note(format!("note: {changes_text}"));
             Ok(csv(&header, rows.iter().map(csv_row)))
         }
         RowsFormat::Json => json(&SweepReport {

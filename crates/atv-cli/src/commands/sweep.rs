@@ -610,10 +610,10 @@ pub fn run(source: &VehicleSource, args: &SweepArgs, out: &mut dyn Write) -> Res
     }
     progress.finish_and_clear();
     if failed > 0 {
-        eprintln!(
+        crate::failure::note(format!(
             "atv sweep: {failed} rows have no attitude (status column: cannot-stand, below-ground or \
              no-equilibrium; their values are left empty)"
-        );
+        ));
     }
     Ok(())
 }
