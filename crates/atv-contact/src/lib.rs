@@ -3,7 +3,7 @@
 //! - [`Pressure`]: the linear and quadratic pressure distributions of the paper's eq 38–41,
 //!   built from the grounded wheels' positions and loads so that they carry the side's
 //!   vertical force and pitch moment exactly, with their minimum and where it is. The
-//!   quadratic one goes negative just before a wheel unloads (MODEL.md §6); nothing here
+//!   quadratic one goes negative just before a wheel unloads (docs/model.md, "Contact and driving"); nothing here
 //!   clips it.
 //! - [`shear_traction`]: the Janosi–Wong shear stress (eq 42–45) integrated over the
 //!   contact length by Gauss–Legendre quadrature, for either slip sign;

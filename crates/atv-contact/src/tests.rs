@@ -89,7 +89,7 @@ fn linear_goes_negative_under_strong_imbalance_and_is_reported() {
 
 #[test]
 fn quadratic_can_go_negative_too() {
-    // MODEL.md §6: negative iff 3 M² > ΣΔq · n q_min · L² with the vertex inside: a heavy
+    // docs/model.md, "Contact and driving": negative iff 3 M² > ΣΔq · n q_min · L² with the vertex inside: a heavy
     // front wheel over five nearly equal light ones.
     let p = Pressure::from_wheels(
         PressureModel::Quadratic,
@@ -132,7 +132,7 @@ fn quadrature_matches_the_uniform_closed_form_for_both_slip_signs() {
 
 #[test]
 fn level_driving_at_half_a_metre_per_second() {
-    // MODEL.md §7: on level ground at 0.5 m/s the traction that balances the external
+    // docs/model.md, "Contact and driving": on level ground at 0.5 m/s the traction that balances the external
     // resistance needs a slip of 0.838 %, ω = 7.4700 rad/s.
     let vehicle = Vehicle::paper();
     let track = vehicle.track();

@@ -1,4 +1,4 @@
-//! Driving at a steady speed and acceleration (paper eq 46–51, MODEL.md §7), for a chain
+//! Driving at a steady speed and acceleration (paper eq 46–51, docs/model.md, "Contact and driving"), for a chain
 //! of any number of units.
 //!
 //! Every unit's sprockets turn at the same ω, so every track shares one slip

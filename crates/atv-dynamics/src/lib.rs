@@ -42,13 +42,17 @@ pub use assembly::WheelId;
 pub use design::{
     DesignError, DesignSpace, MAX_MID_STROKE_MECHANISM_ANGLE, StandOutcome, check_design,
 };
-pub use drive::{DriveCondition, DriveError, DriveMode, DriveState, TrackDrive, solve_drive};
+pub use drive::{
+    DriveCondition, DriveError, DriveMode, DriveState, TrackDrive, acceleration_sweep,
+    coupling_sign_changes, locked_stroke_changes, solve_drive, stroke_change_for_relative_pitch,
+    stroke_change_for_unit_pitch,
+};
 pub use joints::{JointLoads, UnitForces, joint_loads};
 pub use statics::{
     Hint, JointAttitude, Residuals, RigidPoint, SolveError, SolveMethod, StaticAttitude,
     StaticSolver, StopSet, UnitAttitude, WheelAttitude, WheelState,
 };
-pub use sweep::{sweep_common, sweep_strokes};
+pub use sweep::{SweepResult, sweep_common, sweep_strokes, sweep_strokes_serial};
 
 #[cfg(test)]
 mod tests;

@@ -1,4 +1,4 @@
-//! Static pitch attitude for given cylinder strokes (paper Section 4.3, MODEL.md §5).
+//! Static pitch attitude for given cylinder strokes (paper Section 4.3, docs/model.md, "Static attitude").
 //!
 //! With every stroke set the chain of units is one rigid body (see
 //! [`atv_kinematics::chain`]), whatever the number of units. Unknowns: the first link's

@@ -1,4 +1,4 @@
-//! The seven rows of MODEL.md §10 and the invariants every attitude must satisfy.
+//! The seven rows of docs/reproduction.md and the invariants every attitude must satisfy.
 
 use std::f64::consts::FRAC_PI_2;
 
@@ -9,7 +9,7 @@ use super::*;
 
 const MM: f64 = 1e-3;
 
-/// One row of MODEL.md §10: what the model gives for the paper vehicle.
+/// One row of docs/reproduction.md: what the model gives for the paper vehicle.
 struct Row {
     stroke_change_mm: f64,
     eta_deg: [f64; 3],
@@ -449,7 +449,7 @@ fn the_analytic_jacobian_matches_central_differences() {
     assert!(checked >= 30, "only {checked} smooth points checked");
 }
 
-/// The driving checks of the drive issue: MODEL.md §7 and the paper's Sections 5.1–5.2.
+/// The driving checks of the drive issue: docs/model.md, "Contact and driving" and the paper's Sections 5.1–5.2.
 mod driving {
     use approx::assert_relative_eq;
     use atv_contact::PressureModel;
@@ -549,7 +549,7 @@ mod driving {
 
     #[test]
     fn vertical_coupling_force_is_negative_only_in_a_narrow_band() {
-        // MODEL.md §7/§11: F_A1z < 0 exactly for about −2.26° < η1 < −0.27°.
+        // docs/model.md, "Contact and driving" and "Paper numbers that do not reproduce": F_A1z < 0 exactly for about −2.26° < η1 < −0.27°.
         let vehicle = Vehicle::paper();
         let solver = StaticSolver::new(&vehicle);
         let force = |eta: f64| {

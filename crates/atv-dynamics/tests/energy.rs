@@ -3,7 +3,7 @@
 //! test minimises that energy directly, by nested golden-section searches on the first
 //! link's angle and the height of its front hitch, using no force or moment equation, and
 //! compares the link angle with the solver's. The chain is hung from that hitch here, unit
-//! by unit through the joints (MODEL.md eq 8), with `UnitBody` alone: not with the
+//! by unit through the joints (docs/model.md, "Chains of N units"), with `UnitBody` alone: not with the
 //! `ChainShape` the solver uses.
 
 use std::convert::Infallible;

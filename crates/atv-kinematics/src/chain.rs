@@ -1,4 +1,4 @@
-//! A chain of rigid units joined by pitch joints (MODEL.md §2, §4, generalised to N units).
+//! A chain of rigid units joined by pitch joints (docs/model.md, "Pitch mechanism" and "Chains of N units", generalised to N units).
 //!
 //! Joint k joins unit k (ahead) to unit k + 1 (behind) by a rigid link from o_A1 (behind
 //! unit k's last pivot) to o_A2 (ahead of unit k + 1's first pivot). The joint's two

@@ -1,4 +1,4 @@
-//! Where the points of a unit are for a given pitch and arm angles (Table 2, MODEL.md §4).
+//! Where the points of a unit are for a given pitch and arm angles (Table 2, docs/model.md, "Conventions").
 //!
 //! A unit's rigid body is its pivot line p_1 … p_n, pitched η nose-up. Points on the body
 //! are given by distance and angle from a pivot: ahead of the first pivot (sprocket, front
@@ -141,7 +141,7 @@ impl<'a> UnitBody<'a> {
 
 /// Track–ground contact length, m: the X distance between the first and the last grounded
 /// wheel centre, given the grounded centres' X front to back (0 with fewer than two).
-/// The one definition every layer uses (MODEL.md §4: stop wheels count as grounded).
+/// The one definition every layer uses (docs/model.md, "Conventions": stop wheels count as grounded).
 pub fn contact_length(grounded_centre_xs: impl IntoIterator<Item = f64>) -> f64 {
     let mut xs = grounded_centre_xs.into_iter();
     match xs.next() {

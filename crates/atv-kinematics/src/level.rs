@@ -1,6 +1,6 @@
 //! The vehicle standing level: every unit at zero pitch, every arm at its static angle.
 //!
-//! These are the reference values a vehicle file is checked against (MODEL.md §4): the
+//! These are the reference values a vehicle file is checked against (docs/model.md, "Conventions"): the
 //! level sprocket height of the first unit is the highest wall the vehicle can climb
 //! without pitching.
 

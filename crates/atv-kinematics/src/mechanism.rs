@@ -1,4 +1,4 @@
-//! The hydraulic pitch mechanism (paper eq 4–7, MODEL.md §2).
+//! The hydraulic pitch mechanism (paper eq 4–7, docs/model.md, "Pitch mechanism").
 //!
 //! Each cylinder closes a triangle with two fixed sides `a`, `b` meeting at the hitch; the
 //! stroke `s` is the third side. The angle at the hitch is γ = acos((a² + b² − s²)/2ab),

@@ -1,4 +1,4 @@
-//! Torsion-bar trailing-arm suspension (paper eq 1–3, MODEL.md §3).
+//! Torsion-bar trailing-arm suspension (paper eq 1–3, docs/model.md, "Torsion-bar suspension").
 //!
 //! Arm angles θ are measured from the **ground** horizontal, wheel hanging below its pivot;
 //! relative to the unit's pivot line the arm stands at θ − η. The bar is unloaded at

@@ -1,4 +1,4 @@
-//! Values from MODEL.md §2–4 and §9–10 for the paper vehicle, and geometric identities
+//! Values from docs/model.md (mechanism, suspension, conventions, parameters) and docs/reproduction.md for the paper vehicle, and geometric identities
 //! that hold for any vehicle.
 
 use approx::assert_relative_eq;

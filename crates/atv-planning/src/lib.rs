@@ -1,6 +1,6 @@
 //! Obstacle crossing: which walls the vehicle can climb, and how.
 //!
-//! - [`capability`]: the highest vertical wall the vehicle can climb with pitch
+//! - [`capability`](mod@capability): the highest vertical wall the vehicle can climb with pitch
 //!   adjustment (the paper's Section 4.3.4), the best height of each crossing phase's
 //!   governing point, and the smallest stroke change with which each phase clears a given
 //!   wall.
@@ -33,6 +33,14 @@ pub mod limits;
 pub mod pchip;
 pub mod plan;
 pub mod timing;
+
+pub use capability::{
+    Capability, CapabilityError, Governing, Phase, PhaseClearance, PhaseReach, capability,
+    clearances, phases,
+};
+pub use plan::{
+    Check, Plan, PlanError, PlanPhase, PlanRequest, Sample, Status, Timing, plan_wall_crossing,
+};
 
 #[cfg(test)]
 mod tests;

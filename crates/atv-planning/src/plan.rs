@@ -175,6 +175,12 @@ impl Status {
     }
 }
 
+impl std::fmt::Display for Status {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// The timing rule, as reported with every plan.
 pub const TIMING_RULE: &str = "the first unit's first pivot p_11 moves at the reference speed; sprocket and idler \
 envelopes of radius r + h_t meet the wall where they cross the wall-top height; phase 1 ends when the first unit's \

@@ -23,7 +23,7 @@ fn the_paper_vehicle_climbs_593_mm() {
             )
         })
         .collect();
-    // MODEL.md §10: h_s1 754.44 and h_I2 592.81 at full retraction; h_I1 673.43 and
+    // docs/reproduction.md: h_s1 754.44 and h_I2 592.81 at full retraction; h_I1 673.43 and
     // h_Amin 668.65 at full extension.
     let expected = [
         (Governing::Sprocket { unit: 0 }, 754.44, -50.0),
@@ -68,7 +68,7 @@ fn a_400_mm_wall_needs_minus_19_22_26_minus_26() {
         assert!(exact.abs() > clearance.whole_mm_stroke_change.abs() / MM - 1.0);
         assert!(clearance.phase.height(&clearance.attitude) >= 400.0 * MM);
     }
-    // Table 7 attitudes as the model gives them (MODEL.md §10): phase 1 at −19 mm.
+    // Table 7 attitudes as the model gives them (docs/reproduction.md): phase 1 at −19 mm.
     assert_relative_eq!(
         phases[0].attitude.units[0].pitch.to_degrees(),
         9.726,
@@ -179,7 +179,7 @@ mod wall_crossing {
         {
             assert!((got - want).abs() < 0.002, "ω {got:.4} vs {want}");
         }
-        // Attitudes as MODEL.md §10 / Table 7.
+        // Attitudes as docs/reproduction.md / Table 7.
         assert_relative_eq!(
             plan.phases[0].attitude.units[0].pitch.to_degrees(),
             9.726,

@@ -208,9 +208,43 @@ pub fn load(text: &str, overrides: &[Override]) -> Result<Vehicle, VehicleError>
 }
 
 impl Vehicle {
-    /// The paper's vehicle (Tables 3–4, with MODEL.md §9 for what the paper leaves out).
+    /// The paper's vehicle (Tables 3–4, with `docs/model.md` for what the paper leaves
+    /// out).
     pub fn paper() -> Vehicle {
         load(PAPER_VEHICLE_JSON, &[]).expect("the embedded paper vehicle is valid (tested)")
+    }
+
+    /// The vehicle file this vehicle was validated from, exactly: edit it and validate
+    /// again ([`RawVehicle::validate`]) for a changed vehicle.
+    ///
+    /// ```
+    /// use atv_vehicle::Vehicle;
+    ///
+    /// let mut raw = Vehicle::paper().to_raw();
+    /// raw.units[1].mass_kg = 540.0;
+    /// let heavier = raw.validate()?;
+    /// assert_eq!(heavier.units()[1].mass, 540.0);
+    /// assert_eq!(heavier.to_raw(), raw);
+    /// # Ok::<(), atv_vehicle::ValidationErrors>(())
+    /// ```
+    pub fn to_raw(&self) -> RawVehicle {
+        self.raw.clone()
+    }
+}
+
+impl RawVehicle {
+    /// The paper's vehicle file, as parsed from [`PAPER_VEHICLE_JSON`].
+    pub fn paper() -> RawVehicle {
+        parse_raw(PAPER_VEHICLE_JSON).expect("the embedded paper vehicle parses (tested)")
+    }
+
+    /// Validates the file: the vehicle, or every physical problem with its field path.
+    ///
+    /// # Errors
+    ///
+    /// [`ValidationErrors`] listing every problem found.
+    pub fn validate(&self) -> Result<Vehicle, ValidationErrors> {
+        Vehicle::try_from(self)
     }
 }
 

@@ -27,7 +27,7 @@ pub struct Suspension {
     pub bump_stop_angle: f64,
     /// Unloaded (installation) arm angle relative to the pivot line, rad (θ_0). Derived at
     /// validation from the static angle, the unit's weight per wheel and the stiffness
-    /// (MODEL.md §3), so that a stiffness override keeps θ_s and moves θ_0.
+    /// (docs/model.md, "Torsion-bar suspension"), so that a stiffness override keeps θ_s and moves θ_0.
     pub free_arm_angle: f64,
 }
 
@@ -179,6 +179,9 @@ pub struct Vehicle {
     pub(crate) joints: Vec<Joint>,
     pub(crate) track: Track,
     pub(crate) ground: Ground,
+    /// The file it was validated from, kept so that [`Vehicle::to_raw`] gives it back
+    /// exactly (no round trip through SI units).
+    pub(crate) raw: crate::RawVehicle,
 }
 
 impl Vehicle {

@@ -42,7 +42,7 @@ fn paper_vehicle_loads_in_si_units() {
 
 #[test]
 fn free_arm_angle_is_derived_from_the_static_load() {
-    // MODEL.md §3: θ0 = θs + (m g / 2n) r_b cos θs / k_t = 52.164° for the paper vehicle.
+    // docs/model.md, "Torsion-bar suspension": θ0 = θs + (m g / 2n) r_b cos θs / k_t = 52.164° for the paper vehicle.
     for unit in Vehicle::paper().units() {
         assert_relative_eq!(
             unit.suspension.free_arm_angle.to_degrees(),

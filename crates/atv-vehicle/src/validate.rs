@@ -218,7 +218,7 @@ impl Checker {
             raw.bump_stop_angle_deg,
         );
         // θ0: the torsion bar's torque k_t (θ0 − θs) carries the static wheel load on the
-        // lever r_b cos θs (MODEL.md §3; the printed eq 1 inverts the lever).
+        // lever r_b cos θs (docs/model.md, "Torsion-bar suspension"; the printed eq 1 inverts the lever).
         let free_arm_angle =
             static_arm_angle + wheel_load * arm_length * static_arm_angle.cos() / torsion_stiffness;
 
@@ -626,6 +626,7 @@ impl TryFrom<&RawVehicle> for Vehicle {
             joints,
             track,
             ground,
+            raw: raw.clone(),
         });
         built.ok_or(ValidationErrors {
             problems: check.problems,
