@@ -95,11 +95,16 @@ pub struct DriveCondition {
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
 pub enum DriveError {
-    /// A speed or acceleration that is not a number, or a speed ≤ 0.
-    #[error("{what}")]
+    /// A driving condition out of its range: a speed or acceleration that is not a
+    /// number, a speed ≤ 0 or above [`MAX_SPEED`], a pitch the stroke range cannot give.
+    #[error("{} {}: {reason}", condition, condition.show(*value))]
     BadCondition {
-        /// What is wrong.
-        what: String,
+        /// Which condition.
+        condition: Condition,
+        /// Its value, SI (m/s, m/s², rad).
+        value: f64,
+        /// What it must be.
+        reason: String,
     },
     /// A stroke out of range (active mode, or the strokes a mode needs).
     #[error(transparent)]
@@ -302,21 +307,57 @@ fn nonuniformity(unit: &UnitAttitude) -> Option<f64> {
 fn check(condition: &DriveCondition) -> Result<(), DriveError> {
     if !(condition.speed.is_finite() && condition.speed > 0.0 && condition.speed <= MAX_SPEED) {
         return Err(DriveError::BadCondition {
-            what: format!(
-                "speed {} m/s: must be a number > 0 and at most {MAX_SPEED} m/s",
-                condition.speed
-            ),
+            condition: Condition::Speed,
+            value: condition.speed,
+            reason: format!("must be a number > 0 and at most {MAX_SPEED} m/s"),
         });
     }
     if !condition.acceleration.is_finite() {
         return Err(DriveError::BadCondition {
-            what: format!(
-                "acceleration {} m/s²: must be a finite number",
-                condition.acceleration
-            ),
+            condition: Condition::Acceleration,
+            value: condition.acceleration,
+            reason: "must be a finite number".to_string(),
         });
     }
     Ok(())
+}
+
+/// A driving condition, as named in [`DriveError::BadCondition`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Condition {
+    /// The vehicle's speed, m/s.
+    Speed,
+    /// Its longitudinal acceleration, m/s².
+    Acceleration,
+    /// The first unit's pitch at rest that sets the common stroke, rad.
+    UnitPitch,
+    /// A joint's relative pitch that sets the common stroke, rad.
+    RelativePitch,
+}
+
+impl Condition {
+    /// The value with its unit, for messages.
+    fn show(self, value: f64) -> String {
+        match self {
+            Condition::Speed => format!("{value} m/s"),
+            Condition::Acceleration => format!("{value} m/s²"),
+            Condition::UnitPitch | Condition::RelativePitch => {
+                format!("{:.3}°", value.to_degrees())
+            }
+        }
+    }
+}
+
+impl std::fmt::Display for Condition {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Condition::Speed => "speed",
+            Condition::Acceleration => "acceleration",
+            Condition::UnitPitch => "first-unit pitch",
+            Condition::RelativePitch => "relative pitch",
+        })
+    }
 }
 
 /// The state from an attitude (units and joints with their hitches) and its slip: the
@@ -682,13 +723,13 @@ fn unit_name(vehicle: &Vehicle, unit: usize) -> String {
 }
 
 /// The common stroke change (m) at which `quantity` — falling as the cylinders extend —
-/// equals `target`, by bisection over the stroke range to `tolerance` (m); `what` names
-/// the quantity in the error when the range does not reach the target.
+/// equals `target`, by bisection over the stroke range to `tolerance` (m); `condition`
+/// names the quantity in the error when the range does not reach the target.
 fn stroke_change_for(
     vehicle: &Vehicle,
     target: f64,
     tolerance: f64,
-    what: &str,
+    condition: Condition,
     quantity: impl Fn(f64) -> Result<f64, DriveError>,
 ) -> Result<f64, DriveError> {
     let (low, high) = atv_kinematics::mechanism::common_stroke_change_range(vehicle.joints());
@@ -710,9 +751,10 @@ fn stroke_change_for(
     let (top, bottom) = (quantity(low)?, quantity(high)?);
     if !(target <= top && target >= bottom) {
         return Err(DriveError::BadCondition {
-            what: format!(
-                "{what} {:.3}°: the stroke range gives {:.3}° to {:.3}° (stroke changes {:+.3} to {:+.3} mm, where the vehicle stands)",
-                target.to_degrees(),
+            condition,
+            value: target,
+            reason: format!(
+                "the stroke range gives {:.3}° to {:.3}° (stroke changes {:+.3} to {:+.3} mm, where the vehicle stands)",
                 bottom.to_degrees(),
                 top.to_degrees(),
                 low * 1e3,
@@ -739,7 +781,7 @@ pub fn stroke_change_for_unit_pitch(
     pitch: f64,
 ) -> Result<f64, DriveError> {
     let solver = StaticSolver::new(vehicle);
-    stroke_change_for(vehicle, pitch, 1e-13, "first-unit pitch", |d| {
+    stroke_change_for(vehicle, pitch, 1e-13, Condition::UnitPitch, |d| {
         Ok(solver.solve_common(d)?.units[unit].pitch)
     })
 }
@@ -753,9 +795,13 @@ pub fn stroke_change_for_relative_pitch(
     relative_pitch: f64,
 ) -> Result<f64, DriveError> {
     let data = &vehicle.joints()[joint];
-    stroke_change_for(vehicle, relative_pitch, 1e-14, "relative pitch", |d| {
-        Ok(MechanismState::at(data, joint, d, d)?.relative_pitch())
-    })
+    stroke_change_for(
+        vehicle,
+        relative_pitch,
+        1e-14,
+        Condition::RelativePitch,
+        |d| Ok(MechanismState::at(data, joint, d, d)?.relative_pitch()),
+    )
 }
 
 /// The driving states at each of `accelerations` (m/s²), in order; each is solved on its

@@ -43,7 +43,7 @@ pub use design::{
     DesignError, DesignSpace, MAX_MID_STROKE_MECHANISM_ANGLE, StandOutcome, check_design,
 };
 pub use drive::{
-    DriveCondition, DriveError, DriveMode, DriveState, TrackDrive, acceleration_sweep,
+    Condition, DriveCondition, DriveError, DriveMode, DriveState, TrackDrive, acceleration_sweep,
     coupling_sign_changes, locked_stroke_changes, solve_drive, stroke_change_for_relative_pitch,
     stroke_change_for_unit_pitch,
 };

@@ -39,7 +39,8 @@ pub use capability::{
     clearances, phases,
 };
 pub use plan::{
-    Check, Plan, PlanError, PlanPhase, PlanRequest, Sample, Status, Timing, plan_wall_crossing,
+    Check, CheckKind, Plan, PlanError, PlanPhase, PlanRequest, RequestField, Sample, Status,
+    Timing, plan_wall_crossing,
 };
 
 #[cfg(test)]

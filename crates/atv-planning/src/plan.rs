@@ -253,10 +253,14 @@ impl PlanRequest {
 #[non_exhaustive]
 pub enum PlanError {
     /// A request value out of its range.
-    #[error("{what}")]
+    #[error("{field} {value}: {reason}")]
     BadRequest {
-        /// What is wrong, naming the value.
-        what: String,
+        /// Which field of the [`PlanRequest`].
+        field: RequestField,
+        /// Its value, SI (m, m/s, s).
+        value: f64,
+        /// What it must be.
+        reason: String,
     },
     /// The wall cannot be climbed, or an attitude failed.
     #[error(transparent)]
@@ -361,6 +365,13 @@ pub struct PlanPhase {
     pub limiting: Option<Limit>,
 }
 
+impl PlanPhase {
+    /// How long the phase lasts, s.
+    pub fn duration(&self) -> f64 {
+        self.end - self.start
+    }
+}
+
 /// One trajectory sample.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Sample {
@@ -393,12 +404,92 @@ pub struct Sample {
     pub motor_powers: Vec<f64>,
 }
 
+/// What a [`Check`] checks, with the SI unit of its `value` and `limit`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum CheckKind {
+    /// Every cylinder's stroke change within the common range; m (signed: the worst
+    /// excursion, against the end of the range on its side).
+    StrokeRange,
+    /// Peak |stroke rate| against each cylinder's limit in that direction; m/s.
+    StrokeRate,
+    /// Peak pitch moment over the mechanism's capacity in the demanded direction; a ratio
+    /// (limit 1).
+    PitchMoment,
+    /// Peak |sprocket angular acceleration|; rad/s².
+    SprocketAcceleration,
+    /// Peak sprocket speed; rad/s.
+    SprocketSpeed,
+    /// Peak |sprocket torque| of every unit; N·m.
+    SprocketTorque,
+    /// Peak |drive power| of every unit, both sprockets; W.
+    MotorPower,
+}
+
+impl CheckKind {
+    /// The identifier in JSON and CSV: `stroke_range`, `stroke_rate`, ….
+    pub fn name(self) -> &'static str {
+        match self {
+            CheckKind::StrokeRange => "stroke_range",
+            CheckKind::StrokeRate => "stroke_rate",
+            CheckKind::PitchMoment => "pitch_moment",
+            CheckKind::SprocketAcceleration => "sprocket_acceleration",
+            CheckKind::SprocketSpeed => "sprocket_speed",
+            CheckKind::SprocketTorque => "sprocket_torque",
+            CheckKind::MotorPower => "motor_power",
+        }
+    }
+
+    /// What it checks, in words.
+    pub fn description(self) -> &'static str {
+        match self {
+            CheckKind::StrokeRange => {
+                "every cylinder's stroke change within the cylinders' common range"
+            }
+            CheckKind::StrokeRate => {
+                "peak |stroke rate| over every cylinder (against its limit in that direction)"
+            }
+            CheckKind::PitchMoment => {
+                "peak pitch moment over mechanism capacity (each cylinder, demanded direction)"
+            }
+            CheckKind::SprocketAcceleration => "peak |sprocket acceleration|",
+            CheckKind::SprocketSpeed => "peak sprocket speed",
+            CheckKind::SprocketTorque => {
+                "peak |sprocket torque| of every unit (driving equilibrium at the plan's speed and acceleration)"
+            }
+            CheckKind::MotorPower => "peak |drive power| of every unit (both sprockets)",
+        }
+    }
+
+    /// The SI unit of `value` and `limit`: `m`, `m/s`, `ratio`, `rad/s²`, `rad/s`, `N·m`,
+    /// `W`.
+    pub fn si_unit(self) -> &'static str {
+        match self {
+            CheckKind::StrokeRange => "m",
+            CheckKind::StrokeRate => "m/s",
+            CheckKind::PitchMoment => "ratio",
+            CheckKind::SprocketAcceleration => "rad/s²",
+            CheckKind::SprocketSpeed => "rad/s",
+            CheckKind::SprocketTorque => "N·m",
+            CheckKind::MotorPower => "W",
+        }
+    }
+}
+
+impl std::fmt::Display for CheckKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// One feasibility check over the sampled trajectory.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Check {
-    /// Short identifier.
+    /// What it checks (and the unit of `value` and `limit`).
+    pub kind: CheckKind,
+    /// `kind.name()`, kept for matching by name.
     pub name: &'static str,
-    /// What it checks.
+    /// `kind.description()`.
     pub description: &'static str,
     /// The worst value over the samples (SI: m, m/s, rad/s, rad/s², N·m, W, ratio): where
     /// the quantities have different limits, the one closest to (or furthest beyond) its
@@ -462,18 +553,71 @@ impl Plan {
             Status::Pass
         }
     }
+    /// The check of `kind` (every plan has one of each).
+    pub fn check(&self, kind: CheckKind) -> Option<&Check> {
+        self.checks.iter().find(|check| check.kind == kind)
+    }
+
     /// Time saved against the reference-speed plan, s (negative: slower).
     pub fn time_saved(&self) -> f64 {
         self.reference_duration - self.total_duration()
     }
 }
 
-fn positive(name: &str, value: f64) -> Result<f64, PlanError> {
+/// A field of a [`PlanRequest`], as named in [`PlanError::BadRequest`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum RequestField {
+    /// [`PlanRequest::wall_height`], m.
+    WallHeight,
+    /// [`PlanRequest::wall_width`], m.
+    WallWidth,
+    /// [`PlanRequest::speed`], m/s.
+    Speed,
+    /// [`PlanRequest::sample_step`], s.
+    SampleStep,
+    /// [`PlanRequest::search_step`], m.
+    SearchStep,
+    /// [`PlanRequest::start_distance`], m.
+    StartDistance,
+    /// [`PlanRequest::recovery_duration`], s.
+    RecoveryDuration,
+    /// The total time of [`Timing::TotalTime`], s.
+    TotalTime,
+    /// The length of the path the first pivot travels, m (its sampling).
+    PathLength,
+    /// [`PlanRequest::max_stroke_rate`], m/s.
+    MaxStrokeRate,
+    /// [`PlanRequest::max_sprocket_acceleration`], rad/s².
+    MaxSprocketAcceleration,
+}
+
+impl std::fmt::Display for RequestField {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            RequestField::WallHeight => "wall height (m)",
+            RequestField::WallWidth => "wall width (m)",
+            RequestField::Speed => "speed (m/s)",
+            RequestField::SampleStep => "sample step (s)",
+            RequestField::SearchStep => "search step (m)",
+            RequestField::StartDistance => "start distance (m)",
+            RequestField::RecoveryDuration => "recovery duration (s)",
+            RequestField::TotalTime => "total time (s)",
+            RequestField::PathLength => "path length (m)",
+            RequestField::MaxStrokeRate => "stroke-rate limit (m/s)",
+            RequestField::MaxSprocketAcceleration => "sprocket-acceleration limit (rad/s²)",
+        })
+    }
+}
+
+fn positive(field: RequestField, value: f64) -> Result<f64, PlanError> {
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {
         Err(PlanError::BadRequest {
-            what: format!("{name} {value}: must be a number > 0"),
+            field,
+            value,
+            reason: "must be a number > 0".to_string(),
         })
     }
 }
@@ -505,23 +649,23 @@ fn p11_at_event(
 }
 
 fn validate(request: &PlanRequest) -> Result<(), PlanError> {
-    positive("wall height (m)", request.wall_height)?;
-    positive("wall width (m)", request.wall_width)?;
-    positive("speed (m/s)", request.speed)?;
-    positive("sample step (s)", request.sample_step)?;
-    positive("search step (m)", request.search_step)?;
+    positive(RequestField::WallHeight, request.wall_height)?;
+    positive(RequestField::WallWidth, request.wall_width)?;
+    positive(RequestField::Speed, request.speed)?;
+    positive(RequestField::SampleStep, request.sample_step)?;
+    positive(RequestField::SearchStep, request.search_step)?;
     // Phase 1 is the approach: with no distance to the wall it would have no time to
     // reach its stroke (an infinite stroke rate).
-    positive("start distance (m)", request.start_distance)?;
+    positive(RequestField::StartDistance, request.start_distance)?;
     // The stroke must return to level in some time: zero would be an infinite rate.
-    positive("recovery duration (s)", request.recovery_duration)?;
+    positive(RequestField::RecoveryDuration, request.recovery_duration)?;
     if let Timing::TotalTime(total) = request.timing {
-        positive("total time (s)", total)?;
+        positive(RequestField::TotalTime, total)?;
     }
     for (name, limit) in [
-        ("stroke-rate limit (m/s)", request.max_stroke_rate),
+        (RequestField::MaxStrokeRate, request.max_stroke_rate),
         (
-            "sprocket-acceleration limit (rad/s²)",
+            RequestField::MaxSprocketAcceleration,
             request.max_sprocket_acceleration,
         ),
     ] {
@@ -713,7 +857,9 @@ fn torque_models(
     let intervals =
         count_for_step(0.0, length, DRIVE_MODEL_STEP, MAX_SAMPLES).map_err(|error| {
             PlanError::BadRequest {
-                what: format!("path of {length} m: {error}"),
+                field: RequestField::PathLength,
+                value: length,
+                reason: error.to_string(),
             }
         })?;
     let points: Vec<f64> = by_count(0.0, length, intervals).collect();
@@ -774,7 +920,9 @@ fn node_data(
     let length = path.length();
     let intervals = count_for_step(0.0, length, PROFILE_STEP, MAX_SAMPLES).map_err(|error| {
         PlanError::BadRequest {
-            what: format!("path of {length} m: {error}"),
+            field: RequestField::PathLength,
+            value: length,
+            reason: error.to_string(),
         }
     })?;
     let positions: Vec<f64> = by_count(0.0, length, intervals).collect();
@@ -1036,7 +1184,9 @@ fn assemble(
     let total = key_times[crossing + 1];
     let mut times: Vec<f64> = by_step_with_slack(0.0, total, request.sample_step, 0.0, MAX_SAMPLES)
         .map_err(|error| PlanError::BadRequest {
-            what: format!("sample step {} s: {error}", request.sample_step),
+            field: RequestField::SampleStep,
+            value: request.sample_step,
+            reason: error.to_string(),
         })?
         .collect();
     if total - times[times.len() - 1] > 1e-9 {
@@ -1210,13 +1360,13 @@ fn worst_of<'a>(
 }
 
 fn check_of(
-    name: &'static str,
-    description: &'static str,
+    kind: CheckKind,
     (value, bound, status, worst_time): (f64, Option<Bound>, Status, f64),
 ) -> Check {
     Check {
-        name,
-        description,
+        kind,
+        name: kind.name(),
+        description: kind.description(),
         value,
         limit: bound.map(|b| b.value),
         limiting: bound.map(|b| b.limit),
@@ -1255,8 +1405,9 @@ fn checks(samples: &[Sample], path: &Path, limits: &Limits, (low, high): (f64, f
     };
     vec![
         Check {
-            name: "stroke_range",
-            description: "every cylinder's stroke change within the cylinders' common range",
+            kind: CheckKind::StrokeRange,
+            name: CheckKind::StrokeRange.name(),
+            description: CheckKind::StrokeRange.description(),
             value: raw,
             limit: Some(if raw < 0.0 { low } else { high }),
             limiting: None,
@@ -1265,8 +1416,7 @@ fn checks(samples: &[Sample], path: &Path, limits: &Limits, (low, high): (f64, f
             worst_time: excursion_time,
         },
         check_of(
-            "stroke_rate",
-            "peak |stroke rate| over every cylinder (against its limit in that direction)",
+            CheckKind::StrokeRate,
             worst_of(samples, |s| {
                 s.stroke_rates
                     .iter()
@@ -1276,8 +1426,9 @@ fn checks(samples: &[Sample], path: &Path, limits: &Limits, (low, high): (f64, f
             }),
         ),
         Check {
-            name: "pitch_moment",
-            description: "peak pitch moment over mechanism capacity (each cylinder, demanded direction)",
+            kind: CheckKind::PitchMoment,
+            name: CheckKind::PitchMoment.name(),
+            description: CheckKind::PitchMoment.description(),
             value: ratio,
             limit: Some(1.0),
             limiting: None,
@@ -1286,27 +1437,23 @@ fn checks(samples: &[Sample], path: &Path, limits: &Limits, (low, high): (f64, f
             worst_time: ratio_time,
         },
         check_of(
-            "sprocket_acceleration",
-            "peak |sprocket acceleration|",
+            CheckKind::SprocketAcceleration,
             worst_of(samples, |s| {
                 vec![(s.sprocket_acceleration, limits.sprocket_acceleration)]
             }),
         ),
         check_of(
-            "sprocket_speed",
-            "peak sprocket speed",
+            CheckKind::SprocketSpeed,
             worst_of(samples, |s| vec![(s.sprocket_speed, limits.sprocket_speed)]),
         ),
         check_of(
-            "sprocket_torque",
-            "peak |sprocket torque| of every unit (driving equilibrium at the plan's speed and acceleration)",
+            CheckKind::SprocketTorque,
             worst_of(samples, |s| {
                 per_unit(&s.sprocket_torques, &limits.sprocket_torques)
             }),
         ),
         check_of(
-            "motor_power",
-            "peak |drive power| of every unit (both sprockets)",
+            CheckKind::MotorPower,
             worst_of(samples, |s| per_unit(&s.motor_powers, &limits.motor_powers)),
         ),
     ]

@@ -3,7 +3,7 @@
 
 use atv_contact::PressureModel;
 use atv_dynamics::drive::{
-    acceleration_sweep, coupling_sign_changes, stroke_change_for_relative_pitch,
+    Condition, acceleration_sweep, coupling_sign_changes, stroke_change_for_relative_pitch,
     stroke_change_for_unit_pitch,
 };
 use atv_dynamics::{
@@ -718,12 +718,16 @@ fn failure(error: DriveError, at: &str) -> Failure {
 /// The flag behind a drive error, as a message prefix.
 fn flag_of(error: &DriveError, args: &DriveArgs) -> String {
     match error {
-        DriveError::BadCondition { what } if what.starts_with("speed") => {
-            "--speed-m-s: ".to_string()
+        DriveError::BadCondition { condition, .. } => match condition {
+            Condition::Speed => "--speed-m-s: ",
+            Condition::UnitPitch => "--eta1-deg: ",
+            Condition::RelativePitch => "--relative-pitch-deg: ",
+            _ => "--accel-m-s2: ",
         }
-        DriveError::BadCondition { .. }
-        | DriveError::TractionLimit { .. }
-        | DriveError::Overturns { .. } => "--accel-m-s2: ".to_string(),
+        .to_string(),
+        DriveError::TractionLimit { .. } | DriveError::Overturns { .. } => {
+            "--accel-m-s2: ".to_string()
+        }
         DriveError::Stroke(_)
         | DriveError::Attitude(
             SolveError::Stroke(_) | SolveError::BelowGround { .. } | SolveError::CannotStand { .. },

@@ -283,14 +283,11 @@ struct PlanReport {
 
 /// A check's value and limit in output units.
 fn check_report(check: &Check) -> CheckReport {
-    let (unit, scale) = match check.name {
-        "stroke_range" => ("mm", MM),
-        "stroke_rate" => ("mm/s", MM),
-        "sprocket_acceleration" => ("rad/s²", 1.0),
-        "sprocket_speed" => ("rad/s", 1.0),
-        "sprocket_torque" => ("N·m", 1.0),
-        "motor_power" => ("W", 1.0),
-        _ => ("ratio", 1.0),
+    // Lengths go out in millimetres; every other unit as the library gives it.
+    let (unit, scale) = match check.kind.si_unit() {
+        "m" => ("mm", MM),
+        "m/s" => ("mm/s", MM),
+        unit => (unit, 1.0),
     };
     CheckReport {
         name: check.name,

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use anyhow::anyhow;
 use atv_kinematics::mechanism::mechanism_range;
 use atv_planning::capability::{CapabilityError, capability};
-use atv_planning::plan::{Plan, PlanError, PlanRequest, Status, plan_wall_crossing};
+use atv_planning::plan::{CheckKind, Plan, PlanError, PlanRequest, Status, plan_wall_crossing};
 use atv_vehicle::Vehicle;
 use clap::Args;
 
@@ -75,12 +75,10 @@ fn plan_summary(vehicle: &Vehicle, plan: &Result<Plan, PlanError>) -> String {
             let durations: Vec<String> = plan
                 .phases
                 .iter()
-                .map(|p| format!("{:.3}", p.end - p.start))
+                .map(|p| format!("{:.3}", p.duration()))
                 .collect();
             let ratio = plan
-                .checks
-                .iter()
-                .find(|c| c.name == "pitch_moment")
+                .check(CheckKind::PitchMoment)
                 .map_or(f64::NAN, |c| c.value);
             format!(
                 "400 mm wall: strokes {} mm{joints}, phases {} s ({:.3} s in all), peak moment {:.0} % of capacity, {}",
