@@ -191,6 +191,13 @@ impl DriveState {
     pub fn link_balance(&self, vehicle: &Vehicle) -> f64 {
         worst_link_balance(&self.joints, vehicle)
     }
+    /// The whole vehicle's external rolling resistance, N: every track, both sides.
+    pub fn total_external_resistance(&self) -> f64 {
+        self.tracks
+            .iter()
+            .map(|track| 2.0 * track.external_resistance)
+            .sum()
+    }
 }
 
 /// What the tracks of an attitude give at a slip.

@@ -319,6 +319,15 @@ impl JointAttitude {
             pick(self.loads.pitch_moment_rear, &self.mechanism.rear),
         )
     }
+    /// Each pitch moment over its cylinder's capacity in the demanded direction (front,
+    /// rear): above 1, the mechanism cannot hold it.
+    pub fn capacity_ratios(&self) -> (f64, f64) {
+        let (front, rear) = self.capacities();
+        (
+            self.loads.pitch_moment_front.abs() / front,
+            self.loads.pitch_moment_rear.abs() / rear,
+        )
+    }
     /// The cylinder direction each moment needs (front, rear).
     pub fn demanded_directions(&self) -> (PitchDirection, PitchDirection) {
         let direction = |m: f64| {

@@ -1226,9 +1226,8 @@ fn assemble(
             .joints
             .iter()
             .map(|joint| {
-                let (front, rear) = joint.capacities();
-                (joint.loads.pitch_moment_front.abs() / front)
-                    .max(joint.loads.pitch_moment_rear.abs() / rear)
+                let (front, rear) = joint.capacity_ratios();
+                front.max(rear)
             })
             .fold(0.0, f64::max);
         let x = motion.position;

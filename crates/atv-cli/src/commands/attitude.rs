@@ -157,14 +157,15 @@ fn unit_report(vehicle: &Vehicle, index: usize, unit: &UnitAttitude) -> UnitRepo
 
 fn joint_report(vehicle: &Vehicle, index: usize, joint: &JointAttitude) -> JointReport {
     let (front, rear) = joint.capacities();
+    let (ratio_front, ratio_rear) = joint.capacity_ratios();
     JointReport {
         chain: chain::joint(joint),
         eta_a1_deg: joint.mechanism.front.mechanism_angle.to_degrees(),
         eta_a2_deg: joint.mechanism.rear.mechanism_angle.to_degrees(),
         capacity_front_n_m: front,
         capacity_rear_n_m: rear,
-        capacity_ratio_front: joint.loads.pitch_moment_front.abs() / front,
-        capacity_ratio_rear: joint.loads.pitch_moment_rear.abs() / rear,
+        capacity_ratio_front: ratio_front,
+        capacity_ratio_rear: ratio_rear,
         lowest_hitch_height_mm: joint.lowest_hitch_height() * MM,
         link_balance_n_m: joint.link_balance(vehicle.joints()[index].link_length),
     }
@@ -175,6 +176,7 @@ fn report(vehicle: &Vehicle, changes_mm: &[f64], a: &StaticAttitude) -> Attitude
     let two_unit = (vehicle.unit_count() == 2).then(|| {
         let joint = &a.joints[0];
         let (front, rear) = joint.capacities();
+        let (ratio_front, ratio_rear) = joint.capacity_ratios();
         TwoUnitKeys {
             front_stroke_change_mm: changes_mm[0],
             rear_stroke_change_mm: changes_mm[1],
@@ -191,8 +193,8 @@ fn report(vehicle: &Vehicle, changes_mm: &[f64], a: &StaticAttitude) -> Attitude
             pitch_moment_rear_n_m: joint.loads.pitch_moment_rear,
             capacity_front_n_m: front,
             capacity_rear_n_m: rear,
-            capacity_ratio_front: joint.loads.pitch_moment_front.abs() / front,
-            capacity_ratio_rear: joint.loads.pitch_moment_rear.abs() / rear,
+            capacity_ratio_front: ratio_front,
+            capacity_ratio_rear: ratio_rear,
         }
     });
     AttitudeReport {

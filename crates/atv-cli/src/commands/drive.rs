@@ -273,6 +273,9 @@ struct DriveReport {
     joints: Vec<JointReport>,
     link_balance_n_m: f64,
     ground_balance_n: f64,
+    /// Every track's external resistance, both sides (the CSV's total column).
+    #[serde(skip)]
+    total_external_resistance_n: f64,
 }
 
 #[derive(Serialize)]
@@ -394,6 +397,7 @@ fn report(vehicle: &Vehicle, state: &DriveState) -> DriveReport {
         joints: state.joints.iter().map(joint_report).collect(),
         link_balance_n_m: state.link_balance(vehicle),
         ground_balance_n: state.ground_balance,
+        total_external_resistance_n: state.total_external_resistance(),
     }
 }
 
@@ -462,7 +466,7 @@ fn csv_header(vehicle: &Vehicle) -> Vec<String> {
 
 fn csv_row(r: &DriveReport) -> Vec<String> {
     let optional = |v: Option<f64>| v.map_or_else(String::new, |v| fixed(v, 6));
-    let external_total: f64 = r.units.iter().map(|u| 2.0 * u.external_resistance_n).sum();
+    let external_total = r.total_external_resistance_n;
     let mut row = match (&r.two_unit_attitude, &r.two_unit_tracks) {
         (Some(a), Some(t)) => vec![
             fixed(r.accel_m_s2, 6),
@@ -483,10 +487,7 @@ fn csv_row(r: &DriveReport) -> Vec<String> {
             fixed(t.sprocket_torque_n_m.rear, 6),
             optional(t.min_pressure_kpa.front),
             optional(t.min_pressure_kpa.rear),
-            fixed(
-                2.0 * (t.external_resistance_n.front + t.external_resistance_n.rear),
-                6,
-            ),
+            fixed(external_total, 6),
         ],
         _ => vec![
             fixed(r.accel_m_s2, 6),
