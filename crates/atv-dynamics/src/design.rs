@@ -161,6 +161,18 @@ impl DesignSpace {
 ///
 /// [`DesignError::FarFromLevel`] for a mechanism far from level at mid-stroke,
 /// [`DesignError::AtMidStroke`] when the vehicle has no attitude there.
+///
+/// ```
+/// use atv_dynamics::check_design;
+/// use atv_vehicle::Vehicle;
+///
+/// let space = check_design(&Vehicle::paper())?;
+/// // The paper vehicle stands on its wheels over its whole ±50 mm range.
+/// assert!(space.stands_everywhere());
+/// let (from, to) = space.standing_range();
+/// assert!((from + 0.050).abs() < 1e-12 && (to - 0.050).abs() < 1e-12);
+/// # Ok::<(), atv_dynamics::DesignError>(())
+/// ```
 pub fn check_design(vehicle: &Vehicle) -> Result<DesignSpace, DesignError> {
     let neutral = vec![0.0; vehicle.cylinder_count()];
     let mechanism_angles: Vec<(f64, f64)> = MechanismState::chain(vehicle, &neutral)

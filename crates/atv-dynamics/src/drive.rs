@@ -428,6 +428,25 @@ fn finish(
 }
 
 /// Solves the driving state of `vehicle` in `mode` under `condition`.
+///
+/// ```
+/// use atv_contact::PressureModel;
+/// use atv_dynamics::{DriveCondition, DriveMode, solve_drive};
+/// use atv_vehicle::Vehicle;
+///
+/// let vehicle = Vehicle::paper();
+/// // Level, cylinders at mid-stroke, 3 m/s, no acceleration: a small positive slip.
+/// let condition = DriveCondition {
+///     speed: 3.0,
+///     acceleration: 0.0,
+///     pressure: PressureModel::Linear,
+/// };
+/// let state = solve_drive(&vehicle, DriveMode::active_common(&vehicle, 0.0), condition)?;
+/// assert!(state.slip > 0.0 && state.slip < 0.05);
+/// // The tracks' traction balances the rolling resistance.
+/// assert!(state.ground_balance.abs() < 1e-6);
+/// # Ok::<(), atv_dynamics::DriveError>(())
+/// ```
 pub fn solve_drive(
     vehicle: &Vehicle,
     mode: DriveMode,

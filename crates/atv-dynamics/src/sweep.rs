@@ -31,7 +31,19 @@ pub fn sweep_strokes<P: AsRef<[f64]> + Sync>(vehicle: &Vehicle, points: &[P]) ->
     })
 }
 
-/// Solves the attitude with every cylinder at each of `changes` (m), in parallel.
+/// Solves the attitude with every cylinder at each of `changes` (m), in parallel; the
+/// results in the order of `changes`.
+///
+/// ```
+/// use atv_dynamics::sweep_common;
+/// use atv_vehicle::Vehicle;
+///
+/// let changes: Vec<f64> = (-50..=50).map(|mm| f64::from(mm) * 1e-3).collect();
+/// let attitudes = sweep_common(&Vehicle::paper(), &changes);
+/// // The front unit noses up as the cylinders retract, at every stroke of the range.
+/// let pitches: Vec<f64> = attitudes.iter().map(|a| a.as_ref().unwrap().units[0].pitch).collect();
+/// assert!(pitches.windows(2).all(|w| w[1] <= w[0]));
+/// ```
 pub fn sweep_common(vehicle: &Vehicle, changes: &[f64]) -> Vec<SweepResult> {
     let solver = StaticSolver::new(vehicle);
     parallel(changes, |&change, hint| {

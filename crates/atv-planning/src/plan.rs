@@ -1086,6 +1086,19 @@ fn cruise_for(
 }
 
 /// Plans the crossing of a vertical wall.
+///
+/// ```
+/// use atv_planning::{CheckKind, PlanRequest, Status, plan_wall_crossing};
+/// use atv_vehicle::Vehicle;
+///
+/// // The paper's 400 mm wall at the reference speed (0.5 m/s): five phases.
+/// let plan = plan_wall_crossing(&Vehicle::paper(), &PlanRequest::paper(0.400))?;
+/// assert_eq!(plan.phases.len(), 5);
+/// assert!((plan.total_duration() - 10.076).abs() < 1e-3);
+/// let moment = plan.check(CheckKind::PitchMoment).expect("every plan checks it");
+/// assert_eq!(moment.status, Status::Pass);
+/// # Ok::<(), atv_planning::PlanError>(())
+/// ```
 pub fn plan_wall_crossing(vehicle: &Vehicle, request: &PlanRequest) -> Result<Plan, PlanError> {
     validate(request)?;
     let path = path(vehicle, request)?;

@@ -202,6 +202,16 @@ pub fn apply_overrides(
 }
 
 /// Reads, overrides and validates a vehicle file.
+///
+/// ```
+/// use atv_vehicle::{Override, PAPER_VEHICLE_JSON, load};
+///
+/// // The paper's vehicle with both units' torsion bars at half stiffness.
+/// let soft: Override = "units[*].suspension.torsion_stiffness_n_m_per_rad=61.5".parse()?;
+/// let vehicle = load(PAPER_VEHICLE_JSON, &[soft])?;
+/// assert_eq!(vehicle.units()[1].suspension.torsion_stiffness, 61.5);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn load(text: &str, overrides: &[Override]) -> Result<Vehicle, VehicleError> {
     let raw = apply_overrides(&parse_raw(text)?, overrides)?;
     Ok(Vehicle::try_from(&raw)?)
