@@ -32,7 +32,7 @@ mod validate;
 pub use model::{
     BodyOffset, Cylinder, DriveLimits, Ground, Joint, Suspension, Track, Unit, Vehicle,
 };
-pub use overrides::{Override, OverrideError};
+pub use overrides::{Override, OverrideError, field_values};
 pub use raw::{
     RawCylinder, RawGround, RawJoint, RawOffset, RawSuspension, RawTrack, RawUnit, RawVehicle,
 };

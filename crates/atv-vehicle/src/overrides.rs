@@ -160,7 +160,81 @@ fn prefix(segments: &[Segment]) -> String {
     }
 }
 
+/// The numbers a field path names in a vehicle file held as JSON: one per element
+/// matched (`[*]` matches every element), in file order. The path is checked as an
+/// override's would be; a field that is not a number (a group, a list, a name, an
+/// optional limit left out) is a [`OverrideError::BadValue`].
+pub fn field_values(root: &Value, path: &str) -> Result<Vec<f64>, OverrideError> {
+    let probe = Override {
+        path_text: path.to_string(),
+        segments: parse_path(path)?,
+        value_text: String::new(),
+    };
+    let mut found = Vec::new();
+    probe.read_at(root, 0, &mut found)?;
+    Ok(found)
+}
+
 impl Override {
+    fn read_at(
+        &self,
+        node: &Value,
+        depth: usize,
+        found: &mut Vec<f64>,
+    ) -> Result<(), OverrideError> {
+        let here = || prefix(&self.segments[..depth]);
+        let missing = |reason: String| OverrideError::NoSuchField {
+            path: self.path_text.clone(),
+            reason,
+        };
+        let Some(segment) = self.segments.get(depth) else {
+            return match node.as_f64() {
+                Some(number) => {
+                    found.push(number);
+                    Ok(())
+                }
+                None => Err(OverrideError::BadValue {
+                    path: self.path_text.clone(),
+                    value: node.to_string(),
+                    reason: "this field is not a number".to_string(),
+                }),
+            };
+        };
+        match (segment, node) {
+            (Segment::Field(name), Value::Object(map)) => {
+                let child = map.get(name).ok_or_else(|| {
+                    let known = map.keys().cloned().collect::<Vec<_>>().join(", ");
+                    missing(format!(
+                        "{} has no field `{name}` (it has: {known})",
+                        here()
+                    ))
+                })?;
+                self.read_at(child, depth + 1, found)
+            }
+            (Segment::Index(index), Value::Array(items)) => {
+                let child = items.get(*index).ok_or_else(|| {
+                    missing(format!(
+                        "{} has {} element(s); index {index} is out of range",
+                        here(),
+                        items.len()
+                    ))
+                })?;
+                self.read_at(child, depth + 1, found)
+            }
+            (Segment::Every, Value::Array(items)) => items
+                .iter()
+                .try_for_each(|child| self.read_at(child, depth + 1, found)),
+            (Segment::Field(name), _) => Err(missing(format!(
+                "{} is not an object, so it has no field `{name}`",
+                here()
+            ))),
+            (_, _) => Err(missing(format!(
+                "{} is not an array, so it cannot be indexed",
+                here()
+            ))),
+        }
+    }
+
     /// Applies the override to a vehicle file held as JSON.
     pub fn apply(&self, root: &mut Value) -> Result<(), OverrideError> {
         self.apply_at(root, 0)

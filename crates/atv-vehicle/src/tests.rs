@@ -568,3 +568,28 @@ fn limits_are_validated_with_their_paths() {
         "{error}"
     );
 }
+
+#[test]
+fn field_values_read_what_an_override_would_replace() {
+    let tree = serde_json::to_value(parse_raw(PAPER_VEHICLE_JSON).expect("parses")).expect("json");
+    assert_eq!(
+        field_values(&tree, "units[*].suspension.torsion_stiffness_n_m_per_rad").expect("reads"),
+        vec![123.0, 123.0]
+    );
+    assert_eq!(
+        field_values(&tree, "units[1].mass_kg").expect("reads"),
+        vec![450.0]
+    );
+    let group = field_values(&tree, "units[0].suspension").expect_err("a group");
+    assert!(group.to_string().contains("not a number"), "{group}");
+    let missing = field_values(&tree, "units[0].massa_kg").expect_err("no such field");
+    assert!(
+        missing.to_string().contains("has no field `massa_kg`"),
+        "{missing}"
+    );
+    let range = field_values(&tree, "units[5].mass_kg").expect_err("out of range");
+    assert!(
+        range.to_string().contains("index 5 is out of range"),
+        "{range}"
+    );
+}
