@@ -73,8 +73,10 @@ pub enum PredictError {
         line: Option<usize>,
         /// The solver's message.
         message: String,
-        /// Whether it was a stroke outside the cylinder's range (the data's fault).
-        stroke: bool,
+        /// Whether the solver refused the condition (a stroke outside the cylinder's
+        /// range, a vehicle that cannot stand or that would stand through the ground there)
+        /// rather than failed: the data's or the vehicle's, not the solver's.
+        refused: bool,
     },
     /// Anything else the model needs.
     #[error("{0}")]
@@ -197,6 +199,9 @@ pub struct FittedParameter {
     pub value: f64,
     /// Its standard error, `None` when the data do not determine it.
     pub std_error: Option<f64>,
+    /// The standard error times √(χ²/dof) when χ²/dof > 1: the spread if the misfit,
+    /// rather than the given σ, is the measurements' noise. `None` when not determined.
+    pub std_error_scaled: Option<f64>,
     /// value ± 1.96 std_error, `None` when not determined.
     pub interval: Option<[f64; 2]>,
     /// Whether the data determine it.
@@ -646,6 +651,8 @@ pub fn fit(raw: &RawVehicle, free: &[FreeParameter], model: &dyn Model) -> Resul
             covariance[(i, j)] *= scale[i] * scale[j];
         }
     }
+    let dof = evaluator.observed.len() - p;
+    let inflation = (chi_square / dof as f64).sqrt().max(1.0);
     let parameters: Vec<FittedParameter> = free
         .iter()
         .enumerate()
@@ -660,6 +667,7 @@ pub fn fit(raw: &RawVehicle, free: &[FreeParameter], model: &dyn Model) -> Resul
                 start: transforms[j].start,
                 value: x[j],
                 std_error: se,
+                std_error_scaled: se.map(|se| se * inflation),
                 interval: se.map(|se| [x[j] - Z_95 * se, x[j] + Z_95 * se]),
                 identifiable: identifiable[j],
                 at_bound,
@@ -704,7 +712,7 @@ pub fn fit(raw: &RawVehicle, free: &[FreeParameter], model: &dyn Model) -> Resul
         residuals,
         chi_square,
         start_chi_square,
-        dof: evaluator.observed.len() - p,
+        dof,
         condition_number: (s_min > 0.0).then(|| s_max / s_min),
         combinations,
         evaluations: evaluator.evaluations.load(Ordering::Relaxed),

@@ -372,7 +372,12 @@ impl Model for Measurements {
                     .map_err(|error: SolveError| PredictError::Solve {
                         line: Some(condition.line),
                         message: error.to_string(),
-                        stroke: matches!(error, SolveError::Stroke(_)),
+                        refused: matches!(
+                            error,
+                            SolveError::Stroke(_)
+                                | SolveError::CannotStand { .. }
+                                | SolveError::BelowGround { .. }
+                        ),
                     })?;
             out.extend(
                 condition

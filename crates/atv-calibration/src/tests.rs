@@ -145,7 +145,7 @@ fn a_stroke_beyond_the_cylinder_is_an_error_at_the_start_naming_the_line() {
     match &error {
         FitError::Start(PredictError::Solve {
             line: Some(3),
-            stroke: true,
+            refused: true,
             ..
         }) => {}
         other => panic!("{other:?}"),

@@ -17,6 +17,7 @@
 mod chain;
 mod commands;
 mod failure;
+mod files;
 mod grid;
 mod render;
 mod source;
@@ -56,6 +57,8 @@ Examples:
   atv mechanism --curve --format csv     Figures 11-12 data, one row per mm of stroke
   atv vehicle --format json              the vehicle and its level geometry
   atv vehicle check my-vehicle.json      list every problem in a vehicle file
+  atv fit --data measured.csv --free 'units[*].suspension.torsion_stiffness_n_m_per_rad=60:250'
+                                         calibrate a field to measurements, with its interval
   atv attitude --stroke-change-mm 10 --set units[*].suspension.torsion_stiffness_n_m_per_rad=61.5
 
 Exit status: 0 success, 2 bad input (message on stderr), 1 internal failure.";
@@ -90,6 +93,8 @@ enum Command {
     Plan(commands::plan::PlanArgs),
     /// The main job: one screen on what the vehicle can do; tables and figures with --out.
     Report(commands::report::ReportArgs),
+    /// Calibrate vehicle-file fields to measured attitudes (least squares, with intervals).
+    Fit(commands::fit::FitArgs),
 }
 
 /// Runs a parsed command line, writing what it prints to `out`. Commands build their
@@ -106,6 +111,7 @@ pub fn run(cli: &Cli, out: &mut dyn Write) -> Result<(), Failure> {
         Command::Drive(args) => commands::drive::run(&cli.source, args),
         Command::Plan(args) => commands::plan::run(&cli.source, args),
         Command::Report(args) => commands::report::run(&cli.source, args),
+        Command::Fit(args) => commands::fit::run(&cli.source, args),
     }?;
     out.write_all(text.as_bytes()).map_err(Failure::Write)
 }

@@ -36,22 +36,24 @@ pub const MAX_VEHICLE_FILE_BYTES: u64 = 1 << 20;
 /// Reads a file's text, at most [`MAX_VEHICLE_FILE_BYTES`]; a missing, unreadable or
 /// oversized file is bad input naming the path.
 pub fn read_file(path: &Path) -> Result<String, Failure> {
+    read_text(path, "vehicle file", MAX_VEHICLE_FILE_BYTES)
+}
+
+/// Reads the text of `what` (for messages, e.g. "measurements file") at `path`, at most
+/// `max_bytes`; a missing, unreadable or oversized file is bad input naming the path.
+pub fn read_text(path: &Path, what: &str, max_bytes: u64) -> Result<String, Failure> {
     use std::io::Read as _;
-    let fail = |why: String| {
-        Failure::BadInput(anyhow!(
-            "cannot read vehicle file {}: {why}",
-            path.display()
-        ))
-    };
+    let fail =
+        |why: String| Failure::BadInput(anyhow!("cannot read {what} {}: {why}", path.display()));
     let file = std::fs::File::open(path).map_err(|error| fail(error.to_string()))?;
     let mut text = String::new();
     // One byte past the cap tells an oversized file from one exactly at it.
-    file.take(MAX_VEHICLE_FILE_BYTES + 1)
+    file.take(max_bytes + 1)
         .read_to_string(&mut text)
         .map_err(|error| fail(error.to_string()))?;
-    if text.len() as u64 > MAX_VEHICLE_FILE_BYTES {
+    if text.len() as u64 > max_bytes {
         return Err(fail(format!(
-            "larger than {MAX_VEHICLE_FILE_BYTES} bytes, far beyond any vehicle file"
+            "larger than {max_bytes} bytes, far beyond any {what}"
         )));
     }
     Ok(text)

@@ -3,6 +3,7 @@
 pub mod attitude;
 pub mod capability;
 pub mod drive;
+pub mod fit;
 pub mod mechanism;
 pub mod plan;
 pub mod pressure;

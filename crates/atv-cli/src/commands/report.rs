@@ -13,6 +13,7 @@ use atv_vehicle::Vehicle;
 use clap::Args;
 
 use crate::failure::{Failure, bad_input, internal};
+use crate::files::write_atomically;
 use crate::render::{Table, csv, fixed};
 use crate::source::VehicleSource;
 
@@ -376,38 +377,6 @@ fn write_all(directory: &Path, files: &[(String, String)]) -> Result<(), Failure
         write_atomically(&path, text).map_err(|(at, e)| fail("write", &at, e))?;
     }
     Ok(())
-}
-
-/// Writes `text` to `path` through a temporary created exclusively beside it and renamed
-/// into place, so a reader never sees half a file, a failure leaves no temporary behind,
-/// and several runs writing the same folder at once each replace whole files.
-fn write_atomically(path: &Path, text: &str) -> Result<(), (std::path::PathBuf, std::io::Error)> {
-    use std::io::Write as _;
-    use std::sync::atomic::{AtomicUsize, Ordering};
-    static COUNTER: AtomicUsize = AtomicUsize::new(0);
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let temporary = path.with_file_name(format!(
-        ".{name}.{}.{}.tmp",
-        std::process::id(),
-        COUNTER.fetch_add(1, Ordering::Relaxed)
-    ));
-    let written = std::fs::OpenOptions::new()
-        .write(true)
-        .create_new(true)
-        .open(&temporary)
-        .and_then(|mut file| {
-            file.write_all(text.as_bytes())?;
-            file.sync_all()
-        })
-        .and_then(|()| std::fs::rename(&temporary, path));
-    written.map_err(|error| {
-        // Nothing partial stays behind: the temporary goes whatever failed.
-        let _ = std::fs::remove_file(&temporary);
-        (path.to_path_buf(), error)
-    })
 }
 
 /// Runs `atv report`.
