@@ -59,7 +59,12 @@ fn write(path: &Path, text: &str) -> Result<()> {
 fn tables() -> Result<()> {
     let rows = atv_report::paper_comparison(&Vehicle::paper())?;
     let path = root().join("docs/reproduction.md");
-    write(&path, &atv_report::markdown(&rows))?;
+    let raw = atv_vehicle::parse_raw(atv_vehicle::PAPER_VEHICLE_JSON)?;
+    let calibrations = atv_report::calibration::paper_calibration(&raw)?;
+    write(
+        &path,
+        &atv_report::markdown_calibrated(&rows, &calibrations),
+    )?;
     let (reproduced, close, off) = atv_report::rows::tally(&rows);
     eprintln!(
         "wrote {}: {reproduced} reproduced, {close} close, {off} not reproduced",

@@ -5,6 +5,8 @@
 //! - [`rows`]: paper against model with a deviation, a [`rows::Verdict`] and a reason;
 //! - [`markdown`] / [`csv`]: the comparison as text, at fixed precision (stable across
 //!   platforms, so it can be committed and snapshot-tested);
+//! - [`calibration`]: the paper's suspension-dependent numbers as measurements, the
+//!   vehicle fitted to them, and every fact against each calibrated vehicle;
 //! - [`figures`]: the paper's curves as SVG documents (plotters, SVG backend only).
 //!
 //! A layer above `atv-planning`, used by the `atv report` command and by `cargo xtask`.
@@ -19,6 +21,7 @@
 //! # Ok::<(), atv_report::ReportError>(())
 //! ```
 
+pub mod calibration;
 pub mod facts;
 pub mod figures;
 pub mod model;
@@ -88,7 +91,7 @@ fn model_decimals(row: &Row) -> usize {
 
 /// `value` at `decimals`, with anything that rounds to zero printed as zero (so round-off
 /// of either sign renders the same on every platform).
-fn rounded(value: f64, decimals: usize, signed: bool) -> String {
+pub(crate) fn rounded(value: f64, decimals: usize, signed: bool) -> String {
     let value = if value.abs() < 0.5 * 10f64.powi(-(decimals as i32)) {
         0.0
     } else {
@@ -174,6 +177,14 @@ pub fn markdown(rows: &[Row]) -> String {
         out.push_str(&markdown_table(&group));
         out.push('\n');
     }
+    out
+}
+
+/// The whole comparison followed by the calibrated section (what `docs/reproduction.md`
+/// holds): [`markdown`] and [`calibration::markdown`].
+pub fn markdown_calibrated(rows: &[Row], calibrations: &[calibration::Calibrated]) -> String {
+    let mut out = markdown(rows);
+    out.push_str(&calibration::markdown(rows, calibrations));
     out
 }
 

@@ -14,7 +14,7 @@ use atv_kinematics::mechanism::{common_stroke_change_range, mechanism_range};
 use atv_numeric::{Stop, bisect_predicate, by_count};
 use atv_planning::capability::{capability, clearances, maximise_over_stroke, phases};
 use atv_planning::plan::{PlanRequest, plan_wall_crossing};
-use atv_vehicle::{Override, Vehicle};
+use atv_vehicle::{Override, RawVehicle, Vehicle};
 
 use crate::{ReportError, grid_by_step};
 
@@ -35,12 +35,12 @@ pub enum ModelValue {
 }
 
 /// A fine static sweep over the common stroke range.
-struct Sweep {
+pub(crate) struct Sweep {
     changes: Vec<f64>,
     attitudes: Vec<StaticAttitude>,
 }
 
-fn sweep(vehicle: &Vehicle, step: f64) -> Result<Sweep, ReportError> {
+pub(crate) fn sweep(vehicle: &Vehicle, step: f64) -> Result<Sweep, ReportError> {
     let (low, high) = common_stroke_change_range(vehicle.joints());
     let count = ((high - low) / step).round() as usize;
     let changes: Vec<f64> = by_count(low, high, count).collect();
@@ -66,7 +66,7 @@ fn boundary(
 }
 
 /// The maximum of `value` over the sweep, refined between grid neighbours.
-fn sweep_max(
+pub(crate) fn sweep_max(
     s: &Sweep,
     solver: &StaticSolver<'_>,
     value: impl Fn(&StaticAttitude) -> f64 + Copy,
@@ -91,7 +91,7 @@ fn sweep_max(
 
 /// η1 (deg) where `test` first flips going out from neutral towards `direction` (−1 pitch
 /// up, +1 pitch down), or NaN if it never does.
-fn first_flip(
+pub(crate) fn first_flip(
     s: &Sweep,
     solver: &StaticSolver<'_>,
     direction: f64,
@@ -111,12 +111,26 @@ fn first_flip(
     Ok(f64::NAN)
 }
 
-fn on_stop(a: &StaticAttitude, unit: usize, wheel: usize) -> bool {
+pub(crate) fn on_stop(a: &StaticAttitude, unit: usize, wheel: usize) -> bool {
     a.units[unit].wheels_on_stop.contains(&wheel)
 }
 
 /// The model value of every fact id, for `vehicle` (meant for the paper's vehicle).
 pub fn model_values(vehicle: &Vehicle) -> Result<BTreeMap<String, ModelValue>, ReportError> {
+    values(vehicle, || vehicle_raw(vehicle))
+}
+
+/// The model value of every fact id for the vehicle file `raw` (a calibrated paper
+/// vehicle: Table 6 scales its own stiffness).
+pub fn model_values_for(raw: &RawVehicle) -> Result<BTreeMap<String, ModelValue>, ReportError> {
+    let vehicle = Vehicle::try_from(raw).map_err(atv_vehicle::VehicleError::from)?;
+    values(&vehicle, || Ok(raw.clone()))
+}
+
+fn values(
+    vehicle: &Vehicle,
+    raw: impl Fn() -> Result<RawVehicle, ReportError>,
+) -> Result<BTreeMap<String, ModelValue>, ReportError> {
     let mut out = BTreeMap::new();
     let mut number = |id: &str, value: f64| {
         out.insert(id.to_string(), ModelValue::Number(value));
@@ -224,7 +238,7 @@ pub fn model_values(vehicle: &Vehicle) -> Result<BTreeMap<String, ModelValue>, R
         )
         .parse()
         .map_err(|e: atv_vehicle::OverrideError| ReportError::Model(e.to_string()))?;
-        let raw = atv_vehicle::apply_overrides(&vehicle_raw(vehicle)?, &[stiffness])?;
+        let raw = atv_vehicle::apply_overrides(&raw()?, &[stiffness])?;
         let varied = Vehicle::try_from(&raw).map_err(atv_vehicle::VehicleError::from)?;
         let varied_solver = StaticSolver::new(&varied);
         for stroke in [10, 20, 30] {
@@ -345,16 +359,25 @@ pub fn model_values(vehicle: &Vehicle) -> Result<BTreeMap<String, ModelValue>, R
     .into_iter()
     .map(|r| r.map(|s| s.joints[0].loads.force_x))
     .collect::<Result<_, _>>()?;
-    let compliant: Vec<f64> = acceleration_sweep(
+    // Floating cylinders take whatever stroke the balance needs; on a vehicle other than
+    // the paper's (a calibrated one) that can leave their range at the larger
+    // accelerations, or the compliant solve fail there: counted, and the claim is then
+    // not confirmed, rather than the whole comparison lost.
+    let (mut beyond_stroke, mut failed) = (0, 0);
+    let mut compliant = Vec::new();
+    for result in acceleration_sweep(
         vehicle,
         &DriveMode::Compliant,
         3.0,
         PressureModel::Quadratic,
         &accelerations,
-    )
-    .into_iter()
-    .map(|r| r.map(|s| s.joints[0].loads.force_x))
-    .collect::<Result<_, _>>()?;
+    ) {
+        match result {
+            Ok(state) => compliant.push(state.joints[0].loads.force_x),
+            Err(atv_dynamics::DriveError::Stroke(_)) => beyond_stroke += 1,
+            Err(_) => failed += 1,
+        }
+    }
     let locked_min = locked.iter().copied().fold(f64::INFINITY, f64::min);
     let at_zero = locked[100];
     out.insert(
@@ -374,12 +397,16 @@ pub fn model_values(vehicle: &Vehicle) -> Result<BTreeMap<String, ModelValue>, R
     out.insert(
         "s52.claim.compliant_no_force".to_string(),
         ModelValue::Claim {
-            holds: compliant_max < 1.0,
+            holds: compliant_max < 1.0 && beyond_stroke + failed == 0,
             // A bound, not the round-off value itself, so the report is stable.
-            detail: if compliant_max < 1e-6 {
-                "|F_A1x| < 1e-6 N over −5…5 m/s²".to_string()
-            } else {
-                format!("max |F_A1x| = {compliant_max:.3} N")
+            detail: match (compliant_max < 1e-6, beyond_stroke + failed) {
+                (true, 0) => "|F_A1x| < 1e-6 N over −5…5 m/s²".to_string(),
+                (false, 0) => format!("max |F_A1x| = {compliant_max:.3} N"),
+                (_, _) => format!(
+                    "max |F_A1x| = {compliant_max:.3} N where solved; of {} accelerations, {beyond_stroke} would take \
+                     the floating cylinders beyond their stroke, {failed} have no compliant solution",
+                    accelerations.len()
+                ),
             },
         },
     );
