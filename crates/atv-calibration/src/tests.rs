@@ -166,3 +166,51 @@ fn every_quantity_reads_its_attitude_field() {
     assert!((value("coupling_force_z_n") - a.joints[0].loads.force_z).abs() < 1e-12);
     assert!((value("lowest_hitch_height_mm") - a.lowest_hitch_height()).abs() < 1e-15);
 }
+
+/// A model that answers only at the start: every other point fails, so the optimiser
+/// cannot even take a Jacobian. The fit must end in a typed error with χ² where it
+/// stopped, not in a panic or an answer.
+struct OnlyAtStart;
+
+impl Model for OnlyAtStart {
+    fn observed(&self) -> Vec<Observed> {
+        (0..3)
+            .map(|i| Observed {
+                label: format!("o{i}"),
+                line: None,
+                value: 1.0,
+                sigma: 0.5,
+            })
+            .collect()
+    }
+    fn predict(&self, raw: &atv_vehicle::RawVehicle) -> Result<Vec<f64>, PredictError> {
+        let tree = serde_json::to_value(raw).map_err(|e| PredictError::Model(e.to_string()))?;
+        let mass = atv_vehicle::field_values(&tree, "units[0].mass_kg")
+            .map_err(|e| PredictError::Model(e.to_string()))?[0];
+        if (mass - 450.0).abs() < 1e-12 {
+            Ok(vec![2.0; 3])
+        } else {
+            Err(PredictError::Model("no answer here".into()))
+        }
+    }
+}
+
+#[test]
+fn an_optimiser_that_cannot_go_on_is_a_typed_error_with_its_chi_square() {
+    let raw = atv_vehicle::parse_raw(PAPER_VEHICLE_JSON).expect("paper");
+    let error = fit(
+        &raw,
+        &["units[0].mass_kg".parse().expect("syntax")],
+        &OnlyAtStart,
+    )
+    .expect_err("cannot fit");
+    match &error {
+        FitError::Solver { chi_square, at, .. } => {
+            // Three residuals of (2 − 1)/0.5 = 2 each.
+            assert!((chi_square - 12.0).abs() < 1e-12, "{chi_square}");
+            assert!(at.contains("units[0].mass_kg=450"), "{at}");
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(error.to_string().contains("χ² = 1.2"), "{error}");
+}

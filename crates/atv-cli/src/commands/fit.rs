@@ -98,7 +98,8 @@ struct ResidualReport {
 struct CombinationReport {
     /// One coefficient per parameter, of its relative change.
     relative_coefficients: Vec<f64>,
-    std_error: f64,
+    /// `None` (null) for a combination the data do not move at all.
+    std_error: Option<f64>,
     determined: bool,
 }
 
@@ -162,7 +163,7 @@ fn report(data: &Measurements, result: &Fit, written: Option<String>) -> FitRepo
             .iter()
             .map(|c| CombinationReport {
                 relative_coefficients: c.coefficients.clone(),
-                std_error: finite(c.std_error).unwrap_or(f64::MAX),
+                std_error: finite(c.std_error),
                 determined: c.determined,
             })
             .collect(),
@@ -254,27 +255,29 @@ fn table(r: &FitReport) -> String {
         let combination = |coefficients: &[f64]| {
             coefficients
                 .iter()
-                .zip(&r.parameters)
-                .filter(|(c, _)| c.abs() >= 1e-3)
-                .map(|(c, p)| format!("{c:+.3} d[{}]/{}", p.path, show(p.value)))
+                .enumerate()
+                .filter(|(_, c)| c.abs() >= 1e-3)
+                .map(|(i, c)| format!("{c:+.3} Δ[{0}]/[{0}]", i + 1))
                 .collect::<Vec<_>>()
                 .join(" ")
         };
         let _ = writeln!(
             out,
-            "\nThe data cannot separate every parameter (condition number {}). Determined:",
+            "\nThe data cannot separate every parameter (condition number {}). In relative changes \
+             Δ[i]/[i] of the parameters numbered above, they determine:",
             r.condition_number
                 .map_or("infinite".into(), |c| format!("{c:.3e}"))
         );
         for c in r.combinations.iter().filter(|c| c.determined) {
             let _ = writeln!(
                 out,
-                "  {}  (std error {:.3e})",
+                "  {}  (std error {})",
                 combination(&c.relative_coefficients),
                 c.std_error
+                    .map_or("infinite".into(), |e| format!("{e:.3e}"))
             );
         }
-        let _ = writeln!(out, "Not determined:");
+        let _ = writeln!(out, "and leave undetermined:");
         for c in r.combinations.iter().filter(|c| !c.determined) {
             let _ = writeln!(out, "  {}", combination(&c.relative_coefficients));
         }
