@@ -320,7 +320,8 @@ pub fn markdown(base: &[Row], calibrations: &[Calibrated]) -> String {
             Some(v) => format!("{} ({})", number(v, decimals), r.verdict.label()),
             None => match &r.detail {
                 Some(detail) if r.verdict != row.verdict => {
-                    format!("{}: {detail}", r.verdict.label())
+                    // A detail may hold |x|: escaped, or it would split the table cell.
+                    format!("{}: {}", r.verdict.label(), detail.replace('|', "\\|"))
                 }
                 _ => r.verdict.label().to_string(),
             },

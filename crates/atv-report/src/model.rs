@@ -404,7 +404,7 @@ fn values(
                 (false, 0) => format!("max |F_A1x| = {compliant_max:.3} N"),
                 (_, _) => format!(
                     "max |F_A1x| = {compliant_max:.3} N where solved; of {} accelerations, {beyond_stroke} would take \
-                     the floating cylinders beyond their stroke, {failed} have no compliant solution",
+                     the floating cylinders beyond their stroke, {failed} found no compliant solution",
                     accelerations.len()
                 ),
             },
