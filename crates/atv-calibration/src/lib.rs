@@ -4,7 +4,7 @@
 //! one row per set of cylinder strokes, quantities named by their `atv attitude` JSON
 //! keys, converted to SI on reading: [`Measurements`]), and fits chosen vehicle-file
 //! fields ([`FreeParameter`], paths as in `--set`, `[*]` for every element) by bounded
-//! Levenberg–Marquardt ([`fit`]). The answer ([`Fit`]) has each parameter's value,
+//! Levenberg–Marquardt ([`fit()`]). The answer ([`Fit`]) has each parameter's value,
 //! standard error and 95 % interval from the Jacobian at the optimum, the correlation
 //! matrix, every weighted residual, χ² and its degrees of freedom, and says which
 //! parameters the data cannot separate, with the combinations they do determine.
