@@ -241,3 +241,32 @@ fn bad_measurements_and_flags_are_bad_input() {
     assert_bad_input(&["fit", "--data", &far, &free], &["--data", "line 3"]);
     assert_bad_input(&["fit", &free], &["--data"]);
 }
+
+#[test]
+fn the_readme_fit_example_recovers_its_stiffness() {
+    let data = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/measurements/softer-paper.csv"
+    );
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_atv"))
+        .args([
+            "fit",
+            "--data",
+            data,
+            "--free",
+            "units[*].suspension.torsion_stiffness_n_m_per_rad=60:250",
+            "--format",
+            "json",
+        ])
+        .output()
+        .expect("atv runs");
+    assert_eq!(output.status.code(), Some(0));
+    let out: serde_json::Value = serde_json::from_slice(&output.stdout).expect("JSON");
+    let value = out["parameters"][0]["value"].as_f64().expect("a value");
+    let error = out["parameters"][0]["std_error"]
+        .as_f64()
+        .expect("a std error");
+    // The file was made at k_t = 110 N·m/rad, rounded to 0.001° and 0.01 mm.
+    assert!((value - 110.0).abs() < 0.05, "{value}");
+    assert!((value - 110.0).abs() < 2.0 * error, "{value} ± {error}");
+}

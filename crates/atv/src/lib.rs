@@ -9,6 +9,7 @@
 //! | [`dynamics`] | `atv-dynamics` | static attitudes, driving states, sweeps, the design space |
 //! | [`planning`] | `atv-planning` | wall-climbing capability and crossing plans |
 //! | [`report`] | `atv-report` | the paper comparison and figures |
+//! | [`calibration`] | `atv-calibration` | fitting vehicle-file fields to measured attitudes |
 //! | [`numeric`] | `atv-numeric` | the one Newton, root finders, grids |
 //!
 //! [`prelude`] has the types most programs need; [`nalgebra`] is re-exported for
@@ -35,6 +36,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub use atv_calibration as calibration;
 pub use atv_contact as contact;
 pub use atv_dynamics as dynamics;
 pub use atv_kinematics as kinematics;
