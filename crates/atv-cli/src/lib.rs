@@ -96,6 +96,8 @@ enum Command {
     Report(commands::report::ReportArgs),
     /// Calibrate vehicle-file fields to measured attitudes (least squares, with intervals).
     Fit(commands::fit::FitArgs),
+    /// Draw the vehicle in the pose `atv attitude` solves: an SVG side view.
+    Draw(commands::draw::DrawArgs),
 }
 
 /// Runs a parsed command line, writing what it prints to `out`. Commands build their
@@ -113,6 +115,7 @@ pub fn run(cli: &Cli, out: &mut dyn Write) -> Result<(), Failure> {
         Command::Plan(args) => commands::plan::run(&cli.source, args),
         Command::Report(args) => commands::report::run(&cli.source, args),
         Command::Fit(args) => commands::fit::run(&cli.source, args),
+        Command::Draw(args) => commands::draw::run(&cli.source, args),
     }?;
     out.write_all(text.as_bytes()).map_err(Failure::Write)
 }

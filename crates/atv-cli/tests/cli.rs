@@ -1258,3 +1258,43 @@ fn a_unit_on_one_wheel_has_a_contact_and_traction() {
     let slip = number(&out, "slip");
     assert!(slip > 0.0 && slip < 0.1, "slip {slip}");
 }
+
+#[test]
+fn draw_gives_an_svg_of_the_pose_on_stdout_or_in_a_file() {
+    let output = atv(&["draw", "--stroke-change-mm", "-26", "--loads"]);
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    let svg = stdout(&output);
+    assert!(svg.starts_with("<svg"));
+    for part in [
+        "units[0].wheels[5]",
+        "units[1].sprocket",
+        "units[1].idler",
+        "joints[0].link",
+        "units[0].track",
+        "ground",
+    ] {
+        assert!(svg.contains(&format!("data-part=\"{part}\"")), "{part}");
+    }
+    // The same wheel centre as `atv attitude` prints (mm, 3 decimals).
+    let attitude = json(&["attitude", "--stroke-change-mm", "-26", "--format", "json"]);
+    let centre = &attitude["units"][0]["wheels"][5]["centre_mm"];
+    let x = format!("data-x-mm=\"{:.3}\"", centre[0].as_f64().unwrap());
+    assert!(svg.contains(&x), "{x}");
+    let dir = std::env::temp_dir().join(format!("atv-draw-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("pose.svg");
+    let output = atv(&[
+        "draw",
+        "--stroke-change-mm",
+        "0",
+        "--out",
+        file.to_str().unwrap(),
+    ]);
+    assert_eq!(output.status.code(), Some(0));
+    assert!(std::fs::read_to_string(&file).unwrap().contains("</svg>"));
+    let _ = std::fs::remove_dir_all(&dir);
+    common::assert_bad_input(
+        &["draw", "--stroke-change-mm", "60"],
+        &["--stroke-change-mm", "outside its range"],
+    );
+}

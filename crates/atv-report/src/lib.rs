@@ -7,7 +7,8 @@
 //!   platforms, so it can be committed and snapshot-tested);
 //! - [`calibration`]: the paper's suspension-dependent numbers as measurements, the
 //!   vehicle fitted to them, and every fact against each calibrated vehicle;
-//! - [`figures`]: the paper's curves as SVG documents (plotters, SVG backend only).
+//! - [`figures`]: the paper's curves as SVG documents (plotters, SVG backend only);
+//! - [`drawing`]: the vehicle itself in a solved pose, an SVG side view.
 //!
 //! A layer above `atv-planning`, used by the `atv report` command and by `cargo xtask`.
 //! It returns strings; writing files is the caller's job.
@@ -22,6 +23,7 @@
 //! ```
 
 pub mod calibration;
+pub mod drawing;
 pub mod facts;
 pub mod figures;
 pub mod model;

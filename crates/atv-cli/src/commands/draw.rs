@@ -1,0 +1,76 @@
+//! `atv draw`: the vehicle in the pose `atv attitude` solves, as an SVG side view.
+
+use std::path::PathBuf;
+
+use atv_dynamics::StaticSolver;
+use atv_report::drawing::{DrawOptions, side_view};
+use clap::Args;
+
+use crate::failure::{Failure, bad_input};
+use crate::files::write_atomically;
+use crate::source::VehicleSource;
+use crate::strokes::{StrokeArgs, solve_failure};
+
+/// `atv draw --stroke-change-mm D [--out FILE]`.
+#[derive(Debug, Args)]
+#[command(after_help = "\
+The pose is `atv attitude`'s for the same strokes (the same stroke flags), drawn to scale
+in millimetres: each unit's body outline, its road wheels on their arms (grey: hanging
+free; blue: on the torsion bar; red: on the bump stop), sprocket, idler, the track belt
+around them, each joint's link between its hitches, the centres of mass (a crossed
+circle) and the ground. Every drawn point carries data-part (the JSON path of
+`atv attitude`, e.g. units[0].wheels[2]) and data-x-mm / data-z-mm, the solver's
+numbers. The SVG goes to stdout, or with --out to a file (written whole or not at all).
+
+Example: atv draw --stroke-change-mm -26 --loads --out pose.svg")]
+pub struct DrawArgs {
+    #[command(flatten)]
+    strokes: StrokeArgs,
+
+    /// Print each grounded wheel's load (N, per track side) under it.
+    #[arg(long)]
+    loads: bool,
+
+    /// Write the SVG here instead of stdout, replacing the file whole.
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+}
+
+/// Runs `atv draw`.
+pub fn run(source: &VehicleSource, args: &DrawArgs) -> Result<String, Failure> {
+    let loaded = source.load()?;
+    let vehicle = &loaded.vehicle;
+    let changes = args.strokes.changes(vehicle)?;
+    let attitude = StaticSolver::new(vehicle)
+        .solve(&changes)
+        .map_err(|error| solve_failure(error, args.strokes.flag()))?;
+    let changes_mm: Vec<String> = args
+        .strokes
+        .changes_mm(vehicle)?
+        .iter()
+        .map(|c| format!("{c:+.1}"))
+        .collect();
+    let options = DrawOptions {
+        loads: args.loads,
+        ground: Vec::new(),
+        title: Some(format!(
+            "{}: stroke changes {} mm",
+            vehicle.name(),
+            changes_mm.join(" / ")
+        )),
+    };
+    let svg = side_view(vehicle, &attitude, &options);
+    match &args.out {
+        Some(path) => {
+            write_atomically(path, &svg).map_err(|(at, error)| {
+                bad_input(format!(
+                    "--out {}: cannot write {}: {error}",
+                    path.display(),
+                    at.display()
+                ))
+            })?;
+            Ok(format!("wrote {}\n", path.display()))
+        }
+        None => Ok(svg),
+    }
+}

@@ -1,0 +1,389 @@
+//! The vehicle itself, drawn: an SVG side view of a solved pose.
+//!
+//! Every unit's body (the outline of its sprocket, idler, hitches and suspension pivots),
+//! its road wheels on their arms (hanging free, on the bar, or on the bump stop told apart
+//! by colour), the sprocket, the idler, the track belt wrapped around them (the convex
+//! envelope of circles of radius r + h_t, as the planner's envelopes), each joint's link,
+//! the centres of mass and the ground. Lengths are millimetres in the SVG's own
+//! coordinates, x forward and z up (drawn with z flipped, as SVG's y points down).
+//!
+//! Each drawn part carries `data-part` (the JSON path of `atv attitude`, e.g.
+//! `units[0].wheels[2]`) and, for points, `data-x-mm` / `data-z-mm` with the solver's
+//! numbers at 0.001 mm: a test reads them back and compares them with the attitude, so the
+//! drawing is the pose, not a sketch of it.
+
+use std::fmt::Write as _;
+
+use atv_dynamics::{StaticAttitude, WheelState};
+use atv_kinematics::Point;
+use atv_vehicle::Vehicle;
+
+/// What to draw besides the vehicle.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct DrawOptions {
+    /// Print each grounded wheel's load (N, per track side) under it.
+    pub loads: bool,
+    /// The ground as a polyline of (x, z) points, m, left to right; empty for level
+    /// ground at z = 0 under the whole vehicle.
+    pub ground: Vec<Point>,
+    /// A title drawn at the top (escaped).
+    pub title: Option<String>,
+}
+
+const MM: f64 = 1e3;
+/// The width the SVG asks to be shown at, px (it scales: the viewBox is in mm).
+const DISPLAY_WIDTH_PX: f64 = 1600.0;
+
+/// Colours by wheel state: free (hanging), on its bar, on its bump stop.
+fn wheel_colour(state: WheelState) -> &'static str {
+    match state {
+        WheelState::Free => "#9aa5b1",
+        WheelState::Spring => "#2f6db5",
+        WheelState::OnStop { .. } => "#c0392b",
+    }
+}
+
+fn state_name(state: WheelState) -> &'static str {
+    match state {
+        WheelState::Free => "free",
+        WheelState::Spring => "spring",
+        WheelState::OnStop { .. } => "stop",
+    }
+}
+
+/// Text safe inside SVG (names come from vehicle files).
+fn escape(text: &str) -> String {
+    text.chars()
+        .filter(|c| !c.is_control())
+        .map(|c| match c {
+            '<' => "&lt;".to_string(),
+            '>' => "&gt;".to_string(),
+            '&' => "&amp;".to_string(),
+            '"' => "&quot;".to_string(),
+            c => c.to_string(),
+        })
+        .collect()
+}
+
+/// The convex hull of `points` (Andrew's monotone chain), counter-clockwise.
+fn convex_hull(mut points: Vec<Point>) -> Vec<Point> {
+    points.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    points.dedup_by(|a, b| (a.x - b.x).abs() < 1e-12 && (a.y - b.y).abs() < 1e-12);
+    if points.len() < 3 {
+        return points;
+    }
+    let cross =
+        |o: &Point, a: &Point, b: &Point| (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+    let mut hull: Vec<Point> = Vec::with_capacity(2 * points.len());
+    for pass in 0..2 {
+        let start = hull.len();
+        let ordered: Box<dyn Iterator<Item = &Point>> = if pass == 0 {
+            Box::new(points.iter())
+        } else {
+            Box::new(points.iter().rev())
+        };
+        for p in ordered {
+            while hull.len() >= start + 2
+                && cross(&hull[hull.len() - 2], &hull[hull.len() - 1], p) <= 0.0
+            {
+                hull.pop();
+            }
+            hull.push(*p);
+        }
+        hull.pop();
+    }
+    hull
+}
+
+/// Points on a circle, for envelopes.
+fn circle_points(centre: Point, radius: f64) -> impl Iterator<Item = Point> {
+    const SIDES: usize = 48;
+    (0..SIDES).map(move |i| {
+        let angle = std::f64::consts::TAU * i as f64 / SIDES as f64;
+        Point::new(
+            centre.x + radius * angle.cos(),
+            centre.y + radius * angle.sin(),
+        )
+    })
+}
+
+/// `x,z` in SVG coordinates (mm, z flipped).
+fn svg(p: Point) -> String {
+    format!("{:.3},{:.3}", p.x * MM, -p.y * MM)
+}
+
+fn polygon(points: &[Point]) -> String {
+    points.iter().map(|p| svg(*p)).collect::<Vec<_>>().join(" ")
+}
+
+/// The `data-` attributes of a point part.
+fn at(part: &str, p: Point) -> String {
+    format!(
+        "data-part=\"{part}\" data-x-mm=\"{:.3}\" data-z-mm=\"{:.3}\"",
+        p.x * MM,
+        p.y * MM
+    )
+}
+
+/// The side view of `vehicle` in `attitude`, as a standalone SVG document.
+pub fn side_view(vehicle: &Vehicle, attitude: &StaticAttitude, options: &DrawOptions) -> String {
+    let track = vehicle.track();
+    let wheel_radius = track.road_wheel_radius;
+    let envelope = track.wheel_centre_height();
+    let mut body = String::new();
+    let mut extent: Vec<Point> = Vec::new();
+
+    for (index, unit) in attitude.units.iter().enumerate() {
+        let name = format!("units[{index}]");
+        // The belt: around the sprocket, the idler and every road wheel.
+        let mut wrapped: Vec<Point> = Vec::new();
+        for centre in [unit.sprocket, unit.idler]
+            .into_iter()
+            .chain(unit.wheels.iter().map(|w| w.centre))
+        {
+            wrapped.extend(circle_points(centre, envelope));
+        }
+        let belt = convex_hull(wrapped);
+        extent.extend(belt.iter().copied());
+        let _ = writeln!(
+            body,
+            "<polygon data-part=\"{name}.track\" points=\"{}\" fill=\"none\" stroke=\"#333\" stroke-width=\"{:.1}\"/>",
+            polygon(&belt),
+            track.thickness * MM
+        );
+        // The body outline.
+        let mut corners = vec![unit.sprocket, unit.idler];
+        corners.extend(unit.front_hitch);
+        corners.extend(unit.rear_hitch);
+        corners.extend(unit.wheels.iter().map(|w| w.pivot));
+        let hull = convex_hull(corners);
+        let _ = writeln!(
+            body,
+            "<polygon data-part=\"{name}.body\" points=\"{}\" fill=\"#e8d9b5\" fill-opacity=\"0.6\" stroke=\"#8a6d3b\" stroke-width=\"4\"/>",
+            polygon(&hull)
+        );
+        for (w, wheel) in unit.wheels.iter().enumerate() {
+            let _ = writeln!(
+                body,
+                "<line data-part=\"{name}.wheels[{w}].arm\" x1=\"{:.3}\" y1=\"{:.3}\" x2=\"{:.3}\" y2=\"{:.3}\" stroke=\"#555\" stroke-width=\"8\"/>",
+                wheel.pivot.x * MM,
+                -wheel.pivot.y * MM,
+                wheel.centre.x * MM,
+                -wheel.centre.y * MM
+            );
+            let _ = writeln!(
+                body,
+                "<circle {} data-state=\"{}\" cx=\"{:.3}\" cy=\"{:.3}\" r=\"{:.3}\" fill=\"{}\" fill-opacity=\"0.85\" stroke=\"#222\" stroke-width=\"2\"/>",
+                at(&format!("{name}.wheels[{w}]"), wheel.centre),
+                state_name(wheel.state),
+                wheel.centre.x * MM,
+                -wheel.centre.y * MM,
+                wheel_radius * MM,
+                wheel_colour(wheel.state)
+            );
+            if options.loads && wheel.load > 0.0 {
+                let _ = writeln!(
+                    body,
+                    "<text x=\"{:.3}\" y=\"{:.3}\" font-size=\"22\" text-anchor=\"middle\">{:.0} N</text>",
+                    wheel.centre.x * MM,
+                    40.0,
+                    wheel.load
+                );
+            }
+        }
+        for (part, centre, radius, colour) in [
+            ("sprocket", unit.sprocket, track.sprocket_radius, "#444"),
+            ("idler", unit.idler, wheel_radius, "#777"),
+        ] {
+            let _ = writeln!(
+                body,
+                "<circle {} cx=\"{:.3}\" cy=\"{:.3}\" r=\"{:.3}\" fill=\"{colour}\" fill-opacity=\"0.8\" stroke=\"#111\" stroke-width=\"2\"/>",
+                at(&format!("{name}.{part}"), centre),
+                centre.x * MM,
+                -centre.y * MM,
+                radius * MM
+            );
+        }
+        let c = unit.centre_of_mass;
+        let _ = writeln!(
+            body,
+            "<circle {} cx=\"{:.3}\" cy=\"{:.3}\" r=\"14\" fill=\"#fff\" stroke=\"#000\" stroke-width=\"3\"/><path d=\"M {:.3} {:.3} h 28 M {:.3} {:.3} v 28\" stroke=\"#000\" stroke-width=\"3\"/>",
+            at(&format!("{name}.centre_of_mass"), c),
+            c.x * MM,
+            -c.y * MM,
+            c.x * MM - 14.0,
+            -c.y * MM,
+            c.x * MM,
+            -c.y * MM - 14.0
+        );
+    }
+    for (k, joint) in attitude.joints.iter().enumerate() {
+        let (a, b) = (joint.front_hitch, joint.rear_hitch);
+        let _ = writeln!(
+            body,
+            "<line data-part=\"joints[{k}].link\" x1=\"{:.3}\" y1=\"{:.3}\" x2=\"{:.3}\" y2=\"{:.3}\" stroke=\"#1b4f72\" stroke-width=\"14\" stroke-linecap=\"round\"/>",
+            a.x * MM,
+            -a.y * MM,
+            b.x * MM,
+            -b.y * MM
+        );
+        for (part, p) in [("front_hitch", a), ("rear_hitch", b)] {
+            let _ = writeln!(
+                body,
+                "<circle {} cx=\"{:.3}\" cy=\"{:.3}\" r=\"10\" fill=\"#1b4f72\"/>",
+                at(&format!("joints[{k}].{part}"), p),
+                p.x * MM,
+                -p.y * MM
+            );
+        }
+    }
+
+    // The ground, under everything drawn (level unless given).
+    let (low, high) = extent
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| {
+            (l.min(p.x), h.max(p.x))
+        });
+    let margin = 0.15;
+    let ground = if options.ground.is_empty() {
+        vec![
+            Point::new(low - margin, 0.0),
+            Point::new(high + margin, 0.0),
+        ]
+    } else {
+        options.ground.clone()
+    };
+    extent.extend(ground.iter().copied());
+    let top = extent.iter().map(|p| p.y).fold(f64::NEG_INFINITY, f64::max);
+    let bottom = extent
+        .iter()
+        .map(|p| p.y)
+        .fold(f64::INFINITY, f64::min)
+        .min(-0.05);
+    let left = extent.iter().map(|p| p.x).fold(f64::INFINITY, f64::min) - margin;
+    let right = extent.iter().map(|p| p.x).fold(f64::NEG_INFINITY, f64::max) + margin;
+    let (width, height) = ((right - left) * MM, (top - bottom + 2.0 * margin) * MM);
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"{:.3} {:.3} {width:.3} {height:.3}\" width=\"{:.0}\" height=\"{:.0}\">",
+        left * MM,
+        -(top + margin) * MM,
+        DISPLAY_WIDTH_PX,
+        height * DISPLAY_WIDTH_PX / width
+    );
+    let _ = writeln!(
+        out,
+        "<desc>{}: side view, millimetres, x forward, z up (drawn flipped)</desc>",
+        escape(vehicle.name())
+    );
+    let ground_fill: Vec<Point> = ground
+        .iter()
+        .copied()
+        .chain([
+            Point::new(ground[ground.len() - 1].x, bottom - margin),
+            Point::new(ground[0].x, bottom - margin),
+        ])
+        .collect();
+    let _ = writeln!(
+        out,
+        "<polygon data-part=\"ground\" points=\"{}\" fill=\"#d5c4a1\" stroke=\"#6b5b3e\" stroke-width=\"4\"/>",
+        polygon(&ground_fill)
+    );
+    if let Some(title) = &options.title {
+        let _ = writeln!(
+            out,
+            "<text x=\"{:.3}\" y=\"{:.3}\" font-size=\"32\">{}</text>",
+            left * MM + 20.0,
+            -(top + margin) * MM + 40.0,
+            escape(title)
+        );
+    }
+    out.push_str(&body);
+    out.push_str("</svg>\n");
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use atv_dynamics::StaticSolver;
+
+    /// Every `data-part` point in the SVG, with its coordinates in mm.
+    fn points(svg: &str) -> Vec<(String, f64, f64)> {
+        svg.lines()
+            .filter_map(|line| {
+                let attr = |name: &str| {
+                    let start = line.find(&format!("{name}=\""))? + name.len() + 2;
+                    let end = line[start..].find('"')? + start;
+                    Some(line[start..end].to_string())
+                };
+                let x = attr("data-x-mm")?.parse().ok()?;
+                let z = attr("data-z-mm")?.parse().ok()?;
+                Some((attr("data-part")?, x, z))
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_drawing_is_the_pose() {
+        let vehicle = Vehicle::paper();
+        let attitude = StaticSolver::new(&vehicle).solve_common(-0.026).unwrap();
+        let svg = side_view(&vehicle, &attitude, &DrawOptions::default());
+        let drawn = points(&svg);
+        let find = |part: &str| {
+            drawn
+                .iter()
+                .find(|(p, _, _)| p == part)
+                .unwrap_or_else(|| panic!("{part} not drawn"))
+        };
+        for (i, unit) in attitude.units.iter().enumerate() {
+            for (w, wheel) in unit.wheels.iter().enumerate() {
+                let (_, x, z) = find(&format!("units[{i}].wheels[{w}]"));
+                assert!((x - wheel.centre.x * MM).abs() < 1e-3);
+                assert!((z - wheel.centre.y * MM).abs() < 1e-3);
+            }
+            let (_, x, z) = find(&format!("units[{i}].sprocket"));
+            assert!(
+                (x - unit.sprocket.x * MM).abs() < 1e-3 && (z - unit.sprocket.y * MM).abs() < 1e-3
+            );
+            let (_, x, z) = find(&format!("units[{i}].centre_of_mass"));
+            assert!((x - unit.centre_of_mass.x * MM).abs() < 1e-3);
+            assert!((z - unit.centre_of_mass.y * MM).abs() < 1e-3);
+        }
+        let (_, x, z) = find("joints[0].front_hitch");
+        assert!((x - attitude.joints[0].front_hitch.x * MM).abs() < 1e-3);
+        assert!((z - attitude.joints[0].front_hitch.y * MM).abs() < 1e-3);
+        // 12 wheels, 2 sprockets, 2 idlers, 2 centres of mass, 2 hitches.
+        assert_eq!(drawn.len(), 20);
+        // Wheels told apart by state: at -26 mm both units stand on stop wheels.
+        assert!(svg.contains("data-state=\"stop\""));
+        assert!(svg.contains("data-state=\"free\""));
+        assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+    }
+
+    #[test]
+    fn the_belt_touches_the_ground_under_a_grounded_wheel() {
+        let vehicle = Vehicle::paper();
+        let attitude = StaticSolver::new(&vehicle).solve_common(0.0).unwrap();
+        let mut wrapped = Vec::new();
+        for wheel in &attitude.units[0].wheels {
+            wrapped.extend(circle_points(
+                wheel.centre,
+                vehicle.track().wheel_centre_height(),
+            ));
+        }
+        let lowest = convex_hull(wrapped)
+            .iter()
+            .map(|p| p.y)
+            .fold(f64::INFINITY, f64::min);
+        // A grounded wheel centre sits r + h_t above the ground: the belt's lowest point
+        // is on the ground.
+        assert!(lowest.abs() < 1e-9, "{lowest}");
+    }
+
+    #[test]
+    fn names_from_the_file_are_escaped() {
+        assert_eq!(escape("a<b>&\"c\u{1b}"), "a&lt;b&gt;&amp;&quot;c");
+    }
+}
