@@ -56,6 +56,8 @@ Examples:
   atv mechanism --curve --format csv     Figures 11-12 data, one row per mm of stroke
   atv vehicle --format json              the vehicle and its level geometry
   atv vehicle check my-vehicle.json      list every problem in a vehicle file
+  atv terrain wall --height-mm 400 --width-mm 100 > wall.json   a terrain file for a wall
+  atv terrain check wall.json            list every problem in a terrain file
   atv attitude --stroke-change-mm 10 --set units[*].suspension.torsion_stiffness_n_m_per_rad=61.5
 
 Exit status: 0 success, 2 bad input (message on stderr), 1 internal failure.";
@@ -90,6 +92,8 @@ enum Command {
     Plan(commands::plan::PlanArgs),
     /// The main job: one screen on what the vehicle can do; tables and figures with --out.
     Report(commands::report::ReportArgs),
+    /// A terrain file for a common obstacle (step, wall, trench, stairs, slope); `check` a file.
+    Terrain(commands::terrain::TerrainArgs),
 }
 
 /// Runs a parsed command line, writing what it prints to `out`. Commands build their
@@ -106,6 +110,7 @@ pub fn run(cli: &Cli, out: &mut dyn Write) -> Result<(), Failure> {
         Command::Drive(args) => commands::drive::run(&cli.source, args),
         Command::Plan(args) => commands::plan::run(&cli.source, args),
         Command::Report(args) => commands::report::run(&cli.source, args),
+        Command::Terrain(args) => commands::terrain::run(args),
     }?;
     out.write_all(text.as_bytes()).map_err(Failure::Write)
 }

@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::anyhow;
+use atv_terrain::Profile;
 use atv_vehicle::{Override, PAPER_VEHICLE_JSON, RawVehicle, Vehicle, VehicleError};
 use clap::Args;
 
@@ -30,18 +31,21 @@ pub struct Loaded {
     pub vehicle: Vehicle,
 }
 
-/// Largest vehicle file read, bytes: a real one is a few kilobytes.
+/// Largest vehicle or terrain file read, bytes: a real vehicle file is a few kilobytes,
+/// a terrain of 40,000 points fits.
 pub const MAX_VEHICLE_FILE_BYTES: u64 = 1 << 20;
 
-/// Reads a file's text, at most [`MAX_VEHICLE_FILE_BYTES`]; a missing, unreadable or
-/// oversized file is bad input naming the path.
+/// Reads a vehicle file's text, at most [`MAX_VEHICLE_FILE_BYTES`]; a missing, unreadable
+/// or oversized file is bad input naming the path.
 pub fn read_file(path: &Path) -> Result<String, Failure> {
+    read_named_file(path, "vehicle")
+}
+
+/// Reads the text of a `what` file ("vehicle", "terrain") under the same size cap.
+pub fn read_named_file(path: &Path, what: &str) -> Result<String, Failure> {
     use std::io::Read as _;
     let fail = |why: String| {
-        Failure::BadInput(anyhow!(
-            "cannot read vehicle file {}: {why}",
-            path.display()
-        ))
+        Failure::BadInput(anyhow!("cannot read {what} file {}: {why}", path.display()))
     };
     let file = std::fs::File::open(path).map_err(|error| fail(error.to_string()))?;
     let mut text = String::new();
@@ -51,7 +55,7 @@ pub fn read_file(path: &Path) -> Result<String, Failure> {
         .map_err(|error| fail(error.to_string()))?;
     if text.len() as u64 > MAX_VEHICLE_FILE_BYTES {
         return Err(fail(format!(
-            "larger than {MAX_VEHICLE_FILE_BYTES} bytes, far beyond any vehicle file"
+            "larger than {MAX_VEHICLE_FILE_BYTES} bytes, far beyond any {what} file"
         )));
     }
     Ok(text)
@@ -64,6 +68,14 @@ pub fn describe(origin: &str, error: &VehicleError) -> String {
         VehicleError::Invalid(errors) => format!("{origin}: {errors}"),
         other => format!("{origin}: {other}"),
     }
+}
+
+/// Reads and validates a terrain file (`--terrain FILE`); every problem is bad input
+/// naming the file.
+pub fn load_terrain(path: &Path) -> Result<Profile, Failure> {
+    let text = read_named_file(path, "terrain")?;
+    atv_terrain::load(&text)
+        .map_err(|error| Failure::BadInput(anyhow!("terrain file {}: {error}", path.display())))
 }
 
 impl VehicleSource {

@@ -39,6 +39,7 @@ pub use raw::{
 pub use validate::{
     MAX_CYLINDER_SPEED_MM_S, MAX_LENGTH_MM, MAX_MASS_KG, MAX_ROAD_WHEELS,
     MAX_SPROCKET_ACCEL_RAD_S2, MAX_SPROCKET_SPEED_RAD_S, MAX_UNITS, Problem, ValidationErrors,
+    show as show_value,
 };
 
 use thiserror::Error;
@@ -138,8 +139,19 @@ fn struct_from_array(
 /// Reads vehicle-file text into its raw form: JSON syntax and schema only. A UTF-8
 /// byte-order mark at the start is skipped; every struct must be a JSON object.
 pub fn parse_raw(text: &str) -> Result<RawVehicle, VehicleError> {
+    parse_document(text, "vehicle")
+}
+
+/// Reads the text of any `atv` JSON file (`what`: "vehicle", "terrain") into its raw
+/// serde form `T`, the way vehicle files are read: a UTF-8 byte-order mark at the start is
+/// skipped, syntax errors carry line and column, schema errors the field path, trailing
+/// text is refused, and every struct must be a JSON object with named fields.
+pub fn parse_document<T>(text: &str, what: &str) -> Result<T, VehicleError>
+where
+    T: serde::de::DeserializeOwned + serde::Serialize,
+{
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let raw = parse_schema(text)?;
+    let raw: T = parse_schema(text, what)?;
     if let (Ok(input), Ok(parsed)) = (
         serde_json::from_str::<serde_json::Value>(text),
         serde_json::to_value(&raw),
@@ -154,30 +166,31 @@ pub fn parse_raw(text: &str) -> Result<RawVehicle, VehicleError> {
     Ok(raw)
 }
 
-fn parse_schema(text: &str) -> Result<RawVehicle, VehicleError> {
+fn parse_schema<T: serde::de::DeserializeOwned>(text: &str, what: &str) -> Result<T, VehicleError> {
     let mut deserializer = serde_json::Deserializer::from_str(text);
-    let raw: RawVehicle = serde_path_to_error::deserialize(&mut deserializer).map_err(|error| {
-        match error.inner().classify() {
-            serde_json::error::Category::Data => schema_error(error, true),
-            _ => {
-                let inner = error.into_inner();
-                let message = inner.to_string();
-                let message = match message.rfind(" at line ") {
-                    Some(cut) => message[..cut].to_string(),
-                    None => message,
-                };
-                VehicleError::Syntax {
-                    line: inner.line(),
-                    column: inner.column(),
-                    message,
+    let raw: T =
+        serde_path_to_error::deserialize(&mut deserializer).map_err(|error| {
+            match error.inner().classify() {
+                serde_json::error::Category::Data => schema_error(error, true),
+                _ => {
+                    let inner = error.into_inner();
+                    let message = inner.to_string();
+                    let message = match message.rfind(" at line ") {
+                        Some(cut) => message[..cut].to_string(),
+                        None => message,
+                    };
+                    VehicleError::Syntax {
+                        line: inner.line(),
+                        column: inner.column(),
+                        message,
+                    }
                 }
             }
-        }
-    })?;
+        })?;
     deserializer.end().map_err(|inner| VehicleError::Syntax {
         line: inner.line(),
         column: inner.column(),
-        message: "trailing characters after the vehicle object".to_string(),
+        message: format!("trailing characters after the {what} object"),
     })?;
     Ok(raw)
 }

@@ -43,13 +43,21 @@ impl fmt::Display for Problem {
     }
 }
 
-/// Every problem found in one vehicle, in file order. Never empty.
+/// Every problem found in one file (a vehicle, a terrain), in file order. Never empty.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct ValidationErrors {
+    /// What the file describes, for the message ("vehicle", "terrain").
+    subject: &'static str,
     problems: Vec<Problem>,
 }
 
 impl ValidationErrors {
+    /// The problems found in a `subject` file ("terrain"); `None` when there are none, so
+    /// that a `ValidationErrors` is never empty.
+    pub fn new(subject: &'static str, problems: Vec<Problem>) -> Option<ValidationErrors> {
+        (!problems.is_empty()).then_some(ValidationErrors { subject, problems })
+    }
+
     /// The problems, in file order.
     pub fn problems(&self) -> &[Problem] {
         &self.problems
@@ -61,8 +69,9 @@ impl fmt::Display for ValidationErrors {
         let count = self.problems.len();
         write!(
             f,
-            "{count} problem{} in the vehicle",
-            if count == 1 { "" } else { "s" }
+            "{count} problem{} in the {}",
+            if count == 1 { "" } else { "s" },
+            self.subject
         )?;
         for problem in &self.problems {
             write!(f, "\n  {problem}")?;
@@ -74,8 +83,9 @@ impl fmt::Display for ValidationErrors {
 impl std::error::Error for ValidationErrors {}
 
 /// Number formatting for messages: as short as round-trips, so `-130.5` stays `-130.5`;
-/// huge or tiny magnitudes in exponent form (`1e308`, not 309 digits).
-fn show(value: f64) -> String {
+/// huge or tiny magnitudes in exponent form (`1e308`, not 309 digits). Shared by every
+/// file's validation (re-exported as `show_value`).
+pub fn show(value: f64) -> String {
     let plain = format!("{value}");
     if plain.len() > 20 {
         format!("{value:e}")
@@ -628,6 +638,7 @@ impl TryFrom<&RawVehicle> for Vehicle {
             ground,
         });
         built.ok_or(ValidationErrors {
+            subject: "vehicle",
             problems: check.problems,
         })
     }

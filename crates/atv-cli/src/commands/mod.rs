@@ -8,4 +8,5 @@ pub mod plan;
 pub mod pressure;
 pub mod report;
 pub mod sweep;
+pub mod terrain;
 pub mod vehicle;

@@ -1,0 +1,202 @@
+//! `atv terrain`: the shorthand files, `check`, and bad input to both.
+
+// The printed files hold exact values (sums of whole millimetres): compared exactly.
+#![allow(clippy::float_cmp)]
+
+mod common;
+use common::{assert_bad_input, atv, stdout};
+
+fn terrain_points(args: &[&str]) -> Vec<[f64; 2]> {
+    let output = atv(args);
+    assert_eq!(output.status.code(), Some(0), "{args:?}");
+    let file: serde_json::Value =
+        serde_json::from_str(&stdout(&output)).expect("the terrain file is JSON");
+    serde_json::from_value(file["points_mm"].clone()).expect("points_mm is a list of [x, z]")
+}
+
+#[test]
+fn shorthands_print_terrain_files() {
+    assert_eq!(
+        terrain_points(&["terrain", "wall", "--height-mm", "400", "--width-mm", "100"]),
+        [
+            [0.0, 0.0],
+            [1000.0, 0.0],
+            [1000.0, 400.0],
+            [1100.0, 400.0],
+            [1100.0, 0.0]
+        ]
+    );
+    assert_eq!(
+        terrain_points(&["terrain", "step-down", "--height-mm", "150", "--at-mm", "0"]),
+        [[0.0, 0.0], [0.0, -150.0]]
+    );
+    assert_eq!(
+        terrain_points(&[
+            "terrain",
+            "trench",
+            "--width-mm",
+            "300",
+            "--depth-mm",
+            "250",
+            "--at-mm",
+            "500"
+        ]),
+        [
+            [0.0, 0.0],
+            [500.0, 0.0],
+            [500.0, -250.0],
+            [800.0, -250.0],
+            [800.0, 0.0]
+        ]
+    );
+    let stairs = terrain_points(&[
+        "terrain",
+        "stairs",
+        "--rise-mm",
+        "170",
+        "--run-mm",
+        "290",
+        "--count",
+        "4",
+    ]);
+    assert_eq!(stairs.len(), 9);
+    assert_eq!(stairs[8], [1870.0, 680.0]);
+    let slope = terrain_points(&[
+        "terrain",
+        "slope",
+        "--angle-deg",
+        "-15",
+        "--length-mm",
+        "2000",
+    ]);
+    assert!(
+        (slope[2][1] + 517.638_090_205_041_5).abs() < 1e-9,
+        "{slope:?}"
+    );
+    let csv = stdout(&atv(&[
+        "terrain",
+        "step-up",
+        "--height-mm",
+        "200",
+        "--format",
+        "csv",
+    ]));
+    assert_eq!(csv, "x_mm,z_mm\n0,0\n1000,0\n1000,200\n");
+}
+
+#[test]
+fn printed_files_pass_check() {
+    let dir = std::env::temp_dir().join(format!("atv-terrain-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("stairs.json");
+    let text = stdout(&atv(&[
+        "terrain",
+        "stairs",
+        "--rise-mm",
+        "170",
+        "--run-mm",
+        "290",
+        "--count",
+        "3",
+    ]));
+    std::fs::write(&path, &text).unwrap();
+    let output = atv(&[
+        "terrain",
+        "check",
+        path.to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    assert_eq!(output.status.code(), Some(0));
+    let report: serde_json::Value = serde_json::from_str(&stdout(&output)).unwrap();
+    assert_eq!(report["points"], 7);
+    assert_eq!(report["vertical_faces"], 3);
+    assert_eq!(report["z_range_mm"][1], 510.0);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_terrain_input_is_named() {
+    assert_bad_input(
+        &[
+            "terrain",
+            "wall",
+            "--height-mm",
+            "-400",
+            "--width-mm",
+            "nan",
+        ],
+        &[
+            "--height-mm -400: must be > 0",
+            "--width-mm NaN: must be a finite number",
+        ],
+    );
+    assert_bad_input(
+        &[
+            "terrain",
+            "stairs",
+            "--rise-mm",
+            "170",
+            "--run-mm",
+            "290",
+            "--count",
+            "0",
+        ],
+        &["--count 0: must be between 1 and 1000"],
+    );
+    assert_bad_input(
+        &["terrain", "step-up", "--height-mm", "100", "--at-mm", "-5"],
+        &["--at-mm -5"],
+    );
+    assert_bad_input(
+        &[
+            "terrain",
+            "slope",
+            "--angle-deg",
+            "95",
+            "--length-mm",
+            "100",
+        ],
+        &["--angle-deg 95"],
+    );
+    let dir = std::env::temp_dir().join(format!("atv-terrain-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let write = |name: &str, text: &str| {
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        path.to_str().unwrap().to_string()
+    };
+    let order = write(
+        "order.json",
+        r#"{"name": "x", "points_mm": [[0, 0], [2, 0], [1, 0], [3, 1e400]]}"#,
+    );
+    assert_bad_input(&["terrain", "check", &order], &[&order, "line 1"]);
+    let order = write(
+        "order2.json",
+        r#"{"name": "x", "points_mm": [[0, 0], [2, 0], [1, 0], [1, 0]]}"#,
+    );
+    assert_bad_input(
+        &["terrain", "check", &order],
+        &[
+            &order,
+            "2 problems in the terrain",
+            "points_mm[2][0] = 1",
+            "points_mm[3] = [1, 0]",
+        ],
+    );
+    let unknown = write(
+        "unknown.json",
+        r#"{"name": "x", "points": [[0, 0], [2, 0]]}"#,
+    );
+    assert_bad_input(&["terrain", "check", &unknown], &["unknown field `points`"]);
+    let big = write("big.json", &" ".repeat((1 << 20) + 1));
+    assert_bad_input(
+        &["terrain", "check", &big],
+        &["larger than 1048576 bytes, far beyond any terrain file"],
+    );
+    assert_bad_input(
+        &["terrain", "check", "/nonexistent/terrain.json"],
+        &["cannot read terrain file /nonexistent/terrain.json"],
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

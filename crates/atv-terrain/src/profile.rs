@@ -1,0 +1,432 @@
+//! The validated ground profile and what the contact model asks of a ground: its height,
+//! the lowest centre height of a circle resting on it, and the nearest point to a circle.
+
+use std::fmt;
+
+use atv_vehicle::{Problem, ValidationErrors, show_value};
+use nalgebra::{Point2, Vector2};
+
+use crate::raw::RawTerrain;
+
+/// A point `[x, z]` in the ground frame, m.
+pub type Point = Point2<f64>;
+
+/// Largest |coordinate| of a profile point accepted, mm (10 km: any course fits, and
+/// squares of lengths stay finite).
+pub const MAX_COORDINATE_MM: f64 = 1.0e7;
+/// Most points in one profile (a 1 MiB file holds about 40,000).
+pub const MAX_POINTS: usize = 100_000;
+
+/// What the contact model asks of the ground under the vehicle. Implemented by [`Flat`]
+/// (level ground at one height: the paper's), [`Profile`] (a terrain file) and
+/// [`Shifted`] (a ground moved along x). Heights and lengths in m; x forward, z up.
+pub trait Ground: fmt::Debug + Sync {
+    /// The ground height at `x`, m; at a vertical face the top of the face.
+    fn height_at(&self, x: f64) -> f64;
+
+    /// The lowest height of the centre of a circle of `radius` (m) at `x` that does not
+    /// cut into the ground: the profile dilated by the circle (for flat ground at height
+    /// h, h + radius exactly).
+    fn centre_height(&self, x: f64, radius: f64) -> f64;
+
+    /// `Some(h)` when [`Self::centre_height`] is the same h for every x in
+    /// `[x_low, x_high]`: a circle anywhere there rests on one level piece of ground, with
+    /// a vertical normal. `None` near a change of height or slope.
+    fn level_centre_height(&self, x_low: f64, x_high: f64, radius: f64) -> Option<f64>;
+
+    /// The point of the ground nearest to `point`, with the distance signed (negative
+    /// when `point` is below the ground) and the outward normal there.
+    fn nearest(&self, point: Point) -> Nearest;
+}
+
+/// The ground point nearest to a query point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Nearest {
+    /// The point on the ground, m.
+    pub point: Point,
+    /// Distance from the query point, m, negative when the query point is below the
+    /// ground.
+    pub distance: f64,
+    /// Unit normal out of the ground at `point` (from `point` towards the query point when
+    /// the two differ; at a corner, the bisector direction that way).
+    pub normal: Vector2<f64>,
+}
+
+impl Nearest {
+    /// How far a circle of `radius` (m) centred at the query point cuts into the ground,
+    /// m: > 0 interferes, ≤ 0 is the clearance, negated.
+    pub fn penetration(&self, radius: f64) -> f64 {
+        radius - self.distance
+    }
+}
+
+/// Level ground at one height: the paper's ground, and every command's default.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Flat {
+    /// Ground height, m.
+    pub height: f64,
+}
+
+impl Flat {
+    /// Level ground at z = 0.
+    pub const LEVEL: Flat = Flat { height: 0.0 };
+}
+
+impl Ground for Flat {
+    fn height_at(&self, _x: f64) -> f64 {
+        self.height
+    }
+
+    fn centre_height(&self, _x: f64, radius: f64) -> f64 {
+        self.height + radius
+    }
+
+    fn level_centre_height(&self, _x_low: f64, _x_high: f64, radius: f64) -> Option<f64> {
+        Some(self.height + radius)
+    }
+
+    fn nearest(&self, point: Point) -> Nearest {
+        Nearest {
+            point: Point::new(point.x, self.height),
+            distance: point.y - self.height,
+            normal: Vector2::new(0.0, 1.0),
+        }
+    }
+}
+
+/// A ground moved along x: `ground` with its x = 0 at x = `offset` of this one (terrain
+/// x = frame x − offset, so a vehicle frame can be placed anywhere on a terrain).
+#[derive(Debug, Clone, Copy)]
+pub struct Shifted<'g> {
+    /// The ground in its own frame.
+    pub ground: &'g dyn Ground,
+    /// Where the ground's x = 0 lies in this frame, m.
+    pub offset: f64,
+}
+
+impl Ground for Shifted<'_> {
+    fn height_at(&self, x: f64) -> f64 {
+        self.ground.height_at(x - self.offset)
+    }
+
+    fn centre_height(&self, x: f64, radius: f64) -> f64 {
+        self.ground.centre_height(x - self.offset, radius)
+    }
+
+    fn level_centre_height(&self, x_low: f64, x_high: f64, radius: f64) -> Option<f64> {
+        self.ground
+            .level_centre_height(x_low - self.offset, x_high - self.offset, radius)
+    }
+
+    fn nearest(&self, point: Point) -> Nearest {
+        let mut near = self
+            .ground
+            .nearest(Point::new(point.x - self.offset, point.y));
+        near.point.x += self.offset;
+        near
+    }
+}
+
+/// A validated ground profile in m: at least two points, x never decreasing, no two
+/// consecutive points equal, at most two points at one x (a vertical face), flat beyond
+/// both ends. The only way to make one is `TryFrom<&RawTerrain>`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Profile {
+    name: String,
+    points: Vec<Point>,
+}
+
+impl Profile {
+    /// The terrain's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The points, left to right, m.
+    pub fn points(&self) -> &[Point] {
+        &self.points
+    }
+
+    /// The polyline's segments, left to right (a vertical face is one with equal x).
+    pub fn segments(&self) -> impl Iterator<Item = (Point, Point)> + '_ {
+        self.points.windows(2).map(|pair| (pair[0], pair[1]))
+    }
+
+    /// The vertical faces, left to right.
+    pub fn vertical_faces(&self) -> impl Iterator<Item = Face> + '_ {
+        self.segments()
+            .filter(|(a, b)| a.x.to_bits() == b.x.to_bits())
+            .map(|(a, b)| Face {
+                x: a.x,
+                bottom: a.y.min(b.y),
+                top: a.y.max(b.y),
+                rising: b.y > a.y,
+            })
+    }
+
+    /// Index of the first point with x ≥ `x`.
+    fn first_at_or_after(&self, x: f64) -> usize {
+        self.points.partition_point(|p| p.x < x)
+    }
+
+    /// The points that matter within `[low, high]`: from the last one before it to the
+    /// first one after it.
+    fn window(&self, low: f64, high: f64) -> &[Point] {
+        let start = self.first_at_or_after(low).saturating_sub(1);
+        let end = (self.points.partition_point(|p| p.x <= high) + 1).min(self.points.len());
+        &self.points[start..end]
+    }
+}
+
+/// A vertical face of a profile.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Face {
+    /// Where, m.
+    pub x: f64,
+    /// Its foot, m.
+    pub bottom: f64,
+    /// Its top, m.
+    pub top: f64,
+    /// True when the ground steps up there (left to right).
+    pub rising: bool,
+}
+
+fn first(points: &[Point]) -> Point {
+    points.first().copied().unwrap_or(Point::origin())
+}
+
+fn last(points: &[Point]) -> Point {
+    points.last().copied().unwrap_or(Point::origin())
+}
+
+/// The point of segment `a`–`b` nearest to `p`.
+fn nearest_on_segment(a: Point, b: Point, p: Point) -> Point {
+    let along = b - a;
+    let length2 = along.norm_squared();
+    if length2 <= 0.0 {
+        return a;
+    }
+    let t = ((p - a).dot(&along) / length2).clamp(0.0, 1.0);
+    a + along * t
+}
+
+impl Ground for Profile {
+    fn height_at(&self, x: f64) -> f64 {
+        let points = &self.points;
+        let index = self.first_at_or_after(x);
+        if index == points.len() {
+            return last(points).y;
+        }
+        let right = points[index];
+        if right.x <= x {
+            // Exactly at a point: the top of a face there, if there is one.
+            return points[index..]
+                .iter()
+                .take_while(|p| p.x <= x)
+                .fold(right.y, |top, p| top.max(p.y));
+        }
+        if index == 0 {
+            return right.y;
+        }
+        let left = points[index - 1];
+        left.y + (right.y - left.y) * (x - left.x) / (right.x - left.x)
+    }
+
+    fn centre_height(&self, x: f64, radius: f64) -> f64 {
+        let points = &self.points;
+        let (start, end) = (first(points), last(points));
+        let mut height = f64::NEG_INFINITY;
+        // The flat ground beyond each end.
+        if x <= start.x {
+            height = height.max(start.y + radius);
+        }
+        if x >= end.x {
+            height = height.max(end.y + radius);
+        }
+        let window = self.window(x - radius, x + radius);
+        for point in window {
+            let dx = point.x - x;
+            if dx.abs() <= radius {
+                height = height.max(point.y + (radius * radius - dx * dx).sqrt());
+            }
+        }
+        for pair in window.windows(2) {
+            let (a, b) = (pair[0], pair[1]);
+            let run = b.x - a.x;
+            if run <= 0.0 {
+                // A vertical face: its top end (above) bounds every point of it.
+                continue;
+            }
+            let rise = b.y - a.y;
+            if rise.abs() < f64::MIN_POSITIVE {
+                if (a.x..=b.x).contains(&x) {
+                    height = height.max(a.y + radius);
+                }
+                continue;
+            }
+            // The circle touches the line where its outward normal (−sin α, cos α) meets
+            // the centre: at u = x + r sin α.
+            let length = run.hypot(rise);
+            let (sin, cos) = (rise / length, run / length);
+            let u = x + radius * sin;
+            if (a.x..=b.x).contains(&u) {
+                height = height.max(a.y + rise * (u - a.x) / run + radius * cos);
+            }
+        }
+        height
+    }
+
+    fn level_centre_height(&self, x_low: f64, x_high: f64, radius: f64) -> Option<f64> {
+        let (low, high) = (x_low - radius, x_high + radius);
+        let level = self.height_at(low);
+        let same = |z: f64| z.to_bits() == level.to_bits();
+        let inside = self
+            .window(low, high)
+            .iter()
+            .filter(|p| p.x > low && p.x < high);
+        (same(self.height_at(high)) && inside.clone().all(|p| same(p.y))).then_some(level + radius)
+    }
+
+    fn nearest(&self, point: Point) -> Nearest {
+        let points = &self.points;
+        let (start, end) = (first(points), last(points));
+        // Candidates: the two end rays and every segment.
+        let left = Point::new(point.x.min(start.x), start.y);
+        let right = Point::new(point.x.max(end.x), end.y);
+        let mut best = left;
+        let mut best_distance2 = (point - left).norm_squared();
+        let mut consider = |candidate: Point| {
+            let distance2 = (point - candidate).norm_squared();
+            if distance2 < best_distance2 {
+                best = candidate;
+                best_distance2 = distance2;
+            }
+        };
+        consider(right);
+        for (a, b) in self.segments() {
+            consider(nearest_on_segment(a, b, point));
+        }
+        let below = point.y < self.height_at(point.x);
+        let distance = best_distance2.sqrt();
+        let offset = point - best;
+        let normal = if distance > 0.0 {
+            (if below { -offset } else { offset }) / distance
+        } else {
+            Vector2::new(0.0, 1.0)
+        };
+        Nearest {
+            point: best,
+            distance: if below { -distance } else { distance },
+            normal,
+        }
+    }
+}
+
+/// A name shown in tables and reports must not carry control characters.
+fn check_name(name: &str, problems: &mut Vec<Problem>) {
+    if name.chars().any(char::is_control) {
+        problems.push(Problem {
+            path: "name".to_string(),
+            value: format!("{name:?}"),
+            expected: "must not contain control characters (tabs, newlines, escapes)".to_string(),
+        });
+    }
+}
+
+impl TryFrom<&RawTerrain> for Profile {
+    type Error = ValidationErrors;
+
+    fn try_from(raw: &RawTerrain) -> Result<Self, Self::Error> {
+        let mut problems = Vec::new();
+        check_name(&raw.name, &mut problems);
+        let count = raw.points_mm.len();
+        if count < 2 {
+            problems.push(Problem {
+                path: "points_mm".to_string(),
+                value: format!("{count} point(s)"),
+                expected: "must have at least 2 points [x, z]".to_string(),
+            });
+        } else if count > MAX_POINTS {
+            problems.push(Problem {
+                path: "points_mm".to_string(),
+                value: format!("{count} points"),
+                expected: format!("must have at most {MAX_POINTS} points"),
+            });
+        }
+        let mut finite = true;
+        for (index, point) in raw.points_mm.iter().enumerate() {
+            for (axis, value) in point.iter().enumerate() {
+                let path = format!("points_mm[{index}][{axis}]");
+                let expected = if !value.is_finite() {
+                    "must be a finite number".to_string()
+                } else if value.abs() > MAX_COORDINATE_MM {
+                    format!("must be within ±{MAX_COORDINATE_MM} mm")
+                } else {
+                    continue;
+                };
+                finite = false;
+                problems.push(Problem {
+                    path,
+                    value: show_value(*value),
+                    expected,
+                });
+            }
+        }
+        if finite {
+            for (index, pair) in raw.points_mm.windows(2).enumerate() {
+                let ([x0, z0], [x1, z1]) = (pair[0], pair[1]);
+                let here = index + 1;
+                if x1 < x0 {
+                    problems.push(Problem {
+                        path: format!("points_mm[{here}][0]"),
+                        value: show_value(x1),
+                        expected: format!(
+                            "must be ≥ points_mm[{index}][0] ({}): points go left to right",
+                            show_value(x0)
+                        ),
+                    });
+                } else if x1 <= x0 && z1.to_bits() == z0.to_bits() {
+                    problems.push(Problem {
+                        path: format!("points_mm[{here}]"),
+                        value: format!("[{}, {}]", show_value(x1), show_value(z1)),
+                        expected: format!("must differ from points_mm[{index}]: a repeated point"),
+                    });
+                }
+            }
+            for (index, triple) in raw.points_mm.windows(3).enumerate() {
+                let same = |a: f64, b: f64| a.to_bits() == b.to_bits();
+                if same(triple[0][0], triple[1][0]) && same(triple[1][0], triple[2][0]) {
+                    problems.push(Problem {
+                        path: format!("points_mm[{}][0]", index + 2),
+                        value: show_value(triple[2][0]),
+                        expected: format!(
+                            "at most two consecutive points may share an x (one vertical face); points_mm[{index}] to [{}] do",
+                            index + 2
+                        ),
+                    });
+                }
+            }
+        }
+        match ValidationErrors::new("terrain", problems) {
+            Some(errors) => Err(errors),
+            None => Ok(Profile {
+                name: raw.name.clone(),
+                points: raw
+                    .points_mm
+                    .iter()
+                    .map(|[x, z]| Point::new(x * 1e-3, z * 1e-3))
+                    .collect(),
+            }),
+        }
+    }
+}
+
+impl Profile {
+    /// The profile back in file form (mm), e.g. to print it.
+    pub fn to_raw(&self) -> RawTerrain {
+        RawTerrain {
+            name: self.name.clone(),
+            points_mm: self.points.iter().map(|p| [p.x * 1e3, p.y * 1e3]).collect(),
+        }
+    }
+}
