@@ -200,3 +200,164 @@ fn bad_terrain_input_is_named() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+fn json_of(args: &[&str]) -> serde_json::Value {
+    let output = atv(args);
+    assert_eq!(output.status.code(), Some(0), "{args:?}");
+    serde_json::from_str(&stdout(&output)).expect("JSON output")
+}
+
+const FLAT: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../fixtures/terrain/flat.json"
+);
+const RAISED: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../fixtures/terrain/raised-flat.json"
+);
+const WALL: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../fixtures/terrain/wall-400.json"
+);
+
+#[test]
+fn attitude_on_level_terrain_is_todays_and_lists_contacts() {
+    let today = json_of(&["attitude", "--stroke-change-mm", "-26", "--format", "json"]);
+    let mut on = json_of(&[
+        "attitude",
+        "--stroke-change-mm",
+        "-26",
+        "--terrain",
+        FLAT,
+        "--position-mm",
+        "1000",
+        "--format",
+        "json",
+    ]);
+    let contacts = on["contacts"].as_array().expect("contacts").clone();
+    assert_eq!(on["terrain"], "level ground");
+    assert_eq!(on["position_mm"], 1000.0);
+    // Every key of today's answer, with the same value.
+    let extra = on.as_object_mut().expect("object");
+    for key in ["terrain", "position_mm", "origin_x_mm", "contacts"] {
+        extra.remove(key);
+    }
+    assert_eq!(on, today);
+    // The contacts: every grounded wheel, its load along the vertical normal.
+    let loads: Vec<f64> = today["units"]
+        .as_array()
+        .expect("units")
+        .iter()
+        .flat_map(|u| u["wheel_loads_n"].as_array().expect("loads").clone())
+        .filter_map(|l| l.as_f64())
+        .filter(|l| *l > 0.0)
+        .collect();
+    let normal: Vec<f64> = contacts
+        .iter()
+        .map(|c| c["normal_force_n"].as_f64().expect("n"))
+        .collect();
+    assert_eq!(normal, loads);
+    assert!(
+        contacts
+            .iter()
+            .all(|c| c["normal"] == serde_json::json!([0.0, 1.0]))
+    );
+    assert!(contacts.iter().all(|c| c["tangential_force_n"] == 0.0));
+    assert_eq!(contacts[0]["part"], "units[0].wheels[4]");
+    // Raised by 250 mm: the same pitch, every height 250 mm up.
+    let raised = json_of(&[
+        "attitude",
+        "--stroke-change-mm",
+        "-26",
+        "--terrain",
+        RAISED,
+        "--position-mm",
+        "0",
+        "--format",
+        "json",
+    ]);
+    let (a, b) = (&today["units"][0], &raised["units"][0]);
+    assert!(
+        (a["pitch_deg"].as_f64().expect("p") - b["pitch_deg"].as_f64().expect("p")).abs() < 1e-10
+    );
+    let lift =
+        b["sprocket_height_mm"].as_f64().expect("h") - a["sprocket_height_mm"].as_f64().expect("h");
+    assert!((lift - 250.0).abs() < 1e-9, "{lift}");
+    let table = stdout(&atv(&[
+        "attitude",
+        "--stroke-change-mm",
+        "-26",
+        "--terrain",
+        RAISED,
+        "--position-mm",
+        "0",
+    ]));
+    assert!(
+        table.contains("on terrain level ground 250 mm up: track leading edge at x = 0.0 mm"),
+        "{table}"
+    );
+}
+
+#[test]
+fn bad_terrain_flags_are_named() {
+    assert_bad_input(
+        &["attitude", "--stroke-change-mm", "0", "--position-mm", "5"],
+        &["--terrain"],
+    );
+    assert_bad_input(
+        &["attitude", "--stroke-change-mm", "0", "--terrain", FLAT],
+        &["--position-mm"],
+    );
+    assert_bad_input(
+        &[
+            "attitude",
+            "--stroke-change-mm",
+            "0",
+            "--terrain",
+            FLAT,
+            "--position-mm",
+            "inf",
+        ],
+        &["--position-mm inf: must be a number within"],
+    );
+    assert_bad_input(
+        &[
+            "attitude",
+            "--stroke-change-mm",
+            "0",
+            "--terrain",
+            "/nonexistent.json",
+            "--position-mm",
+            "0",
+        ],
+        &["cannot read terrain file /nonexistent.json"],
+    );
+    assert_bad_input(
+        &[
+            "attitude",
+            "--stroke-change-mm",
+            "0",
+            "--terrain",
+            WALL,
+            "--position-mm",
+            "1001",
+        ],
+        &[
+            "--position-mm",
+            "units[0].sprocket envelope cutting 1.00 mm into the terrain",
+            "not modelled yet",
+        ],
+    );
+    assert_bad_input(
+        &[
+            "attitude",
+            "--stroke-change-mm",
+            "90",
+            "--terrain",
+            FLAT,
+            "--position-mm",
+            "0",
+        ],
+        &["--stroke-change-mm"],
+    );
+}

@@ -8,6 +8,8 @@
 
 use atv_kinematics::geometry::Point;
 use atv_kinematics::{Arm, ArmKind, ChainPose, ChainShape, MechanismState, PitchedBar, TorsionBar};
+use atv_numeric::{Stop, bisect_sign_change};
+use atv_terrain::{Flat, Ground};
 use atv_vehicle::Vehicle;
 use std::f64::consts::FRAC_PI_2;
 
@@ -38,8 +40,11 @@ pub(crate) struct Assembly<'a> {
     pub bars: Vec<TorsionBar>,
     /// Total weight, N.
     pub weight: f64,
-    /// Height of a grounded wheel centre, m (r + h_t).
-    pub centre_height: f64,
+    /// Radius of a road wheel's track envelope, m (r + h_t): on flat ground the height of
+    /// a grounded wheel centre.
+    pub envelope_radius: f64,
+    /// The ground the wheels stand on ([`Flat::LEVEL`] unless a terrain is given).
+    pub ground: &'a dyn Ground,
 }
 
 /// How a wheel's arm is treated in one evaluation.
@@ -70,7 +75,8 @@ pub(crate) struct WheelEval {
     /// Wheel-centre X, m.
     pub x: f64,
     pub dx: [f64; 2],
-    /// Wheel-centre height above the ground minus r + h_t (0 when on the ground), m.
+    /// Wheel-centre height above where it would rest on the ground (0 when on the
+    /// ground), m.
     pub lift: f64,
     /// How far below the stop's reach the pivot stands, in units of sin θ (> 0 penetrates).
     pub penetration: f64,
@@ -87,12 +93,61 @@ pub(crate) struct Rigid<'a> {
 
 impl<'a> Assembly<'a> {
     pub fn new(vehicle: &'a Vehicle) -> Self {
+        Self::on(vehicle, &Flat::LEVEL)
+    }
+
+    /// The vehicle's constants on `ground`.
+    pub fn on(vehicle: &'a Vehicle, ground: &'a dyn Ground) -> Self {
         Assembly {
             vehicle,
             bars: vehicle.units().iter().map(TorsionBar::of).collect(),
             weight: vehicle.mass() * vehicle.gravity(),
-            centre_height: vehicle.track().wheel_centre_height(),
+            envelope_radius: vehicle.track().wheel_centre_height(),
+            ground,
         }
+    }
+
+    /// Where a road wheel's centre at `x` rests on the ground, m (r + h_t on flat ground).
+    pub fn centre_height_at(&self, x: f64) -> f64 {
+        self.ground.centre_height(x, self.envelope_radius)
+    }
+
+    /// The centre height at which the wheel of a pivot at `pivot` meets the ground, m,
+    /// for the arm law to take as its level: on a level stretch (always on flat ground)
+    /// that level; elsewhere the level where the wheel's envelope, swung on its arm from
+    /// the free angle towards the stop, first rests on the ground (found by bisection on
+    /// the arm angle), the free angle's level when it hangs clear, and the stop angle's
+    /// when even at the stop it would cut into the ground.
+    fn wheel_level(&self, pitched: &PitchedBar, arm_length: f64, pivot: Point) -> f64 {
+        if let Some(level) = self.ground.level_centre_height(
+            pivot.x - arm_length,
+            pivot.x + arm_length,
+            self.envelope_radius,
+        ) {
+            return level;
+        }
+        let level_at = |(_, cos): (f64, f64)| self.centre_height_at(pivot.x - arm_length * cos);
+        let clearance = |(sin, cos): (f64, f64)| pivot.y - arm_length * sin - level_at((sin, cos));
+        let free = pitched.free_sin_cos();
+        if clearance(free) >= 0.0 {
+            return level_at(free);
+        }
+        let stop = pitched.stop_sin_cos();
+        let at_stop = clearance(stop);
+        if at_stop < 0.0 {
+            return level_at(stop);
+        }
+        let (stop_angle, free_angle) = pitched.angle_range();
+        let contact = bisect_sign_change(
+            stop_angle,
+            free_angle,
+            at_stop,
+            Stop::Width(1e-14),
+            true,
+            |angle: f64| Ok::<f64, ()>(clearance(angle.sin_cos())),
+        )
+        .map_or(stop_angle, |bracket| bracket.midpoint());
+        level_at(contact.sin_cos())
     }
 
     pub fn unit_count(&self) -> usize {
@@ -222,7 +277,8 @@ impl<'a> Assembly<'a> {
         let turn = pose.turn_rate(pivot);
         let dpivot_x = [turn.x, 0.0];
         let dreach = [turn.y / arm_length, 1.0 / arm_length];
-        let reach = (pivot.y - self.centre_height) / arm_length;
+        let level = self.wheel_level(pitched, arm_length, pivot);
+        let reach = (pivot.y - level) / arm_length;
         let penetration = pitched.stop_reach() - reach;
         let arm: Arm = pitched.arm(reach);
         let arm = if on_stop && arm.kind != ArmKind::PastVertical {
@@ -261,7 +317,7 @@ impl<'a> Assembly<'a> {
             dload,
             x: centre.x,
             dx,
-            lift: centre.y - self.centre_height,
+            lift: centre.y - level,
             penetration,
             pivot,
             centre,

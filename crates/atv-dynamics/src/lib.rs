@@ -13,6 +13,9 @@
 //!   and driving;
 //! - [`sweep`]: many strokes in parallel (rayon), results in order;
 //! - [`design`]: whether a vehicle stands on its wheels at mid-stroke, and where it does.
+//! - [`terrain`]: the static attitude on a terrain profile at a position along it, with
+//!   its contacts ([`solve_on_terrain`]); [`StaticSolver::on_ground`] stands the chain on
+//!   any [`atv_terrain::Ground`].
 //!
 //! Its Newton runs, root finders and linear solves are `atv-numeric`'s (which holds the
 //! workspace's one faer call); no faer type appears here. No file or terminal I/O. SI
@@ -37,6 +40,7 @@ pub mod drive;
 pub mod joints;
 pub mod statics;
 pub mod sweep;
+pub mod terrain;
 
 pub use assembly::WheelId;
 pub use design::{
@@ -49,6 +53,7 @@ pub use statics::{
     StaticSolver, StopSet, UnitAttitude, WheelAttitude, WheelState,
 };
 pub use sweep::{sweep_common, sweep_strokes};
+pub use terrain::{Contact, ContactPart, TerrainAttitude, TerrainSolveError, solve_on_terrain};
 
 #[cfg(test)]
 mod tests;

@@ -22,6 +22,7 @@ use atv_numeric::{
     Evaluation, NewtonOptions, SafeguardedOptions, Sample, Side, Stop, Termination, bisect,
     damped_newton, grid, safeguarded_newton_1d,
 };
+use atv_terrain::{Flat, Ground};
 use atv_vehicle::Vehicle;
 use thiserror::Error;
 
@@ -384,6 +385,12 @@ impl StaticAttitude {
     /// The lowest of the rigid points of every unit (pivots, sprocket, idler, centre of
     /// mass, hitches — not the wheels, which stand on the ground) and its height, m.
     pub fn lowest_rigid_point(&self) -> Option<(RigidPoint, f64)> {
+        self.lowest_rigid_clearance(&Flat::LEVEL)
+    }
+
+    /// [`Self::lowest_rigid_point`] over `ground`: the rigid point nearest to (or deepest
+    /// below) the ground straight under it, and its height above the ground there, m.
+    pub fn lowest_rigid_clearance(&self, ground: &dyn Ground) -> Option<(RigidPoint, f64)> {
         let mut lowest: Option<(usize, &'static str, f64)> = None;
         for (index, unit) in self.units.iter().enumerate() {
             let points = [
@@ -394,8 +401,12 @@ impl StaticAttitude {
                 ("rear hitch", unit.rear_hitch),
             ]
             .into_iter()
-            .filter_map(|(name, point)| point.map(|p| (name, p.y)))
-            .chain(unit.wheels.iter().map(|w| ("suspension pivot", w.pivot.y)));
+            .filter_map(|(name, point)| point.map(|p| (name, p.y - ground.height_at(p.x))))
+            .chain(
+                unit.wheels
+                    .iter()
+                    .map(|w| ("suspension pivot", w.pivot.y - ground.height_at(w.pivot.x))),
+            );
             for (name, height) in points {
                 if lowest.is_none_or(|(_, _, h)| height < h) {
                     lowest = Some((index, name, height));
@@ -572,7 +583,19 @@ impl<'a> StaticSolver<'a> {
     /// whole-vehicle moment about a ground point; they matter only for the joint forces,
     /// which [`crate::drive`] computes.
     pub(crate) fn with_acceleration(vehicle: &'a Vehicle, acceleration: f64) -> Self {
-        let assembly = Assembly::new(vehicle);
+        Self::build(Assembly::new(vehicle), acceleration)
+    }
+
+    /// The solver for the vehicle standing on `ground` instead of flat level ground: every
+    /// road wheel rests where its track envelope meets the ground (see
+    /// [`atv_terrain::Ground::centre_height`]), in the solver's frame (X forward from
+    /// joint 0's front hitch). On [`atv_terrain::Flat::LEVEL`] it is [`Self::new`].
+    pub fn on_ground(vehicle: &'a Vehicle, ground: &'a dyn Ground) -> Self {
+        Self::build(Assembly::on(vehicle, ground), 0.0)
+    }
+
+    fn build(assembly: Assembly<'a>, acceleration: f64) -> Self {
+        let vehicle = assembly.vehicle;
         let moment_scale = assembly.weight * vehicle.units()[0].pivot_span;
         StaticSolver {
             assembly,
@@ -623,7 +646,7 @@ impl<'a> StaticSolver<'a> {
         hint: Option<&Hint>,
     ) -> Result<StaticAttitude, SolveError> {
         let attitude = self.equilibrium(stroke_changes, hint)?;
-        match attitude.lowest_rigid_point() {
+        match attitude.lowest_rigid_clearance(self.assembly.ground) {
             Some((point, height)) if height < -GROUND_CLEARANCE => Err(SolveError::BelowGround {
                 stroke_changes: stroke_changes.to_vec(),
                 point: point.to_string(),
@@ -1068,11 +1091,18 @@ impl<'a> StaticSolver<'a> {
             let pitch = pose.unit_pitch(unit);
             let (first, step) = pose.pivot_line(unit);
             for wheel in 0..asm.wheel_count(unit) {
-                let offset = (first + wheel as f64 * step).y;
-                let at_stop =
-                    asm.centre_height + bar.arm_length * bar.stop_arm_angle(pitch).sin() - offset;
-                let at_free =
-                    asm.centre_height + bar.arm_length * bar.free_arm_angle(pitch).sin() - offset;
+                let pivot = first + wheel as f64 * step;
+                let offset = pivot.y;
+                // The hitch height at which the wheel touches at its stop (resp. free)
+                // angle; the wheel centre's x does not depend on the hitch height.
+                let (stop_sin, stop_cos) = bar.stop_arm_angle(pitch).sin_cos();
+                let (free_sin, free_cos) = bar.free_arm_angle(pitch).sin_cos();
+                let at_stop = asm.centre_height_at(pivot.x - bar.arm_length * stop_cos)
+                    + bar.arm_length * stop_sin
+                    - offset;
+                let at_free = asm.centre_height_at(pivot.x - bar.arm_length * free_cos)
+                    + bar.arm_length * free_sin
+                    - offset;
                 if lowest_stop.is_none_or(|(_, z)| at_stop > z) {
                     lowest_stop = Some((WheelId { unit, wheel }, at_stop));
                 }

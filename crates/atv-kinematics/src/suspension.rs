@@ -212,6 +212,21 @@ impl PitchedBar {
         self.stop_sin
     }
 
+    /// (sin, cos) of the hanging arm's angle θ0 + η.
+    pub fn free_sin_cos(&self) -> (f64, f64) {
+        (self.free_sin, self.free_cos)
+    }
+
+    /// (sin, cos) of the arm's angle at its stop, θx + η.
+    pub fn stop_sin_cos(&self) -> (f64, f64) {
+        (self.stop_sin, self.stop_cos)
+    }
+
+    /// The hanging arm's angle θ0 + η and the stop angle θx + η, rad.
+    pub fn angle_range(&self) -> (f64, f64) {
+        (self.stop_angle, self.free_angle)
+    }
+
     /// The arm of a wheel whose pivot stands `reach` · r_b above a grounded wheel centre.
     pub fn arm(&self, reach: f64) -> Arm {
         if reach >= self.free_sin {

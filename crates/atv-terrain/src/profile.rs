@@ -37,6 +37,10 @@ pub trait Ground: fmt::Debug + Sync {
     /// The point of the ground nearest to `point`, with the distance signed (negative
     /// when `point` is below the ground) and the outward normal there.
     fn nearest(&self, point: Point) -> Nearest;
+
+    /// The x of every vertex (a change of slope) strictly between `low` and `high`, in
+    /// order: between them the ground is straight (none on flat ground).
+    fn vertices_between(&self, low: f64, high: f64) -> Vec<f64>;
 }
 
 /// The ground point nearest to a query point.
@@ -85,6 +89,10 @@ impl Ground for Flat {
         Some(self.height + radius)
     }
 
+    fn vertices_between(&self, _low: f64, _high: f64) -> Vec<f64> {
+        Vec::new()
+    }
+
     fn nearest(&self, point: Point) -> Nearest {
         Nearest {
             point: Point::new(point.x, self.height),
@@ -116,6 +124,16 @@ impl Ground for Shifted<'_> {
     fn level_centre_height(&self, x_low: f64, x_high: f64, radius: f64) -> Option<f64> {
         self.ground
             .level_centre_height(x_low - self.offset, x_high - self.offset, radius)
+    }
+
+    fn vertices_between(&self, low: f64, high: f64) -> Vec<f64> {
+        let mut xs = self
+            .ground
+            .vertices_between(low - self.offset, high - self.offset);
+        for x in &mut xs {
+            *x += self.offset;
+        }
+        xs
     }
 
     fn nearest(&self, point: Point) -> Nearest {
@@ -285,6 +303,17 @@ impl Ground for Profile {
             .iter()
             .filter(|p| p.x > low && p.x < high);
         (same(self.height_at(high)) && inside.clone().all(|p| same(p.y))).then_some(level + radius)
+    }
+
+    fn vertices_between(&self, low: f64, high: f64) -> Vec<f64> {
+        let mut xs: Vec<f64> = self
+            .window(low, high)
+            .iter()
+            .map(|p| p.x)
+            .filter(|x| *x > low && *x < high)
+            .collect();
+        xs.dedup_by(|a, b| a.to_bits() == b.to_bits());
+        xs
     }
 
     fn nearest(&self, point: Point) -> Nearest {

@@ -1,16 +1,19 @@
 //! `atv attitude`: where the vehicle comes to rest for given strokes (Section 4.3).
 
+use std::path::PathBuf;
+
 use atv_dynamics::{
-    JointAttitude, SolveMethod, StaticAttitude, StaticSolver, UnitAttitude, WheelState,
+    Contact, JointAttitude, SolveMethod, StaticAttitude, StaticSolver, TerrainAttitude,
+    TerrainSolveError, UnitAttitude, WheelState, solve_on_terrain,
 };
 use atv_vehicle::Vehicle;
 use clap::Args;
 use serde::Serialize;
 
 use crate::chain::{self, ChainJoint, ChainUnit, state_name};
-use crate::failure::Failure;
+use crate::failure::{Failure, bad_input, internal};
 use crate::render::{SummaryFormat, Table, fixed, json};
-use crate::source::VehicleSource;
+use crate::source::{VehicleSource, load_terrain};
 use crate::strokes::{StrokeArgs, solve_failure};
 
 const MM: f64 = 1e3;
@@ -36,10 +39,40 @@ nose-down on the unit behind. Points are [x, z] in mm: x forward from the first 
 front hitch, z up from the ground. wall_height_mm is the highest wall every crossing
 phase could clear in this one attitude: the lowest sprocket, idler or hitch. A two-unit
 vehicle also gets its one joint's keys at the top level (eta1_deg, eta2_deg,
-coupling_force_z_n, pitch_moment_front_n_m, …).")]
+coupling_force_z_n, pitch_moment_front_n_m, …).
+
+On a terrain (--terrain FILE --position-mm X, see `atv terrain`): the vehicle stands on
+the profile with the first unit's track leading edge (the foremost point of its sprocket
+envelope, radius r + h_t) at terrain x = X. Each road wheel rests where its envelope meets
+the ground; points keep the vehicle frame (x from the first joint's front hitch, z the
+terrain's height) and origin_x_mm gives the terrain x of that frame's origin. JSON adds
+contacts[], per track side: part (units[0].wheels[5]), point_mm [x, z] (vehicle frame),
+normal (out of the ground), normal_force_n, tangential_force_n (along the ground, forward
+positive). On level ground the answer is the flat-ground one; on level ground raised by h
+the same pose raised by h. Only road wheels on level ground are modelled so far: an
+attitude that would rest a wheel on a corner or slope, cut a sprocket or idler envelope
+into the terrain or press a corner on a track span is refused (exit 2) naming the part.
+
+Examples:
+  atv attitude --stroke-change-mm -26 --terrain fixtures/terrain/raised-flat.json --position-mm 0
+  atv attitude --stroke-change-mm 0 --terrain fixtures/terrain/trench-300.json --position-mm 1500 --format json")]
 pub struct AttitudeArgs {
     #[command(flatten)]
     strokes: StrokeArgs,
+
+    /// Terrain file to stand on (JSON, see `atv terrain`); needs --position-mm. Default:
+    /// flat level ground.
+    #[arg(long, value_name = "FILE", requires = "position_mm")]
+    terrain: Option<PathBuf>,
+
+    /// Terrain x of the first unit's track leading edge, mm (needs --terrain).
+    #[arg(
+        long,
+        value_name = "MM",
+        allow_hyphen_values = true,
+        requires = "terrain"
+    )]
+    position_mm: Option<f64>,
 
     /// Output format.
     #[arg(long, value_enum, default_value_t)]
@@ -102,9 +135,39 @@ struct TwoUnitKeys {
 }
 
 #[derive(Serialize)]
+struct ContactReport {
+    part: String,
+    point_mm: [f64; 2],
+    normal: [f64; 2],
+    normal_force_n: f64,
+    tangential_force_n: f64,
+}
+
+/// What a terrain adds to the attitude.
+#[derive(Serialize)]
+struct TerrainKeys {
+    terrain: String,
+    position_mm: f64,
+    origin_x_mm: f64,
+    contacts: Vec<ContactReport>,
+}
+
+fn contact_report(contact: &Contact) -> ContactReport {
+    ContactReport {
+        part: contact.part.to_string(),
+        point_mm: [contact.point.x * MM, contact.point.y * MM],
+        normal: [contact.normal.0, contact.normal.1],
+        normal_force_n: contact.normal_force,
+        tangential_force_n: contact.tangential_force,
+    }
+}
+
+#[derive(Serialize)]
 struct AttitudeReport {
     #[serde(flatten)]
     two_unit: Option<TwoUnitKeys>,
+    #[serde(flatten)]
+    on_terrain: Option<TerrainKeys>,
     stroke_changes_mm: Vec<f64>,
     lowest_hitch_height_mm: f64,
     wall_height_mm: f64,
@@ -197,6 +260,7 @@ fn report(vehicle: &Vehicle, changes_mm: &[f64], a: &StaticAttitude) -> Attitude
     });
     AttitudeReport {
         two_unit,
+        on_terrain: None,
         stroke_changes_mm: changes_mm.to_vec(),
         lowest_hitch_height_mm: a.lowest_hitch_height() * MM,
         wall_height_mm: a.wall_height() * MM,
@@ -218,6 +282,36 @@ fn report(vehicle: &Vehicle, changes_mm: &[f64], a: &StaticAttitude) -> Attitude
         link_balance_n_m: a.link_balance(vehicle),
         iterations: a.iterations,
         method: method_name(a.method),
+    }
+}
+
+/// The report for an attitude on a terrain: the flat-ground keys plus the terrain's.
+fn terrain_report(
+    vehicle: &Vehicle,
+    changes_mm: &[f64],
+    terrain: &str,
+    position_mm: f64,
+    on: &TerrainAttitude,
+) -> AttitudeReport {
+    let mut out = report(vehicle, changes_mm, &on.attitude);
+    out.on_terrain = Some(TerrainKeys {
+        terrain: terrain.to_string(),
+        position_mm,
+        origin_x_mm: on.origin_x * MM,
+        contacts: on.contacts.iter().map(contact_report).collect(),
+    });
+    out
+}
+
+/// How a failure on a terrain reaches the user: a contact the model lacks is the
+/// position's (exit 2), like a stroke that puts the vehicle through the ground.
+fn terrain_failure(error: TerrainSolveError, flag: &str) -> Failure {
+    match error {
+        TerrainSolveError::Solve(error) => solve_failure(error, flag),
+        error @ TerrainSolveError::Unmodelled { .. } => {
+            bad_input(format!("--position-mm: {error}"))
+        }
+        other => internal(other),
     }
 }
 
@@ -290,6 +384,31 @@ fn table(r: &AttitudeReport) -> String {
         }
         out.push_str(&wheels.render());
     }
+    if let Some(terrain) = &r.on_terrain {
+        out.push_str(&format!(
+            "\non terrain {}: track leading edge at x = {:.1} mm, vehicle frame origin at x = {:.3} mm\n",
+            terrain.terrain, terrain.position_mm, terrain.origin_x_mm
+        ));
+        let mut contacts = Table::new([
+            "contact",
+            "x mm (frame)",
+            "z mm",
+            "normal",
+            "normal_force_n",
+            "tangential_force_n",
+        ]);
+        for contact in &terrain.contacts {
+            contacts.row([
+                contact.part.clone(),
+                fixed(contact.point_mm[0], 2),
+                fixed(contact.point_mm[1], 2),
+                format!("({:.3}, {:.3})", contact.normal[0], contact.normal[1]),
+                fixed(contact.normal_force_n, 1),
+                fixed(contact.tangential_force_n, 1),
+            ]);
+        }
+        out.push_str(&contacts.render());
+    }
     out.push_str(&format!(
         "\nsolved by {} in {} iterations; residuals: force {:.1e} N, moment {:.1e} N·m, link balance {:.1e} N·m\n",
         r.method, r.iterations, r.residual_force_n, r.residual_moment_n_m, r.link_balance_n_m
@@ -302,10 +421,32 @@ pub fn run(source: &VehicleSource, args: &AttitudeArgs) -> Result<String, Failur
     let loaded = source.load()?;
     let vehicle = &loaded.vehicle;
     let changes = args.strokes.changes(vehicle)?;
-    let attitude = StaticSolver::new(vehicle)
-        .solve(&changes)
-        .map_err(|error| solve_failure(error, args.strokes.flag()))?;
-    let report = report(vehicle, &args.strokes.changes_mm(vehicle)?, &attitude);
+    let report = match (&args.terrain, args.position_mm) {
+        (Some(path), Some(position_mm)) => {
+            if !(position_mm.is_finite() && position_mm.abs() <= atv_terrain::MAX_COORDINATE_MM) {
+                return Err(bad_input(format!(
+                    "--position-mm {position_mm}: must be a number within ±{} mm",
+                    atv_terrain::MAX_COORDINATE_MM
+                )));
+            }
+            let profile = load_terrain(path)?;
+            let on = solve_on_terrain(vehicle, &profile, &changes, position_mm / MM)
+                .map_err(|error| terrain_failure(error, args.strokes.flag()))?;
+            terrain_report(
+                vehicle,
+                &args.strokes.changes_mm(vehicle)?,
+                profile.name(),
+                position_mm,
+                &on,
+            )
+        }
+        _ => {
+            let attitude = StaticSolver::new(vehicle)
+                .solve(&changes)
+                .map_err(|error| solve_failure(error, args.strokes.flag()))?;
+            report(vehicle, &args.strokes.changes_mm(vehicle)?, &attitude)
+        }
+    };
     match args.format {
         SummaryFormat::Json => json(&report),
         SummaryFormat::Table => Ok(table(&report)),

@@ -1,0 +1,169 @@
+//! The static attitude on a terrain profile (`solve_on_terrain`): level ground gives the
+//! flat-ground answer bit for bit, level ground raised by h the same pose raised by h, the
+//! printed contacts balance the weights, and contacts the model lacks are refused by name.
+
+use atv_dynamics::{StaticAttitude, StaticSolver, TerrainSolveError, solve_on_terrain};
+use atv_terrain::{Ground, Obstacle, Profile, load};
+use atv_vehicle::{Vehicle, load as load_vehicle};
+
+const FLAT: &str = include_str!("../../../fixtures/terrain/flat.json");
+const RAISED: &str = include_str!("../../../fixtures/terrain/raised-flat.json");
+const WALL: &str = include_str!("../../../fixtures/terrain/wall-400.json");
+const THREE_UNIT: &str = include_str!("../../../fixtures/vehicles/three-unit.json");
+
+fn profile(text: &str) -> Profile {
+    load(text).expect("a valid fixture")
+}
+
+/// Every wheel load, pitch and point of two attitudes, compared bit for bit.
+fn assert_same_bits(a: &StaticAttitude, b: &StaticAttitude) {
+    for (ua, ub) in a.units.iter().zip(&b.units) {
+        assert_eq!(ua.pitch.to_bits(), ub.pitch.to_bits());
+        assert_eq!(ua.sprocket.y.to_bits(), ub.sprocket.y.to_bits());
+        for (wa, wb) in ua.wheels.iter().zip(&ub.wheels) {
+            assert_eq!(wa.load.to_bits(), wb.load.to_bits());
+            assert_eq!(wa.centre.x.to_bits(), wb.centre.x.to_bits());
+        }
+    }
+    for (ja, jb) in a.joints.iter().zip(&b.joints) {
+        assert_eq!(
+            ja.loads.pitch_moment_front.to_bits(),
+            jb.loads.pitch_moment_front.to_bits()
+        );
+    }
+}
+
+#[test]
+fn level_terrain_is_the_flat_ground_answer_exactly() {
+    let vehicle = Vehicle::paper();
+    let flat = profile(FLAT);
+    for change in [-0.05, -0.026, 0.0, 0.01, 0.03] {
+        let today = StaticSolver::new(&vehicle)
+            .solve(&[change, change])
+            .unwrap();
+        for position in [0.0, 1.234, -7.5] {
+            let on = solve_on_terrain(&vehicle, &flat, &[change, change], position).unwrap();
+            assert_same_bits(&today, &on.attitude);
+            assert_eq!(on.placement_solves, 1);
+            // The frame is placed so that the leading edge is at the position.
+            let edge = on.attitude.units[0].sprocket.x + 0.108 + on.origin_x;
+            assert!((edge - position).abs() < 1e-12, "{edge} vs {position}");
+        }
+    }
+}
+
+#[test]
+fn raised_terrain_raises_the_pose() {
+    for vehicle in [Vehicle::paper(), load_vehicle(THREE_UNIT, &[]).unwrap()] {
+        let raised = profile(RAISED);
+        let changes = vec![0.012; vehicle.cylinder_count()];
+        let today = StaticSolver::new(&vehicle).solve(&changes).unwrap();
+        let on = solve_on_terrain(&vehicle, &raised, &changes, 2.0).unwrap();
+        for (ua, ub) in today.units.iter().zip(&on.attitude.units) {
+            assert!((ua.pitch - ub.pitch).abs() < 1e-12);
+            assert!((ua.sprocket.y + 0.25 - ub.sprocket.y).abs() < 1e-12);
+            assert!((ua.centre_of_mass.x - ub.centre_of_mass.x).abs() < 1e-12);
+            for (wa, wb) in ua.wheels.iter().zip(&ub.wheels) {
+                assert!(
+                    (wa.load - wb.load).abs() < 1e-9,
+                    "{} vs {}",
+                    wa.load,
+                    wb.load
+                );
+                assert!((wa.centre.y + 0.25 - wb.centre.y).abs() < 1e-12);
+            }
+        }
+        // On top of a long plateau the vehicle stands as on the raised ground.
+        let plateau = Profile::try_from(
+            &Obstacle::StepUp { height_mm: 250.0 }
+                .terrain(100.0)
+                .unwrap(),
+        )
+        .unwrap();
+        let top = solve_on_terrain(&vehicle, &plateau, &changes, 6.0).unwrap();
+        for (ua, ub) in on.attitude.units.iter().zip(&top.attitude.units) {
+            assert!((ua.pitch - ub.pitch).abs() < 1e-12);
+        }
+    }
+}
+
+#[test]
+fn printed_contacts_balance_the_weights() {
+    let raised = profile(RAISED);
+    for vehicle in [Vehicle::paper(), load_vehicle(THREE_UNIT, &[]).unwrap()] {
+        for change in [-0.03, 0.0, 0.02] {
+            let changes = vec![change; vehicle.cylinder_count()];
+            let on = solve_on_terrain(&vehicle, &raised, &changes, 0.5).unwrap();
+            let g = vehicle.gravity();
+            // Two track sides per contact; forces along the normal and the tangent
+            // (n = (nx, nz), t = (nz, −nx) forward along the ground).
+            let (mut fx, mut fz, mut moment) = (0.0, 0.0, 0.0);
+            for c in &on.contacts {
+                let (nx, nz) = c.normal;
+                let force = (
+                    2.0 * (c.normal_force * nx + c.tangential_force * nz),
+                    2.0 * (c.normal_force * nz - c.tangential_force * nx),
+                );
+                fx += force.0;
+                fz += force.1;
+                moment += c.point.x * force.1 - c.point.y * force.0;
+            }
+            for (unit, data) in on.attitude.units.iter().zip(vehicle.units()) {
+                fz -= data.mass * g;
+                moment -= unit.centre_of_mass.x * data.mass * g;
+            }
+            assert!(fx.abs() < 1e-6, "{fx}");
+            assert!(fz.abs() < 1e-6, "{fz}");
+            assert!(moment.abs() < 1e-6, "{moment}");
+            assert!(on.contacts.iter().all(|c| c.normal_force > 0.0));
+            assert!(on.contacts.iter().all(|c| (c.point.y - 0.25).abs() < 1e-12));
+            // The wheels on the ground are the contacts.
+            let grounded: usize = on
+                .attitude
+                .units
+                .iter()
+                .map(|u| u.grounded_wheels().len())
+                .sum();
+            assert_eq!(grounded, on.contacts.len());
+        }
+    }
+}
+
+#[test]
+fn contacts_the_model_lacks_are_refused_by_name() {
+    let vehicle = Vehicle::paper();
+    let wall = profile(WALL);
+    // 1 mm short of the wall face: it stands as on flat ground.
+    let short = solve_on_terrain(&vehicle, &wall, &[0.0, 0.0], 0.999).unwrap();
+    let today = StaticSolver::new(&vehicle).solve(&[0.0, 0.0]).unwrap();
+    assert_same_bits(&today, &short.attitude);
+    assert!((wall.height_at(0.999 + 0.001) - 0.4).abs() < 1e-15);
+    // 1 mm into it: the sprocket envelope cuts the face.
+    let error = solve_on_terrain(&vehicle, &wall, &[0.0, 0.0], 1.001).unwrap_err();
+    let TerrainSolveError::Unmodelled {
+        part, why, point_x, ..
+    } = &error
+    else {
+        panic!("expected an unmodelled contact, got {error}");
+    };
+    assert_eq!(part, "units[0].sprocket envelope");
+    assert_eq!(why, "cutting 1.00 mm into the terrain");
+    assert!((point_x - 1.0).abs() < 1e-12);
+    // A wheel on a trench's edge.
+    let trench = Profile::try_from(
+        &Obstacle::Trench {
+            width_mm: 300.0,
+            depth_mm: 250.0,
+        }
+        .terrain(1000.0)
+        .unwrap(),
+    )
+    .unwrap();
+    let error = solve_on_terrain(&vehicle, &trench, &[0.0, 0.0], 1.3).unwrap_err();
+    assert!(
+        error
+            .to_string()
+            .contains("units[0].wheels[0] resting on a terrain corner or slope"),
+        "{error}"
+    );
+}
