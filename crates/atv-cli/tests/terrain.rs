@@ -239,7 +239,14 @@ fn attitude_on_level_terrain_is_todays_and_lists_contacts() {
     assert_eq!(on["position_mm"], 1000.0);
     // Every key of today's answer, with the same value.
     let extra = on.as_object_mut().expect("object");
-    for key in ["terrain", "position_mm", "origin_x_mm", "contacts"] {
+    for key in [
+        "terrain",
+        "position_mm",
+        "origin_x_mm",
+        "min_clearance_mm",
+        "min_clearance_part",
+        "contacts",
+    ] {
         extra.remove(key);
     }
     assert_eq!(on, today);

@@ -1,7 +1,8 @@
 //! `cargo bench -p atv-dynamics`: a static solve of the paper's two-unit vehicle (level,
 //! mid pitch-up, full pitch-down; cold and warm) and of the four-unit fixture (mid
 //! pitch-up, level, mid pitch-down; cold and warm), the 10,001-point stroke sweep (rayon
-//! and serial) and a drive solve (active and compliant), with criterion. Figures are
+//! and serial), a drive solve (active and compliant) and a static solve on a terrain,
+//! with criterion. Figures are
 //! recorded in docs/performance.md.
 
 // criterion's macros generate undocumented public functions.
@@ -12,13 +13,17 @@ use std::time::Duration;
 
 use atv_contact::PressureModel;
 use atv_dynamics::sweep::sweep_strokes_serial;
-use atv_dynamics::{DriveCondition, DriveMode, StaticSolver, solve_drive, sweep_strokes};
+use atv_dynamics::{
+    DriveCondition, DriveMode, StaticSolver, solve_drive, solve_on_terrain, sweep_strokes,
+};
 use atv_vehicle::{Vehicle, load};
 use criterion::{Criterion, criterion_group, criterion_main};
 
 const MM: f64 = 1e-3;
 
 const FOUR_UNIT_JSON: &str = include_str!("../../../fixtures/vehicles/four-unit.json");
+const RAISED_JSON: &str = include_str!("../../../fixtures/terrain/raised-flat.json");
+const TRENCH_JSON: &str = include_str!("../../../fixtures/terrain/trench-300.json");
 
 /// Cold and warm static solves of `vehicle` with every cylinder at each common stroke
 /// change (mm), in the benchmark group `name`.
@@ -111,5 +116,28 @@ fn drive(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, static_solves, sweeps, drive);
+/// The static attitude on a terrain at a position (`solve_on_terrain`): on level ground
+/// 250 mm up (one solve, the level fast path per wheel), and with a trench passing under a
+/// gap of the lower run (the wheels near its edges take the bisected contact level).
+fn terrain(c: &mut Criterion) {
+    let vehicle = Vehicle::paper();
+    let raised = atv_terrain::load(RAISED_JSON).expect("the raised fixture loads");
+    let trench = atv_terrain::load(TRENCH_JSON).expect("the trench fixture loads");
+    let mut group = c.benchmark_group("terrain solve");
+    for (label, ground, position, change) in [
+        ("raised level, -26 mm", &raised, 0.5, -26.0),
+        ("trench under the chain, 0 mm", &trench, 3.0, 0.0),
+    ] {
+        let changes = [change * MM; 2];
+        if let Err(error) = solve_on_terrain(&vehicle, ground, &changes, position) {
+            panic!("terrain solve, {label}: {error}");
+        }
+        group.bench_function(label, |b| {
+            b.iter(|| solve_on_terrain(&vehicle, ground, black_box(&changes), position).ok())
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, static_solves, sweeps, drive, terrain);
 criterion_main!(benches);

@@ -53,7 +53,9 @@ pub use statics::{
     StaticSolver, StopSet, UnitAttitude, WheelAttitude, WheelState,
 };
 pub use sweep::{sweep_common, sweep_strokes};
-pub use terrain::{Contact, ContactPart, TerrainAttitude, TerrainSolveError, solve_on_terrain};
+pub use terrain::{
+    Clearance, Contact, ContactPart, TerrainAttitude, TerrainSolveError, solve_on_terrain,
+};
 
 #[cfg(test)]
 mod tests;

@@ -14,7 +14,8 @@
 //! Contact rules (`docs/model.md`, "Attitude on a terrain"): a road wheel's ground force is
 //! its bar load, vertical, through its centre; it must rest on a level piece of ground, so
 //! the contact normal is vertical and the tangential force zero. A wheel resting on a
-//! corner or a slope, a sprocket or idler envelope cutting into the terrain, a terrain
+//! corner or a slope, a sprocket or idler envelope cutting into a terrain feature (over
+//! level ground, as on flat ground, only its centre must stay above), a terrain
 //! corner pressing on a straight span of the track's lower run, or a rigid part below the
 //! ground is refused as [`TerrainSolveError::Unmodelled`] or
 //! [`SolveError::BelowGround`]: those contacts are not modelled yet.
@@ -69,6 +70,15 @@ pub struct Contact {
     pub tangential_force: f64,
 }
 
+/// The smallest gap between the vehicle and the terrain, other than at its contacts.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Clearance {
+    /// What comes closest, e.g. `units[0].sprocket envelope`, `units[1].rear hitch`.
+    pub part: String,
+    /// The gap, m (≥ 0 in any attitude returned).
+    pub distance: f64,
+}
+
 /// The vehicle at rest on a terrain.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TerrainAttitude {
@@ -79,6 +89,9 @@ pub struct TerrainAttitude {
     pub origin_x: f64,
     /// Every contact, front to back, per track side.
     pub contacts: Vec<Contact>,
+    /// The smallest gap between a sprocket or idler envelope, a hanging wheel's envelope
+    /// or a rigid point of a unit (pivots, hitches, centre of mass) and the terrain.
+    pub clearance: Clearance,
     /// Static solves spent placing the vehicle.
     pub placement_solves: usize,
 }
@@ -191,10 +204,12 @@ pub fn solve_on_terrain(
     }
     let shifted = Shifted { ground, offset };
     let contacts = contacts(vehicle, &shifted, &attitude, position)?;
+    let clearance = clearance(vehicle, &shifted, &attitude);
     Ok(TerrainAttitude {
         attitude,
         origin_x: -offset,
         contacts,
+        clearance,
         placement_solves: solves,
     })
 }
@@ -250,7 +265,13 @@ fn contacts(
         }
         for (name, centre) in [("sprocket", body.sprocket), ("idler", body.idler)] {
             let near = ground.nearest(centre);
-            if near.penetration(radius) > CONTACT_TOLERANCE {
+            // Over level ground the rule is the flat-ground model's: only the centre must
+            // stay above it (pitched hard down, an envelope dips into the ground and
+            // carries nothing); an envelope cutting into a terrain feature is refused.
+            let over_level = ground
+                .level_centre_height(centre.x - radius, centre.x + radius, radius)
+                .is_some();
+            if !over_level && near.penetration(radius) > CONTACT_TOLERANCE {
                 return Err(unmodelled(
                     format!("units[{unit}].{name} envelope"),
                     format!(
@@ -286,6 +307,65 @@ fn contacts(
         }
     }
     Ok(contacts)
+}
+
+/// The smallest gap to the terrain of the envelopes that do not bear on it and of the
+/// rigid points (measured to the nearest ground point, not straight down).
+fn clearance(vehicle: &Vehicle, ground: &Shifted<'_>, attitude: &StaticAttitude) -> Clearance {
+    let radius = vehicle.track().wheel_centre_height();
+    let mut best = Clearance {
+        part: String::new(),
+        distance: f64::INFINITY,
+    };
+    let mut consider = |part: &dyn Fn() -> String, centre: Point, radius: f64| {
+        let gap = ground.nearest(centre).distance - radius;
+        if gap < best.distance {
+            best = Clearance {
+                part: part(),
+                distance: gap,
+            };
+        }
+    };
+    for (unit, body) in attitude.units.iter().enumerate() {
+        consider(
+            &|| format!("units[{unit}].sprocket envelope"),
+            body.sprocket,
+            radius,
+        );
+        consider(
+            &|| format!("units[{unit}].idler envelope"),
+            body.idler,
+            radius,
+        );
+        consider(
+            &|| format!("units[{unit}].centre of mass"),
+            body.centre_of_mass,
+            0.0,
+        );
+        for (name, hitch) in [
+            ("front hitch", body.front_hitch),
+            ("rear hitch", body.rear_hitch),
+        ] {
+            if let Some(hitch) = hitch {
+                consider(&|| format!("units[{unit}].{name}"), hitch, 0.0);
+            }
+        }
+        for (wheel, w) in body.wheels.iter().enumerate() {
+            consider(
+                &|| format!("units[{unit}].wheels[{wheel}] pivot"),
+                w.pivot,
+                0.0,
+            );
+            if w.state == WheelState::Free {
+                consider(
+                    &|| format!("units[{unit}].wheels[{wheel}] envelope"),
+                    w.centre,
+                    radius,
+                );
+            }
+        }
+    }
+    best
 }
 
 /// A terrain point above the straight span below circles of `radius` at `a` and `b` (the

@@ -9,6 +9,7 @@ use atv_vehicle::{Vehicle, load as load_vehicle};
 const FLAT: &str = include_str!("../../../fixtures/terrain/flat.json");
 const RAISED: &str = include_str!("../../../fixtures/terrain/raised-flat.json");
 const WALL: &str = include_str!("../../../fixtures/terrain/wall-400.json");
+const TRENCH: &str = include_str!("../../../fixtures/terrain/trench-300.json");
 const THREE_UNIT: &str = include_str!("../../../fixtures/vehicles/three-unit.json");
 
 fn profile(text: &str) -> Profile {
@@ -88,6 +89,39 @@ fn raised_terrain_raises_the_pose() {
 }
 
 #[test]
+fn a_trench_under_a_gap_of_the_track_changes_nothing() {
+    // With the leading edge 3 m on, the 300 mm trench at 1.0–1.3 m passes under the rear
+    // unit's front span: the wheels near its edges take the bisected contact level
+    // (their arms' swing reaches over an edge) and still rest on level ground.
+    let vehicle = Vehicle::paper();
+    let trench = profile(TRENCH);
+    assert_eq!(trench.level_centre_height(0.9, 1.1, 0.108), None);
+    let today = StaticSolver::new(&vehicle).solve(&[0.0, 0.0]).unwrap();
+    let on = solve_on_terrain(&vehicle, &trench, &[0.0, 0.0], 3.0).unwrap();
+    // A wheel's level is bisected when its pivot's arm swing, widened by the envelope
+    // radius, reaches an edge: pivot within r_b + R = 0.2385 m of it.
+    let near_edge = on.attitude.units.iter().flat_map(|u| &u.wheels).any(|w| {
+        let x = w.pivot.x + on.origin_x;
+        (x - 1.0).abs() < 0.2385 || (x - 1.3).abs() < 0.2385
+    });
+    assert!(
+        near_edge,
+        "no wheel near the trench: the test would not test the bisection"
+    );
+    for (ua, ub) in today.units.iter().zip(&on.attitude.units) {
+        assert!((ua.pitch - ub.pitch).abs() < 1e-12);
+        for (wa, wb) in ua.wheels.iter().zip(&ub.wheels) {
+            assert!(
+                (wa.load - wb.load).abs() < 1e-8,
+                "{} vs {}",
+                wa.load,
+                wb.load
+            );
+        }
+    }
+}
+
+#[test]
 fn printed_contacts_balance_the_weights() {
     let raised = profile(RAISED);
     for vehicle in [Vehicle::paper(), load_vehicle(THREE_UNIT, &[]).unwrap()] {
@@ -137,6 +171,13 @@ fn contacts_the_model_lacks_are_refused_by_name() {
     let short = solve_on_terrain(&vehicle, &wall, &[0.0, 0.0], 0.999).unwrap();
     let today = StaticSolver::new(&vehicle).solve(&[0.0, 0.0]).unwrap();
     assert_same_bits(&today, &short.attitude);
+    // Its smallest clearance is the sprocket envelope's 1 mm to the face.
+    assert_eq!(short.clearance.part, "units[0].sprocket envelope");
+    assert!(
+        (short.clearance.distance - 0.001).abs() < 1e-9,
+        "{:?}",
+        short.clearance
+    );
     assert!((wall.height_at(0.999 + 0.001) - 0.4).abs() < 1e-15);
     // 1 mm into it: the sprocket envelope cuts the face.
     let error = solve_on_terrain(&vehicle, &wall, &[0.0, 0.0], 1.001).unwrap_err();
@@ -166,4 +207,37 @@ fn contacts_the_model_lacks_are_refused_by_name() {
             .contains("units[0].wheels[0] resting on a terrain corner or slope"),
         "{error}"
     );
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig {
+        cases: 64,
+        failure_persistence: None,
+        ..proptest::prelude::ProptestConfig::default()
+    })]
+
+    /// Every stroke setting that stands on flat ground stands on level ground at any
+    /// height h and any position, in the same pose raised by h.
+    #[test]
+    fn every_flat_attitude_stands_raised(
+        change in -0.05f64..0.05,
+        height_mm in -2000.0f64..2000.0,
+        position in -5.0f64..5.0,
+    ) {
+        let vehicle = Vehicle::paper();
+        let raised = Profile::try_from(&atv_terrain::RawTerrain {
+            name: "raised".to_string(),
+            points_mm: vec![[-100.0, height_mm], [100.0, height_mm]],
+        })
+        .expect("a level profile");
+        let Ok(today) = StaticSolver::new(&vehicle).solve(&[change, change]) else {
+            return Ok(());
+        };
+        let on = solve_on_terrain(&vehicle, &raised, &[change, change], position)
+            .map_err(|error| proptest::test_runner::TestCaseError::fail(error.to_string()))?;
+        for (ua, ub) in today.units.iter().zip(&on.attitude.units) {
+            proptest::prop_assert!((ua.pitch - ub.pitch).abs() < 1e-10);
+            proptest::prop_assert!((ua.idler.y + height_mm * 1e-3 - ub.idler.y).abs() < 1e-9);
+        }
+    }
 }

@@ -45,7 +45,9 @@ On a terrain (--terrain FILE --position-mm X, see `atv terrain`): the vehicle st
 the profile with the first unit's track leading edge (the foremost point of its sprocket
 envelope, radius r + h_t) at terrain x = X. Each road wheel rests where its envelope meets
 the ground; points keep the vehicle frame (x from the first joint's front hitch, z the
-terrain's height) and origin_x_mm gives the terrain x of that frame's origin. JSON adds
+terrain's height) and origin_x_mm gives the terrain x of that frame's origin. min_clearance_mm is the smallest
+gap between the terrain and a sprocket or idler envelope, a hanging wheel's envelope or a
+rigid point of a unit (min_clearance_part names it). JSON adds
 contacts[], per track side: part (units[0].wheels[5]), point_mm [x, z] (vehicle frame),
 normal (out of the ground), normal_force_n, tangential_force_n (along the ground, forward
 positive). On level ground the answer is the flat-ground one; on level ground raised by h
@@ -55,7 +57,7 @@ into the terrain or press a corner on a track span is refused (exit 2) naming th
 
 Examples:
   atv attitude --stroke-change-mm -26 --terrain fixtures/terrain/raised-flat.json --position-mm 0
-  atv attitude --stroke-change-mm 0 --terrain fixtures/terrain/trench-300.json --position-mm 1500 --format json")]
+  atv attitude --stroke-change-mm 0 --terrain fixtures/terrain/wall-400.json --position-mm 999 --format json")]
 pub struct AttitudeArgs {
     #[command(flatten)]
     strokes: StrokeArgs,
@@ -149,6 +151,8 @@ struct TerrainKeys {
     terrain: String,
     position_mm: f64,
     origin_x_mm: f64,
+    min_clearance_mm: f64,
+    min_clearance_part: String,
     contacts: Vec<ContactReport>,
 }
 
@@ -298,6 +302,8 @@ fn terrain_report(
         terrain: terrain.to_string(),
         position_mm,
         origin_x_mm: on.origin_x * MM,
+        min_clearance_mm: on.clearance.distance * MM,
+        min_clearance_part: on.clearance.part.clone(),
         contacts: on.contacts.iter().map(contact_report).collect(),
     });
     out
@@ -386,8 +392,13 @@ fn table(r: &AttitudeReport) -> String {
     }
     if let Some(terrain) = &r.on_terrain {
         out.push_str(&format!(
-            "\non terrain {}: track leading edge at x = {:.1} mm, vehicle frame origin at x = {:.3} mm\n",
-            terrain.terrain, terrain.position_mm, terrain.origin_x_mm
+            "\non terrain {}: track leading edge at x = {:.1} mm, vehicle frame origin at x = {:.3} mm; \
+             smallest clearance {:.2} mm ({})\n",
+            terrain.terrain,
+            terrain.position_mm,
+            terrain.origin_x_mm,
+            terrain.min_clearance_mm,
+            terrain.min_clearance_part
         ));
         let mut contacts = Table::new([
             "contact",
