@@ -45,6 +45,9 @@ pub(crate) struct Assembly<'a> {
     pub envelope_radius: f64,
     /// The ground the wheels stand on ([`Flat::LEVEL`] unless a terrain is given).
     pub ground: &'a dyn Ground,
+    /// Where every wheel centre rests when the ground is level everywhere (h + r + h_t;
+    /// exactly r + h_t on flat ground): the solver's fast path, with no ground query.
+    uniform_centre_height: Option<f64>,
 }
 
 /// How a wheel's arm is treated in one evaluation.
@@ -104,12 +107,27 @@ impl<'a> Assembly<'a> {
             weight: vehicle.mass() * vehicle.gravity(),
             envelope_radius: vehicle.track().wheel_centre_height(),
             ground,
+            uniform_centre_height: ground
+                .uniform_height()
+                .map(|height| height + vehicle.track().wheel_centre_height()),
         }
     }
 
     /// Where a road wheel's centre at `x` rests on the ground, m (r + h_t on flat ground).
     pub fn centre_height_at(&self, x: f64) -> f64 {
-        self.ground.centre_height(x, self.envelope_radius)
+        match self.uniform_centre_height {
+            Some(level) => level,
+            None => self.ground.centre_height(x, self.envelope_radius),
+        }
+    }
+
+    /// Where the centre of the wheel on an arm from a pivot at x = `pivot_x`, at arm angle
+    /// `angle` from the ground, rests on the ground, m.
+    pub fn centre_height_on_arm(&self, pivot_x: f64, arm_length: f64, angle: f64) -> f64 {
+        match self.uniform_centre_height {
+            Some(level) => level,
+            None => self.centre_height_at(pivot_x - arm_length * angle.cos()),
+        }
     }
 
     /// The centre height at which the wheel of a pivot at `pivot` meets the ground, m,
@@ -119,6 +137,9 @@ impl<'a> Assembly<'a> {
     /// the arm angle), the free angle's level when it hangs clear, and the stop angle's
     /// when even at the stop it would cut into the ground.
     fn wheel_level(&self, pitched: &PitchedBar, arm_length: f64, pivot: Point) -> f64 {
+        if let Some(level) = self.uniform_centre_height {
+            return level;
+        }
         if let Some(level) = self.ground.level_centre_height(
             pivot.x - arm_length,
             pivot.x + arm_length,

@@ -391,6 +391,8 @@ impl StaticAttitude {
     /// [`Self::lowest_rigid_point`] over `ground`: the rigid point nearest to (or deepest
     /// below) the ground straight under it, and its height above the ground there, m.
     pub fn lowest_rigid_clearance(&self, ground: &dyn Ground) -> Option<(RigidPoint, f64)> {
+        let uniform = ground.uniform_height();
+        let under = |p: Point| uniform.unwrap_or_else(|| ground.height_at(p.x));
         let mut lowest: Option<(usize, &'static str, f64)> = None;
         for (index, unit) in self.units.iter().enumerate() {
             let points = [
@@ -401,11 +403,11 @@ impl StaticAttitude {
                 ("rear hitch", unit.rear_hitch),
             ]
             .into_iter()
-            .filter_map(|(name, point)| point.map(|p| (name, p.y - ground.height_at(p.x))))
+            .filter_map(|(name, point)| point.map(|p| (name, p.y - under(p))))
             .chain(
                 unit.wheels
                     .iter()
-                    .map(|w| ("suspension pivot", w.pivot.y - ground.height_at(w.pivot.x))),
+                    .map(|w| ("suspension pivot", w.pivot.y - under(w.pivot))),
             );
             for (name, height) in points {
                 if lowest.is_none_or(|(_, _, h)| height < h) {
@@ -1095,13 +1097,12 @@ impl<'a> StaticSolver<'a> {
                 let offset = pivot.y;
                 // The hitch height at which the wheel touches at its stop (resp. free)
                 // angle; the wheel centre's x does not depend on the hitch height.
-                let (stop_sin, stop_cos) = bar.stop_arm_angle(pitch).sin_cos();
-                let (free_sin, free_cos) = bar.free_arm_angle(pitch).sin_cos();
-                let at_stop = asm.centre_height_at(pivot.x - bar.arm_length * stop_cos)
-                    + bar.arm_length * stop_sin
+                let (stop, free) = (bar.stop_arm_angle(pitch), bar.free_arm_angle(pitch));
+                let at_stop = asm.centre_height_on_arm(pivot.x, bar.arm_length, stop)
+                    + bar.arm_length * stop.sin()
                     - offset;
-                let at_free = asm.centre_height_at(pivot.x - bar.arm_length * free_cos)
-                    + bar.arm_length * free_sin
+                let at_free = asm.centre_height_on_arm(pivot.x, bar.arm_length, free)
+                    + bar.arm_length * free.sin()
                     - offset;
                 if lowest_stop.is_none_or(|(_, z)| at_stop > z) {
                     lowest_stop = Some((WheelId { unit, wheel }, at_stop));

@@ -41,6 +41,10 @@ pub trait Ground: fmt::Debug + Sync {
     /// The x of every vertex (a change of slope) strictly between `low` and `high`, in
     /// order: between them the ground is straight (none on flat ground).
     fn vertices_between(&self, low: f64, high: f64) -> Vec<f64>;
+
+    /// `Some(h)` when the ground is level at height h everywhere, so that callers can
+    /// skip every query (the solvers' fast path); `None` otherwise.
+    fn uniform_height(&self) -> Option<f64>;
 }
 
 /// The ground point nearest to a query point.
@@ -93,6 +97,10 @@ impl Ground for Flat {
         Vec::new()
     }
 
+    fn uniform_height(&self) -> Option<f64> {
+        Some(self.height)
+    }
+
     fn nearest(&self, point: Point) -> Nearest {
         Nearest {
             point: Point::new(point.x, self.height),
@@ -124,6 +132,10 @@ impl Ground for Shifted<'_> {
     fn level_centre_height(&self, x_low: f64, x_high: f64, radius: f64) -> Option<f64> {
         self.ground
             .level_centre_height(x_low - self.offset, x_high - self.offset, radius)
+    }
+
+    fn uniform_height(&self) -> Option<f64> {
+        self.ground.uniform_height()
     }
 
     fn vertices_between(&self, low: f64, high: f64) -> Vec<f64> {
@@ -303,6 +315,14 @@ impl Ground for Profile {
             .iter()
             .filter(|p| p.x > low && p.x < high);
         (same(self.height_at(high)) && inside.clone().all(|p| same(p.y))).then_some(level + radius)
+    }
+
+    fn uniform_height(&self) -> Option<f64> {
+        let level = first(&self.points).y;
+        self.points
+            .iter()
+            .all(|p| p.y.to_bits() == level.to_bits())
+            .then_some(level)
     }
 
     fn vertices_between(&self, low: f64, high: f64) -> Vec<f64> {

@@ -360,3 +360,26 @@ fn shorthand_sizes_are_checked() {
         ]
     );
 }
+
+#[test]
+fn uniform_grounds_are_told_apart() {
+    assert_eq!(Flat::LEVEL.uniform_height(), Some(0.0));
+    let raised = load(include_str!("../../../fixtures/terrain/raised-flat.json")).unwrap();
+    assert_eq!(raised.uniform_height(), Some(0.25));
+    let wall = load(include_str!("../../../fixtures/terrain/wall-400.json")).unwrap();
+    assert_eq!(wall.uniform_height(), None);
+    let shifted = Shifted {
+        ground: &raised,
+        offset: 3.0,
+    };
+    assert_eq!(shifted.uniform_height(), Some(0.25));
+    assert_eq!(wall.vertices_between(0.5, 1.2), [1.0, 1.1]);
+    assert_eq!(
+        Shifted {
+            ground: &wall,
+            offset: 1.0
+        }
+        .vertices_between(1.5, 2.2),
+        [2.0, 2.1]
+    );
+}
