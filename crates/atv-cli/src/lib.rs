@@ -60,6 +60,8 @@ Examples:
   atv vehicle check my-vehicle.json      list every problem in a vehicle file
   atv fit --data measured.csv --free 'units[*].suspension.torsion_stiffness_n_m_per_rad=60:250'
                                          calibrate a field to measurements, with its interval
+  atv terrain wall --height-mm 400 --width-mm 100 > wall.json   a terrain file for a wall
+  atv terrain check wall.json            list every problem in a terrain file
   atv attitude --stroke-change-mm 10 --set units[*].suspension.torsion_stiffness_n_m_per_rad=61.5
 
 Exit status: 0 success, 2 bad input (message on stderr), 1 internal failure.";
@@ -98,6 +100,8 @@ enum Command {
     Fit(commands::fit::FitArgs),
     /// Draw the vehicle in the pose `atv attitude` solves: an SVG side view.
     Draw(commands::draw::DrawArgs),
+    /// A terrain file for a common obstacle (step, wall, trench, stairs, slope); `check` a file.
+    Terrain(commands::terrain::TerrainArgs),
 }
 
 /// Runs a parsed command line, writing what it prints to `out`. Commands build their
@@ -116,6 +120,7 @@ pub fn run(cli: &Cli, out: &mut dyn Write) -> Result<(), Failure> {
         Command::Report(args) => commands::report::run(&cli.source, args),
         Command::Fit(args) => commands::fit::run(&cli.source, args),
         Command::Draw(args) => commands::draw::run(&cli.source, args),
+        Command::Terrain(args) => commands::terrain::run(args),
     }?;
     out.write_all(text.as_bytes()).map_err(Failure::Write)
 }

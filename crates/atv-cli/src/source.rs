@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::anyhow;
+use atv_terrain::Profile;
 use atv_vehicle::{Override, PAPER_VEHICLE_JSON, RawVehicle, Vehicle, VehicleError};
 use clap::Args;
 
@@ -30,11 +31,12 @@ pub struct Loaded {
     pub vehicle: Vehicle,
 }
 
-/// Largest vehicle file read, bytes: a real one is a few kilobytes.
+/// Largest vehicle or terrain file read, bytes: a real vehicle file is a few kilobytes,
+/// a terrain of 40,000 points fits.
 pub const MAX_VEHICLE_FILE_BYTES: u64 = 1 << 20;
 
-/// Reads a file's text, at most [`MAX_VEHICLE_FILE_BYTES`]; a missing, unreadable or
-/// oversized file is bad input naming the path.
+/// Reads a vehicle file's text, at most [`MAX_VEHICLE_FILE_BYTES`]; a missing, unreadable
+/// or oversized file is bad input naming the path.
 pub fn read_file(path: &Path) -> Result<String, Failure> {
     read_text(path, "vehicle file", MAX_VEHICLE_FILE_BYTES)
 }
@@ -66,6 +68,14 @@ pub fn describe(origin: &str, error: &VehicleError) -> String {
         VehicleError::Invalid(errors) => format!("{origin}: {errors}"),
         other => format!("{origin}: {other}"),
     }
+}
+
+/// Reads and validates a terrain file (`--terrain FILE`); every problem is bad input
+/// naming the file.
+pub fn load_terrain(path: &Path) -> Result<Profile, Failure> {
+    let text = read_text(path, "terrain file", MAX_VEHICLE_FILE_BYTES)?;
+    atv_terrain::load(&text)
+        .map_err(|error| Failure::BadInput(anyhow!("terrain file {}: {error}", path.display())))
 }
 
 impl VehicleSource {
