@@ -1297,4 +1297,24 @@ fn draw_gives_an_svg_of_the_pose_on_stdout_or_in_a_file() {
         &["draw", "--stroke-change-mm", "60"],
         &["--stroke-change-mm", "outside its range"],
     );
+    // On a terrain: the same pose as `atv attitude --terrain`, the profile under it.
+    let raised = fixtures().join("../terrain/raised-flat.json");
+    let raised = raised.to_str().unwrap();
+    let on = [
+        "--stroke-change-mm",
+        "10",
+        "--terrain",
+        raised,
+        "--position-mm",
+        "500",
+    ];
+    let output = atv(&[&["draw"][..], &on].concat());
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    let svg = stdout(&output);
+    let attitude = json(&[&["attitude"][..], &on, &["--format", "json"]].concat());
+    let centre = &attitude["units"][1]["wheels"][0]["centre_mm"];
+    let z = format!("data-z-mm=\"{:.3}\"", centre[1].as_f64().unwrap());
+    assert!(svg.contains(&z), "{z}");
+    // The ground drawn 250 mm up (z flipped in SVG coordinates).
+    assert!(svg.contains(",-250.000"), "the raised ground");
 }

@@ -23,8 +23,8 @@ use atv_vehicle::Vehicle;
 pub struct DrawOptions {
     /// Print each grounded wheel's load (N, per track side) under it.
     pub loads: bool,
-    /// The ground as a polyline of (x, z) points, m, left to right; empty for level
-    /// ground at z = 0 under the whole vehicle.
+    /// The ground as a polyline of (x, z) points, m, left to right, in the attitude's
+    /// frame (flat beyond its ends; cut to the drawing); empty for level ground at z = 0.
     pub ground: Vec<Point>,
     /// A title drawn at the top (escaped).
     pub title: Option<String>,
@@ -105,6 +105,33 @@ fn circle_points(centre: Point, radius: f64) -> impl Iterator<Item = Point> {
             centre.y + radius * angle.sin(),
         )
     })
+}
+
+/// The ground polyline between `left` and `right` (m): level at z = 0 when none is given,
+/// flat beyond its ends, interpolated where it is cut.
+fn clip_ground(ground: &[Point], left: f64, right: f64) -> Vec<Point> {
+    let (Some(first), Some(last)) = (ground.first(), ground.last()) else {
+        return vec![Point::new(left, 0.0), Point::new(right, 0.0)];
+    };
+    // The height at x (at a vertical face's x, the side the polyline reaches first).
+    let height = |x: f64| {
+        if x <= first.x {
+            return first.y;
+        }
+        if x >= last.x {
+            return last.y;
+        }
+        ground
+            .windows(2)
+            .find(|w| w[0].x <= x && x <= w[1].x && w[1].x > w[0].x)
+            .map_or(last.y, |w| {
+                w[0].y + (w[1].y - w[0].y) * (x - w[0].x) / (w[1].x - w[0].x)
+            })
+    };
+    let mut out = vec![Point::new(left, height(left))];
+    out.extend(ground.iter().copied().filter(|p| p.x > left && p.x < right));
+    out.push(Point::new(right, height(right)));
+    out
 }
 
 /// `x,z` in SVG coordinates (mm, z flipped).
@@ -245,14 +272,7 @@ pub fn side_view(vehicle: &Vehicle, attitude: &StaticAttitude, options: &DrawOpt
             (l.min(p.x), h.max(p.x))
         });
     let margin = 0.15;
-    let ground = if options.ground.is_empty() {
-        vec![
-            Point::new(low - margin, 0.0),
-            Point::new(high + margin, 0.0),
-        ]
-    } else {
-        options.ground.clone()
-    };
+    let ground = clip_ground(&options.ground, low - margin, high + margin);
     extent.extend(ground.iter().copied());
     let top = extent.iter().map(|p| p.y).fold(f64::NEG_INFINITY, f64::max);
     let bottom = extent
@@ -380,6 +400,31 @@ mod tests {
         // A grounded wheel centre sits r + h_t above the ground: the belt's lowest point
         // is on the ground.
         assert!(lowest.abs() < 1e-9, "{lowest}");
+    }
+
+    #[test]
+    fn a_ground_is_cut_to_the_drawing_and_flat_beyond_its_ends() {
+        let step = [
+            Point::new(0.0, 0.0),
+            Point::new(1.0, 0.0),
+            Point::new(1.0, 0.2),
+            Point::new(5.0, 0.2),
+        ];
+        let cut = clip_ground(&step, -1.0, 2.0);
+        assert_eq!(
+            cut,
+            vec![
+                Point::new(-1.0, 0.0),
+                Point::new(0.0, 0.0),
+                Point::new(1.0, 0.0),
+                Point::new(1.0, 0.2),
+                Point::new(2.0, 0.2),
+            ]
+        );
+        assert_eq!(
+            clip_ground(&[], -1.0, 1.0),
+            vec![Point::new(-1.0, 0.0), Point::new(1.0, 0.0)]
+        );
     }
 
     #[test]

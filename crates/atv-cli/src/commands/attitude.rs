@@ -313,7 +313,7 @@ fn terrain_report(
 
 /// How a failure on a terrain reaches the user: a contact the model lacks is the
 /// position's (exit 2), like a stroke that puts the vehicle through the ground.
-fn terrain_failure(error: TerrainSolveError, flag: &str) -> Failure {
+pub(crate) fn terrain_failure(error: TerrainSolveError, flag: &str) -> Failure {
     match error {
         TerrainSolveError::Solve(error) => solve_failure(error, flag),
         error @ TerrainSolveError::Unmodelled { .. } => {

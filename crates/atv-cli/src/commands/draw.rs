@@ -2,13 +2,15 @@
 
 use std::path::PathBuf;
 
-use atv_dynamics::StaticSolver;
+use atv_dynamics::{StaticSolver, solve_on_terrain};
+use atv_kinematics::Point;
 use atv_report::drawing::{DrawOptions, side_view};
 use clap::Args;
 
+use crate::commands::attitude::terrain_failure;
 use crate::failure::{Failure, bad_input};
 use crate::files::write_atomically;
-use crate::source::VehicleSource;
+use crate::source::{VehicleSource, load_terrain};
 use crate::strokes::{StrokeArgs, solve_failure};
 
 /// `atv draw --stroke-change-mm D [--out FILE]`.
@@ -22,7 +24,12 @@ circle) and the ground. Every drawn point carries data-part (the JSON path of
 `atv attitude`, e.g. units[0].wheels[2]) and data-x-mm / data-z-mm, the solver's
 numbers. The SVG goes to stdout, or with --out to a file (written whole or not at all).
 
-Example: atv draw --stroke-change-mm -26 --loads --out pose.svg")]
+On a terrain (--terrain FILE --position-mm X) the pose is `atv attitude --terrain`'s and
+the profile is drawn under it.
+
+Examples:
+  atv draw --stroke-change-mm -26 --loads --out pose.svg
+  atv draw --stroke-change-mm 0 --terrain fixtures/terrain/raised-flat.json --position-mm 500")]
 pub struct DrawArgs {
     #[command(flatten)]
     strokes: StrokeArgs,
@@ -31,19 +38,53 @@ pub struct DrawArgs {
     #[arg(long)]
     loads: bool,
 
+    /// Terrain file to stand on (as in `atv attitude`); needs --position-mm.
+    #[arg(long, value_name = "FILE", requires = "position_mm")]
+    terrain: Option<PathBuf>,
+
+    /// Terrain x of the first unit's track leading edge, mm (needs --terrain).
+    #[arg(
+        long,
+        value_name = "MM",
+        allow_hyphen_values = true,
+        requires = "terrain",
+        value_parser = crate::flags::STROKE_MM.parser()
+    )]
+    position_mm: Option<f64>,
+
     /// Write the SVG here instead of stdout, replacing the file whole.
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
 }
+
+const MM: f64 = 1e3;
 
 /// Runs `atv draw`.
 pub fn run(source: &VehicleSource, args: &DrawArgs) -> Result<String, Failure> {
     let loaded = source.load()?;
     let vehicle = &loaded.vehicle;
     let changes = args.strokes.changes(vehicle)?;
-    let attitude = StaticSolver::new(vehicle)
-        .solve(&changes)
-        .map_err(|error| solve_failure(error, args.strokes.flag()))?;
+    // On a terrain, the pose `atv attitude --terrain` gives, and the profile in its frame.
+    let (attitude, ground, place) = match (&args.terrain, args.position_mm) {
+        (Some(path), Some(position_mm)) => {
+            let profile = load_terrain(path)?;
+            let on = solve_on_terrain(vehicle, &profile, &changes, position_mm / MM)
+                .map_err(|error| terrain_failure(error, args.strokes.flag()))?;
+            let ground: Vec<Point> = profile
+                .points()
+                .iter()
+                .map(|p| Point::new(p.x - on.origin_x, p.y))
+                .collect();
+            let place = format!(" on {} at x = {position_mm} mm", profile.name());
+            (on.attitude, ground, place)
+        }
+        _ => {
+            let attitude = StaticSolver::new(vehicle)
+                .solve(&changes)
+                .map_err(|error| solve_failure(error, args.strokes.flag()))?;
+            (attitude, Vec::new(), String::new())
+        }
+    };
     let changes_mm: Vec<String> = args
         .strokes
         .changes_mm(vehicle)?
@@ -52,9 +93,9 @@ pub fn run(source: &VehicleSource, args: &DrawArgs) -> Result<String, Failure> {
         .collect();
     let options = DrawOptions {
         loads: args.loads,
-        ground: Vec::new(),
+        ground,
         title: Some(format!(
-            "{}: stroke changes {} mm",
+            "{}: stroke changes {} mm{place}",
             vehicle.name(),
             changes_mm.join(" / ")
         )),
