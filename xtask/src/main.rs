@@ -84,10 +84,17 @@ fn figures() -> Result<()> {
         .with_context(|| format!("cannot create {}", directory.display()))?;
     let figures = atv_report::figures::vehicle_figures(&Vehicle::paper())?;
     // Draw all before writing any, so a drawing failure leaves the old set whole.
-    let drawn = figures
+    let mut drawn = figures
         .iter()
         .map(|figure| atv_report::figures::svg(figure).map(|svg| (figure.name.clone(), svg)))
         .collect::<Result<Vec<_>, _>>()?;
+    // The paper's Figure 28: the 400 mm wall plan's key states, the vehicle drawn.
+    let paper = Vehicle::paper();
+    let plan = atv_planning::plan_wall_crossing(&paper, &atv_planning::PlanRequest::paper(0.4))?;
+    drawn.push((
+        "fig28-key-states-400mm".to_string(),
+        atv_report::drawing::key_states(&paper, &plan)?,
+    ));
     for (name, svg) in &drawn {
         write(&directory.join(format!("{name}.svg")), svg)?;
     }

@@ -14,8 +14,9 @@
 
 use std::fmt::Write as _;
 
-use atv_dynamics::{StaticAttitude, WheelState};
+use atv_dynamics::{StaticAttitude, StaticSolver, WheelState};
 use atv_kinematics::Point;
+use atv_planning::Plan;
 use atv_vehicle::Vehicle;
 
 /// What to draw besides the vehicle.
@@ -28,6 +29,9 @@ pub struct DrawOptions {
     pub ground: Vec<Point>,
     /// A title drawn at the top (escaped).
     pub title: Option<String>,
+    /// Widen the view to every point of `ground` but its two ends (an obstacle ahead);
+    /// otherwise the view is the vehicle's and the ground is cut to it.
+    pub ground_in_view: bool,
 }
 
 const MM: f64 = 1e3;
@@ -154,6 +158,11 @@ fn at(part: &str, p: Point) -> String {
 
 /// The side view of `vehicle` in `attitude`, as a standalone SVG document.
 pub fn side_view(vehicle: &Vehicle, attitude: &StaticAttitude, options: &DrawOptions) -> String {
+    panel(vehicle, attitude, options).0
+}
+
+/// The side view and the height it is shown at, px.
+fn panel(vehicle: &Vehicle, attitude: &StaticAttitude, options: &DrawOptions) -> (String, f64) {
     let track = vehicle.track();
     let wheel_radius = track.road_wheel_radius;
     let envelope = track.wheel_centre_height();
@@ -272,6 +281,14 @@ pub fn side_view(vehicle: &Vehicle, attitude: &StaticAttitude, options: &DrawOpt
             (l.min(p.x), h.max(p.x))
         });
     let margin = 0.15;
+    let (low, high) = if options.ground_in_view && options.ground.len() > 2 {
+        let inner = &options.ground[1..options.ground.len() - 1];
+        inner
+            .iter()
+            .fold((low, high), |(l, h), p| (l.min(p.x), h.max(p.x)))
+    } else {
+        (low, high)
+    };
     let ground = clip_ground(&options.ground, low - margin, high + margin);
     extent.extend(ground.iter().copied());
     let top = extent.iter().map(|p| p.y).fold(f64::NEG_INFINITY, f64::max);
@@ -283,6 +300,7 @@ pub fn side_view(vehicle: &Vehicle, attitude: &StaticAttitude, options: &DrawOpt
     let left = extent.iter().map(|p| p.x).fold(f64::INFINITY, f64::min) - margin;
     let right = extent.iter().map(|p| p.x).fold(f64::NEG_INFINITY, f64::max) + margin;
     let (width, height) = ((right - left) * MM, (top - bottom + 2.0 * margin) * MM);
+    let shown_height = height * DISPLAY_WIDTH_PX / width;
     let mut out = String::new();
     let _ = writeln!(
         out,
@@ -290,7 +308,7 @@ pub fn side_view(vehicle: &Vehicle, attitude: &StaticAttitude, options: &DrawOpt
         left * MM,
         -(top + margin) * MM,
         DISPLAY_WIDTH_PX,
-        height * DISPLAY_WIDTH_PX / width
+        shown_height
     );
     let _ = writeln!(
         out,
@@ -321,7 +339,81 @@ pub fn side_view(vehicle: &Vehicle, attitude: &StaticAttitude, options: &DrawOpt
     }
     out.push_str(&body);
     out.push_str("</svg>\n");
-    out
+    (out, shown_height)
+}
+
+/// Why a plan's key states cannot be drawn.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("the level attitude at mid-stroke, where the plan starts: {0}")]
+pub struct KeyStatesError(#[from] atv_dynamics::SolveError);
+
+/// A wall-crossing plan's key states one under another (the paper's Figure 28, for any
+/// wall and chain): the level start, then the end state of every phase, each over the wall
+/// where the plan's timing puts it. The first pivot p_11 moves by each phase's `distance`;
+/// the wall face lies `start_distance` ahead of the first unit's track leading edge (its
+/// sprocket envelope's foremost point) at the start.
+///
+/// # Errors
+///
+/// [`KeyStatesError`] when the vehicle has no attitude at mid-stroke.
+pub fn key_states(vehicle: &Vehicle, plan: &Plan) -> Result<String, KeyStatesError> {
+    let request = &plan.request;
+    let radius = vehicle.track().wheel_centre_height();
+    let start = StaticSolver::new(vehicle).solve(&vec![0.0; vehicle.cylinder_count()])?;
+    let p11 = |a: &StaticAttitude| a.units[0].wheels[0].pivot.x;
+    // Terrain x: p11 starts at its frame x; the face is start_distance ahead of the
+    // leading edge.
+    let face = start.units[0].sprocket.x + radius + request.start_distance;
+    let mut states = vec![(start.clone(), "t0: level at mid-stroke".to_string())];
+    for phase in &plan.phases {
+        states.push((
+            phase.attitude.clone(),
+            format!(
+                "t{}: end of phase {} ({}), {:.3} s",
+                phase.number, phase.number, phase.name, phase.end
+            ),
+        ));
+    }
+    // A caption band first: what the picture is, and what it is not.
+    let mut offset = 56.0;
+    let mut sheet = format!(
+        "<text x=\"12\" y=\"22\" font-size=\"18\">{}: key states of the {:.0} mm wall plan, each solved on level ground as the \
+         key-state analysis does (the wall is a clearance threshold there),</text>\n<text x=\"12\" y=\"44\" font-size=\"18\">the wall drawn \
+         where the plan's timing puts it; where a unit overlaps it, a real vehicle would rest on the wall instead.</text>\n",
+        escape(vehicle.name()),
+        request.wall_height * MM
+    );
+    let mut travelled = 0.0;
+    for (k, (attitude, title)) in states.iter().enumerate() {
+        if k > 0 {
+            travelled += plan.phases[k - 1].distance;
+        }
+        // Frame x = terrain x − (p11's terrain x − its frame x).
+        let shift = p11(&start) + travelled - p11(attitude);
+        let wall = face - shift;
+        let ground = vec![
+            Point::new(wall - 10.0, 0.0),
+            Point::new(wall, 0.0),
+            Point::new(wall, request.wall_height),
+            Point::new(wall + request.wall_width, request.wall_height),
+            Point::new(wall + request.wall_width, 0.0),
+            Point::new(wall + request.wall_width + 10.0, 0.0),
+        ];
+        let options = DrawOptions {
+            loads: false,
+            ground,
+            title: Some(title.clone()),
+            ground_in_view: true,
+        };
+        let (svg, height) = panel(vehicle, attitude, &options);
+        sheet.push_str(&svg.replacen("<svg ", &format!("<svg y=\"{offset:.1}\" "), 1));
+        offset += height;
+    }
+    Ok(format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{DISPLAY_WIDTH_PX:.0}\" height=\"{offset:.0}\">\n<desc>{}: key states of the {:.0} mm wall crossing</desc>\n{sheet}</svg>\n",
+        escape(vehicle.name()),
+        request.wall_height * MM
+    ))
 }
 
 #[cfg(test)]
@@ -425,6 +517,24 @@ mod tests {
             clip_ground(&[], -1.0, 1.0),
             vec![Point::new(-1.0, 0.0), Point::new(1.0, 0.0)]
         );
+    }
+
+    #[test]
+    fn the_key_states_stand_where_the_plan_puts_the_wall() {
+        let vehicle = Vehicle::paper();
+        let plan =
+            atv_planning::plan_wall_crossing(&vehicle, &atv_planning::PlanRequest::paper(0.4))
+                .unwrap();
+        let sheet = key_states(&vehicle, &plan).unwrap();
+        // The start and the end state of every phase: six panels for two units.
+        assert_eq!(sheet.matches("<svg y=").count(), plan.phases.len() + 1);
+        // At the start the wall face is start_distance (1000 mm) ahead of the track's
+        // leading edge, the foremost point of the first sprocket's envelope.
+        let start = StaticSolver::new(&vehicle).solve_common(0.0).unwrap();
+        let r = vehicle.track().wheel_centre_height();
+        let leading = start.units[0].sprocket.x + r;
+        let face = format!("{:.3},{:.3}", (leading + 1.0) * MM, -0.0);
+        assert!(sheet.contains(&face), "no wall face at {face}");
     }
 
     #[test]

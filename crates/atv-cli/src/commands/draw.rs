@@ -99,6 +99,7 @@ pub fn run(source: &VehicleSource, args: &DrawArgs) -> Result<String, Failure> {
             vehicle.name(),
             changes_mm.join(" / ")
         )),
+        ground_in_view: false,
     };
     let svg = side_view(vehicle, &attitude, &options);
     match &args.out {

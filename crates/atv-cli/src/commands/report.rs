@@ -226,6 +226,10 @@ fn build(vehicle: &Vehicle, with_files: bool) -> Result<Report, Failure> {
             md.push_str(&markdown(&table));
             files.push(("plan-phases.csv".to_string(), phases.csv()));
             files.push(("plan-trajectory.csv".to_string(), trajectory.csv()));
+            files.push((
+                "figures/plan-key-states.svg".to_string(),
+                atv_report::drawing::key_states(vehicle, plan).map_err(internal)?,
+            ));
         }
         if let Some(rows) = &comparison {
             files.push(("reproduction.md".to_string(), atv_report::markdown(rows)));
