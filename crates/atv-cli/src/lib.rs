@@ -32,12 +32,13 @@ use clap::{Parser, Subcommand};
 
 pub use failure::Failure;
 
-const ABOUT: &str = "Pitch attitude, mechanism capacity and obstacle capability of two-unit articulated tracked vehicles";
+const ABOUT: &str = "Pitch attitude, mechanism capacity and obstacle capability of articulated tracked vehicles";
 
 const LONG_ABOUT: &str = "\
-atv models the pitch motion of a two-unit articulated tracked vehicle: a front and a rear
-tracked unit, each on torsion-bar road wheels, joined by a link whose two hydraulic
-cylinders pitch each unit about its hitch (Li et al., Biomimetics 2026, 11, 121).
+atv models the pitch motion of an articulated tracked vehicle: a chain of 2 to 8 tracked
+units, each on torsion-bar road wheels, joined by links whose two hydraulic cylinders pitch
+each unit about its hitch. It began as the two-unit model of Li et al., Biomimetics 2026,
+11, 121, which it reproduces (atv report).
 
 Every command reads a vehicle file (--vehicle FILE, JSON; without it, the paper's vehicle)
 and takes --set PATH=VALUE to change one field for a parameter study. Quantities carry their
@@ -58,6 +59,7 @@ Examples:
   atv mechanism --curve --format csv     Figures 11-12 data, one row per mm of stroke
   atv vehicle --format json              the vehicle and its level geometry
   atv vehicle check my-vehicle.json      list every problem in a vehicle file
+  atv draw --stroke-change-mm -26 --out pose.svg   the pose, drawn to scale
   atv fit --data measured.csv --free 'units[*].suspension.torsion_stiffness_n_m_per_rad=60:250'
                                          calibrate a field to measurements, with its interval
   atv terrain wall --height-mm 400 --width-mm 100 > wall.json   a terrain file for a wall
