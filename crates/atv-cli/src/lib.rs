@@ -20,6 +20,7 @@ mod failure;
 mod files;
 mod flags;
 mod grid;
+mod placement;
 mod render;
 mod source;
 mod strokes;
@@ -32,7 +33,8 @@ use clap::{Parser, Subcommand};
 
 pub use failure::Failure;
 
-const ABOUT: &str = "Pitch attitude, mechanism capacity and obstacle capability of articulated tracked vehicles";
+const ABOUT: &str =
+    "Pitch attitude, mechanism capacity and obstacle capability of articulated tracked vehicles";
 
 const LONG_ABOUT: &str = "\
 atv models the pitch motion of an articulated tracked vehicle: a chain of 2 to 8 tracked

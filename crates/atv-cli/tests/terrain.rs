@@ -325,7 +325,10 @@ fn bad_terrain_flags_are_named() {
             "--position-mm",
             "inf",
         ],
-        &["--position-mm inf: must be a number within"],
+        &[
+            "invalid value 'inf' for '--position-mm <MM>'",
+            "must be a number ≥ -10000000",
+        ],
     );
     assert_bad_input(
         &[

@@ -1,10 +1,8 @@
 //! `atv attitude`: where the vehicle comes to rest for given strokes (Section 4.3).
 
-use std::path::PathBuf;
-
 use atv_dynamics::{
     Contact, JointAttitude, SolveMethod, StaticAttitude, StaticSolver, TerrainAttitude,
-    TerrainSolveError, UnitAttitude, WheelState, solve_on_terrain,
+    TerrainSolveError, UnitAttitude, WheelState,
 };
 use atv_vehicle::Vehicle;
 use clap::Args;
@@ -12,8 +10,9 @@ use serde::Serialize;
 
 use crate::chain::{self, ChainJoint, ChainUnit, state_name};
 use crate::failure::{Failure, bad_input, internal};
+use crate::placement::PlacementArgs;
 use crate::render::{SummaryFormat, Table, fixed, json};
-use crate::source::{VehicleSource, load_terrain};
+use crate::source::VehicleSource;
 use crate::strokes::{StrokeArgs, solve_failure};
 
 const MM: f64 = 1e3;
@@ -62,19 +61,8 @@ pub struct AttitudeArgs {
     #[command(flatten)]
     strokes: StrokeArgs,
 
-    /// Terrain file to stand on (JSON, see `atv terrain`); needs --position-mm. Default:
-    /// flat level ground.
-    #[arg(long, value_name = "FILE", requires = "position_mm")]
-    terrain: Option<PathBuf>,
-
-    /// Terrain x of the first unit's track leading edge, mm (needs --terrain).
-    #[arg(
-        long,
-        value_name = "MM",
-        allow_hyphen_values = true,
-        requires = "terrain"
-    )]
-    position_mm: Option<f64>,
+    #[command(flatten)]
+    placement: PlacementArgs,
 
     /// Output format.
     #[arg(long, value_enum, default_value_t)]
@@ -434,26 +422,18 @@ pub fn run(source: &VehicleSource, args: &AttitudeArgs) -> Result<String, Failur
     let loaded = source.load()?;
     let vehicle = &loaded.vehicle;
     let changes = args.strokes.changes(vehicle)?;
-    let report = match (&args.terrain, args.position_mm) {
-        (Some(path), Some(position_mm)) => {
-            if !(position_mm.is_finite() && position_mm.abs() <= atv_terrain::MAX_COORDINATE_MM) {
-                return Err(bad_input(format!(
-                    "--position-mm {position_mm}: must be a number within ±{} mm",
-                    atv_terrain::MAX_COORDINATE_MM
-                )));
-            }
-            let profile = load_terrain(path)?;
-            let on = solve_on_terrain(vehicle, &profile, &changes, position_mm / MM)
-                .map_err(|error| terrain_failure(error, args.strokes.flag()))?;
-            terrain_report(
-                vehicle,
-                &args.strokes.changes_mm(vehicle)?,
-                profile.name(),
-                position_mm,
-                &on,
-            )
-        }
-        _ => {
+    let report = match args
+        .placement
+        .solve(vehicle, &changes, args.strokes.flag())?
+    {
+        Some((on, profile)) => terrain_report(
+            vehicle,
+            &args.strokes.changes_mm(vehicle)?,
+            profile.name(),
+            args.placement.position_mm.unwrap_or_default(),
+            &on,
+        ),
+        None => {
             let attitude = StaticSolver::new(vehicle)
                 .solve(&changes)
                 .map_err(|error| solve_failure(error, args.strokes.flag()))?;

@@ -2,15 +2,15 @@
 
 use std::path::PathBuf;
 
-use atv_dynamics::{StaticSolver, solve_on_terrain};
+use atv_dynamics::StaticSolver;
 use atv_kinematics::Point;
 use atv_report::drawing::{DrawOptions, side_view};
 use clap::Args;
 
-use crate::commands::attitude::terrain_failure;
 use crate::failure::{Failure, bad_input};
 use crate::files::write_atomically;
-use crate::source::{VehicleSource, load_terrain};
+use crate::placement::PlacementArgs;
+use crate::source::VehicleSource;
 use crate::strokes::{StrokeArgs, solve_failure};
 
 /// `atv draw --stroke-change-mm D [--out FILE]`.
@@ -38,26 +38,13 @@ pub struct DrawArgs {
     #[arg(long)]
     loads: bool,
 
-    /// Terrain file to stand on (as in `atv attitude`); needs --position-mm.
-    #[arg(long, value_name = "FILE", requires = "position_mm")]
-    terrain: Option<PathBuf>,
-
-    /// Terrain x of the first unit's track leading edge, mm (needs --terrain).
-    #[arg(
-        long,
-        value_name = "MM",
-        allow_hyphen_values = true,
-        requires = "terrain",
-        value_parser = crate::flags::STROKE_MM.parser()
-    )]
-    position_mm: Option<f64>,
+    #[command(flatten)]
+    placement: PlacementArgs,
 
     /// Write the SVG here instead of stdout, replacing the file whole.
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
 }
-
-const MM: f64 = 1e3;
 
 /// Runs `atv draw`.
 pub fn run(source: &VehicleSource, args: &DrawArgs) -> Result<String, Failure> {
@@ -65,26 +52,31 @@ pub fn run(source: &VehicleSource, args: &DrawArgs) -> Result<String, Failure> {
     let vehicle = &loaded.vehicle;
     let changes = args.strokes.changes(vehicle)?;
     // On a terrain, the pose `atv attitude --terrain` gives, and the profile in its frame.
-    let (attitude, ground, place) = match (&args.terrain, args.position_mm) {
-        (Some(path), Some(position_mm)) => {
-            let profile = load_terrain(path)?;
-            let on = solve_on_terrain(vehicle, &profile, &changes, position_mm / MM)
-                .map_err(|error| terrain_failure(error, args.strokes.flag()))?;
-            let ground: Vec<Point> = profile
-                .points()
-                .iter()
-                .map(|p| Point::new(p.x - on.origin_x, p.y))
-                .collect();
-            let place = format!(" on {} at x = {position_mm} mm", profile.name());
-            (on.attitude, ground, place)
-        }
-        _ => {
-            let attitude = StaticSolver::new(vehicle)
-                .solve(&changes)
-                .map_err(|error| solve_failure(error, args.strokes.flag()))?;
-            (attitude, Vec::new(), String::new())
-        }
-    };
+    let (attitude, ground, place) =
+        match args
+            .placement
+            .solve(vehicle, &changes, args.strokes.flag())?
+        {
+            Some((on, profile)) => {
+                let ground: Vec<Point> = profile
+                    .points()
+                    .iter()
+                    .map(|p| Point::new(p.x - on.origin_x, p.y))
+                    .collect();
+                let place = format!(
+                    " on {} at x = {} mm",
+                    profile.name(),
+                    args.placement.position_mm.unwrap_or_default()
+                );
+                (on.attitude, ground, place)
+            }
+            None => {
+                let attitude = StaticSolver::new(vehicle)
+                    .solve(&changes)
+                    .map_err(|error| solve_failure(error, args.strokes.flag()))?;
+                (attitude, Vec::new(), String::new())
+            }
+        };
     let changes_mm: Vec<String> = args
         .strokes
         .changes_mm(vehicle)?
