@@ -176,7 +176,10 @@ fn fields_the_data_cannot_separate_are_reported_not_identifiable() {
     assert_eq!(report["all_identifiable"], false);
     for p in report["parameters"].as_array().expect("parameters") {
         assert_eq!(p["identifiable"], false);
-        assert!(p["std_error"].is_null() && p["interval"].is_null());
+        // Left out, not null, with the reason.
+        assert!(p.get("std_error").is_none() && p.get("interval").is_none());
+        let why = p["not_computed"][0].as_str().expect("a reason");
+        assert!(why.contains("do not determine this field"), "{why}");
     }
     let table = stdout(&atv(&[
         "fit",

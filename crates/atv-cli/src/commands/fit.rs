@@ -75,9 +75,16 @@ struct ParameterReport {
     path: String,
     start: f64,
     value: f64,
+    /// Left out, with `not_computed` saying why, for a field the data do not determine.
+    #[serde(skip_serializing_if = "Option::is_none")]
     std_error: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     std_error_scaled: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     interval: Option<[f64; 2]>,
+    /// The keys left out and why.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    not_computed: Vec<&'static str>,
     identifiable: bool,
     at_bound: bool,
     bounds: Option<[f64; 2]>,
@@ -152,6 +159,14 @@ fn report(data: &Measurements, result: &Fit, written: Option<String>) -> FitRepo
                 std_error: p.std_error,
                 std_error_scaled: p.std_error_scaled,
                 interval: p.interval,
+                not_computed: if p.std_error.is_none() {
+                    vec![
+                        "std_error, std_error_scaled, interval: the data do not determine this field \
+                         on its own (see combinations for what they do determine)",
+                    ]
+                } else {
+                    Vec::new()
+                },
                 identifiable: p.identifiable,
                 at_bound: p.at_bound,
                 bounds: p.bounds,
