@@ -68,7 +68,7 @@ fn verdict(fact: &Fact, model: f64) -> Verdict {
     }
 }
 
-/// Why a value differs, from MODEL.md §11 and this project's own findings.
+/// Why a value differs, from docs/model.md (paper numbers that do not reproduce) and this project's own findings.
 fn reason(id: &str) -> &'static str {
     match id {
         "mech.pitch_down_min" => {
@@ -84,15 +84,15 @@ fn reason(id: &str) -> &'static str {
         }
         "moment.max" | "moment.max_at_eta1" | "unloaded.none_low" | "unloaded.none_high" => {
             "suspension-dependent: with k_t = 123 N·m/rad the model comes out slightly stiff; a single effective \
-             0.937 k_t matches these (MODEL.md §11), but no physical reason for it is known, so k_t stays as printed"
+             0.937 k_t matches these (docs/model.md: paper numbers that do not reproduce), but no physical reason for it is known, so k_t stays as printed"
         }
         "stop.rear_first_up" | "stop.front_last_up" => {
             "the paper's sentence swaps front and rear: in the model the front unit's last arm reaches its stop first, \
              at 7.56° (paper 7.25), and the rear unit's first arm at 12.25° (paper 11.91); the remaining 0.3° is the \
-             slightly stiff suspension of MODEL.md §11"
+             slightly stiff suspension of docs/model.md (paper numbers that do not reproduce)"
         }
         "stop.front_first_down" => {
-            "suspension-dependent: the model is slightly stiff at k_t = 123 (MODEL.md §11)"
+            "suspension-dependent: the model is slightly stiff at k_t = 123 (docs/model.md: paper numbers that do not reproduce)"
         }
         "stop.rear_last_down" => {
             "the paper's −9.29° contradicts its own Table 6 (at 1.5 k_t, 20 mm the rear last arm is not on its stop); the \
@@ -110,11 +110,11 @@ fn reason(id: &str) -> &'static str {
         }
         id if id.starts_with("t6.") => {
             "where two stops hold the vehicle the pitch is kinematic and reproduces; where it rests on springs the \
-             model is slightly stiff (MODEL.md §11); the paper's 1.5 k_t / 20 mm angle needs a second stop its own \
+             model is slightly stiff (docs/model.md: paper numbers that do not reproduce); the paper's 1.5 k_t / 20 mm angle needs a second stop its own \
              Section 4.3.3 rules out; contact lengths agree within 0.1 % but not to the printed 0.01 mm"
         }
         "t7.phase1.height" | "t7.phase1.eta1" | "t7.phase1.eta2" => {
-            "suspension-dependent (phase 1 holds on springs): the model is slightly stiff at k_t = 123 (MODEL.md §11)"
+            "suspension-dependent (phase 1 holds on springs): the model is slightly stiff at k_t = 123 (docs/model.md: paper numbers that do not reproduce)"
         }
         "t7.phase2.height" | "t7.phase4.height" => {
             "the paper's height disagrees with its own angles (which reproduce) by 0.3 / 1 mm"
@@ -139,7 +139,7 @@ fn reason(id: &str) -> &'static str {
         }
         "fig7.claim.quadratic_non_negative" => {
             "false: the quadratic law goes negative just before a wheel unloads and under a heavy end wheel \
-             (MODEL.md §6); the case plotted in Figure 7(b) cannot be identified"
+             (docs/model.md: contact and driving); the case plotted in Figure 7(b) cannot be identified"
         }
         _ => "not analysed yet",
     }
