@@ -125,6 +125,13 @@ impl FromStr for FreeParameter {
                         "`{text}`: the lower bound {lo} must be below the upper {hi}"
                     ));
                 }
+                // The bounded transform scales by HI − LO: it must be a number too.
+                if !(hi - lo).is_finite() {
+                    return Err(format!(
+                        "`{text}`: the bounds are {lo:e} and {hi:e}, a range wider than any number \
+                         (give bounds the field could take)"
+                    ));
+                }
                 (path.trim(), Some((lo, hi)))
             }
         };

@@ -96,6 +96,7 @@ fn free_parameters_are_checked() {
     assert!(bad("units[*].mass_kg=700:300").contains("must be below"));
     assert!(bad("units[*].mass_kg=300").contains("bounds are LO:HI"));
     assert!(bad("units[*].mass_kg=a:3").contains("not a finite number"));
+    assert!(bad("units[*].mass_kg=-1e308:1e308").contains("a range wider than any number"));
     assert!(bad("units[x].mass_kg").contains("index"));
     let raw = atv_vehicle::parse_raw(PAPER_VEHICLE_JSON).expect("paper");
     let data =

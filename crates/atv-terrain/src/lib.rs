@@ -42,7 +42,7 @@ pub use profile::{
     Face, Flat, Ground, MAX_COORDINATE_MM, MAX_POINTS, Nearest, Point, Profile, Shifted,
 };
 pub use raw::RawTerrain;
-pub use shorthand::{DEFAULT_AT_MM, MAX_SIZE_MM, MAX_STAIRS, Obstacle};
+pub use shorthand::{DEFAULT_AT_MM, MAX_SIZE_MM, MAX_STAIRS, MIN_SIZE_MM, Obstacle};
 
 use atv_vehicle::{ValidationErrors, VehicleError};
 use thiserror::Error;

@@ -60,6 +60,9 @@ pub enum Obstacle {
 pub const MAX_STAIRS: u32 = 1000;
 /// Largest obstacle size accepted, mm (100 m).
 pub const MAX_SIZE_MM: f64 = 1.0e5;
+/// Smallest obstacle size accepted, mm: below it an obstacle's corners coincide (a
+/// 1e-300 mm trench is two repeated points, not a trench).
+pub const MIN_SIZE_MM: f64 = 1.0;
 
 impl Obstacle {
     /// The shorthand's kind as written on the command line (`step-up`, `trench`, …).
@@ -83,6 +86,8 @@ impl Obstacle {
                 "must be a finite number".to_string()
             } else if value <= 0.0 {
                 "must be > 0".to_string()
+            } else if value < MIN_SIZE_MM {
+                format!("must be ≥ {MIN_SIZE_MM} mm")
             } else if value > MAX_SIZE_MM {
                 format!("must be ≤ {MAX_SIZE_MM} mm")
             } else {

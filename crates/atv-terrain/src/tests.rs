@@ -383,3 +383,18 @@ fn uniform_grounds_are_told_apart() {
         [2.0, 2.1]
     );
 }
+
+#[test]
+fn an_obstacle_smaller_than_a_millimetre_is_refused_by_name() {
+    let trench = crate::Obstacle::Trench {
+        width_mm: 1e-300,
+        depth_mm: 100.0,
+    };
+    let error = trench.terrain(1000.0).expect_err("too narrow");
+    assert!(
+        error
+            .to_string()
+            .contains("width_mm = 1e-300: must be ≥ 1 mm"),
+        "{error}"
+    );
+}

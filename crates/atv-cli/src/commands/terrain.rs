@@ -84,7 +84,7 @@ enum Kind {
         #[arg(long, value_name = "MM", allow_hyphen_values = true)]
         run_mm: f64,
         /// Number of steps (1 to 1000).
-        #[arg(long, value_name = "N")]
+        #[arg(long, value_name = "N", allow_hyphen_values = true)]
         count: u32,
         #[command(flatten)]
         common: Common,
