@@ -106,6 +106,8 @@ enum Command {
     Draw(commands::draw::DrawArgs),
     /// A terrain file for a common obstacle (step, wall, trench, stairs, slope); `check` a file.
     Terrain(commands::terrain::TerrainArgs),
+    /// Drive over a terrain under a stroke schedule: the attitude at every step and a verdict.
+    Cross(commands::cross::CrossArgs),
 }
 
 /// Runs a parsed command line, writing what it prints to `out`. Commands build their
@@ -125,6 +127,7 @@ pub fn run(cli: &Cli, out: &mut dyn Write) -> Result<(), Failure> {
         Command::Fit(args) => commands::fit::run(&cli.source, args),
         Command::Draw(args) => commands::draw::run(&cli.source, args),
         Command::Terrain(args) => commands::terrain::run(args),
+        Command::Cross(args) => commands::cross::run(&cli.source, args),
     }?;
     out.write_all(text.as_bytes()).map_err(Failure::Write)
 }

@@ -354,8 +354,8 @@ fn bad_terrain_flags_are_named() {
         ],
         &[
             "--position-mm",
-            "units[0].sprocket envelope cutting 1.00 mm into the terrain",
-            "not modelled yet",
+            "units[0].sprocket envelope would cut 1.00 mm into a face of the terrain",
+            "runs into the obstacle",
         ],
     );
     assert_bad_input(

@@ -286,7 +286,7 @@ impl<'a> Assembly<'a> {
     }
 
     /// One wheel whose pivot is at `pivot`, by the bar law of `pitched`.
-    fn wheel_at(
+    pub(crate) fn wheel_at(
         &self,
         pose: &ChainPose<'_, '_>,
         pitched: &PitchedBar,

@@ -84,10 +84,28 @@ impl Wrench {
 
 fn unit_wrench(mass: f64, gravity: f64, unit: &UnitAttitude, net_traction: f64, a: f64) -> Wrench {
     let com = unit.centre_of_mass;
-    let wheels: f64 = unit.wheels.iter().map(|w| 2.0 * w.load * w.centre.x).sum();
+    if !unit.ground_forces.is_empty() {
+        // The terrain's track model: every ground force with its point and direction.
+        let (mut x, mut z, mut moment) = (0.0, 0.0, 0.0);
+        for (point, (fx, fz)) in &unit.ground_forces {
+            x += 2.0 * fx;
+            z += 2.0 * fz;
+            moment += 2.0 * (point.x * fz - point.y * fx);
+        }
+        return Wrench {
+            x: x - mass * a,
+            z: z - mass * gravity,
+            moment: moment - mass * gravity * com.x + mass * a * com.y,
+        };
+    }
     // r × F = x F_z − z F_x: wheels push up at their X; the weight pulls down at the
     // centre of mass, where inertia −m a also acts; traction acts at Z = 0 (no moment
     // about a ground point).
+    let wheels: f64 = unit
+        .wheels
+        .iter()
+        .map(|w| 2.0 * w.load * w.contact_point.x)
+        .sum();
     Wrench {
         x: 2.0 * net_traction - mass * a,
         z: 2.0 * unit.track_load - mass * gravity,

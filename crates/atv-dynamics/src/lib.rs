@@ -41,6 +41,7 @@ pub mod joints;
 pub mod statics;
 pub mod sweep;
 pub mod terrain;
+pub mod track;
 
 pub use assembly::WheelId;
 pub use design::{
@@ -58,7 +59,8 @@ pub use statics::{
 };
 pub use sweep::{SweepResult, sweep_common, sweep_strokes, sweep_strokes_serial};
 pub use terrain::{
-    Clearance, Contact, ContactPart, TerrainAttitude, TerrainSolveError, solve_on_terrain,
+    Anchor, Clearance, Contact, ContactPart, FrictionCheck, TerrainAttitude, TerrainSolveError,
+    solve_on_terrain, solve_on_terrain_at, solve_on_terrain_from,
 };
 
 #[cfg(test)]

@@ -169,6 +169,9 @@ pub struct WheelAttitude {
     pub pivot: Point,
     /// Wheel centre, m.
     pub centre: Point,
+    /// Where its envelope bears on the ground, m: straight below the centre on level
+    /// ground (the point the ground's force acts at).
+    pub contact_point: Point,
 }
 
 /// One unit at rest. Points are in the ground frame: X forward from joint 0's front hitch
@@ -197,6 +200,11 @@ pub struct UnitAttitude {
     pub front_hitch: Option<Point>,
     /// Hitch to the unit behind (o_A1 of the joint behind); `None` on the last unit.
     pub rear_hitch: Option<Point>,
+    /// Every ground force on one track side, as (contact point m, force (x, z) N), when
+    /// the attitude comes from the terrain's track model (road wheels, spans pressed by
+    /// terrain corners, sprocket and idler envelopes; with their tangential parts). Empty
+    /// from the level-ground solver, whose ground forces are the wheel loads, vertical.
+    pub ground_forces: Vec<(Point, (f64, f64))>,
 }
 
 impl UnitAttitude {
@@ -575,7 +583,7 @@ pub(crate) struct Converged {
 /// The static solver for one vehicle: constants computed once, solves in microseconds.
 #[derive(Debug, Clone)]
 pub struct StaticSolver<'a> {
-    assembly: Assembly<'a>,
+    pub(crate) assembly: Assembly<'a>,
     moment_scale: f64,
     /// Steady longitudinal acceleration, m/s²: its inertia forces −m a act at the centres
     /// of mass (zero for the static attitude).
@@ -1515,6 +1523,10 @@ pub(crate) fn unit_attitudes(
                         state,
                         pivot: eval.pivot,
                         centre: eval.centre,
+                        contact_point: Point::new(
+                            eval.centre.x,
+                            eval.centre.y - asm.envelope_radius,
+                        ),
                     });
                 },
             );
@@ -1544,6 +1556,7 @@ pub(crate) fn unit_attitudes(
                 front_hitch: unit.checked_sub(1).map(|ahead| hitches[ahead].1),
                 rear_hitch: hitches.get(unit).map(|joint| joint.0),
                 wheels,
+                ground_forces: Vec::new(),
             }
         })
         .collect()

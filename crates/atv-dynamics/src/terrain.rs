@@ -11,14 +11,14 @@
 //! move the frame"); on level ground the first solve is the answer, today's attitude bit
 //! for bit.
 //!
-//! Contact rules (`docs/model.md`, "Attitude on a terrain"): a road wheel's ground force is
-//! its bar load, vertical, through its centre; it must rest on a level piece of ground, so
-//! the contact normal is vertical and the tangential force zero. A wheel resting on a
-//! corner or a slope, a sprocket or idler envelope cutting into a terrain feature (over
-//! level ground, as on flat ground, only its centre must stay above), a terrain
-//! corner pressing on a straight span of the track's lower run, or a rigid part below the
-//! ground is refused as [`TerrainSolveError::Unmodelled`] or
-//! [`SolveError::BelowGround`]: those contacts are not modelled yet.
+//! Contacts (`docs/model.md`, "Contact on a profile", and [`crate::track`]): road wheels
+//! on any ground (level, sloped, on a corner), terrain corners pressing on the straight
+//! spans of the lower run (shared between the span's ends by the lever rule), and the
+//! sprocket and idler envelopes resting on the terrain. Every ground force is vertical, at
+//! its contact point; its normal and tangential components and the friction coefficient
+//! it needs are reported with it. Where the ground under the vehicle is level and nothing
+//! but road wheels bears, the attitude is the static solver's, bit for bit; elsewhere the
+//! track model's Newton ([`crate::track`]) starts from it (or from a warm start).
 
 use atv_kinematics::geometry::Point;
 use atv_numeric::{SafeguardedOptions, Sample, Stopped, safeguarded_newton_1d};
@@ -26,34 +26,26 @@ use atv_terrain::{Ground, Shifted};
 use atv_vehicle::Vehicle;
 use thiserror::Error;
 
-use crate::assembly::WheelId;
-use crate::statics::{Hint, SolveError, StaticAttitude, StaticSolver, WheelState};
+use crate::joints::UnitForces;
+use crate::statics::{
+    Hint, Residuals, SolveError, SolveMethod, StaticAttitude, StaticSolver, UnitAttitude,
+    WheelAttitude, WheelState, joint_attitudes,
+};
+use crate::track::CONTACT_TOLERANCE;
+pub use crate::track::ContactPart;
+use crate::track::{
+    Bearing, RigidId, RigidSite, TrackSolution, TrackSolveFailure, TrackWheelState,
+    horizontal_per_vertical,
+};
 
-/// How far (m) a circle may cut into the ground, or a terrain corner stand above a track
-/// span, before it counts as a contact: round-off only.
-const CONTACT_TOLERANCE: f64 = 1e-9;
 /// A contact normal whose horizontal component exceeds this is not level.
 const LEVEL_NORMAL: f64 = 1e-9;
 /// Placement converged when the leading edge is within this of the position, m.
 const PLACEMENT_TOLERANCE: f64 = 1e-12;
 /// Most solves spent on the placement.
 const MAX_PLACEMENT_SOLVES: usize = 60;
-
-/// Which part of the track bears on the ground at a contact.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[non_exhaustive]
-pub enum ContactPart {
-    /// A road wheel's envelope.
-    Wheel(WheelId),
-}
-
-impl std::fmt::Display for ContactPart {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            ContactPart::Wheel(id) => write!(f, "units[{}].wheels[{}]", id.unit, id.wheel),
-        }
-    }
-}
+/// How far below the ground a rigid point may sit: round-off only, m.
+const GROUND_CLEARANCE: f64 = 1e-9;
 
 /// One contact between a track side and the ground (forces per track side).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -66,8 +58,44 @@ pub struct Contact {
     pub normal: (f64, f64),
     /// Normal force on the track, N, ≥ 0.
     pub normal_force: f64,
-    /// Tangential force on the track along the ground, N, forward positive.
+    /// Tangential force on the track along the ground, N, forward positive (the
+    /// tangent is the normal turned clockwise: (1, 0) on level ground).
     pub tangential_force: f64,
+    /// Whether the contact is at a terrain vertex or on a vertical face (an obstacle's
+    /// edge, where a Coulomb coefficient applies) rather than on a straight stretch.
+    pub on_edge: bool,
+}
+
+impl Contact {
+    /// The friction coefficient the contact needs, |tangential| / normal (infinite when it
+    /// has no normal force, as against a vertical face).
+    pub fn required_friction(&self) -> f64 {
+        if self.normal_force > 0.0 {
+            self.tangential_force.abs() / self.normal_force
+        } else if self.tangential_force.abs() > 0.0 {
+            f64::INFINITY
+        } else {
+            0.0
+        }
+    }
+}
+
+/// The friction a terrain attitude needs against what its contacts offer.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrictionCheck {
+    /// The contact nearest to slipping (largest required / available), if any carries.
+    pub part: Option<ContactPart>,
+    /// The coefficient it needs.
+    pub required: f64,
+    /// The coefficient it has.
+    pub available: f64,
+}
+
+impl FrictionCheck {
+    /// Whether every contact has the friction it needs.
+    pub fn holds(&self) -> bool {
+        self.required <= self.available
+    }
 }
 
 /// The smallest gap between the vehicle and the terrain, other than at its contacts.
@@ -94,6 +122,53 @@ pub struct TerrainAttitude {
     pub clearance: Clearance,
     /// Static solves spent placing the vehicle.
     pub placement_solves: usize,
+    /// The rigid contacts (sprocket, idler, wheels on stops) held, to warm-start a
+    /// neighbouring solve.
+    start: TerrainStart,
+}
+
+/// Where a terrain solve ended, to start the next from.
+#[derive(Debug, Clone, PartialEq)]
+struct TerrainStart {
+    hint: Hint,
+    traction: f64,
+    sites: Vec<(RigidId, f64)>,
+    /// Whether the track model (not the static solver) gave the attitude.
+    track_model: bool,
+}
+
+impl TerrainAttitude {
+    /// The contact nearest to slipping, with `soil` the friction coefficient on straight
+    /// stretches of ground (the vehicle's `ground.friction_coefficient`) and `edge` the
+    /// Coulomb coefficient on terrain vertices and vertical faces.
+    pub fn friction_check(&self, soil: f64, edge: f64) -> FrictionCheck {
+        let mut worst = FrictionCheck {
+            part: None,
+            required: 0.0,
+            available: soil,
+        };
+        let mut worst_ratio = -1.0;
+        for contact in &self.contacts {
+            let available = if contact.on_edge { edge } else { soil };
+            let required = contact.required_friction();
+            let ratio = if available > 0.0 {
+                required / available
+            } else if required > 0.0 {
+                f64::INFINITY
+            } else {
+                0.0
+            };
+            if ratio > worst_ratio {
+                worst_ratio = ratio;
+                worst = FrictionCheck {
+                    part: Some(contact.part),
+                    required,
+                    available,
+                };
+            }
+        }
+        worst
+    }
 }
 
 /// Why there is no attitude on the terrain at the position.
@@ -106,7 +181,7 @@ pub enum TerrainSolveError {
     /// The attitude needs a contact the model does not have yet.
     #[error(
         "at position {:.1} mm the vehicle would rest with {part} {why} (at x = {:.1} mm, z = {:.1} mm on the terrain): \
-         contact there is not modelled yet, only road wheels on level ground",
+         the contact model has no such contact",
         position * 1e3, point_x * 1e3, point_z * 1e3
     )]
     Unmodelled {
@@ -116,6 +191,25 @@ pub enum TerrainSolveError {
         part: String,
         /// What it does, e.g. `cuts 12.3 mm into the terrain`.
         why: String,
+        /// Where, terrain x, m.
+        point_x: f64,
+        /// Where, z, m.
+        point_z: f64,
+    },
+    /// A sprocket or idler envelope runs into a face of the terrain: the vehicle cannot
+    /// stand there without climbing it (no contact force at a face can hold it up).
+    #[error(
+        "at position {:.1} mm {part} would cut {:.2} mm into a face of the terrain (at x = {:.1} mm, z = {:.1} mm): \
+         the vehicle runs into the obstacle there",
+        position * 1e3, depth * 1e3, point_x * 1e3, point_z * 1e3
+    )]
+    Blocked {
+        /// The position asked for, m.
+        position: f64,
+        /// The part, e.g. `units[0].sprocket envelope`.
+        part: String,
+        /// How far it cuts in, m.
+        depth: f64,
         /// Where, terrain x, m.
         point_x: f64,
         /// Where, z, m.
@@ -142,37 +236,127 @@ fn leading_edge(vehicle: &Vehicle, attitude: &StaticAttitude) -> f64 {
 
 /// Solves the static attitude at `stroke_changes` (m, chain order) on `ground` (in its own
 /// x), with the first unit's track leading edge at ground x = `position` (m).
+///
+/// # Errors
+///
+/// [`TerrainSolveError`]: the strokes, no attitude (cannot stand, a rigid part below the
+/// ground, no equilibrium), a contact the model does not have, or no placement.
 pub fn solve_on_terrain(
     vehicle: &Vehicle,
     ground: &dyn Ground,
     stroke_changes: &[f64],
     position: f64,
 ) -> Result<TerrainAttitude, TerrainSolveError> {
+    solve_on_terrain_from(vehicle, ground, stroke_changes, position, None)
+}
+
+/// The point of the vehicle a terrain position places.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
+pub enum Anchor {
+    /// The first unit's track leading edge: the foremost point of its sprocket envelope
+    /// (`atv attitude --position-mm`, the paper's start distance).
+    #[default]
+    LeadingEdge,
+    /// The first unit's first suspension pivot p_11: the point whose travel the wall
+    /// planner's path measures.
+    FrontPivot,
+}
+
+impl Anchor {
+    /// The anchor's x in the frame of `attitude`.
+    fn x(self, vehicle: &Vehicle, attitude: &StaticAttitude) -> f64 {
+        match self {
+            Anchor::LeadingEdge => leading_edge(vehicle, attitude),
+            Anchor::FrontPivot => attitude.units[0].wheels[0].pivot.x,
+        }
+    }
+}
+
+/// [`solve_on_terrain`] from a nearby attitude (the last step of a crossing): its
+/// placement, pose and rigid contacts start the solve, so that the vehicle follows the
+/// branch it is on as it moves.
+///
+/// # Errors
+///
+/// As [`solve_on_terrain`].
+pub fn solve_on_terrain_from(
+    vehicle: &Vehicle,
+    ground: &dyn Ground,
+    stroke_changes: &[f64],
+    position: f64,
+    near: Option<&TerrainAttitude>,
+) -> Result<TerrainAttitude, TerrainSolveError> {
+    solve_on_terrain_at(
+        vehicle,
+        ground,
+        stroke_changes,
+        Anchor::LeadingEdge,
+        position,
+        near,
+    )
+}
+
+/// [`solve_on_terrain_from`] with the vehicle's `anchor` point at terrain x = `position`.
+///
+/// # Errors
+///
+/// As [`solve_on_terrain`].
+pub fn solve_on_terrain_at(
+    vehicle: &Vehicle,
+    ground: &dyn Ground,
+    stroke_changes: &[f64],
+    anchor: Anchor,
+    position: f64,
+    near: Option<&TerrainAttitude>,
+) -> Result<TerrainAttitude, TerrainSolveError> {
     // Frame x = terrain x + offset: Shifted's offset is where the terrain's x = 0 lies in
     // the frame, so the leading edge e (frame) sits at terrain e − offset.
     let mut solves = 0;
-    let mut last: Option<(f64, StaticAttitude)> = None;
+    let mut last: Option<(f64, Solved)> = None;
+    let mut carried: Option<TerrainStart> = near.map(|n| n.start.clone());
+    let mut failure: Option<TerrainSolveError> = None;
     let mut solve = |offset: f64| -> Result<f64, SolveError> {
-        let shifted = Shifted { ground, offset };
-        let solver = StaticSolver::on_ground(vehicle, &shifted);
-        let hint: Option<Hint> = last.as_ref().map(|(_, a)| a.hint());
-        let attitude = solver.solve_from(stroke_changes, hint.as_ref())?;
+        let start = last.as_ref().map(|(_, s)| &s.start).or(carried.as_ref());
+        let solved =
+            match attitude_at_offset(vehicle, ground, offset, stroke_changes, start, position) {
+                Ok(solved) => solved,
+                Err(TerrainSolveError::Solve(error)) => return Err(error),
+                Err(other) => {
+                    failure = Some(other);
+                    return Err(SolveError::NoEquilibrium {
+                        stroke_changes: stroke_changes.to_vec(),
+                        reason: String::from("a contact the model does not have"),
+                        residuals: Residuals::default(),
+                    });
+                }
+            };
         solves += 1;
-        let miss = leading_edge(vehicle, &attitude) - offset - position;
-        last = Some((offset, attitude));
+        let miss = anchor.x(vehicle, &solved.attitude) - offset - position;
+        carried = None;
+        last = Some((offset, solved));
         Ok(miss)
     };
-    // Start from the level attitude's leading edge.
-    let level = StaticSolver::new(vehicle).solve(stroke_changes)?;
-    let start = leading_edge(vehicle, &level) - position;
-    let first = solve(start)?;
+    let start = match near {
+        Some(near) => {
+            -near.origin_x + (anchor.x(vehicle, &near.attitude) + near.origin_x - position)
+        }
+        None => {
+            let level = StaticSolver::new(vehicle).solve(stroke_changes)?;
+            anchor.x(vehicle, &level) - position
+        }
+    };
+    let first = match solve(start) {
+        Ok(first) => first,
+        Err(error) => return Err(failure.take().unwrap_or(TerrainSolveError::Solve(error))),
+    };
     let root = if first.abs() <= PLACEMENT_TOLERANCE {
         None
     } else {
         // g(offset) = miss falls with slope −1 (plus the attitude's small dependence on
         // the placement): Newton with that slope inside a bracket of ±10 m.
         let span = 10.0;
-        Some(safeguarded_newton_1d(
+        let root = safeguarded_newton_1d(
             start - span,
             start + span,
             Sample {
@@ -186,9 +370,13 @@ pub fn solve_on_terrain(
                 max_iterations: MAX_PLACEMENT_SOLVES,
             },
             |offset| solve(offset).map(|miss| (miss, -1.0)),
-        )?)
+        );
+        match root {
+            Ok(root) => Some(root),
+            Err(error) => return Err(failure.take().unwrap_or(TerrainSolveError::Solve(error))),
+        }
     };
-    let Some((offset, attitude)) = last else {
+    let Some((offset, solved)) = last else {
         return Err(TerrainSolveError::Placement {
             position,
             miss: first,
@@ -203,116 +391,366 @@ pub fn solve_on_terrain(
         });
     }
     let shifted = Shifted { ground, offset };
-    let contacts = contacts(vehicle, &shifted, &attitude, position)?;
-    let clearance = clearance(vehicle, &shifted, &attitude);
+    let contacts = solved
+        .bearings
+        .iter()
+        .map(|b| contact_of(b, solved.start.traction))
+        .collect::<Vec<_>>();
+    let clearance = clearance(vehicle, &shifted, &solved.attitude, &solved.bearings);
     Ok(TerrainAttitude {
-        attitude,
+        attitude: solved.attitude,
         origin_x: -offset,
         contacts,
         clearance,
         placement_solves: solves,
+        start: solved.start,
     })
 }
 
-/// The contacts of a solved attitude, after checking that every one is of a kind the
-/// model has.
-fn contacts(
+/// One solve at a fixed placement.
+struct Solved {
+    attitude: StaticAttitude,
+    bearings: Vec<Bearing>,
+    start: TerrainStart,
+}
+
+/// A bearing's force (x, z), N per side, at traction ratio μ.
+fn force_of(bearing: &Bearing, traction: f64) -> (f64, f64) {
+    let ratio = horizontal_per_vertical(bearing.normal, traction).unwrap_or(0.0);
+    (bearing.force * ratio, bearing.force)
+}
+
+/// The contact as reported: its force split along the normal and the tangent.
+fn contact_of(bearing: &Bearing, traction: f64) -> Contact {
+    let n = bearing.normal;
+    let (fx, fz) = force_of(bearing, traction);
+    Contact {
+        part: bearing.part,
+        point: bearing.point,
+        normal: (n.x, n.y),
+        normal_force: fx * n.x + fz * n.y,
+        // Tangent t = (n_z, −n_x): forward along level ground.
+        tangential_force: fx * n.y - fz * n.x,
+        on_edge: bearing.on_edge,
+    }
+}
+
+/// The attitude with the terrain's x = 0 at frame x = `offset`.
+fn attitude_at_offset(
     vehicle: &Vehicle,
-    ground: &Shifted<'_>,
-    attitude: &StaticAttitude,
+    ground: &dyn Ground,
+    offset: f64,
+    stroke_changes: &[f64],
+    start: Option<&TerrainStart>,
     position: f64,
-) -> Result<Vec<Contact>, TerrainSolveError> {
-    let radius = vehicle.track().wheel_centre_height();
-    let unmodelled = |part: String, why: String, point: Point| TerrainSolveError::Unmodelled {
-        position,
-        part,
-        why,
-        point_x: point.x - ground.offset,
-        point_z: point.y,
+) -> Result<Solved, TerrainSolveError> {
+    let shifted = Shifted { ground, offset };
+    let solver = StaticSolver::on_ground(vehicle, &shifted);
+    let asm = &solver.assembly;
+    let rigid = solver.rigid(stroke_changes)?;
+    let standard = if start.is_some_and(|s| s.track_model) {
+        None
+    } else {
+        Some(solver.solve_from(stroke_changes, start.map(|s| &s.hint)))
     };
-    let mut contacts = Vec::new();
-    for (unit, body) in attitude.units.iter().enumerate() {
-        for (wheel, w) in body.wheels.iter().enumerate() {
-            let near = ground.nearest(w.centre);
-            let part = ContactPart::Wheel(WheelId { unit, wheel });
-            if w.state == WheelState::Free {
-                if near.penetration(radius) > CONTACT_TOLERANCE {
-                    return Err(unmodelled(
-                        part.to_string(),
-                        format!(
-                            "hanging free but cutting {:.2} mm into the terrain",
-                            near.penetration(radius) * 1e3
-                        ),
-                        near.point,
-                    ));
+    // The static solver's answer stands when only road wheels bear, on level ground.
+    let mut starts: Vec<(TrackStart, Vec<(RigidId, f64)>)> = Vec::new();
+    if let Some(Ok(attitude)) = &standard {
+        let sites = stop_sites(attitude);
+        let hint = attitude.hint();
+        let pose = asm.pose(&rigid.shape, hint.link_angle, hint.hitch_height);
+        let mut simple = pose.is_some();
+        let mut bearings = Vec::new();
+        if let Some(pose) = &pose {
+            for unit in 0..asm.unit_count() {
+                let own: Vec<(RigidSite, f64)> = sites
+                    .iter()
+                    .filter(|(id, _)| id.unit == unit)
+                    .map(|(id, r)| (id.site, *r))
+                    .collect();
+                match asm.unit_track(pose, unit, &own) {
+                    Ok(track) => {
+                        let level = track.bearings.iter().all(|b| {
+                            matches!(b.part, ContactPart::Wheel(_))
+                                && b.normal.x.abs() <= LEVEL_NORMAL
+                        });
+                        simple &= level && track.penetrations.is_empty();
+                    }
+                    Err(_) => simple = false,
                 }
-                continue;
+                // The contacts are the static solver's own wheel loads.
+                for (wheel, w) in attitude.units[unit].wheels.iter().enumerate() {
+                    if w.load > 0.0 {
+                        let near = shifted.nearest(w.centre);
+                        bearings.push(Bearing {
+                            part: ContactPart::Wheel(crate::WheelId { unit, wheel }),
+                            point: near.point,
+                            normal: near.normal,
+                            force: w.load,
+                            on_edge: false,
+                        });
+                    }
+                }
             }
-            if near.normal.x.abs() > LEVEL_NORMAL || near.penetration(radius) > CONTACT_TOLERANCE {
-                return Err(unmodelled(
-                    part.to_string(),
-                    "resting on a terrain corner or slope".to_string(),
-                    near.point,
-                ));
-            }
-            contacts.push(Contact {
-                part,
-                point: near.point,
-                normal: (near.normal.x, near.normal.y),
-                normal_force: w.load * near.normal.y,
-                tangential_force: 0.0,
+        }
+        if simple {
+            return Ok(Solved {
+                start: TerrainStart {
+                    hint,
+                    traction: 0.0,
+                    sites,
+                    track_model: false,
+                },
+                attitude: attitude.clone(),
+                bearings,
             });
         }
-        for (name, centre) in [("sprocket", body.sprocket), ("idler", body.idler)] {
-            let near = ground.nearest(centre);
-            // Over level ground the rule is the flat-ground model's: only the centre must
-            // stay above it (pitched hard down, an envelope dips into the ground and
-            // carries nothing); an envelope cutting into a terrain feature is refused.
-            let over_level = ground
-                .level_centre_height(centre.x - radius, centre.x + radius, radius)
-                .is_some();
-            if !over_level && near.penetration(radius) > CONTACT_TOLERANCE {
-                return Err(unmodelled(
-                    format!("units[{unit}].{name} envelope"),
-                    format!(
-                        "cutting {:.2} mm into the terrain",
-                        near.penetration(radius) * 1e3
+        starts.push(((hint.link_angle, hint.hitch_height, 0.0), sites));
+    }
+    if let Some(start) = start {
+        starts.insert(
+            0,
+            (
+                (
+                    start.hint.link_angle,
+                    start.hint.hitch_height,
+                    start.traction,
+                ),
+                start.sites.clone(),
+            ),
+        );
+    }
+    if starts.is_empty() {
+        // A start on the level attitude, raised to the ground under the leading edge.
+        let level = StaticSolver::new(vehicle).solve(stroke_changes)?;
+        let hint = level.hint();
+        let raise = shifted.height_at(leading_edge(vehicle, &level));
+        starts.push((
+            (hint.link_angle, hint.hitch_height + raise, 0.0),
+            stop_sites(&level),
+        ));
+    }
+    let mut failure = None;
+    for (start, sites) in starts {
+        match asm.solve_tracks(&rigid, start, sites) {
+            Ok(solution) => {
+                let attitude = track_attitude(&solver, &rigid, &solution);
+                if let Some((point, height)) = attitude.lowest_rigid_clearance(&shifted)
+                    && height < -GROUND_CLEARANCE
+                {
+                    failure = Some(TerrainSolveError::Solve(SolveError::BelowGround {
+                        stroke_changes: stroke_changes.to_vec(),
+                        point: point.to_string(),
+                        height,
+                    }));
+                    continue;
+                }
+                let bearings = solution
+                    .tracks
+                    .iter()
+                    .flat_map(|t| t.bearings.clone())
+                    .collect();
+                return Ok(Solved {
+                    start: TerrainStart {
+                        hint: attitude.hint(),
+                        traction: solution.traction_ratio,
+                        sites: solution.sites.clone(),
+                        track_model: true,
+                    },
+                    attitude,
+                    bearings,
+                });
+            }
+            Err(TrackSolveFailure::Overconstrained) => {
+                failure.get_or_insert(TerrainSolveError::Solve(SolveError::NoEquilibrium {
+                    stroke_changes: stroke_changes.to_vec(),
+                    reason: "more than two rigid parts (sprocket, idler, wheels on stops) would bear on the terrain at once"
+                        .to_string(),
+                    residuals: Residuals::default(),
+                }));
+            }
+            Err(TrackSolveFailure::NoEquilibrium { norm }) => {
+                failure.get_or_insert(TerrainSolveError::Solve(SolveError::NoEquilibrium {
+                    stroke_changes: stroke_changes.to_vec(),
+                    reason: format!(
+                        "the track model's Newton did not converge on the terrain (scaled residual {norm:.2e})"
                     ),
-                    near.point,
-                ));
+                    residuals: Residuals::default(),
+                }));
             }
         }
-        // The lower run: straight spans below the sprocket, the road wheels and the
-        // idler, front to back, each tangent to the two envelopes it joins.
-        let circles: Vec<Point> = std::iter::once(body.sprocket)
-            .chain(body.wheels.iter().map(|w| w.centre))
-            .chain(std::iter::once(body.idler))
-            .collect();
-        for (index, pair) in circles.windows(2).enumerate() {
-            let (a, b) = (pair[0], pair[1]);
-            if let Some(corner) = corner_on_span(ground, a, b, radius) {
-                let span = if index == 0 {
-                    "track_span_front".to_string()
-                } else if index + 2 == circles.len() {
-                    "track_span_rear".to_string()
-                } else {
-                    format!("track_span[{index}]")
-                };
-                return Err(unmodelled(
-                    format!("units[{unit}].{span}"),
-                    "pressed by a terrain corner".to_string(),
-                    corner,
+    }
+    // A sprocket or idler pushed into a face says why better than the Newton's failure.
+    if let Some(Ok(attitude)) = &standard {
+        let radius = vehicle.track().wheel_centre_height();
+        for (unit, body) in attitude.units.iter().enumerate() {
+            for (name, centre) in [("sprocket", body.sprocket), ("idler", body.idler)] {
+                let near = shifted.nearest(centre);
+                let depth = near.penetration(radius);
+                if depth > CONTACT_TOLERANCE && near.normal.x.abs() > near.normal.y.abs() {
+                    return Err(TerrainSolveError::Blocked {
+                        position,
+                        part: format!("units[{unit}].{name} envelope"),
+                        depth,
+                        point_x: near.point.x - offset,
+                        point_z: near.point.y,
+                    });
+                }
+            }
+        }
+    }
+    // The static solver's own refusal says more than the track model's failure when the
+    // vehicle cannot stand at all.
+    if let Some(Err(error)) = standard
+        && !matches!(error, SolveError::NoEquilibrium { .. })
+        && failure.as_ref().is_none_or(|f| {
+            matches!(
+                f,
+                TerrainSolveError::Solve(SolveError::NoEquilibrium { .. })
+            )
+        })
+    {
+        return Err(TerrainSolveError::Solve(error));
+    }
+    Err(
+        failure.unwrap_or(TerrainSolveError::Solve(SolveError::NoEquilibrium {
+            stroke_changes: stroke_changes.to_vec(),
+            reason: "no start for the track model".to_string(),
+            residuals: Residuals::default(),
+        })),
+    )
+}
+
+/// (ψ, Z_A, μ) to start the track model from.
+type TrackStart = (f64, f64, f64);
+
+/// The wheels on their stops of a static attitude, as rigid sites with their reactions.
+fn stop_sites(attitude: &StaticAttitude) -> Vec<(RigidId, f64)> {
+    let mut sites = Vec::new();
+    for (unit, body) in attitude.units.iter().enumerate() {
+        for (wheel, w) in body.wheels.iter().enumerate() {
+            if let WheelState::OnStop { stop_reaction } = w.state {
+                sites.push((
+                    RigidId {
+                        unit,
+                        site: RigidSite::Stop(wheel),
+                    },
+                    stop_reaction,
                 ));
             }
         }
     }
-    Ok(contacts)
+    sites
+}
+
+/// The static attitude of a track-model solution.
+fn track_attitude(
+    solver: &StaticSolver<'_>,
+    rigid: &crate::assembly::Rigid<'_>,
+    solution: &TrackSolution,
+) -> StaticAttitude {
+    let asm = &solver.assembly;
+    let pose = rigid
+        .shape
+        .place(solution.link_angle, solution.hitch_height);
+    let joints = asm.vehicle.joints().len();
+    let hitches: Vec<(Point, Point)> = (0..joints).map(|k| pose.joint_hitches(k)).collect();
+    let units: Vec<UnitAttitude> = solution
+        .tracks
+        .iter()
+        .enumerate()
+        .map(|(unit, track)| {
+            let body = pose.body(unit);
+            let wheel_points: Vec<Option<Point>> = track
+                .wheels
+                .iter()
+                .enumerate()
+                .map(|(wheel, _)| {
+                    track
+                        .bearings
+                        .iter()
+                        .find(|b| b.part == ContactPart::Wheel(crate::WheelId { unit, wheel }))
+                        .map(|b| b.point)
+                })
+                .collect();
+            let wheels: Vec<WheelAttitude> = track
+                .wheels
+                .iter()
+                .zip(&wheel_points)
+                .map(|(w, point)| WheelAttitude {
+                    arm_angle: w.arm_angle,
+                    load: w.ground_load,
+                    state: match w.state {
+                        TrackWheelState::Free => WheelState::Free,
+                        TrackWheelState::Resting | TrackWheelState::Lifted => WheelState::Spring,
+                        TrackWheelState::OnStop { reaction } => WheelState::OnStop {
+                            stop_reaction: reaction,
+                        },
+                    },
+                    pivot: w.pivot,
+                    centre: w.centre,
+                    contact_point: point
+                        .unwrap_or(Point::new(w.centre.x, w.centre.y - asm.envelope_radius)),
+                })
+                .collect();
+            let ground_forces: Vec<(Point, (f64, f64))> = track
+                .bearings
+                .iter()
+                .map(|b| (b.point, force_of(b, solution.traction_ratio)))
+                .collect();
+            let bearing_x = wheels.iter().filter(|w| w.load > 0.0).map(|w| w.centre.x);
+            UnitAttitude {
+                pitch: pose.unit_pitch(unit),
+                unloaded_wheels: wheels
+                    .iter()
+                    .filter(|w| w.state == WheelState::Free)
+                    .count(),
+                wheels_on_stop: wheels
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, w)| matches!(w.state, WheelState::OnStop { .. }))
+                    .map(|(i, _)| i)
+                    .collect(),
+                contact_length: atv_kinematics::contact_length(bearing_x),
+                track_load: track.bearings.iter().map(|b| b.force).sum(),
+                sprocket: body.sprocket(),
+                idler: body.idler(),
+                centre_of_mass: body.centre_of_mass(),
+                front_hitch: unit.checked_sub(1).map(|ahead| hitches[ahead].1),
+                rear_hitch: hitches.get(unit).map(|joint| joint.0),
+                wheels,
+                ground_forces,
+            }
+        })
+        .collect();
+    let forces: Vec<UnitForces> = units
+        .iter()
+        .map(|_| UnitForces { net_traction: 0.0 })
+        .collect();
+    let joints = joint_attitudes(asm, rigid, &pose, &units, &forces, 0.0);
+    StaticAttitude {
+        units,
+        joints,
+        residuals: Residuals {
+            force: solution.residuals[0],
+            moment: solution.residuals[1],
+            contact: solution.residuals[3],
+        },
+        iterations: solution.iterations,
+        method: SolveMethod::Newton,
+    }
 }
 
 /// The smallest gap to the terrain of the envelopes that do not bear on it and of the
 /// rigid points (measured to the nearest ground point, not straight down).
-fn clearance(vehicle: &Vehicle, ground: &Shifted<'_>, attitude: &StaticAttitude) -> Clearance {
+fn clearance(
+    vehicle: &Vehicle,
+    ground: &Shifted<'_>,
+    attitude: &StaticAttitude,
+    bearings: &[Bearing],
+) -> Clearance {
     let radius = vehicle.track().wheel_centre_height();
+    let bears = |part: ContactPart| bearings.iter().any(|b| b.part == part);
     let mut best = Clearance {
         part: String::new(),
         distance: f64::INFINITY,
@@ -327,16 +765,20 @@ fn clearance(vehicle: &Vehicle, ground: &Shifted<'_>, attitude: &StaticAttitude)
         }
     };
     for (unit, body) in attitude.units.iter().enumerate() {
-        consider(
-            &|| format!("units[{unit}].sprocket envelope"),
-            body.sprocket,
-            radius,
-        );
-        consider(
-            &|| format!("units[{unit}].idler envelope"),
-            body.idler,
-            radius,
-        );
+        if !bears(ContactPart::Sprocket { unit }) {
+            consider(
+                &|| format!("units[{unit}].sprocket envelope"),
+                body.sprocket,
+                radius,
+            );
+        }
+        if !bears(ContactPart::Idler { unit }) {
+            consider(
+                &|| format!("units[{unit}].idler envelope"),
+                body.idler,
+                radius,
+            );
+        }
         consider(
             &|| format!("units[{unit}].centre of mass"),
             body.centre_of_mass,
@@ -356,7 +798,7 @@ fn clearance(vehicle: &Vehicle, ground: &Shifted<'_>, attitude: &StaticAttitude)
                 w.pivot,
                 0.0,
             );
-            if w.state == WheelState::Free {
+            if !bears(ContactPart::Wheel(crate::WheelId { unit, wheel })) {
                 consider(
                     &|| format!("units[{unit}].wheels[{wheel}] envelope"),
                     w.centre,
@@ -366,38 +808,4 @@ fn clearance(vehicle: &Vehicle, ground: &Shifted<'_>, attitude: &StaticAttitude)
         }
     }
     best
-}
-
-/// A terrain point above the straight span below circles of `radius` at `a` and `b` (the
-/// common tangent on their lower side), if any: such a corner presses on the belt.
-fn corner_on_span(ground: &Shifted<'_>, a: Point, b: Point, radius: f64) -> Option<Point> {
-    let along = b - a;
-    let length = along.norm();
-    if length <= 0.0 {
-        return None;
-    }
-    // The unit normal to the centre line on its lower side (a is ahead of b: along < 0
-    // in x, so the lower side is (−along.y, along.x) / length turned to point down).
-    let mut down = nalgebra::Vector2::new(-along.y, along.x) / length;
-    if down.y > 0.0 {
-        down = -down;
-    }
-    let (p, q) = (a + down * radius, b + down * radius);
-    let (low, high) = (p.x.min(q.x), p.x.max(q.x));
-    // The ground's height along the span at its vertices and ends; the span is straight,
-    // so the terrain rises above it, if at all, at one of its points.
-    let probe = |x: f64| -> Option<Point> {
-        let t = if (q.x - p.x).abs() > 0.0 {
-            (x - p.x) / (q.x - p.x)
-        } else {
-            0.0
-        };
-        let span_z = p.y + t * (q.y - p.y);
-        let ground_z = ground.height_at(x);
-        (ground_z - span_z > CONTACT_TOLERANCE).then(|| Point::new(x, ground_z))
-    };
-    ground
-        .vertices_between(low, high)
-        .into_iter()
-        .find_map(probe)
 }

@@ -2,7 +2,7 @@
 //! flat-ground answer bit for bit, level ground raised by h the same pose raised by h, the
 //! printed contacts balance the weights, and contacts the model lacks are refused by name.
 
-use atv_dynamics::{StaticAttitude, StaticSolver, TerrainSolveError, solve_on_terrain};
+use atv_dynamics::{StaticAttitude, StaticSolver, solve_on_terrain};
 use atv_terrain::{Ground, Obstacle, Profile, load};
 use atv_vehicle::{Vehicle, load as load_vehicle};
 
@@ -163,34 +163,47 @@ fn printed_contacts_balance_the_weights() {
     }
 }
 
+/// Σ F = 0 and Σ M = 0 over the printed contacts (both track sides) and the weights.
+fn assert_balanced(vehicle: &Vehicle, on: &atv_dynamics::TerrainAttitude) {
+    let g = vehicle.gravity();
+    let (mut fx, mut fz, mut m) = (0.0, 0.0, 0.0);
+    for c in &on.contacts {
+        let (nx, nz) = c.normal;
+        let (tx, tz) = (nz, -nx);
+        let x = nx * c.normal_force + tx * c.tangential_force;
+        let z = nz * c.normal_force + tz * c.tangential_force;
+        fx += 2.0 * x;
+        fz += 2.0 * z;
+        m += 2.0 * (c.point.x * z - c.point.y * x);
+    }
+    for (u, data) in on.attitude.units.iter().zip(vehicle.units()) {
+        fz -= data.mass * g;
+        m -= data.mass * g * u.centre_of_mass.x;
+    }
+    let w = vehicle.mass() * g;
+    assert!(fx.abs() < 1e-6 * w, "horizontal balance {fx}");
+    assert!(fz.abs() < 1e-6 * w, "vertical balance {fz}");
+    assert!(m.abs() < 1e-6 * w, "moment balance {m}");
+}
+
 #[test]
-fn contacts_the_model_lacks_are_refused_by_name() {
+fn corners_and_edges_bear_with_the_forces_balanced() {
     let vehicle = Vehicle::paper();
     let wall = profile(WALL);
     // 1 mm short of the wall face: it stands as on flat ground.
     let short = solve_on_terrain(&vehicle, &wall, &[0.0, 0.0], 0.999).unwrap();
     let today = StaticSolver::new(&vehicle).solve(&[0.0, 0.0]).unwrap();
     assert_same_bits(&today, &short.attitude);
-    // Its smallest clearance is the sprocket envelope's 1 mm to the face.
     assert_eq!(short.clearance.part, "units[0].sprocket envelope");
     assert!(
         (short.clearance.distance - 0.001).abs() < 1e-9,
         "{:?}",
         short.clearance
     );
-    assert!((wall.height_at(0.999 + 0.001) - 0.4).abs() < 1e-15);
-    // 1 mm into it: the sprocket envelope cuts the face.
-    let error = solve_on_terrain(&vehicle, &wall, &[0.0, 0.0], 1.001).unwrap_err();
-    let TerrainSolveError::Unmodelled {
-        part, why, point_x, ..
-    } = &error
-    else {
-        panic!("expected an unmodelled contact, got {error}");
-    };
-    assert_eq!(part, "units[0].sprocket envelope");
-    assert_eq!(why, "cutting 1.00 mm into the terrain");
-    assert!((point_x - 1.0).abs() < 1e-12);
-    // A wheel on a trench's edge.
+    // 1 mm into the face with the front unit level, no attitude (no panic, no answer).
+    assert!(solve_on_terrain(&vehicle, &wall, &[0.0, 0.0], 1.001).is_err());
+    // A front wheel on a trench's near edge: a contact on the corner, tilted, with the
+    // tangential force it needs, and every balance closed.
     let trench = Profile::try_from(
         &Obstacle::Trench {
             width_mm: 300.0,
@@ -200,13 +213,14 @@ fn contacts_the_model_lacks_are_refused_by_name() {
         .unwrap(),
     )
     .unwrap();
-    let error = solve_on_terrain(&vehicle, &trench, &[0.0, 0.0], 1.3).unwrap_err();
-    assert!(
-        error
-            .to_string()
-            .contains("units[0].wheels[0] resting on a terrain corner or slope"),
-        "{error}"
-    );
+    let on = solve_on_terrain(&vehicle, &trench, &[0.0, 0.0], 1.3).unwrap();
+    assert_balanced(&vehicle, &on);
+    let edge: Vec<_> = on.contacts.iter().filter(|c| c.on_edge).collect();
+    assert!(!edge.is_empty(), "{:?}", on.contacts);
+    for c in &on.contacts {
+        assert!(c.normal_force >= 0.0);
+        assert!(c.required_friction().is_finite());
+    }
 }
 
 proptest::proptest! {

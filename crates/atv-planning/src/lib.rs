@@ -29,6 +29,7 @@
 //! ```
 
 pub mod capability;
+pub mod crossing;
 pub mod limits;
 pub mod pchip;
 pub mod plan;
@@ -37,6 +38,10 @@ pub mod timing;
 pub use capability::{
     Capability, CapabilityError, Governing, Phase, PhaseClearance, PhaseReach, capability,
     clearances, phases,
+};
+pub use crossing::{
+    CrossError, CrossFailure, CrossFailureReason, CrossRequest, CrossSample, Crossing, Schedule,
+    simulate_crossing,
 };
 pub use plan::{
     Check, CheckKind, Plan, PlanError, PlanPhase, PlanRequest, RequestField, Sample, Status,

@@ -304,7 +304,7 @@ fn terrain_report(
 pub(crate) fn terrain_failure(error: TerrainSolveError, flag: &str) -> Failure {
     match error {
         TerrainSolveError::Solve(error) => solve_failure(error, flag),
-        error @ TerrainSolveError::Unmodelled { .. } => {
+        error @ (TerrainSolveError::Unmodelled { .. } | TerrainSolveError::Blocked { .. }) => {
             bad_input(format!("--position-mm: {error}"))
         }
         other => internal(other),

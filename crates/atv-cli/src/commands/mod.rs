@@ -2,6 +2,7 @@
 
 pub mod attitude;
 pub mod capability;
+pub mod cross;
 pub mod draw;
 pub mod drive;
 pub mod fit;

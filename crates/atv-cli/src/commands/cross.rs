@@ -1,0 +1,366 @@
+//! `atv cross`: drive the vehicle over a terrain under a stroke schedule and solve the
+//! quasi-static attitude at every step of travel; the verdict is whether it crosses.
+
+use std::path::PathBuf;
+
+use atv_planning::plan::{PlanRequest, plan_wall_crossing};
+use atv_planning::{CrossFailureReason, CrossRequest, Crossing, Schedule, simulate_crossing};
+use atv_terrain::Profile;
+use atv_vehicle::Vehicle;
+use clap::Args;
+use serde::Serialize;
+
+use crate::failure::{Failure, bad_input};
+use crate::render::{RowsFormat, Table, csv, fixed, json};
+use crate::source::{VehicleSource, load_terrain, read_file};
+
+const MM: f64 = 1e-3;
+
+/// `atv cross --terrain FILE [--plan | --strokes-csv FILE]`.
+#[derive(Debug, Args)]
+#[command(after_help = "\
+The vehicle starts with its front track's leading edge at --start-mm (terrain x) and
+travels forward at --speed-m-s; its first suspension pivot p_11 moves by the travel, as in
+the wall planner. Every --step-mm (at most 5) the quasi-static attitude on the terrain is
+solved from the last one: road wheels on their torsion-bar arms on any ground, terrain
+corners pressing on the straight spans of the track's lower run (shared between the span's
+ends by the lever rule), sprocket and idler envelopes resting on the terrain; every
+contact's tangential force is the same fraction of its normal force (the required friction
+coefficient), checked against the vehicle's ground.friction_coefficient on straight ground
+and --edge-friction on terrain corners and faces (docs/model.md, \"Contact on a profile\").
+
+The strokes: --plan, the wall planner's schedule for a wall of the terrain's greatest
+height and top width (its face --start-mm + the gap ahead); --strokes-csv FILE, a table of
+time_s and one stroke_change_mm column per cylinder (chain order), linear between rows;
+neither: every cylinder at neutral.
+
+The verdict: crosses, or the first instant it fails and why — interference (a rigid part
+or an envelope into the terrain), not enough traction, tips over, a stroke limit, or no
+equilibrium the model can continue from.
+
+Examples:
+  atv cross --terrain fixtures/terrain/raised-flat.json
+  atv cross --terrain fixtures/terrain/wall-400.json --plan --format json
+  atv cross --terrain fixtures/terrain/trench-300.json --format csv > trench.csv")]
+pub struct CrossArgs {
+    /// Terrain file (JSON, see `atv terrain`).
+    #[arg(long, value_name = "FILE")]
+    terrain: PathBuf,
+
+    /// Use the wall planner's stroke schedule for the terrain's wall.
+    #[arg(long, conflicts_with = "strokes_csv")]
+    plan: bool,
+
+    /// A stroke schedule: CSV with time_s and one stroke column per cylinder, mm.
+    #[arg(long, value_name = "FILE")]
+    strokes_csv: Option<PathBuf>,
+
+    /// Terrain x of the front track's leading edge at the start, mm.
+    #[arg(long, value_name = "MM", default_value_t = 0.0, allow_hyphen_values = true,
+          value_parser = crate::flags::Range::between(-atv_terrain::MAX_COORDINATE_MM, atv_terrain::MAX_COORDINATE_MM, "mm").parser())]
+    start_mm: f64,
+
+    /// Reference speed, m/s (the plan's own timing with --plan).
+    #[arg(long, value_name = "M_S", default_value_t = 0.5,
+          value_parser = crate::flags::Range::between(1e-6, 100.0, "m/s").parser())]
+    speed_m_s: f64,
+
+    /// Step of travel, mm (≤ 5).
+    #[arg(long, value_name = "MM", default_value_t = 5.0,
+          value_parser = crate::flags::Range::between(0.01, 5.0, "mm").parser())]
+    step_mm: f64,
+
+    /// Travel to simulate, mm (default: until the vehicle's rear is past the terrain's
+    /// last point, or the plan's end).
+    #[arg(long, value_name = "MM",
+          value_parser = crate::flags::Range::between(0.0, atv_terrain::MAX_COORDINATE_MM, "mm").parser())]
+    distance_mm: Option<f64>,
+
+    /// Coulomb friction coefficient on terrain corners and vertical faces.
+    #[arg(long, value_name = "MU", default_value_t = atv_planning::crossing::DEFAULT_EDGE_FRICTION,
+          value_parser = crate::flags::Range::between(0.0, 10.0, "").parser())]
+    edge_friction: f64,
+
+    /// Output format: table (every 100 mm and the last sample), json or csv (every sample).
+    #[arg(long, value_enum, default_value_t = RowsFormat::Table)]
+    format: RowsFormat,
+}
+
+#[derive(Serialize)]
+struct CrossJson {
+    terrain: String,
+    crosses: bool,
+    failure: Option<FailureJson>,
+    samples: Vec<SampleJson>,
+}
+
+#[derive(Serialize)]
+struct FailureJson {
+    time_s: f64,
+    position_mm: f64,
+    kind: &'static str,
+    reason: String,
+}
+
+#[derive(Serialize)]
+struct SampleJson {
+    time_s: f64,
+    position_mm: f64,
+    stroke_changes_mm: Vec<f64>,
+    eta1_deg: f64,
+    units: Vec<UnitJson>,
+    min_clearance_mm: f64,
+    min_clearance_part: String,
+    required_friction: f64,
+    available_friction: f64,
+    contacts: Vec<ContactJson>,
+}
+
+#[derive(Serialize)]
+struct UnitJson {
+    pitch_deg: f64,
+    sprocket_height_mm: f64,
+    idler_height_mm: f64,
+    track_load_n: f64,
+}
+
+#[derive(Serialize)]
+struct ContactJson {
+    part: String,
+    point_mm: [f64; 2],
+    normal_force_n: f64,
+    tangential_force_n: f64,
+}
+
+fn kind(reason: &CrossFailureReason) -> &'static str {
+    match reason {
+        CrossFailureReason::Interference { .. } => "interference",
+        CrossFailureReason::Traction { .. } => "traction",
+        CrossFailureReason::TipsOver(_) => "tips-over",
+        CrossFailureReason::Stroke(_) => "stroke-limit",
+        _ => "no-equilibrium",
+    }
+}
+
+/// Reads a stroke schedule: a header `time_s,<one column per cylinder>` (mm), then rows.
+fn read_schedule(path: &std::path::Path, cylinders: usize) -> Result<Schedule, Failure> {
+    let text = read_file(path)?;
+    let name = path.display();
+    let mut lines = text.lines().filter(|l| !l.trim().is_empty());
+    let header = lines
+        .next()
+        .ok_or_else(|| bad_input(format!("{name}: empty stroke schedule")))?;
+    let columns: Vec<&str> = header.split(',').map(str::trim).collect();
+    if columns.first() != Some(&"time_s") || columns.len() != cylinders + 1 {
+        return Err(bad_input(format!(
+            "{name}: the header must be time_s and {cylinders} stroke column(s) in mm (chain order), got `{header}`"
+        )));
+    }
+    let (mut times, mut strokes) = (Vec::new(), Vec::new());
+    for (index, line) in lines.enumerate() {
+        let values: Result<Vec<f64>, _> =
+            line.split(',').map(|v| v.trim().parse::<f64>()).collect();
+        let row = index + 2;
+        let values = values
+            .map_err(|_| bad_input(format!("{name}: line {row} is not numbers: `{line}`")))?;
+        if values.len() != cylinders + 1 || !values.iter().all(|v| v.is_finite()) {
+            return Err(bad_input(format!(
+                "{name}: line {row} needs {} finite numbers",
+                cylinders + 1
+            )));
+        }
+        if times.last().is_some_and(|&t| values[0] <= t) {
+            return Err(bad_input(format!(
+                "{name}: line {row}: time_s must increase"
+            )));
+        }
+        times.push(values[0]);
+        strokes.push(values[1..].iter().map(|mm| mm * MM).collect());
+    }
+    if times.is_empty() {
+        return Err(bad_input(format!("{name}: no rows")));
+    }
+    Ok(Schedule::Timed { times, strokes })
+}
+
+/// The wall planner's schedule for the terrain's highest stretch.
+fn plan_schedule(vehicle: &Vehicle, terrain: &Profile, start: f64) -> Result<Schedule, Failure> {
+    let points = terrain.points();
+    let base = points.first().map_or(0.0, |p| p.y);
+    let top = points.iter().map(|p| p.y).fold(f64::NEG_INFINITY, f64::max);
+    let height = top - base;
+    if height.is_nan() || height <= 0.0 {
+        return Err(bad_input(format!(
+            "--plan needs a wall: terrain `{}` never rises above its start",
+            terrain.name()
+        )));
+    }
+    let on_top: Vec<f64> = points
+        .iter()
+        .filter(|p| p.y >= top - 1e-12)
+        .map(|p| p.x)
+        .collect();
+    let face = on_top.first().copied().unwrap_or(0.0);
+    let width = on_top.last().copied().unwrap_or(face) - face;
+    let mut request = PlanRequest::paper(height);
+    request.wall_width = width.max(1e-3);
+    request.start_distance = face - start;
+    let plan = plan_wall_crossing(vehicle, &request)
+        .map_err(|error| bad_input(format!("--plan: {error}")))?;
+    Ok(Schedule::Plan(Box::new(plan)))
+}
+
+/// Runs `atv cross`.
+pub fn run(source: &VehicleSource, args: &CrossArgs) -> Result<String, Failure> {
+    let loaded = source.load()?;
+    let vehicle = &loaded.vehicle;
+    let terrain = load_terrain(&args.terrain)?;
+    let start = args.start_mm * MM;
+    let schedule = if args.plan {
+        plan_schedule(vehicle, &terrain, start)?
+    } else if let Some(path) = &args.strokes_csv {
+        read_schedule(path, vehicle.cylinder_count())?
+    } else {
+        Schedule::Fixed(vec![0.0; vehicle.cylinder_count()])
+    };
+    let request = CrossRequest {
+        start,
+        speed: args.speed_m_s,
+        step: args.step_mm * MM,
+        distance: args.distance_mm.map(|d| d * MM),
+        edge_friction: args.edge_friction,
+    };
+    let crossing = simulate_crossing(vehicle, &terrain, &schedule, &request)
+        .map_err(|error| bad_input(error.to_string()))?;
+    render(&terrain, &crossing, args.format)
+}
+
+fn sample_json(s: &atv_planning::CrossSample) -> SampleJson {
+    let a = &s.attitude;
+    SampleJson {
+        time_s: s.time,
+        position_mm: s.position / MM,
+        stroke_changes_mm: s.stroke_changes.iter().map(|c| c / MM).collect(),
+        eta1_deg: a.attitude.units[0].pitch.to_degrees(),
+        units: a
+            .attitude
+            .units
+            .iter()
+            .map(|u| UnitJson {
+                pitch_deg: u.pitch.to_degrees(),
+                sprocket_height_mm: u.sprocket.y / MM,
+                idler_height_mm: u.idler.y / MM,
+                track_load_n: u.track_load,
+            })
+            .collect(),
+        min_clearance_mm: a.clearance.distance / MM,
+        min_clearance_part: a.clearance.part.clone(),
+        required_friction: s.required_friction,
+        available_friction: s.available_friction,
+        contacts: a
+            .contacts
+            .iter()
+            .map(|c| ContactJson {
+                part: c.part.to_string(),
+                point_mm: [(c.point.x + a.origin_x) / MM, c.point.y / MM],
+                normal_force_n: c.normal_force,
+                tangential_force_n: c.tangential_force,
+            })
+            .collect(),
+    }
+}
+
+fn render(terrain: &Profile, crossing: &Crossing, format: RowsFormat) -> Result<String, Failure> {
+    let failure = crossing.failure.as_ref().map(|f| FailureJson {
+        time_s: f.time,
+        position_mm: f.position / MM,
+        kind: kind(&f.reason),
+        reason: f.reason.to_string(),
+    });
+    match format {
+        RowsFormat::Json => json(&CrossJson {
+            terrain: terrain.name().to_string(),
+            crosses: crossing.crosses(),
+            failure,
+            samples: crossing.samples.iter().map(sample_json).collect(),
+        }),
+        RowsFormat::Csv => {
+            let units = crossing
+                .samples
+                .first()
+                .map_or(0, |s| s.attitude.attitude.units.len());
+            let mut header: Vec<String> = vec!["time_s".into(), "position_mm".into()];
+            header.extend((0..units).map(|i| format!("units[{i}].pitch_deg")));
+            header.extend(
+                [
+                    "min_clearance_mm",
+                    "required_friction",
+                    "available_friction",
+                    "contacts",
+                ]
+                .map(String::from),
+            );
+            let header: Vec<&str> = header.iter().map(String::as_str).collect();
+            let rows = crossing.samples.iter().map(|s| {
+                let mut row = vec![fixed(s.time, 4), fixed(s.position / MM, 2)];
+                row.extend(
+                    s.attitude
+                        .attitude
+                        .units
+                        .iter()
+                        .map(|u| fixed(u.pitch.to_degrees(), 4)),
+                );
+                row.push(fixed(s.attitude.clearance.distance / MM, 3));
+                row.push(fixed(s.required_friction, 4));
+                row.push(fixed(s.available_friction, 3));
+                row.push(s.attitude.contacts.len().to_string());
+                row
+            });
+            Ok(csv(&header, rows))
+        }
+        RowsFormat::Table => {
+            let mut out = format!("Crossing `{}`\n\n", terrain.name());
+            let units = crossing
+                .samples
+                .first()
+                .map_or(0, |s| s.attitude.attitude.units.len());
+            let mut header: Vec<String> = vec!["time s".into(), "position mm".into()];
+            header.extend((0..units).map(|i| format!("η{} °", i + 1)));
+            header.extend(["clearance mm", "part", "μ needed", "μ there"].map(String::from));
+            let mut table = Table::new(header);
+            let last = crossing.samples.len().saturating_sub(1);
+            let mut next_mark = f64::NEG_INFINITY;
+            for (index, s) in crossing.samples.iter().enumerate() {
+                if s.position + 1e-9 < next_mark && index != last {
+                    continue;
+                }
+                next_mark = s.position + 0.1;
+                let mut row = vec![fixed(s.time, 2), fixed(s.position / MM, 0)];
+                row.extend(
+                    s.attitude
+                        .attitude
+                        .units
+                        .iter()
+                        .map(|u| fixed(u.pitch.to_degrees(), 2)),
+                );
+                row.push(fixed(s.attitude.clearance.distance / MM, 1));
+                row.push(s.attitude.clearance.part.clone());
+                row.push(fixed(s.required_friction, 3));
+                row.push(fixed(s.available_friction, 2));
+                table.row(row);
+            }
+            out.push_str(&table.render());
+            out.push('\n');
+            match &crossing.failure {
+                None => out.push_str("Verdict: crosses.\n"),
+                Some(f) => out.push_str(&format!(
+                    "Verdict: fails at {:.2} s, position {:.0} mm: {}\n",
+                    f.time,
+                    f.position / MM,
+                    f.reason
+                )),
+            }
+            Ok(out)
+        }
+    }
+}

@@ -1,0 +1,404 @@
+//! Driving over a terrain: the quasi-static attitude at every step of travel under a
+//! stroke schedule, with the verdict — crosses, or the first instant it fails and why
+//! (docs/model.md, "Crossing a terrain").
+//!
+//! The vehicle starts with its front track's leading edge at `start` and travels at a
+//! reference speed; its first pivot p_11 moves forward by the travel (the wall planner's
+//! path). At each step the attitude on the terrain is solved from the last one
+//! ([`atv_dynamics::solve_on_terrain_at`]), so the vehicle follows the branch it is on.
+
+use atv_dynamics::{
+    Anchor, ContactPart, SolveError, StaticSolver, TerrainAttitude, TerrainSolveError,
+    solve_on_terrain_at,
+};
+use atv_terrain::Profile;
+use atv_vehicle::Vehicle;
+use thiserror::Error;
+
+use crate::plan::Plan;
+
+/// Largest step of travel the simulation takes, m.
+pub const MAX_STEP: f64 = 0.005;
+/// How far past the terrain's last vertex the rear of the vehicle travels before the
+/// crossing counts as done, m.
+const RUN_OUT: f64 = 0.2;
+/// A gap this negative (m) is interference, not round-off.
+const INTERFERENCE: f64 = 1e-6;
+
+/// The strokes along the crossing.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum Schedule {
+    /// Every cylinder held at these stroke changes (m, chain order).
+    Fixed(Vec<f64>),
+    /// Stroke changes (m, chain order) at times (s, increasing), linear between and held
+    /// beyond the ends.
+    Timed {
+        /// Times, s.
+        times: Vec<f64>,
+        /// Stroke changes at each time.
+        strokes: Vec<Vec<f64>>,
+    },
+    /// A wall plan's strokes along its path (by travel of p_11) and its timing.
+    Plan(Box<Plan>),
+}
+
+/// What to simulate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CrossRequest {
+    /// Terrain x of the front track's leading edge at the start, m.
+    pub start: f64,
+    /// Reference speed, m/s (the plan's own timing under [`Schedule::Plan`]).
+    pub speed: f64,
+    /// Step of travel, m (at most [`MAX_STEP`]).
+    pub step: f64,
+    /// Travel to simulate, m; `None`: until the rear of the vehicle is past the terrain's
+    /// last vertex (or the plan's end).
+    pub distance: Option<f64>,
+    /// Coulomb friction coefficient on terrain vertices and vertical faces.
+    pub edge_friction: f64,
+}
+
+impl Default for CrossRequest {
+    fn default() -> Self {
+        CrossRequest {
+            start: 0.0,
+            speed: 0.5,
+            step: MAX_STEP,
+            distance: None,
+            edge_friction: DEFAULT_EDGE_FRICTION,
+        }
+    }
+}
+
+/// Coulomb coefficient of a rubber track on a concrete edge (assumed; docs/model.md).
+pub const DEFAULT_EDGE_FRICTION: f64 = 0.8;
+
+/// One instant of the crossing.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CrossSample {
+    /// Time, s.
+    pub time: f64,
+    /// Where the leading edge would be had the vehicle kept its start attitude: start +
+    /// travel of p_11, m.
+    pub position: f64,
+    /// Stroke changes, m, chain order.
+    pub stroke_changes: Vec<f64>,
+    /// The attitude there.
+    pub attitude: TerrainAttitude,
+    /// The friction coefficient the contacts need (the traction ratio) and the least any
+    /// loaded contact offers.
+    pub required_friction: f64,
+    /// The available coefficient at the contact nearest to slipping.
+    pub available_friction: f64,
+}
+
+/// Why a crossing stops.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum CrossFailureReason {
+    /// A rigid part of the vehicle runs into the terrain.
+    #[error("interference: {part} {detail}")]
+    Interference {
+        /// The part, e.g. `units[0].sprocket envelope`.
+        part: String,
+        /// What, e.g. `cuts 2.1 mm into the terrain`.
+        detail: String,
+    },
+    /// The contacts need more friction than the ground offers.
+    #[error(
+        "not enough traction: {part} needs a friction coefficient of {required:.3}, the ground offers {available:.3}"
+    )]
+    Traction {
+        /// The contact nearest to slipping.
+        part: String,
+        /// Needed.
+        required: f64,
+        /// Offered.
+        available: f64,
+    },
+    /// The vehicle cannot stand on its wheels there (it would tip onto its hull or over).
+    #[error("tips over: {0}")]
+    TipsOver(String),
+    /// A stroke outside its cylinder's range.
+    #[error("stroke limit: {0}")]
+    Stroke(String),
+    /// The model finds no equilibrium to continue from: the crossing is not proven.
+    #[error("no equilibrium: {0}")]
+    NoEquilibrium(String),
+}
+
+/// The first failing instant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CrossFailure {
+    /// Time, s.
+    pub time: f64,
+    /// Position, m (as [`CrossSample::position`]).
+    pub position: f64,
+    /// Why.
+    pub reason: CrossFailureReason,
+}
+
+/// A simulated crossing.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Crossing {
+    /// Every instant solved, in order (up to the failure).
+    pub samples: Vec<CrossSample>,
+    /// `None` when the vehicle crosses.
+    pub failure: Option<CrossFailure>,
+}
+
+impl Crossing {
+    /// Whether the vehicle crosses.
+    pub fn crosses(&self) -> bool {
+        self.failure.is_none()
+    }
+}
+
+/// Why no crossing could be simulated.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum CrossError {
+    /// A request value out of range.
+    #[error("{field} = {value} is out of range: {rule}")]
+    BadRequest {
+        /// The field.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+        /// The rule.
+        rule: &'static str,
+    },
+    /// A schedule whose stroke count is not the vehicle's cylinder count, or is empty.
+    #[error("the stroke schedule has {got} strokes per row, the vehicle {expected} cylinders")]
+    Schedule {
+        /// Per row in the schedule.
+        got: usize,
+        /// Cylinders.
+        expected: usize,
+    },
+    /// The vehicle has no attitude at the start.
+    #[error("the vehicle has no attitude at the start: {0}")]
+    Start(#[from] SolveError),
+}
+
+impl Schedule {
+    fn strokes_at(&self, travel: f64, time: f64) -> Vec<f64> {
+        match self {
+            Schedule::Fixed(strokes) => strokes.clone(),
+            Schedule::Timed { times, strokes } => interpolate(times, strokes, time),
+            Schedule::Plan(plan) => {
+                let xs: Vec<f64> = plan.trajectory.iter().map(|s| s.position).collect();
+                let rows: Vec<Vec<f64>> = plan
+                    .trajectory
+                    .iter()
+                    .map(|s| s.stroke_changes.clone())
+                    .collect();
+                interpolate(&xs, &rows, travel)
+            }
+        }
+    }
+
+    fn time_at(&self, travel: f64, speed: f64) -> f64 {
+        match self {
+            Schedule::Plan(plan) => {
+                let xs: Vec<f64> = plan.trajectory.iter().map(|s| s.position).collect();
+                let ts: Vec<Vec<f64>> = plan.trajectory.iter().map(|s| vec![s.time]).collect();
+                interpolate(&xs, &ts, travel)[0]
+            }
+            _ => travel / speed,
+        }
+    }
+
+    fn width(&self) -> Option<usize> {
+        match self {
+            Schedule::Fixed(strokes) => Some(strokes.len()),
+            Schedule::Timed { strokes, .. } => strokes.first().map(Vec::len),
+            Schedule::Plan(plan) => plan.trajectory.first().map(|s| s.stroke_changes.len()),
+        }
+    }
+}
+
+/// Rows linear in `x` between the knots `xs` (increasing), held beyond the ends.
+fn interpolate(xs: &[f64], rows: &[Vec<f64>], x: f64) -> Vec<f64> {
+    let Some(last) = xs.len().checked_sub(1) else {
+        return Vec::new();
+    };
+    if x <= xs[0] {
+        return rows[0].clone();
+    }
+    if x >= xs[last] {
+        return rows[last].clone();
+    }
+    let i = xs
+        .partition_point(|&k| k <= x)
+        .saturating_sub(1)
+        .min(last - 1);
+    let (a, b) = (xs[i], xs[i + 1]);
+    let f = if b > a { (x - a) / (b - a) } else { 0.0 };
+    rows[i]
+        .iter()
+        .zip(&rows[i + 1])
+        .map(|(p, q)| p + f * (q - p))
+        .collect()
+}
+
+/// Simulates the crossing of `terrain` under `schedule`.
+///
+/// # Errors
+///
+/// [`CrossError`] for a bad request or schedule, or no attitude at the start; every
+/// failure on the way is the crossing's [`Crossing::failure`], not an error.
+pub fn simulate_crossing(
+    vehicle: &Vehicle,
+    terrain: &Profile,
+    schedule: &Schedule,
+    request: &CrossRequest,
+) -> Result<Crossing, CrossError> {
+    let bad = |field, value, rule| Err(CrossError::BadRequest { field, value, rule });
+    if !(request.step > 0.0 && request.step <= MAX_STEP) {
+        return bad("step", request.step, "0 < step ≤ 5 mm");
+    }
+    if !(request.speed > 0.0 && request.speed.is_finite()) {
+        return bad("speed", request.speed, "a positive speed");
+    }
+    if !(request.edge_friction >= 0.0 && request.edge_friction.is_finite()) {
+        return bad("edge_friction", request.edge_friction, "a coefficient ≥ 0");
+    }
+    if !request.start.is_finite() {
+        return bad("start", request.start, "a finite position");
+    }
+    let cylinders = vehicle.cylinder_count();
+    match schedule.width() {
+        Some(width) if width == cylinders => {}
+        got => {
+            return Err(CrossError::Schedule {
+                got: got.unwrap_or(0),
+                expected: cylinders,
+            });
+        }
+    }
+    // The start attitude on level ground sets p_11's offset from the leading edge.
+    let strokes0 = schedule.strokes_at(0.0, 0.0);
+    let level = StaticSolver::new(vehicle).solve(&strokes0)?;
+    let edge0 = level.units[0].sprocket.x + vehicle.track().wheel_centre_height();
+    let pivot0 = level.units[0].wheels[0].pivot.x;
+    let behind = edge0
+        - level
+            .units
+            .last()
+            .map_or(edge0, |u| u.idler.x - vehicle.track().wheel_centre_height());
+    let distance = match (request.distance, schedule) {
+        (Some(distance), _) => distance,
+        (None, Schedule::Plan(plan)) => plan.trajectory.last().map_or(0.0, |s| s.position),
+        (None, _) => {
+            let last_x = terrain.points().last().map_or(0.0, |p| p.x);
+            (last_x - request.start + behind + RUN_OUT).max(0.0)
+        }
+    };
+    if !(distance.is_finite() && distance >= 0.0) {
+        return bad("distance", distance, "a travel ≥ 0");
+    }
+    let steps = (distance / request.step).ceil() as usize;
+    let soil = vehicle.ground().friction_coefficient;
+    let mut samples: Vec<CrossSample> = Vec::with_capacity(steps + 1);
+    let mut failure = None;
+    for k in 0..=steps {
+        let travel = (k as f64 * request.step).min(distance);
+        let time = schedule.time_at(travel, request.speed);
+        let position = request.start + travel;
+        let strokes = schedule.strokes_at(travel, time);
+        let near = samples.last().map(|s| &s.attitude);
+        let anchor_x = request.start + (pivot0 - edge0) + travel;
+        let fail = |reason| CrossFailure {
+            time,
+            position,
+            reason,
+        };
+        match solve_on_terrain_at(
+            vehicle,
+            terrain,
+            &strokes,
+            Anchor::FrontPivot,
+            anchor_x,
+            near,
+        ) {
+            Ok(attitude) => {
+                let friction = attitude.friction_check(soil, request.edge_friction);
+                let required = attitude
+                    .contacts
+                    .iter()
+                    .map(|c| c.required_friction())
+                    .fold(0.0, f64::max);
+                let sample = CrossSample {
+                    time,
+                    position,
+                    stroke_changes: strokes,
+                    required_friction: required,
+                    available_friction: friction.available,
+                    attitude,
+                };
+                let clearance = &sample.attitude.clearance;
+                let verdict = if clearance.distance < -INTERFERENCE {
+                    Some(CrossFailureReason::Interference {
+                        part: clearance.part.clone(),
+                        detail: format!(
+                            "cuts {:.2} mm into the terrain",
+                            -clearance.distance * 1e3
+                        ),
+                    })
+                } else if !friction.holds() {
+                    Some(CrossFailureReason::Traction {
+                        part: friction
+                            .part
+                            .map_or_else(String::new, |p: ContactPart| p.to_string()),
+                        required: friction.required,
+                        available: friction.available,
+                    })
+                } else {
+                    None
+                };
+                samples.push(sample);
+                if let Some(reason) = verdict {
+                    failure = Some(fail(reason));
+                    break;
+                }
+            }
+            Err(error) => {
+                let reason = match error {
+                    TerrainSolveError::Solve(SolveError::CannotStand { .. }) => {
+                        CrossFailureReason::TipsOver(error.to_string())
+                    }
+                    TerrainSolveError::Solve(SolveError::Stroke(_)) => {
+                        CrossFailureReason::Stroke(error.to_string())
+                    }
+                    TerrainSolveError::Solve(SolveError::BelowGround {
+                        ref point, height, ..
+                    }) => CrossFailureReason::Interference {
+                        part: point.clone(),
+                        detail: format!("{:.2} mm below the ground", -height * 1e3),
+                    },
+                    TerrainSolveError::Blocked {
+                        ref part, depth, ..
+                    } => CrossFailureReason::Interference {
+                        part: part.clone(),
+                        detail: format!(
+                            "runs into a face of the terrain ({:.2} mm into it)",
+                            depth * 1e3
+                        ),
+                    },
+                    TerrainSolveError::Unmodelled {
+                        ref part, ref why, ..
+                    } => CrossFailureReason::Interference {
+                        part: part.clone(),
+                        detail: why.clone(),
+                    },
+                    other => CrossFailureReason::NoEquilibrium(other.to_string()),
+                };
+                failure = Some(fail(reason));
+                break;
+            }
+        }
+    }
+    Ok(Crossing { samples, failure })
+}
