@@ -4,7 +4,7 @@
 #![allow(clippy::float_cmp)]
 
 mod common;
-use common::{assert_bad_input, atv, stdout};
+use common::{assert_bad_input, atv, stderr, stdout};
 
 fn terrain_points(args: &[&str]) -> Vec<[f64; 2]> {
     let output = atv(args);
@@ -369,5 +369,64 @@ fn bad_terrain_flags_are_named() {
             "0",
         ],
         &["--stroke-change-mm"],
+    );
+}
+
+#[test]
+fn cross_reports_samples_and_the_first_failure() {
+    // Flat: crosses; the JSON contract's keys.
+    let output = atv(&["cross", "--terrain", FLAT, "--format", "json"]);
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    let report: serde_json::Value = serde_json::from_str(&stdout(&output)).expect("json");
+    assert_eq!(report["crosses"], serde_json::json!(true));
+    assert!(report["failure"].is_null());
+    let samples = report["samples"].as_array().expect("samples");
+    assert!(samples.len() > 1000);
+    for key in [
+        "time_s",
+        "position_mm",
+        "eta1_deg",
+        "min_clearance_mm",
+        "required_friction",
+        "available_friction",
+    ] {
+        assert!(samples[0][key].is_number(), "{key}");
+    }
+    assert!(samples[0]["units"][1]["pitch_deg"].is_number());
+    // The 400 mm wall with the front unit level: it runs into the face (exit 0: a
+    // verdict, not an error).
+    let output = atv(&["cross", "--terrain", WALL, "--format", "json"]);
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    let report: serde_json::Value = serde_json::from_str(&stdout(&output)).expect("json");
+    assert_eq!(report["crosses"], serde_json::json!(false));
+    assert_eq!(report["failure"]["position_mm"], serde_json::json!(1005.0));
+    assert_eq!(report["failure"]["kind"], serde_json::json!("interference"));
+    assert!(
+        report["failure"]["reason"]
+            .as_str()
+            .expect("reason")
+            .contains("units[0].sprocket envelope")
+    );
+    // CSV: a header and one row per sample.
+    let output = atv(&[
+        "cross",
+        "--terrain",
+        FLAT,
+        "--format",
+        "csv",
+        "--distance-mm",
+        "100",
+    ]);
+    let text = stdout(&output);
+    assert!(text.starts_with("time_s,position_mm,units[0].pitch_deg,units[1].pitch_deg,"));
+    assert_eq!(text.lines().count(), 1 + 21);
+    // Bad input is named.
+    assert_bad_input(
+        &["cross", "--terrain", FLAT, "--step-mm", "6"],
+        &["--step-mm"],
+    );
+    assert_bad_input(
+        &["cross", "--terrain", FLAT, "--plan"],
+        &["--plan needs a wall"],
     );
 }

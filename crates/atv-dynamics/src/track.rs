@@ -23,8 +23,8 @@
 //! normal leans by φ needs a friction coefficient tan φ.
 
 use atv_kinematics::geometry::Point;
-use atv_kinematics::{ArmKind, ChainPose, PitchedBar};
-use atv_numeric::{SafeguardedOptions, Sample, Stopped, safeguarded_newton_1d};
+use atv_kinematics::{ChainPose, PitchedBar};
+use atv_numeric::{SafeguardedOptions, Sample, safeguarded_newton_1d};
 use nalgebra::Vector2;
 
 use crate::assembly::{ArmMode, Assembly, WheelEval, WheelId};
@@ -32,8 +32,9 @@ use crate::assembly::{ArmMode, Assembly, WheelEval, WheelId};
 /// Where a vertex must stand above a span, or a circle cut into the ground, before it
 /// counts as a contact: round-off only, m.
 pub(crate) const CONTACT_TOLERANCE: f64 = 1e-9;
-/// Most Gauss–Seidel sweeps over a unit's pressed spans.
-const MAX_SPAN_SWEEPS: usize = 60;
+/// A vertex this close to an envelope (m) is on it: it bears on the envelope where the
+/// belt wraps it (the span leaves the envelope within this of the vertex).
+const ON_ENVELOPE: f64 = 1e-4;
 
 /// A part of the track, by unit.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -89,8 +90,8 @@ pub(crate) enum RigidSite {
     Sprocket,
     /// The idler envelope.
     Idler,
-    /// A span (index as in [`ContactPart::Span`]) pressed by a terrain corner with its
-    /// sprung ends on their bump stops: rigid on the body.
+    /// A span (index as in [`ContactPart::Span`]) pressed by a terrain corner: its force
+    /// is an unknown of the pose, its condition that the vertex lies on the span.
     Span(usize),
 }
 
@@ -184,8 +185,16 @@ fn deepest_vertex(
     let (p, q, down) = span_line(front, rear, asm.envelope_radius)?;
     let (low, high) = (p.x.min(q.x), p.x.max(q.x));
     let mut best: Option<(Point, f64, f64, Vector2<f64>)> = None;
+    let radius = asm.envelope_radius;
     for x in asm.ground.vertices_between(low, high) {
         let vertex = Point::new(x, asm.ground.height_at(x));
+        // A vertex on (or in) an end's envelope bears on that envelope, where the belt
+        // wraps the wheel: the end's own contact, not the span's.
+        if (vertex - front).norm() <= radius + ON_ENVELOPE
+            || (vertex - rear).norm() <= radius + ON_ENVELOPE
+        {
+            continue;
+        }
         let depth = -(vertex - p).dot(&down);
         let t = ((vertex - p).dot(&(q - p)) / (q - p).norm_squared()).clamp(0.0, 1.0);
         if best.is_none_or(|(_, _, d, _)| depth > d) {
@@ -294,160 +303,65 @@ impl Assembly<'_> {
             });
         }
 
-        // 2. Spans pressed by a vertex, and the shares that settle them.
-        let centre_of = |shares: &[f64], wheel: usize| -> (Point, f64, bool) {
+        // 2. Spans: each span in the active set carries its force (an unknown of the pose)
+        //    at the vertex pressing hardest on it at zero force, shared between its ends
+        //    by the lever rule; a sprung end whose share exceeds what its bar carried on
+        //    the ground is lifted by it.
+        let centre_of = |shares: &[f64], wheel: usize| -> (Point, f64) {
             let g = &grounded[wheel];
             let share = shares[wheel];
             if g.rigid || share <= g.load {
-                return (g.eval.centre, g.eval.arm_angle, g.rigid);
+                return (g.eval.centre, g.eval.arm_angle);
             }
             let upper = (g.eval.pivot.y - g.eval.centre.y) / bar.arm_length;
             let reach = reach_for_load(&pitched, upper, share);
             let arm = pitched.arm(reach);
-            let clamped = arm.kind == ArmKind::PastStop || reach <= pitched.stop_reach();
             let centre = Point::new(
                 g.eval.pivot.x - bar.arm_length * arm.cos,
                 g.eval.pivot.y - bar.arm_length * arm.sin,
             );
-            (centre, arm.angle, clamped)
+            (centre, arm.angle)
         };
         // Envelope e: 0 the sprocket, 1..=count the wheels, count + 1 the idler.
-        let envelope = |shares: &[f64], e: usize| -> (Point, Option<usize>, bool) {
+        let envelope = |shares: &[f64], e: usize| -> Point {
             if e == 0 {
-                (sprocket, None, true)
+                sprocket
             } else if e == count + 1 {
-                (idler, None, true)
+                idler
             } else {
-                let (centre, _, clamped) = centre_of(shares, e - 1);
-                (centre, Some(e - 1), clamped)
+                centre_of(shares, e - 1).0
             }
         };
         let no_shares = vec![0.0; count];
-        // (span, vertex, t, force)
-        let mut pressed: Vec<(usize, Point, f64, f64)> = Vec::new();
-        // A rigid span holds its sprung ends on their stops (a share no bar can carry).
         let mut shares = vec![0.0; count];
-        for &(site, _) in rigid {
-            if let RigidSite::Span(span) = site {
+        // (span, vertex, force)
+        let mut pressed: Vec<(usize, Option<Point>, f64)> = Vec::new();
+        for &(site, reaction) in rigid {
+            let RigidSite::Span(span) = site else {
+                continue;
+            };
+            let (front, rear) = (envelope(&no_shares, span), envelope(&no_shares, span + 1));
+            let vertex = deepest_vertex(self, front, rear);
+            if let Some((_, t, _, _)) = vertex {
                 if let Some(w) = span.checked_sub(1) {
-                    shares[w] = f64::MAX;
+                    shares[w] += reaction * (1.0 - t);
                 }
                 if span < count {
-                    shares[span] = f64::MAX;
+                    shares[span] += reaction * t;
                 }
             }
+            pressed.push((span, vertex.map(|v| v.0), reaction));
         }
+        // Spans not in the set that a vertex presses, with the shares of those that are.
         for span in 0..=count {
             if reaction_of(RigidSite::Span(span)).is_some() {
                 continue;
             }
-            let (front, _, _) = envelope(&no_shares, span);
-            let (rear, _, _) = envelope(&no_shares, span + 1);
-            if let Some((vertex, t, depth, _)) = deepest_vertex(self, front, rear)
+            let (front, rear) = (envelope(&shares, span), envelope(&shares, span + 1));
+            if let Some((_, _, depth, _)) = deepest_vertex(self, front, rear)
                 && depth > CONTACT_TOLERANCE
             {
-                pressed.push((span, vertex, t, 0.0));
-            }
-        }
-        if !pressed.is_empty() {
-            let weight = self.weight;
-            for _sweep in 0..MAX_SPAN_SWEEPS {
-                let mut largest_change: f64 = 0.0;
-                for entry in &mut pressed {
-                    let (span, vertex, t, old) = *entry;
-                    let (front_wheel, rear_wheel) =
-                        (span.checked_sub(1), (span < count).then_some(span));
-                    // Shares without this span's.
-                    if let Some(w) = front_wheel {
-                        shares[w] -= old * (1.0 - t);
-                    }
-                    if let Some(w) = rear_wheel {
-                        shares[w] -= old * t;
-                    }
-                    let gap_with = |force: f64, shares: &mut Vec<f64>| -> (f64, bool) {
-                        let mut trial = shares.clone();
-                        if let Some(w) = front_wheel {
-                            trial[w] += force * (1.0 - t);
-                        }
-                        if let Some(w) = rear_wheel {
-                            trial[w] += force * t;
-                        }
-                        let (front, _, front_rigid) = envelope(&trial, span);
-                        let (rear, _, rear_rigid) = envelope(&trial, span + 1);
-                        (
-                            vertex_gap(front, rear, radius, vertex),
-                            front_rigid && rear_rigid,
-                        )
-                    };
-                    let (gap0, both_rigid) = gap_with(0.0, &mut shares);
-                    let force = if gap0 >= -CONTACT_TOLERANCE {
-                        0.0
-                    } else if both_rigid {
-                        // Rigid already: the pose must carry it (the active set adds it).
-                        penetrations.push((RigidSite::Span(span), -gap0));
-                        0.0
-                    } else {
-                        // The force that lifts the sprung end(s) to their stops bounds it.
-                        let mut high = weight;
-                        let mut at_high = gap_with(high, &mut shares);
-                        let mut doublings = 0;
-                        while at_high.0 < 0.0 && !at_high.1 && doublings < 60 {
-                            high *= 2.0;
-                            at_high = gap_with(high, &mut shares);
-                            doublings += 1;
-                        }
-                        if at_high.0 < 0.0 {
-                            // Its sprung ends reach their stops first: rigid from there on.
-                            penetrations.push((RigidSite::Span(span), -at_high.0));
-                        }
-                        // g(N) = −gap rises from g(0) > 0 to g(high) ≤ 0 … falls: use
-                        // −gap so that the bracket is (positive at 0, non-positive at high).
-                        let h = 1e-6 * weight;
-                        let slope_at = |force: f64, value: f64, shares: &mut Vec<f64>| {
-                            let ahead = -gap_with(force + h, shares).0;
-                            (ahead - value) / h
-                        };
-                        let start_value = -gap0;
-                        let start_slope = slope_at(0.0, start_value, &mut shares);
-                        let mut scratch = shares.clone();
-                        let root = safeguarded_newton_1d(
-                            0.0,
-                            high,
-                            Sample {
-                                x: 0.0,
-                                value: start_value,
-                                slope: start_slope,
-                            },
-                            &SafeguardedOptions {
-                                value_tolerance: 1e-12,
-                                width: 1e-9 * weight,
-                                max_iterations: 100,
-                            },
-                            |force| {
-                                let value = -gap_with(force, &mut scratch).0;
-                                let slope = slope_at(force, value, &mut scratch);
-                                Ok::<_, ()>((value, slope))
-                            },
-                        );
-                        match root {
-                            Ok(root) if at_high.0 >= 0.0 && root.stopped != Stopped::Halvings => {
-                                root.last.x.max(0.0)
-                            }
-                            _ => high,
-                        }
-                    };
-                    if let Some(w) = front_wheel {
-                        shares[w] += force * (1.0 - t);
-                    }
-                    if let Some(w) = rear_wheel {
-                        shares[w] += force * t;
-                    }
-                    largest_change = largest_change.max((force - old).abs());
-                    entry.3 = force;
-                }
-                if largest_change <= 1e-9 * weight {
-                    break;
-                }
+                penetrations.push((RigidSite::Span(span), depth));
             }
         }
 
@@ -457,7 +371,7 @@ impl Assembly<'_> {
         for (wheel, g) in grounded.iter().enumerate() {
             let share = shares[wheel];
             let part = ContactPart::Wheel(WheelId { unit, wheel });
-            let (centre, arm_angle, _) = centre_of(&shares, wheel);
+            let (centre, arm_angle) = centre_of(&shares, wheel);
             let (state, ground_load) = if g.rigid {
                 let total = g.load + g.reaction;
                 let state = if reaction_of(RigidSite::Stop(wheel)).is_some() {
@@ -493,24 +407,23 @@ impl Assembly<'_> {
                 ground_load,
             });
         }
-        for &(span, vertex, _, force) in &pressed {
-            if force > 0.0 {
-                let (front, _, _) = envelope(&shares, span);
-                let (rear, _, _) = envelope(&shares, span + 1);
-                let normal =
-                    span_line(front, rear, radius).map_or(Vector2::new(0.0, 1.0), |l| -l.2);
-                bearings.push(Bearing {
-                    part: ContactPart::Span {
-                        unit,
-                        span,
-                        wheels: count,
-                    },
-                    point: vertex,
-                    normal,
-                    force,
-                    on_edge: true,
-                });
-            }
+        for &(span, vertex, force) in &pressed {
+            let Some(vertex) = vertex else {
+                continue;
+            };
+            let (front, rear) = (envelope(&shares, span), envelope(&shares, span + 1));
+            let normal = span_line(front, rear, radius).map_or(Vector2::new(0.0, 1.0), |l| -l.2);
+            bearings.push(Bearing {
+                part: ContactPart::Span {
+                    unit,
+                    span,
+                    wheels: count,
+                },
+                point: vertex,
+                normal,
+                force,
+                on_edge: true,
+            });
         }
 
         // 4. The sprocket and idler envelopes: rigid contacts.
@@ -522,31 +435,14 @@ impl Assembly<'_> {
                     centre.y - self.centre_height_at(centre.x)
                 }
                 RigidSite::Span(span) => {
-                    let front = if span == 0 {
-                        sprocket
-                    } else {
-                        wheels[span - 1].centre
-                    };
-                    let rear = if span == count {
-                        idler
-                    } else {
-                        wheels[span].centre
-                    };
-                    match deepest_vertex(self, front, rear) {
-                        Some((vertex, _, depth, down)) => {
-                            bearings.push(Bearing {
-                                part: ContactPart::Span {
-                                    unit,
-                                    span,
-                                    wheels: count,
-                                },
-                                point: vertex,
-                                normal: -down,
-                                force: reaction,
-                                on_edge: true,
-                            });
-                            -depth
-                        }
+                    let vertex = pressed.iter().find(|p| p.0 == span).and_then(|p| p.1);
+                    match vertex {
+                        Some(vertex) => vertex_gap(
+                            envelope(&shares, span),
+                            envelope(&shares, span + 1),
+                            radius,
+                            vertex,
+                        ),
                         None => radius,
                     }
                 }
@@ -607,7 +503,7 @@ impl Assembly<'_> {
 
 /// Most rigid contacts at once: the chain has two coordinates (ψ, Z_A), so a third
 /// would over-determine it.
-pub(crate) const MAX_RIGID: usize = 2;
+pub(crate) const MAX_RIGID: usize = 6;
 const TRACK_DIM: usize = 3 + MAX_RIGID;
 /// Converged when every scaled residual is below this (force / W, moment / (W l_p), gap / r_b).
 const TRACK_TOLERANCE: f64 = 1e-11;
@@ -718,7 +614,8 @@ impl Assembly<'_> {
     ) -> Result<TrackSolution, TrackSolveFailure> {
         use atv_numeric::{Evaluation, NewtonOptions, central_difference_jacobian, damped_newton};
         sites.truncate(MAX_RIGID);
-        let mut x = [start.0, start.1, start.2, 0.0, 0.0];
+        let mut x = [0.0; TRACK_DIM];
+        (x[0], x[1], x[2]) = start;
         for (slot, (_, reaction)) in sites.iter().enumerate() {
             x[3 + slot] = reaction.max(0.0);
         }
@@ -733,7 +630,8 @@ impl Assembly<'_> {
             }
             visited.push(ids.clone());
             let dim = 3 + ids.len();
-            let mut scales = [self.weight, self.weight * span, self.weight, arm, arm];
+            let mut scales = [arm; TRACK_DIM];
+            (scales[0], scales[1], scales[2]) = (self.weight, self.weight * span, self.weight);
             scales[dim..].fill(1.0);
             let mut options = NewtonOptions::new(dim, scales);
             options.tolerance = TRACK_TOLERANCE;
@@ -741,8 +639,14 @@ impl Assembly<'_> {
             options.max_iterations = 60;
             // A step of more than ~6° or 50 mm leaves the neighbourhood the warm start
             // stands in.
-            options.max_step = [0.1, 0.05, 0.5, 10.0 * self.weight, 10.0 * self.weight];
-            let steps = [1e-7, 1e-7, 1e-7, 1e-5 * self.weight, 1e-5 * self.weight];
+            options.max_step = [10.0 * self.weight; TRACK_DIM];
+            (
+                options.max_step[0],
+                options.max_step[1],
+                options.max_step[2],
+            ) = (0.1, 0.05, 0.5);
+            let mut steps = [1e-5 * self.weight; TRACK_DIM];
+            (steps[0], steps[1], steps[2]) = (1e-7, 1e-7, 1e-7);
             let outcome = damped_newton(
                 x,
                 &options,
@@ -806,7 +710,8 @@ impl Assembly<'_> {
                         return Err(TrackSolveFailure::Overconstrained);
                     }
                     sites.remove(weakest);
-                    let mut next = [x[0], x[1], x[2], 0.0, 0.0];
+                    let mut next = [0.0; TRACK_DIM];
+                    (next[0], next[1], next[2]) = (x[0], x[1], x[2]);
                     for (slot, (_, reaction)) in sites.iter().enumerate() {
                         next[3 + slot] = *reaction;
                     }
@@ -828,7 +733,8 @@ impl Assembly<'_> {
                     }
                 }
                 sites = kept;
-                let mut next = [x[0], x[1], x[2], 0.0, 0.0];
+                let mut next = [0.0; TRACK_DIM];
+                (next[0], next[1], next[2]) = (x[0], x[1], x[2]);
                 for (slot, (_, reaction)) in sites.iter().enumerate() {
                     next[3 + slot] = *reaction;
                 }

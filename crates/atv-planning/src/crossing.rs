@@ -243,6 +243,55 @@ fn interpolate(xs: &[f64], rows: &[Vec<f64>], x: f64) -> Vec<f64> {
         .collect()
 }
 
+/// Solves at `travel` by smaller steps from the attitude `near` at travel `from`: 4, 16
+/// then 64 sub-steps, each warm-started from the last.
+#[allow(clippy::too_many_arguments)]
+fn approach(
+    vehicle: &Vehicle,
+    terrain: &Profile,
+    schedule: &Schedule,
+    request: &CrossRequest,
+    near: &TerrainAttitude,
+    from: f64,
+    travel: f64,
+    pivot_offset: f64,
+) -> Result<TerrainAttitude, TerrainSolveError> {
+    let solve_at = |at: f64, near: &TerrainAttitude| {
+        let time = schedule.time_at(at, request.speed);
+        let strokes = schedule.strokes_at(at, time);
+        let anchor_x = request.start + pivot_offset + at;
+        solve_on_terrain_at(
+            vehicle,
+            terrain,
+            &strokes,
+            Anchor::FrontPivot,
+            anchor_x,
+            Some(near),
+        )
+    };
+    let mut last = solve_at(travel, near);
+    for pieces in [4usize, 16, 64] {
+        if !matches!(
+            last,
+            Err(TerrainSolveError::Solve(SolveError::NoEquilibrium { .. }))
+        ) {
+            break;
+        }
+        let mut current = near.clone();
+        let mut result = Ok(near.clone());
+        for k in 1..=pieces {
+            let at = from + (travel - from) * k as f64 / pieces as f64;
+            result = solve_at(at, &current);
+            match &result {
+                Ok(attitude) => current = attitude.clone(),
+                Err(_) => break,
+            }
+        }
+        last = result;
+    }
+    last
+}
+
 /// Simulates the crossing of `terrain` under `schedule`.
 ///
 /// # Errors
@@ -315,14 +364,33 @@ pub fn simulate_crossing(
             position,
             reason,
         };
-        match solve_on_terrain_at(
+        let solved = solve_on_terrain_at(
             vehicle,
             terrain,
             &strokes,
             Anchor::FrontPivot,
             anchor_x,
             near,
-        ) {
+        );
+        // Where Newton loses the branch (a contact appearing or leaving), approach the
+        // position in smaller steps from the last attitude: continuation, not a new start.
+        let solved = match (solved, near) {
+            (Err(TerrainSolveError::Solve(SolveError::NoEquilibrium { .. })), Some(near)) => {
+                let previous = samples.last().map_or(0.0, |s| s.position - request.start);
+                approach(
+                    vehicle,
+                    terrain,
+                    schedule,
+                    request,
+                    near,
+                    previous,
+                    travel,
+                    pivot0 - edge0,
+                )
+            }
+            (solved, _) => solved,
+        };
+        match solved {
             Ok(attitude) => {
                 let friction = attitude.friction_check(soil, request.edge_friction);
                 let required = attitude
