@@ -132,6 +132,9 @@ pub struct TerrainAttitude {
 struct TerrainStart {
     hint: Hint,
     traction: f64,
+    /// Every road wheel's arm angle below its free angle, rad, per unit: which resting
+    /// state a wheel on a corner is in.
+    references: Vec<Vec<f64>>,
     sites: Vec<(RigidId, f64)>,
     /// Whether the track model (not the static solver) gave the attitude.
     track_model: bool,
@@ -454,7 +457,7 @@ fn attitude_at_offset(
         Some(solver.solve_from(stroke_changes, start.map(|s| &s.hint)))
     };
     // The static solver's answer stands when only road wheels bear, on level ground.
-    let mut starts: Vec<(TrackStart, Vec<(RigidId, f64)>)> = Vec::new();
+    let mut starts: Vec<(TrackStart, Vec<(RigidId, f64)>, Option<ArmReferences>)> = Vec::new();
     if let Some(Ok(attitude)) = &standard {
         let sites = stop_sites(attitude);
         let hint = attitude.hint();
@@ -468,7 +471,7 @@ fn attitude_at_offset(
                     .filter(|(id, _)| id.unit == unit)
                     .map(|(id, r)| (id.site, *r))
                     .collect();
-                match asm.unit_track(pose, unit, &own) {
+                match asm.unit_track(pose, unit, &own, None) {
                     Ok(track) => {
                         let level = track.bearings.iter().all(|b| {
                             matches!(b.part, ContactPart::Wheel(_))
@@ -498,6 +501,7 @@ fn attitude_at_offset(
                 start: TerrainStart {
                     hint,
                     traction: 0.0,
+                    references: arm_references(vehicle, attitude),
                     sites,
                     track_model: false,
                 },
@@ -505,7 +509,11 @@ fn attitude_at_offset(
                 bearings,
             });
         }
-        starts.push(((hint.link_angle, hint.hitch_height, 0.0), sites));
+        starts.push((
+            (hint.link_angle, hint.hitch_height, 0.0),
+            sites,
+            Some(arm_references(vehicle, attitude)),
+        ));
     }
     if let Some(start) = start {
         starts.insert(
@@ -517,6 +525,7 @@ fn attitude_at_offset(
                     start.traction,
                 ),
                 start.sites.clone(),
+                Some(start.references.clone()),
             ),
         );
     }
@@ -528,11 +537,12 @@ fn attitude_at_offset(
         starts.push((
             (hint.link_angle, hint.hitch_height + raise, 0.0),
             stop_sites(&level),
+            None,
         ));
     }
     let mut failure = None;
-    for (start, sites) in starts {
-        match asm.solve_tracks(&rigid, start, sites) {
+    for (start, sites, references) in starts {
+        match asm.solve_tracks(&rigid, start, sites, references.as_deref()) {
             Ok(solution) => {
                 let attitude = track_attitude(&solver, &rigid, &solution);
                 if let Some((point, height)) = attitude.lowest_rigid_clearance(&shifted)
@@ -554,6 +564,7 @@ fn attitude_at_offset(
                     start: TerrainStart {
                         hint: attitude.hint(),
                         traction: solution.traction_ratio,
+                        references: arm_references(vehicle, &attitude),
                         sites: solution.sites.clone(),
                         track_model: true,
                     },
@@ -620,6 +631,22 @@ fn attitude_at_offset(
         })),
     )
 }
+
+/// Every road wheel's arm angle below its free angle θ0 + η, rad, unit by unit.
+fn arm_references(vehicle: &Vehicle, attitude: &StaticAttitude) -> Vec<Vec<f64>> {
+    attitude
+        .units
+        .iter()
+        .zip(vehicle.units())
+        .map(|(unit, data)| {
+            let free = data.suspension.free_arm_angle + unit.pitch;
+            unit.wheels.iter().map(|w| free - w.arm_angle).collect()
+        })
+        .collect()
+}
+
+/// Every road wheel's arm angle below its free angle, per unit (see [`arm_references`]).
+type ArmReferences = Vec<Vec<f64>>;
 
 /// (ψ, Z_A, μ) to start the track model from.
 type TrackStart = (f64, f64, f64);

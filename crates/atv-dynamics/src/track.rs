@@ -261,6 +261,7 @@ impl Assembly<'_> {
         pose: &ChainPose<'_, '_>,
         unit: usize,
         rigid: &[(RigidSite, f64)],
+        references: Option<&[f64]>,
     ) -> Result<UnitTrack, TrackFailure> {
         let radius = self.envelope_radius;
         let bar = &self.bars[unit];
@@ -284,7 +285,14 @@ impl Assembly<'_> {
         for wheel in 0..count {
             let pivot = first_pivot + wheel as f64 * step;
             let reaction = reaction_of(RigidSite::Stop(wheel));
-            let eval = self.wheel_at(pose, &pitched, bar.arm_length, pivot, reaction.is_some());
+            let eval = self.wheel_at_near(
+                pose,
+                &pitched,
+                bar.arm_length,
+                pivot,
+                reaction.is_some(),
+                references.and_then(|r| r.get(wheel).copied()),
+            );
             let (load, rigid) = match eval.mode {
                 ArmMode::PastVertical => return Err(TrackFailure::OutOfModel),
                 ArmMode::Free => (0.0, false),
@@ -557,6 +565,7 @@ impl Assembly<'_> {
         rigid: &crate::assembly::Rigid<'_>,
         sites: &[RigidId],
         x: &[f64; TRACK_DIM],
+        references: Option<&[Vec<f64>]>,
     ) -> Option<([f64; TRACK_DIM], TrackEvaluation)> {
         let pose = self.pose(&rigid.shape, x[0], x[1])?;
         let gravity = self.vehicle.gravity();
@@ -573,7 +582,12 @@ impl Assembly<'_> {
                 .filter(|(_, id)| id.unit == unit)
                 .map(|(slot, id)| (id.site, x[3 + slot]))
                 .collect();
-            let track = match self.unit_track(&pose, unit, &own) {
+            let track = match self.unit_track(
+                &pose,
+                unit,
+                &own,
+                references.and_then(|r| r.get(unit)).map(Vec::as_slice),
+            ) {
                 Ok(track) => track,
                 Err(TrackFailure::OutOfModel) => return None,
             };
@@ -611,6 +625,7 @@ impl Assembly<'_> {
         rigid: &crate::assembly::Rigid<'_>,
         start: (f64, f64, f64),
         mut sites: Vec<(RigidId, f64)>,
+        references: Option<&[Vec<f64>]>,
     ) -> Result<TrackSolution, TrackSolveFailure> {
         use atv_numeric::{Evaluation, NewtonOptions, central_difference_jacobian, damped_newton};
         sites.truncate(MAX_RIGID);
@@ -651,7 +666,7 @@ impl Assembly<'_> {
                 x,
                 &options,
                 |x| {
-                    self.track_residual(rigid, &ids, x)
+                    self.track_residual(rigid, &ids, x, references)
                         .map(|(residual, _)| Evaluation {
                             residual,
                             extra: (),
@@ -659,7 +674,8 @@ impl Assembly<'_> {
                 },
                 |x, _| {
                     central_difference_jacobian(x, dim, &steps, |x| {
-                        self.track_residual(rigid, &ids, x).map(|(r, _)| r)
+                        self.track_residual(rigid, &ids, x, references)
+                            .map(|(r, _)| r)
                     })
                 },
                 |_, _, _| false,
@@ -677,7 +693,8 @@ impl Assembly<'_> {
                 return Err(TrackSolveFailure::NoEquilibrium { norm: best_norm });
             }
             x = outcome.x;
-            let Some((residual, evaluation)) = self.track_residual(rigid, &ids, &x) else {
+            let Some((residual, evaluation)) = self.track_residual(rigid, &ids, &x, references)
+            else {
                 return Err(TrackSolveFailure::NoEquilibrium { norm: best_norm });
             };
             // The deepest rigid site cutting in joins the set.
