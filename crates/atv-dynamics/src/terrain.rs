@@ -457,7 +457,7 @@ fn attitude_at_offset(
         Some(solver.solve_from(stroke_changes, start.map(|s| &s.hint)))
     };
     // The static solver's answer stands when only road wheels bear, on level ground.
-    let mut starts: Vec<(TrackStart, Vec<(RigidId, f64)>, Option<ArmReferences>)> = Vec::new();
+    let mut starts: Vec<(TrackStart, Sites, Option<ArmReferences>)> = Vec::new();
     if let Some(Ok(attitude)) = &standard {
         let sites = stop_sites(attitude);
         let hint = attitude.hint();
@@ -644,6 +644,9 @@ fn arm_references(vehicle: &Vehicle, attitude: &StaticAttitude) -> Vec<Vec<f64>>
         })
         .collect()
 }
+
+/// Rigid contacts with their reactions, N per side.
+type Sites = Vec<(RigidId, f64)>;
 
 /// Every road wheel's arm angle below its free angle, per unit (see [`arm_references`]).
 type ArmReferences = Vec<Vec<f64>>;
