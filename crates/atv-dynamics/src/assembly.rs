@@ -175,10 +175,14 @@ impl<'a> Assembly<'a> {
         };
         if let Some(reference) = reference.filter(|_| corner_below()) {
             let (stop_angle, free_angle) = pitched.angle_range();
-            if clearance(pitched.stop_sin_cos()) >= 0.0 {
-                // The resting states: hanging free when clear there, and each angle where
-                // the envelope, swung towards the free angle, starts to cut in.
+            {
+                // The resting states: hanging free when clear there, each angle where the
+                // envelope, swung towards the free angle, starts to cut in, and the stop
+                // when the envelope cuts in there already.
                 let mut states: Vec<f64> = Vec::new();
+                if clearance(pitched.stop_sin_cos()) < 0.0 {
+                    states.push(stop_angle);
+                }
                 if clearance(free) >= 0.0 {
                     states.push(free_angle);
                 }
