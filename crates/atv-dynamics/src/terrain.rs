@@ -541,17 +541,6 @@ fn attitude_at_offset(
         ));
     }
     let mut failure = None;
-    // A wheel rolling round a corner can reach where its state on the corner's arc ends
-    // (the arm's swing no longer meets the arc): no equilibrium continues that state, and
-    // the wheel drops to the other. Each start is tried again letting every wheel take
-    // the arm law's own state.
-    let starts: Vec<_> = starts
-        .into_iter()
-        .flat_map(|(start, sites, references)| {
-            let free = references.is_some().then(|| (start, sites.clone(), None));
-            std::iter::once((start, sites, references)).chain(free)
-        })
-        .collect();
     for (start, sites, references) in starts {
         match asm.solve_tracks(&rigid, start, sites, references.as_deref()) {
             Ok(solution) => {
