@@ -420,6 +420,25 @@ fn cross_reports_samples_and_the_first_failure() {
     let text = stdout(&output);
     assert!(text.starts_with("time_s,position_mm,units[0].pitch_deg,units[1].pitch_deg,"));
     assert_eq!(text.lines().count(), 1 + 21);
+    // The histories as one SVG of three charts, written whole.
+    let dir = std::env::temp_dir().join(format!("atv-cross-svg-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let svg = dir.join("histories.svg");
+    let output = atv(&[
+        "cross",
+        "--terrain",
+        FLAT,
+        "--distance-mm",
+        "100",
+        "--svg",
+        svg.to_str().expect("utf-8 path"),
+    ]);
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    let text = std::fs::read_to_string(&svg).expect("the svg");
+    assert!(text.starts_with("<svg xmlns"));
+    assert_eq!(text.matches("<svg ").count(), 4);
+    assert!(text.contains("unit 2 pitch") && text.contains("min clearance"));
+    std::fs::remove_dir_all(&dir).ok();
     // Bad input is named.
     assert_bad_input(
         &["cross", "--terrain", FLAT, "--step-mm", "6"],

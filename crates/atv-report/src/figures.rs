@@ -535,3 +535,103 @@ pub fn vehicle_figures(vehicle: &Vehicle) -> Result<Vec<Figure>, ReportError> {
     }
     Ok(figures)
 }
+
+/// The histories of a simulated crossing (`atv cross --svg`): every unit's pitch, the
+/// smallest clearance and the friction needed against that available, each against the
+/// position, stacked in one SVG document.
+///
+/// # Errors
+///
+/// [`ReportError::Model`] for a crossing without samples.
+pub fn crossing_histories(
+    crossing: &atv_planning::Crossing,
+    title: &str,
+) -> Result<String, ReportError> {
+    let samples = &crossing.samples;
+    let units = samples
+        .first()
+        .map_or(0, |s| s.attitude.attitude.units.len());
+    let at = |f: &dyn Fn(&atv_planning::CrossSample) -> f64| -> Vec<(f64, f64)> {
+        samples.iter().map(|s| (s.position * MM, f(s))).collect()
+    };
+    let pitches = (0..units)
+        .map(|i| {
+            series(
+                &format!("unit {} pitch", i + 1),
+                at(&|s| s.attitude.attitude.units[i].pitch.to_degrees()),
+            )
+        })
+        .collect();
+    let verdict = match &crossing.failure {
+        None => "crosses".to_string(),
+        Some(f) => format!("fails at {:.0} mm", f.position * MM),
+    };
+    let figures = [
+        figure(
+            "cross-pitch",
+            &format!("{title}: unit pitch ({verdict})"),
+            "position (mm)",
+            "pitch (deg)",
+            pitches,
+        ),
+        figure(
+            "cross-clearance",
+            "smallest clearance to the terrain",
+            "position (mm)",
+            "clearance (mm)",
+            vec![series(
+                "min clearance",
+                at(&|s| s.attitude.clearance.distance * MM),
+            )],
+        ),
+        figure(
+            "cross-friction",
+            "friction coefficient needed and available",
+            "position (mm)",
+            "coefficient (-)",
+            vec![
+                series("required", at(&|s| s.required_friction)),
+                series("available", at(&|s| s.available_friction)),
+            ],
+        ),
+    ];
+    let mut parts = Vec::new();
+    for figure in &figures {
+        parts.push(svg(figure)?);
+    }
+    // Each chart is a whole SVG document; nest them one under the other.
+    let height_of = |doc: &str| -> f64 {
+        doc.split("height=\"")
+            .nth(1)
+            .and_then(|rest| rest.split('"').next())
+            .and_then(|h| h.parse().ok())
+            .unwrap_or(0.0)
+    };
+    let width_of = |doc: &str| -> f64 {
+        doc.split("width=\"")
+            .nth(1)
+            .and_then(|rest| rest.split('"').next())
+            .and_then(|w| w.parse().ok())
+            .unwrap_or(0.0)
+    };
+    let width = parts.iter().map(|p| width_of(p)).fold(0.0, f64::max);
+    let total: f64 = parts.iter().map(|p| height_of(p)).sum();
+    let mut out = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{width}\" height=\"{total}\" viewBox=\"0 0 {width} {total}\">\n"
+    );
+    let mut y = 0.0;
+    for part in &parts {
+        let body = part.trim_start_matches(|c| c != '<');
+        let body = if body.starts_with("<?xml") {
+            body.split_once("?>")
+                .map_or(body, |(_, rest)| rest.trim_start())
+        } else {
+            body
+        };
+        out.push_str(&body.replacen("<svg ", &format!("<svg y=\"{y}\" "), 1));
+        out.push('\n');
+        y += height_of(part);
+    }
+    out.push_str("</svg>\n");
+    Ok(out)
+}

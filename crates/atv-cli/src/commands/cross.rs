@@ -11,6 +11,7 @@ use clap::Args;
 use serde::Serialize;
 
 use crate::failure::{Failure, bad_input};
+use crate::files::write_atomically;
 use crate::render::{RowsFormat, Table, csv, fixed, json};
 use crate::source::{VehicleSource, load_terrain, read_file};
 
@@ -41,7 +42,8 @@ equilibrium the model can continue from.
 Examples:
   atv cross --terrain fixtures/terrain/raised-flat.json
   atv cross --terrain fixtures/terrain/wall-400.json --plan --format json
-  atv cross --terrain fixtures/terrain/trench-300.json --format csv > trench.csv")]
+  atv cross --terrain fixtures/terrain/trench-300.json --format csv > trench.csv
+  atv cross --terrain fixtures/terrain/stairs.json --svg stairs.svg")]
 pub struct CrossArgs {
     /// Terrain file (JSON, see `atv terrain`).
     #[arg(long, value_name = "FILE")]
@@ -80,6 +82,10 @@ pub struct CrossArgs {
     #[arg(long, value_name = "MU", default_value_t = atv_planning::crossing::DEFAULT_EDGE_FRICTION,
           value_parser = crate::flags::Range::between(0.0, 10.0, "").parser())]
     edge_friction: f64,
+
+    /// Also write the histories (unit pitches, clearance, friction) as an SVG here.
+    #[arg(long, value_name = "FILE")]
+    svg: Option<PathBuf>,
 
     /// Output format: table (every 100 mm and the last sample), json or csv (every sample).
     #[arg(long, value_enum, default_value_t = RowsFormat::Table)]
@@ -232,7 +238,15 @@ pub fn run(source: &VehicleSource, args: &CrossArgs) -> Result<String, Failure> 
     };
     let crossing = simulate_crossing(vehicle, &terrain, &schedule, &request)
         .map_err(|error| bad_input(error.to_string()))?;
-    render(&terrain, &crossing, args.format)
+    let text = render(&terrain, &crossing, args.format)?;
+    if let Some(path) = &args.svg {
+        let svg = atv_report::figures::crossing_histories(&crossing, terrain.name())
+            .map_err(|error| bad_input(format!("--svg: {error}")))?;
+        write_atomically(path, &svg).map_err(|(path, error)| {
+            bad_input(format!("--svg: cannot write {}: {error}", path.display()))
+        })?;
+    }
+    Ok(text)
 }
 
 fn sample_json(s: &atv_planning::CrossSample) -> SampleJson {

@@ -1,0 +1,39 @@
+//! How long a simulated crossing takes (`atv cross`): flat ground (every step the static
+//! solver's answer) and the stairs up to where the model's equilibrium ends (the track
+//! model with a span on the first edge), both at 1 mm steps.
+
+use std::hint::black_box;
+
+use atv_planning::{CrossRequest, Schedule, simulate_crossing};
+use atv_vehicle::Vehicle;
+use criterion::{Criterion, criterion_group, criterion_main};
+
+fn terrain(name: &str) -> atv_terrain::Profile {
+    let path = format!(
+        "{}/../../fixtures/terrain/{name}.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let text = std::fs::read_to_string(path).expect("the fixture");
+    atv_terrain::load(&text).expect("a valid terrain")
+}
+
+fn crossings(c: &mut Criterion) {
+    let vehicle = Vehicle::paper();
+    let neutral = Schedule::Fixed(vec![0.0, 0.0]);
+    let request = CrossRequest {
+        step: 0.001,
+        ..CrossRequest::default()
+    };
+    let mut group = c.benchmark_group("crossing");
+    group.sample_size(10);
+    for name in ["flat", "stairs"] {
+        let ground = terrain(name);
+        group.bench_function(format!("{name} at 1 mm steps"), |b| {
+            b.iter(|| simulate_crossing(&vehicle, &ground, black_box(&neutral), &request).ok())
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, crossings);
+criterion_main!(benches);
