@@ -17,13 +17,16 @@
 use std::f64::consts::FRAC_PI_2;
 
 use atv_kinematics::geometry::{Point, contact_length};
-use atv_kinematics::{ChainPose, KinematicsError, MechanismState, PitchDirection};
+use atv_kinematics::mechanism::cylinder_eyes;
+use atv_kinematics::{
+    ChainPose, CylinderEyes, CylinderSide, KinematicsError, MechanismState, PitchDirection,
+};
 use atv_numeric::{
     Evaluation, NewtonOptions, SafeguardedOptions, Sample, Side, Stop, Termination, bisect,
     damped_newton, grid, safeguarded_newton_1d,
 };
 use atv_terrain::{Flat, Ground};
-use atv_vehicle::Vehicle;
+use atv_vehicle::{Joint, Vehicle};
 use thiserror::Error;
 
 use crate::assembly::{ArmMode, Assembly, Rigid, WheelEval, WheelId};
@@ -346,6 +349,24 @@ impl JointAttitude {
     /// M_A1 − M_A2 − l_A (F_Az cos η_A + F_Ax sin η_A), N·m: zero for a massless rigid link.
     pub fn link_balance(&self, link_length: f64) -> f64 {
         self.loads.link_balance(link_length, self.link_angle)
+    }
+    /// Where each cylinder's eyes are (front, rear), for `joint`, this joint's parameters
+    /// in the vehicle: [`cylinder_eyes`] at each hitch, at this link angle and these
+    /// mechanism angles.
+    pub fn cylinder_eyes(&self, joint: &Joint) -> (CylinderEyes, CylinderEyes) {
+        let eyes = |side: CylinderSide, hitch: Point, state: &atv_kinematics::CylinderState| {
+            cylinder_eyes(
+                side.of(joint),
+                side,
+                hitch,
+                self.link_angle,
+                state.mechanism_angle,
+            )
+        };
+        (
+            eyes(CylinderSide::Front, self.front_hitch, &self.mechanism.front),
+            eyes(CylinderSide::Rear, self.rear_hitch, &self.mechanism.rear),
+        )
     }
 }
 

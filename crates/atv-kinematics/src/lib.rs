@@ -34,7 +34,8 @@ pub use chain::{ChainPose, ChainShape, ShapedUnit};
 pub use geometry::{Point, UnitBody, UnitKeyPoints, contact_length};
 pub use level::{LevelAttitude, LevelHitch, LevelJoint, LevelUnit, level_attitude};
 pub use mechanism::{
-    CylinderId, CylinderSide, CylinderState, MechanismRange, MechanismState, PitchDirection,
+    CylinderEyes, CylinderId, CylinderSide, CylinderState, MechanismRange, MechanismState,
+    PitchDirection,
 };
 pub use suspension::{Arm, ArmKind, ArmState, PitchedBar, TorsionBar};
 

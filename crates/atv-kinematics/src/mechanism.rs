@@ -5,12 +5,18 @@
 //! the mechanism angle η_A = φ − γ (nose-up positive, ≈ 0 at mid-stroke), and the lever arm
 //! of the cylinder force about the hitch is the triangle's altitude onto `s`:
 //! l_c = a b sin γ / s.
+//!
+//! Placed in the plane ([`cylinder_eyes`]), the side `a` is fixed to the link and `b` lies
+//! along the axis of the unit the cylinder pitches, so the cylinder's two eyes are where
+//! a drawing puts its ends.
 
 use std::fmt;
 
 use atv_vehicle::{Cylinder, Joint, Vehicle};
+use nalgebra::Vector2;
 
 use crate::KinematicsError;
+use crate::geometry::Point;
 
 /// A stroke this close outside the cylinder's range (m) is taken as the range end: stroke
 /// changes arrive as `neutral ± change` and land a few ulps off the ends.
@@ -124,6 +130,57 @@ pub fn stroke_for_mechanism_angle(cylinder: &Cylinder, angle: f64) -> f64 {
     (a * a + b * b - 2.0 * a * b * (phi - angle).cos())
         .max(0.0)
         .sqrt()
+}
+
+/// Where one cylinder's two eyes are, in the ground frame (m): the ends of its triangle's
+/// fixed sides, whose distance is the stroke.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CylinderEyes {
+    /// The hitch the triangle turns about (o_A1 for the front cylinder, o_A2 for the rear).
+    pub hitch: Point,
+    /// The end of side `a` (c1 or c3), fixed to the link.
+    pub link_eye: Point,
+    /// The end of side `b` (c2 or c4), on the axis of the unit the cylinder pitches.
+    pub unit_eye: Point,
+}
+
+impl CylinderEyes {
+    /// Eye-to-eye length, m: the stroke.
+    pub fn length(&self) -> f64 {
+        (self.unit_eye - self.link_eye).norm()
+    }
+}
+
+/// One cylinder's triangle placed at its hitch, for a link at `link_angle` to the ground
+/// and the cylinder's mechanism angle η_A (rad; [`mechanism_angle`] of its stroke).
+///
+/// Measured from the link's direction towards the unit the cylinder pitches (forward for
+/// the front cylinder, backward for the rear) and turning upwards, side `a` stands at the
+/// mounting angle φ and side `b` at η_A, along that unit's axis (η_k = η_Ak + η_A1 ahead,
+/// η_{k+1} = η_Ak − η_A2 behind). The angle between them is φ − η_A = γ, so the eyes lie a
+/// stroke apart and the hitch is a lever arm from the line between them. The paper gives
+/// only the triangle (eq 4–5), not how it sits on the link and the unit; this placement
+/// is the model's (docs/model.md, "Drawings") and no computed number depends on it.
+pub fn cylinder_eyes(
+    cylinder: &Cylinder,
+    side: CylinderSide,
+    hitch: Point,
+    link_angle: f64,
+    mechanism_angle: f64,
+) -> CylinderEyes {
+    let (towards_unit, upwards) = match side {
+        CylinderSide::Front => (link_angle, 1.0),
+        CylinderSide::Rear => (link_angle + std::f64::consts::PI, -1.0),
+    };
+    let end = |length: f64, angle: f64| {
+        let angle = towards_unit + upwards * angle;
+        hitch + length * Vector2::new(angle.cos(), angle.sin())
+    };
+    CylinderEyes {
+        hitch,
+        link_eye: end(cylinder.a, cylinder.phi),
+        unit_eye: end(cylinder.b, mechanism_angle),
+    }
 }
 
 /// Lever arm of the cylinder force about the hitch (m) at a stroke (m) within range.

@@ -453,6 +453,58 @@ fn a_chain_is_hung_through_its_joints() {
 }
 
 #[test]
+fn cylinder_eyes_lie_a_stroke_apart_a_lever_arm_from_the_hitch() {
+    let vehicle = load(
+        include_str!("../../../fixtures/vehicles/three-unit.json"),
+        &[],
+    )
+    .unwrap();
+    let changes = [-0.05, 0.02, 0.0, 0.05];
+    let states = MechanismState::chain(&vehicle, &changes).unwrap();
+    let angles: Vec<(f64, f64)> = states.iter().map(MechanismState::angles).collect();
+    let shape = ChainShape::new(&vehicle, &angles);
+    let pose = shape.place(0.1, 0.3);
+    for (k, (joint, state)) in vehicle.joints().iter().zip(&states).enumerate() {
+        let hitches = pose.joint_hitches(k);
+        for (side, hitch, cylinder_state, unit) in [
+            (CylinderSide::Front, hitches.0, state.front, k),
+            (CylinderSide::Rear, hitches.1, state.rear, k + 1),
+        ] {
+            let cylinder = side.of(joint);
+            let eyes = mechanism::cylinder_eyes(
+                cylinder,
+                side,
+                hitch,
+                pose.link_angle_of(k),
+                cylinder_state.mechanism_angle,
+            );
+            assert_eq!(eyes.hitch, hitch);
+            // The triangle's sides: a and b from the hitch, the stroke between the eyes.
+            assert_relative_eq!((eyes.link_eye - hitch).norm(), cylinder.a, epsilon = 1e-12);
+            assert_relative_eq!((eyes.unit_eye - hitch).norm(), cylinder.b, epsilon = 1e-12);
+            assert_relative_eq!(eyes.length(), cylinder_state.stroke, epsilon = 1e-12);
+            // The hitch is the lever arm away from the cylinder's line.
+            let along = (eyes.unit_eye - eyes.link_eye) / eyes.length();
+            let offset = hitch - eyes.link_eye;
+            let distance = (offset.x * along.y - offset.y * along.x).abs();
+            assert_relative_eq!(distance, cylinder_state.lever_arm, epsilon = 1e-12);
+            // Side b lies along the pitched unit's axis, pointing into it; side a above the
+            // link.
+            let into_unit = (eyes.unit_eye - hitch) / cylinder.b;
+            let pitch = pose.unit_pitch(unit);
+            let axis = Vector2::new(pitch.cos(), pitch.sin());
+            let sign = if side == CylinderSide::Front {
+                1.0
+            } else {
+                -1.0
+            };
+            assert_relative_eq!(into_unit, sign * axis, epsilon = 1e-12);
+            assert!(eyes.link_eye.y > hitch.y);
+        }
+    }
+}
+
+#[test]
 fn the_pitched_bar_derivatives_match_finite_differences() {
     let bar = TorsionBar::of(&paper().units()[0]);
     let (pitch, reach) = (0.05, 0.6);

@@ -3,8 +3,9 @@
 //! Every unit's body (the outline of its sprocket, idler, hitches and suspension pivots),
 //! its road wheels on their arms (hanging free, on the bar, or on the bump stop told apart
 //! by colour), the sprocket, the idler, the track belt wrapped around them (the convex
-//! envelope of circles of radius r + h_t, as the planner's envelopes), each joint's link,
-//! the centres of mass and the ground. Lengths are millimetres in the SVG's own
+//! envelope of circles of radius r + h_t, as the planner's envelopes), each joint's link
+//! and both its cylinders (each between its eyes, with the triangle's fixed sides from the
+//! hitch: `atv_kinematics::mechanism::cylinder_eyes`), the centres of mass and the ground. Lengths are millimetres in the SVG's own
 //! coordinates, x forward and z up (drawn with z flipped, as SVG's y points down).
 //!
 //! Each drawn part carries `data-part` (the JSON path of `atv attitude`, e.g.
@@ -15,9 +16,9 @@
 use std::fmt::Write as _;
 
 use atv_dynamics::{StaticAttitude, StaticSolver, WheelState};
-use atv_kinematics::Point;
+use atv_kinematics::{CylinderEyes, CylinderSide, Point};
 use atv_planning::Plan;
-use atv_vehicle::Vehicle;
+use atv_vehicle::{Cylinder, Vehicle};
 
 /// What to draw besides the vehicle.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -55,8 +56,8 @@ fn state_name(state: WheelState) -> &'static str {
     }
 }
 
-/// Text safe inside SVG (names come from vehicle files).
-fn escape(text: &str) -> String {
+/// Text safe inside SVG and HTML (names come from vehicle files).
+pub(crate) fn escape(text: &str) -> String {
     text.chars()
         .filter(|c| !c.is_control())
         .map(|c| match c {
@@ -113,7 +114,7 @@ fn circle_points(centre: Point, radius: f64) -> impl Iterator<Item = Point> {
 
 /// The ground polyline between `left` and `right` (m): level at z = 0 when none is given,
 /// flat beyond its ends, interpolated where it is cut.
-fn clip_ground(ground: &[Point], left: f64, right: f64) -> Vec<Point> {
+pub(crate) fn clip_ground(ground: &[Point], left: f64, right: f64) -> Vec<Point> {
     let (Some(first), Some(last)) = (ground.first(), ground.last()) else {
         return vec![Point::new(left, 0.0), Point::new(right, 0.0)];
     };
@@ -143,7 +144,7 @@ fn svg(p: Point) -> String {
     format!("{:.3},{:.3}", p.x * MM, -p.y * MM)
 }
 
-fn polygon(points: &[Point]) -> String {
+pub(crate) fn polygon(points: &[Point]) -> String {
     points.iter().map(|p| svg(*p)).collect::<Vec<_>>().join(" ")
 }
 
@@ -161,14 +162,21 @@ pub fn side_view(vehicle: &Vehicle, attitude: &StaticAttitude, options: &DrawOpt
     panel(vehicle, attitude, options).0
 }
 
-/// The side view and the height it is shown at, px.
-fn panel(vehicle: &Vehicle, attitude: &StaticAttitude, options: &DrawOptions) -> (String, f64) {
+/// A vehicle drawn in its own frame: the SVG elements, and the points that bound them.
+pub(crate) struct Parts {
+    /// SVG elements, mm, z flipped.
+    pub svg: String,
+    /// The belt outlines and cylinder eyes, m.
+    pub extent: Vec<Point>,
+}
+
+/// Every part of `vehicle` in `attitude`, in the attitude's frame.
+pub(crate) fn vehicle_parts(vehicle: &Vehicle, attitude: &StaticAttitude, loads: bool) -> Parts {
     let track = vehicle.track();
     let wheel_radius = track.road_wheel_radius;
     let envelope = track.wheel_centre_height();
     let mut body = String::new();
     let mut extent: Vec<Point> = Vec::new();
-
     for (index, unit) in attitude.units.iter().enumerate() {
         let name = format!("units[{index}]");
         // The belt: around the sprocket, the idler and every road wheel.
@@ -217,7 +225,7 @@ fn panel(vehicle: &Vehicle, attitude: &StaticAttitude, options: &DrawOptions) ->
                 wheel_radius * MM,
                 wheel_colour(wheel.state)
             );
-            if options.loads && wheel.load > 0.0 {
+            if loads && wheel.load > 0.0 {
                 let _ = writeln!(
                     body,
                     "<text x=\"{:.3}\" y=\"{:.3}\" font-size=\"22\" text-anchor=\"middle\">{:.0} N</text>",
@@ -253,7 +261,7 @@ fn panel(vehicle: &Vehicle, attitude: &StaticAttitude, options: &DrawOptions) ->
             -c.y * MM - 14.0
         );
     }
-    for (k, joint) in attitude.joints.iter().enumerate() {
+    for (k, (joint, parameters)) in attitude.joints.iter().zip(vehicle.joints()).enumerate() {
         let (a, b) = (joint.front_hitch, joint.rear_hitch);
         let _ = writeln!(
             body,
@@ -263,6 +271,12 @@ fn panel(vehicle: &Vehicle, attitude: &StaticAttitude, options: &DrawOptions) ->
             b.x * MM,
             -b.y * MM
         );
+        let (front, rear) = joint.cylinder_eyes(parameters);
+        for (side, eyes) in [(CylinderSide::Front, front), (CylinderSide::Rear, rear)] {
+            let name = format!("joints[{k}].{side}_cylinder");
+            cylinder(&mut body, &name, &eyes, side.of(parameters));
+            extent.extend([eyes.link_eye, eyes.unit_eye]);
+        }
         for (part, p) in [("front_hitch", a), ("rear_hitch", b)] {
             let _ = writeln!(
                 body,
@@ -273,7 +287,70 @@ fn panel(vehicle: &Vehicle, attitude: &StaticAttitude, options: &DrawOptions) ->
             );
         }
     }
+    Parts { svg: body, extent }
+}
 
+/// A line element from `from` to `to` (m).
+fn line(from: Point, to: Point, style: &str) -> String {
+    format!(
+        "<line x1=\"{:.3}\" y1=\"{:.3}\" x2=\"{:.3}\" y2=\"{:.3}\" {style}/>",
+        from.x * MM,
+        -from.y * MM,
+        to.x * MM,
+        -to.y * MM
+    )
+}
+
+/// One cylinder between its eyes: the triangle's fixed sides from the hitch (a on the
+/// link, b along the unit) thin, the barrel from the link eye (85 % of the retracted
+/// length, as drawn) and the rod the rest of the way to the unit eye.
+fn cylinder(body: &mut String, name: &str, eyes: &CylinderEyes, parameters: &Cylinder) {
+    let length = eyes.length();
+    let barrel = (0.85 * parameters.stroke_min).min(length);
+    let barrel_end = eyes.link_eye + (eyes.unit_eye - eyes.link_eye) * (barrel / length);
+    let _ = writeln!(
+        body,
+        "<g data-part=\"{name}\" data-stroke-mm=\"{:.3}\">{}{}{}{}",
+        length * MM,
+        line(
+            eyes.hitch,
+            eyes.link_eye,
+            "stroke=\"#1b4f72\" stroke-width=\"6\""
+        ),
+        line(
+            eyes.hitch,
+            eyes.unit_eye,
+            "stroke=\"#8a6d3b\" stroke-width=\"4\" stroke-dasharray=\"12 8\""
+        ),
+        line(
+            eyes.link_eye,
+            barrel_end,
+            "stroke=\"#117a65\" stroke-width=\"22\""
+        ),
+        line(
+            barrel_end,
+            eyes.unit_eye,
+            "stroke=\"#a3b1ad\" stroke-width=\"9\""
+        ),
+    );
+    for (eye, p) in [("link_eye", eyes.link_eye), ("unit_eye", eyes.unit_eye)] {
+        let _ = writeln!(
+            body,
+            "<circle {} cx=\"{:.3}\" cy=\"{:.3}\" r=\"8\" fill=\"#fff\" stroke=\"#117a65\" stroke-width=\"4\"/>",
+            at(&format!("{name}.{eye}"), p),
+            p.x * MM,
+            -p.y * MM
+        );
+    }
+    body.push_str("</g>\n");
+}
+
+/// The side view and the height it is shown at, px.
+fn panel(vehicle: &Vehicle, attitude: &StaticAttitude, options: &DrawOptions) -> (String, f64) {
+    let Parts {
+        svg: body,
+        mut extent,
+    } = vehicle_parts(vehicle, attitude, options.loads);
     // The ground, under everything drawn (level unless given).
     let (low, high) = extent
         .iter()
@@ -342,6 +419,57 @@ fn panel(vehicle: &Vehicle, attitude: &StaticAttitude, options: &DrawOptions) ->
     (out, shown_height)
 }
 
+/// A wall plan's scene: the wall, and where each attitude stands in front of it. Terrain x
+/// is the frame x of the level start at mid-stroke, where the plan begins: there the first
+/// pivot p_11 is at its frame x, and the wall face lies `start_distance` ahead of the first
+/// unit's track leading edge (its sprocket envelope's foremost point).
+pub(crate) struct WallScene {
+    /// The level start at mid-stroke.
+    pub start: StaticAttitude,
+    /// The wall face's terrain x, m.
+    face: f64,
+    /// Wall height and width (top, along the travel), m.
+    wall: (f64, f64),
+}
+
+impl WallScene {
+    /// The scene of `plan`, for `vehicle`.
+    pub(crate) fn of(vehicle: &Vehicle, plan: &Plan) -> Result<Self, atv_dynamics::SolveError> {
+        let request = &plan.request;
+        let start = StaticSolver::new(vehicle).solve(&vec![0.0; vehicle.cylinder_count()])?;
+        let face = start.units[0].sprocket.x
+            + vehicle.track().wheel_centre_height()
+            + request.start_distance;
+        Ok(WallScene {
+            start,
+            face,
+            wall: (request.wall_height, request.wall_width),
+        })
+    }
+
+    /// The terrain x of the frame origin of `attitude` once p_11 has travelled
+    /// `travelled` (m) along its path: p_11 stands at its start's terrain x plus the path.
+    pub(crate) fn origin_x(&self, attitude: &StaticAttitude, travelled: f64) -> f64 {
+        let p11 = |a: &StaticAttitude| a.units[0].wheels[0].pivot.x;
+        p11(&self.start) + travelled - p11(attitude)
+    }
+
+    /// The ground in terrain coordinates: level, with the wall on it (flat 10 m either
+    /// side).
+    pub(crate) fn ground(&self) -> Vec<Point> {
+        let (height, width) = self.wall;
+        let face = self.face;
+        vec![
+            Point::new(face - 10.0, 0.0),
+            Point::new(face, 0.0),
+            Point::new(face, height),
+            Point::new(face + width, height),
+            Point::new(face + width, 0.0),
+            Point::new(face + width + 10.0, 0.0),
+        ]
+    }
+}
+
 /// Why a plan's key states cannot be drawn.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("the level attitude at mid-stroke, where the plan starts: {0}")]
@@ -358,13 +486,8 @@ pub struct KeyStatesError(#[from] atv_dynamics::SolveError);
 /// [`KeyStatesError`] when the vehicle has no attitude at mid-stroke.
 pub fn key_states(vehicle: &Vehicle, plan: &Plan) -> Result<String, KeyStatesError> {
     let request = &plan.request;
-    let radius = vehicle.track().wheel_centre_height();
-    let start = StaticSolver::new(vehicle).solve(&vec![0.0; vehicle.cylinder_count()])?;
-    let p11 = |a: &StaticAttitude| a.units[0].wheels[0].pivot.x;
-    // Terrain x: p11 starts at its frame x; the face is start_distance ahead of the
-    // leading edge.
-    let face = start.units[0].sprocket.x + radius + request.start_distance;
-    let mut states = vec![(start.clone(), "t0: level at mid-stroke".to_string())];
+    let scene = WallScene::of(vehicle, plan)?;
+    let mut states = vec![(scene.start.clone(), "t0: level at mid-stroke".to_string())];
     for phase in &plan.phases {
         states.push((
             phase.attitude.clone(),
@@ -388,17 +511,13 @@ pub fn key_states(vehicle: &Vehicle, plan: &Plan) -> Result<String, KeyStatesErr
         if k > 0 {
             travelled += plan.phases[k - 1].distance;
         }
-        // Frame x = terrain x − (p11's terrain x − its frame x).
-        let shift = p11(&start) + travelled - p11(attitude);
-        let wall = face - shift;
-        let ground = vec![
-            Point::new(wall - 10.0, 0.0),
-            Point::new(wall, 0.0),
-            Point::new(wall, request.wall_height),
-            Point::new(wall + request.wall_width, request.wall_height),
-            Point::new(wall + request.wall_width, 0.0),
-            Point::new(wall + request.wall_width + 10.0, 0.0),
-        ];
+        // Frame x = terrain x − the frame origin's terrain x.
+        let shift = scene.origin_x(attitude, travelled);
+        let ground = scene
+            .ground()
+            .iter()
+            .map(|p| Point::new(p.x - shift, p.y))
+            .collect();
         let options = DrawOptions {
             loads: false,
             ground,
@@ -466,12 +585,62 @@ mod tests {
         let (_, x, z) = find("joints[0].front_hitch");
         assert!((x - attitude.joints[0].front_hitch.x * MM).abs() < 1e-3);
         assert!((z - attitude.joints[0].front_hitch.y * MM).abs() < 1e-3);
-        // 12 wheels, 2 sprockets, 2 idlers, 2 centres of mass, 2 hitches.
-        assert_eq!(drawn.len(), 20);
+        // 12 wheels, 2 sprockets, 2 idlers, 2 centres of mass, 2 hitches, 4 cylinder eyes.
+        assert_eq!(drawn.len(), 24);
         // Wheels told apart by state: at -26 mm both units stand on stop wheels.
         assert!(svg.contains("data-state=\"stop\""));
         assert!(svg.contains("data-state=\"free\""));
         assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+    }
+
+    #[test]
+    fn both_cylinders_of_every_joint_are_drawn_between_their_eyes() {
+        let vehicle = atv_vehicle::load(
+            include_str!("../../../fixtures/vehicles/three-unit.json"),
+            &[],
+        )
+        .unwrap();
+        let changes = [-0.03, -0.01, 0.02, 0.04];
+        let attitude = StaticSolver::new(&vehicle).solve(&changes).unwrap();
+        let svg = side_view(&vehicle, &attitude, &DrawOptions::default());
+        let drawn = points(&svg);
+        let find = |part: &str| {
+            let (_, x, z) = drawn
+                .iter()
+                .find(|(p, _, _)| p == part)
+                .unwrap_or_else(|| panic!("{part} not drawn"));
+            Point::new(*x, *z)
+        };
+        let mut checked = 0;
+        for (k, (joint, parameters)) in attitude.joints.iter().zip(vehicle.joints()).enumerate() {
+            let (front, rear) = joint.cylinder_eyes(parameters);
+            for (side, eyes, state) in [
+                ("front", front, joint.mechanism.front),
+                ("rear", rear, joint.mechanism.rear),
+            ] {
+                let name = format!("joints[{k}].{side}_cylinder");
+                let link_eye = find(&format!("{name}.link_eye"));
+                let unit_eye = find(&format!("{name}.unit_eye"));
+                // The drawn ends are the kinematics' eyes, to the 0.001 mm printed.
+                assert!((link_eye - eyes.link_eye * MM).norm() < 1e-3, "{name}");
+                assert!((unit_eye - eyes.unit_eye * MM).norm() < 1e-3, "{name}");
+                // ... and lie the solved stroke apart: the drawing is the mechanism state.
+                assert!(
+                    ((unit_eye - link_eye).norm() - state.stroke * MM).abs() < 2e-3,
+                    "{name}: drawn {} mm, stroke {} mm",
+                    (unit_eye - link_eye).norm(),
+                    state.stroke * MM
+                );
+                let stroke_change = changes[2 * k + usize::from(side == "rear")];
+                assert!((state.stroke_change - stroke_change).abs() < 1e-12);
+                assert!(svg.contains(&format!(
+                    "data-part=\"{name}\" data-stroke-mm=\"{:.3}\"",
+                    state.stroke * MM
+                )));
+                checked += 1;
+            }
+        }
+        assert_eq!(checked, 4);
     }
 
     #[test]
