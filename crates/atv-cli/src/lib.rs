@@ -62,6 +62,7 @@ Examples:
   atv vehicle --format json              the vehicle and its level geometry
   atv vehicle check my-vehicle.json      list every problem in a vehicle file
   atv draw --stroke-change-mm -26 --out pose.svg   the pose, drawn to scale
+  atv plan --wall-height-mm 400 --animate crossing.html   the plan animated (HTML)
   atv fit --data measured.csv --free 'units[*].suspension.torsion_stiffness_n_m_per_rad=60:250'
                                          calibrate a field to measurements, with its interval
   atv terrain wall --height-mm 400 --width-mm 100 > wall.json   a terrain file for a wall

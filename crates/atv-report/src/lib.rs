@@ -8,10 +8,13 @@
 //! - [`calibration`]: the paper's suspension-dependent numbers as measurements, the
 //!   vehicle fitted to them, and every fact against each calibrated vehicle;
 //! - [`figures`]: the paper's curves as SVG documents (plotters, SVG backend only);
-//! - [`drawing`]: the vehicle itself in a solved pose, an SVG side view.
+//! - [`drawing`]: the vehicle itself in a solved pose, an SVG side view;
+//! - [`animation`]: a crossing animated, a self-contained HTML page (SVG frames, a time
+//!   slider, histories).
 //!
 //! A layer above `atv-planning`, used by the `atv report` command and by `cargo xtask`.
-//! It returns strings; writing files is the caller's job.
+//! It returns strings, or writes to a `std::io::Write` it is given (the animation,
+//! streamed); opening files is the caller's job.
 //!
 //! ```no_run
 //! use atv_vehicle::Vehicle;
@@ -22,6 +25,7 @@
 //! # Ok::<(), atv_report::ReportError>(())
 //! ```
 
+pub mod animation;
 pub mod calibration;
 pub mod drawing;
 pub mod facts;

@@ -162,6 +162,13 @@ pub struct PlanArgs {
     /// Output format (csv prints the trajectory).
     #[arg(long, value_enum, default_value_t)]
     format: RowsFormat,
+
+    /// Also write the crossing animated to FILE: one self-contained HTML page, a side
+    /// view at every sample over the wall, a time slider, play / pause, and the histories
+    /// of unit pitches, stroke changes and the governing point's clearance above the
+    /// wall top beside it (written whole or not at all; the plan still goes to stdout).
+    #[arg(long, value_name = "FILE")]
+    animate: Option<std::path::PathBuf>,
 }
 
 /// A two-unit vehicle's unit pitches, kept per phase (scripts read them).
@@ -680,6 +687,9 @@ pub fn run(source: &VehicleSource, args: &PlanArgs) -> Result<String, Failure> {
         },
     };
     let plan = plan_wall_crossing(&loaded.vehicle, &request).map_err(|e| failure(e, args))?;
+    if let Some(path) = &args.animate {
+        crate::files::write_plan_animation(path, &loaded.vehicle, &plan)?;
+    }
     let report = report(&loaded.vehicle, &plan, args);
     match args.format {
         RowsFormat::Json => json(&report),
