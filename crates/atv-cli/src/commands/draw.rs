@@ -19,8 +19,9 @@ use crate::strokes::{StrokeArgs, solve_failure};
 The pose is `atv attitude`'s for the same strokes (the same stroke flags), drawn to scale
 in millimetres: each unit's body outline, its road wheels on their arms (grey: hanging
 free; blue: on the torsion bar; red: on the bump stop), sprocket, idler, the track belt
-around them, each joint's link between its hitches, the centres of mass (a crossed
-circle) and the ground. Every drawn point carries data-part (the JSON path of
+around them, each joint's link between its hitches and both its cylinders between their
+eyes (green; joints[k].front_cylinder.link_eye, ….unit_eye), the centres of mass (a
+crossed circle) and the ground. Every drawn point carries data-part (the JSON path of
 `atv attitude`, e.g. units[0].wheels[2]) and data-x-mm / data-z-mm, the solver's
 numbers. The SVG goes to stdout, or with --out to a file (written whole or not at all).
 
