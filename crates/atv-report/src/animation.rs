@@ -4,8 +4,9 @@
 //! nothing: no scripts, fonts or styles from anywhere else, so it opens without a network.
 //!
 //! [`Animation`] is any crossing — frames of solved attitudes placed over a ground, and
-//! histories with one value per frame; [`plan_animation`] makes one from a wall plan;
-//! [`write_html`] streams the page to a [`std::io::Write`] one frame at a time.
+//! histories with one value per frame; [`plan_animation`] makes one from a wall plan,
+//! [`crossing_animation`] from a simulated crossing over a terrain; [`write_html`] streams
+//! the page to a [`std::io::Write`] one frame at a time.
 //!
 //! The page's script marks the document when it has set up (`data-ready="true"` and
 //! `data-frames` on `<html>`, `data-error` if anything threw), and with `#selftest` in the
@@ -367,6 +368,98 @@ pub fn plan_animation(vehicle: &Vehicle, plan: &Plan) -> Result<Animation, Anima
     })
 }
 
+/// A simulated crossing over `terrain` animated (`atv cross`): a frame at every sample, the
+/// attitude on the terrain where the simulation placed it, and the histories of every
+/// unit's pitch, every cylinder's stroke change, the smallest clearance to the terrain
+/// (away from the contacts) and the friction coefficient the contacts need against the
+/// least one offers. A crossing that fails says why under its last frame.
+pub fn crossing_animation(
+    vehicle: &Vehicle,
+    terrain: &atv_terrain::Profile,
+    crossing: &atv_planning::Crossing,
+) -> Animation {
+    let samples = &crossing.samples;
+    let last = samples.len().saturating_sub(1);
+    let frames = samples
+        .iter()
+        .enumerate()
+        .map(|(index, s)| Frame {
+            time: s.time,
+            origin_x: s.attitude.origin_x,
+            attitude: s.attitude.attitude.clone(),
+            label: match (&crossing.failure, index == last) {
+                (Some(failure), true) => format!(
+                    "at {:.0} mm; next, at {:.0} mm: {}",
+                    s.position * MM,
+                    failure.position * MM,
+                    failure.reason
+                ),
+                _ => format!("at {:.0} mm", s.position * MM),
+            },
+        })
+        .collect();
+    let history = |name: String,
+                   unit: HistoryUnit,
+                   value: &dyn Fn(&atv_planning::CrossSample) -> f64| History {
+        name,
+        unit,
+        values: samples.iter().map(|s| Some(value(s))).collect(),
+    };
+    let mut histories: Vec<History> = (0..vehicle.unit_count())
+        .map(|u| {
+            history(
+                format!("unit {} pitch η{}", u + 1, u + 1),
+                HistoryUnit::Radian,
+                &|s| s.attitude.attitude.units[u].pitch,
+            )
+        })
+        .collect();
+    for c in 0..vehicle.cylinder_count() {
+        histories.push(history(
+            format!(
+                "joint {} {} cylinder stroke change",
+                c / 2 + 1,
+                if c % 2 == 0 { "front" } else { "rear" }
+            ),
+            HistoryUnit::Metre,
+            &|s| s.stroke_changes[c],
+        ));
+    }
+    histories.push(history(
+        "clearance to the terrain".to_string(),
+        HistoryUnit::Metre,
+        &|s| s.attitude.clearance.distance,
+    ));
+    histories.push(history(
+        "friction coefficient required".to_string(),
+        HistoryUnit::Ratio,
+        &|s| s.required_friction,
+    ));
+    histories.push(history(
+        "friction coefficient available".to_string(),
+        HistoryUnit::Ratio,
+        &|s| s.available_friction,
+    ));
+    Animation {
+        title: format!(
+            "{}: crossing `{}`{}",
+            vehicle.name(),
+            terrain.name(),
+            match &crossing.failure {
+                None => ", crosses".to_string(),
+                Some(failure) => format!(
+                    ", stops at {:.0} mm ({})",
+                    failure.position * MM,
+                    failure.reason
+                ),
+            }
+        ),
+        ground: terrain.points().to_vec(),
+        frames,
+        histories,
+    }
+}
+
 /// The view every frame shares, m: a window of the same size for all (half as long again
 /// as the vehicle at its longest, or the whole crossing if that is shorter), so the
 /// drawing keeps its scale and pans with the vehicle.
@@ -702,6 +795,50 @@ mod tests {
             assert!(!html.contains(needle), "{needle}");
         }
         assert!(html.trim_end().ends_with("</html>"));
+    }
+
+    #[test]
+    fn a_crossing_is_animated_at_its_samples_on_its_terrain() {
+        let vehicle = Vehicle::paper();
+        let terrain =
+            atv_terrain::load(include_str!("../../../fixtures/terrain/wall-400.json")).unwrap();
+        let request = atv_planning::CrossRequest {
+            start: 0.95,
+            ..Default::default()
+        };
+        let schedule = atv_planning::Schedule::Fixed(vec![0.0; 2]);
+        let crossing =
+            atv_planning::simulate_crossing(&vehicle, &terrain, &schedule, &request).unwrap();
+        // At neutral the sprocket runs into the wall face.
+        let failure = crossing.failure.as_ref().unwrap();
+        let animation = crossing_animation(&vehicle, &terrain, &crossing);
+        assert_eq!(animation.frames.len(), crossing.samples.len());
+        assert!(animation.frames.len() > 2);
+        assert_eq!(animation.ground, terrain.points());
+        for (frame, sample) in animation.frames.iter().zip(&crossing.samples) {
+            assert_eq!(frame.attitude, sample.attitude.attitude);
+            assert!((frame.origin_x - sample.attitude.origin_x).abs() < 1e-15);
+        }
+        // Two pitches, two strokes, clearance, friction required and available.
+        assert_eq!(animation.histories.len(), 7);
+        let required = &animation.histories[5];
+        assert_eq!(required.unit, HistoryUnit::Ratio);
+        for (value, sample) in required.values.iter().zip(&crossing.samples) {
+            assert_eq!(*value, Some(sample.required_friction));
+        }
+        let last = animation.frames.last().unwrap();
+        assert!(
+            last.label
+                .contains(&format!("next, at {:.0} mm", failure.position * MM)),
+            "{}",
+            last.label
+        );
+        let html = page(&vehicle, &animation);
+        assert_eq!(
+            html.matches("<svg class=\"frame").count(),
+            crossing.samples.len()
+        );
+        assert!(html.contains("friction coefficient required: <span class=\"value\">"));
     }
 
     #[test]
