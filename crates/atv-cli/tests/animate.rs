@@ -292,3 +292,48 @@ fn the_browser_check_sees_a_script_that_throws() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_crossing_animated_opens_and_plays_in_a_headless_browser() {
+    // `atv cross --animate`: the stairs up to where the model's equilibrium ends, one frame
+    // per sample on the terrain.
+    let dir = folder("cross");
+    let page = dir.join("cross.html");
+    let stairs = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/terrain/stairs.json"
+    );
+    let page_text = page.to_str().expect("a UTF-8 temporary path");
+    let args = ["cross", "--terrain", stairs, "--animate", page_text];
+    let output = atv(&args);
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    assert_eq!(
+        stdout(&output),
+        stdout(&atv(&["cross", "--terrain", stairs]))
+    );
+    let html = std::fs::read_to_string(&page).expect("the page was written");
+    let samples = stdout(&atv(&["cross", "--terrain", stairs, "--format", "csv"]))
+        .lines()
+        .count()
+        - 1;
+    assert_eq!(html.matches("<svg class=\"frame").count(), samples);
+    let Some(browser) =
+        browser_or_skip("a_crossing_animated_opens_and_plays_in_a_headless_browser")
+    else {
+        return;
+    };
+    let profile = dir.join("profile");
+    std::fs::create_dir_all(&profile).unwrap();
+    let opened = open(&browser, &page, "#selftest", &profile);
+    assert_eq!(
+        root_attribute(&opened.dom, "data-ready").as_deref(),
+        Some("true")
+    );
+    assert_eq!(root_attribute(&opened.dom, "data-error"), None);
+    assert_eq!(
+        root_attribute(&opened.dom, "data-frames"),
+        Some(samples.to_string())
+    );
+    assert!(opened.console.is_empty(), "{:#?}", opened.console);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -2,6 +2,9 @@
 //! solver's answer) and the stairs up to where the model's equilibrium ends (the track
 //! model with a span on the first edge), both at 1 mm steps.
 
+// criterion_group! defines undocumented functions.
+#![allow(missing_docs)]
+
 use std::hint::black_box;
 
 use atv_planning::{CrossRequest, Schedule, simulate_crossing};

@@ -43,7 +43,7 @@ Examples:
   atv cross --terrain fixtures/terrain/raised-flat.json
   atv cross --terrain fixtures/terrain/wall-400.json --plan --format json
   atv cross --terrain fixtures/terrain/trench-300.json --format csv > trench.csv
-  atv cross --terrain fixtures/terrain/stairs.json --svg stairs.svg")]
+  atv cross --terrain fixtures/terrain/stairs.json --svg stairs.svg --animate stairs.html")]
 pub struct CrossArgs {
     /// Terrain file (JSON, see `atv terrain`).
     #[arg(long, value_name = "FILE")]
@@ -82,6 +82,11 @@ pub struct CrossArgs {
     #[arg(long, value_name = "MU", default_value_t = atv_planning::crossing::DEFAULT_EDGE_FRICTION,
           value_parser = crate::flags::Range::between(0.0, 10.0, "").parser())]
     edge_friction: f64,
+
+    /// Also write an animated crossing here: a self-contained HTML page with the vehicle
+    /// drawn at every sample on the terrain, a time slider, play/pause and the histories.
+    #[arg(long, value_name = "FILE")]
+    animate: Option<PathBuf>,
 
     /// Also write the histories (unit pitches, clearance, friction) as an SVG here.
     #[arg(long, value_name = "FILE")]
@@ -239,6 +244,10 @@ pub fn run(source: &VehicleSource, args: &CrossArgs) -> Result<String, Failure> 
     let crossing = simulate_crossing(vehicle, &terrain, &schedule, &request)
         .map_err(|error| bad_input(error.to_string()))?;
     let text = render(&terrain, &crossing, args.format)?;
+    if let Some(path) = &args.animate {
+        let animation = atv_report::animation::crossing_animation(vehicle, &terrain, &crossing);
+        crate::files::write_animation(path, "--animate", vehicle, &animation)?;
+    }
     if let Some(path) = &args.svg {
         let svg = atv_report::figures::crossing_histories(&crossing, terrain.name())
             .map_err(|error| bad_input(format!("--svg: {error}")))?;
