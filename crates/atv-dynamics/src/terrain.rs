@@ -471,7 +471,7 @@ fn attitude_at_offset(
                     .filter(|(id, _)| id.unit == unit)
                     .map(|(id, r)| (id.site, *r))
                     .collect();
-                match asm.unit_track(pose, unit, &own, None) {
+                match asm.unit_track(pose, unit, &own, None, 0.0) {
                     Ok(track) => {
                         let level = track.bearings.iter().all(|b| {
                             matches!(b.part, ContactPart::Wheel(_))

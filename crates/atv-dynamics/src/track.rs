@@ -262,6 +262,7 @@ impl Assembly<'_> {
         unit: usize,
         rigid: &[(RigidSite, f64)],
         references: Option<&[f64]>,
+        traction: f64,
     ) -> Result<UnitTrack, TrackFailure> {
         let radius = self.envelope_radius;
         let bar = &self.bars[unit];
@@ -303,6 +304,9 @@ impl Assembly<'_> {
                     (eval.spring_load, true)
                 }
             };
+            let load = self
+                .vertical_load(&eval, bar.arm_length, load, traction)
+                .ok_or(TrackFailure::OutOfModel)?;
             grounded.push(Grounded {
                 eval,
                 load,
@@ -499,6 +503,38 @@ impl Assembly<'_> {
         })
     }
 
+    /// The vertical component of a road wheel's ground force when its bar carries `load`
+    /// by the level-ground law (q = torque / (r_b cos θ)) and the ground touches it along
+    /// a normal that leans: the arm carries the normal force N through the wheel centre
+    /// (the tangential part μN goes round the belt to the sprocket), so the bar's torque
+    /// is N times the lever of the normal about the pivot, and the vertical component is
+    /// N (n_z − μ n_x), never below zero. On level ground it is `load` exactly. `None`
+    /// where the normal's lever about the pivot is not positive.
+    fn vertical_load(
+        &self,
+        eval: &WheelEval,
+        arm_length: f64,
+        load: f64,
+        traction: f64,
+    ) -> Option<f64> {
+        if load <= 0.0 {
+            return Some(load);
+        }
+        let n = self.ground.nearest(eval.centre).normal;
+        if n.x.abs() <= 1e-12 {
+            return Some(load);
+        }
+        let torque = load * arm_length * eval.arm_angle.cos();
+        let lever = (eval.pivot.x - eval.centre.x) * n.y - (eval.pivot.y - eval.centre.y) * n.x;
+        if lever <= 1e-9 {
+            return None;
+        }
+        // Rolling off a corner the normal leans until its force has no vertical component
+        // left (n_z = μ n_x): from there on the corner holds nothing and the wheel drops,
+        // its load falling to zero continuously.
+        Some((torque / lever * (n.y - traction * n.x)).max(0.0))
+    }
+
     /// Whether a ground point is at a vertex or on a vertical face.
     fn on_edge(&self, point: Point) -> bool {
         let tolerance = 1e-9;
@@ -587,6 +623,7 @@ impl Assembly<'_> {
                 unit,
                 &own,
                 references.and_then(|r| r.get(unit)).map(Vec::as_slice),
+                traction,
             ) {
                 Ok(track) => track,
                 Err(TrackFailure::OutOfModel) => return None,
