@@ -96,13 +96,6 @@ impl VehicleSource {
         Ok(Loaded { raw, vehicle })
     }
 
-    /// Loads the chosen vehicle with `extra` overrides after the `--set` ones.
-    pub fn load_with(&self, extra: &[Override]) -> Result<Loaded, Failure> {
-        let mut all = self.clone();
-        all.overrides.extend_from_slice(extra);
-        all.load()
-    }
-
     /// Loads the chosen vehicle.
     pub fn load(&self) -> Result<Loaded, Failure> {
         match &self.vehicle {

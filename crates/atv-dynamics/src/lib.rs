@@ -11,7 +11,8 @@
 //!   its pressure distribution, the joint forces; active, locked and compliant modes.
 //! - [`joints`]: what each joint carries (forces, pitch moments), the one law for statics
 //!   and driving;
-//! - [`sweep`]: many strokes in parallel (rayon), results in order;
+//! - [`sweep`]: many strokes in parallel (rayon), results in order; design sweeps
+//!   ([`DesignSweep`]: vehicle-file fields as outer axes, in fixed chunks);
 //! - [`design`]: whether a vehicle stands on its wheels at mid-stroke, and where it does.
 //! - [`terrain`]: the static attitude on a terrain profile at a position along it, with
 //!   its contacts ([`solve_on_terrain`]); [`StaticSolver::on_ground`] stands the chain on
@@ -56,7 +57,10 @@ pub use statics::{
     Hint, JointAttitude, Residuals, RigidPoint, SolveError, SolveMethod, StaticAttitude,
     StaticSolver, StopSet, UnitAttitude, WheelAttitude, WheelState,
 };
-pub use sweep::{SweepResult, sweep_common, sweep_strokes, sweep_strokes_serial};
+pub use sweep::{
+    DESIGN_CHUNK, DesignAxis, DesignChunk, DesignSweep, DesignSweepError, Strokes, SweepResult,
+    sweep_common, sweep_strokes, sweep_strokes_serial,
+};
 pub use terrain::{
     Clearance, Contact, ContactPart, TerrainAttitude, TerrainSolveError, solve_on_terrain,
 };

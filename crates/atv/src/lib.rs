@@ -11,6 +11,7 @@
 //! | [`report`] | `atv-report` | the paper comparison and figures |
 //! | [`calibration`] | `atv-calibration` | fitting vehicle-file fields to measured attitudes |
 //! | [`numeric`] | `atv-numeric` | the one Newton, root finders, grids |
+//! | [`records`] | `atv-records` | every result as unit-named, serialisable records: the `atv` command's JSON and CSV keys (feature `serde`, on by default) |
 //!
 //! [`prelude`] has the types most programs need; [`nalgebra`] is re-exported for
 //! [`kinematics::Point`]. Quantities are SI (m, rad, N, kg, s) throughout; vehicle files
@@ -46,6 +47,12 @@ pub use atv_report as report;
 pub use atv_vehicle as vehicle;
 pub use nalgebra;
 
+#[cfg(feature = "serde")]
+pub use atv_records as records;
+/// `serde_json`, to write [`records`] (feature `serde`).
+#[cfg(feature = "serde")]
+pub use atv_records::serde_json;
+
 /// The types and functions most programs use, for `use atv::prelude::*`.
 pub mod prelude {
     pub use atv_contact::{Pressure, PressureModel};
@@ -61,4 +68,7 @@ pub mod prelude {
     pub use atv_vehicle::{
         Override, PAPER_VEHICLE_JSON, RawVehicle, ValidationErrors, Vehicle, VehicleError, load,
     };
+
+    #[cfg(feature = "serde")]
+    pub use atv_records::{AttitudeRecord, PlanRecord, SweepColumns, SweepRow, to_json};
 }

@@ -1,14 +1,9 @@
 //! `atv attitude`: where the vehicle comes to rest for given strokes (Section 4.3).
 
-use atv_dynamics::{
-    Contact, JointAttitude, SolveMethod, StaticAttitude, StaticSolver, TerrainAttitude,
-    TerrainSolveError, UnitAttitude, WheelState,
-};
-use atv_vehicle::Vehicle;
+use atv_dynamics::{StaticSolver, TerrainSolveError};
+use atv_records::AttitudeRecord;
 use clap::Args;
-use serde::Serialize;
 
-use crate::chain::{self, ChainJoint, ChainUnit, state_name};
 use crate::failure::{Failure, bad_input, internal};
 use crate::placement::PlacementArgs;
 use crate::render::{SummaryFormat, Table, fixed, json};
@@ -69,236 +64,6 @@ pub struct AttitudeArgs {
     format: SummaryFormat,
 }
 
-#[derive(Serialize)]
-struct UnitReport {
-    #[serde(flatten)]
-    chain: ChainUnit,
-    wheel_loads_n: Vec<f64>,
-    arm_angles_deg: Vec<f64>,
-    wheel_states: Vec<&'static str>,
-    stop_reactions_n: Vec<f64>,
-    unloaded_wheels: usize,
-    wheels_on_bump_stop: Vec<usize>,
-    contact_length_mm: f64,
-    track_load_n: f64,
-    sprocket_height_mm: f64,
-    idler_height_mm: f64,
-    hitch_height_mm: f64,
-    centre_of_mass_height_mm: f64,
-}
-
-#[derive(Serialize)]
-struct JointReport {
-    #[serde(flatten)]
-    chain: ChainJoint,
-    eta_a1_deg: f64,
-    eta_a2_deg: f64,
-    capacity_front_n_m: f64,
-    capacity_rear_n_m: f64,
-    capacity_ratio_front: f64,
-    capacity_ratio_rear: f64,
-    lowest_hitch_height_mm: f64,
-    link_balance_n_m: f64,
-}
-
-/// The keys of a two-unit vehicle's one joint and two units, kept at the top level
-/// (scripts read them); longer chains have them per joint and unit only.
-#[derive(Serialize)]
-struct TwoUnitKeys {
-    front_stroke_change_mm: f64,
-    rear_stroke_change_mm: f64,
-    front_stroke_mm: f64,
-    rear_stroke_mm: f64,
-    eta_a1_deg: f64,
-    eta_a2_deg: f64,
-    eta1_deg: f64,
-    eta2_deg: f64,
-    link_angle_deg: f64,
-    relative_pitch_deg: f64,
-    coupling_force_z_n: f64,
-    pitch_moment_front_n_m: f64,
-    pitch_moment_rear_n_m: f64,
-    capacity_front_n_m: f64,
-    capacity_rear_n_m: f64,
-    capacity_ratio_front: f64,
-    capacity_ratio_rear: f64,
-}
-
-#[derive(Serialize)]
-struct ContactReport {
-    part: String,
-    point_mm: [f64; 2],
-    normal: [f64; 2],
-    normal_force_n: f64,
-    tangential_force_n: f64,
-}
-
-/// What a terrain adds to the attitude.
-#[derive(Serialize)]
-struct TerrainKeys {
-    terrain: String,
-    position_mm: f64,
-    origin_x_mm: f64,
-    min_clearance_mm: f64,
-    min_clearance_part: String,
-    contacts: Vec<ContactReport>,
-}
-
-fn contact_report(contact: &Contact) -> ContactReport {
-    ContactReport {
-        part: contact.part.to_string(),
-        point_mm: [contact.point.x * MM, contact.point.y * MM],
-        normal: [contact.normal.0, contact.normal.1],
-        normal_force_n: contact.normal_force,
-        tangential_force_n: contact.tangential_force,
-    }
-}
-
-#[derive(Serialize)]
-struct AttitudeReport {
-    #[serde(flatten)]
-    two_unit: Option<TwoUnitKeys>,
-    #[serde(flatten)]
-    on_terrain: Option<TerrainKeys>,
-    stroke_changes_mm: Vec<f64>,
-    lowest_hitch_height_mm: f64,
-    wall_height_mm: f64,
-    units: Vec<UnitReport>,
-    joints: Vec<JointReport>,
-    residual_force_n: f64,
-    residual_moment_n_m: f64,
-    residual_contact_mm: f64,
-    link_balance_n_m: f64,
-    iterations: usize,
-    method: &'static str,
-}
-
-fn method_name(method: SolveMethod) -> &'static str {
-    match method {
-        SolveMethod::Newton => "newton",
-        SolveMethod::StopSetSearch => "stop-set-search",
-        SolveMethod::Bracketed => "bracketed",
-    }
-}
-
-fn unit_report(vehicle: &Vehicle, index: usize, unit: &UnitAttitude) -> UnitReport {
-    UnitReport {
-        chain: chain::unit(vehicle, index, unit),
-        wheel_loads_n: unit.wheels.iter().map(|w| w.load).collect(),
-        arm_angles_deg: unit
-            .wheels
-            .iter()
-            .map(|w| w.arm_angle.to_degrees())
-            .collect(),
-        wheel_states: unit.wheels.iter().map(|w| state_name(w.state)).collect(),
-        stop_reactions_n: unit
-            .wheels
-            .iter()
-            .map(|w| match w.state {
-                WheelState::OnStop { stop_reaction } => stop_reaction,
-                _ => 0.0,
-            })
-            .collect(),
-        unloaded_wheels: unit.unloaded_wheels,
-        wheels_on_bump_stop: unit.wheels_on_stop.iter().map(|w| w + 1).collect(),
-        contact_length_mm: unit.contact_length * MM,
-        track_load_n: unit.track_load,
-        sprocket_height_mm: unit.sprocket_height() * MM,
-        idler_height_mm: unit.idler_height() * MM,
-        hitch_height_mm: unit.hitch_height() * MM,
-        centre_of_mass_height_mm: unit.centre_of_mass.y * MM,
-    }
-}
-
-fn joint_report(vehicle: &Vehicle, index: usize, joint: &JointAttitude) -> JointReport {
-    let (front, rear) = joint.capacities();
-    let (ratio_front, ratio_rear) = joint.capacity_ratios();
-    JointReport {
-        chain: chain::joint(joint),
-        eta_a1_deg: joint.mechanism.front.mechanism_angle.to_degrees(),
-        eta_a2_deg: joint.mechanism.rear.mechanism_angle.to_degrees(),
-        capacity_front_n_m: front,
-        capacity_rear_n_m: rear,
-        capacity_ratio_front: ratio_front,
-        capacity_ratio_rear: ratio_rear,
-        lowest_hitch_height_mm: joint.lowest_hitch_height() * MM,
-        link_balance_n_m: joint.link_balance(vehicle.joints()[index].link_length),
-    }
-}
-
-/// The report for an attitude solved at `changes_mm` (echoed as given, not re-converted).
-fn report(vehicle: &Vehicle, changes_mm: &[f64], a: &StaticAttitude) -> AttitudeReport {
-    let two_unit = (vehicle.unit_count() == 2).then(|| {
-        let joint = &a.joints[0];
-        let (front, rear) = joint.capacities();
-        let (ratio_front, ratio_rear) = joint.capacity_ratios();
-        TwoUnitKeys {
-            front_stroke_change_mm: changes_mm[0],
-            rear_stroke_change_mm: changes_mm[1],
-            front_stroke_mm: joint.mechanism.front.stroke * MM,
-            rear_stroke_mm: joint.mechanism.rear.stroke * MM,
-            eta_a1_deg: joint.mechanism.front.mechanism_angle.to_degrees(),
-            eta_a2_deg: joint.mechanism.rear.mechanism_angle.to_degrees(),
-            eta1_deg: a.units[0].pitch.to_degrees(),
-            eta2_deg: a.units[1].pitch.to_degrees(),
-            link_angle_deg: joint.link_angle.to_degrees(),
-            relative_pitch_deg: (a.units[0].pitch - a.units[1].pitch).to_degrees(),
-            coupling_force_z_n: joint.loads.force_z,
-            pitch_moment_front_n_m: joint.loads.pitch_moment_front,
-            pitch_moment_rear_n_m: joint.loads.pitch_moment_rear,
-            capacity_front_n_m: front,
-            capacity_rear_n_m: rear,
-            capacity_ratio_front: ratio_front,
-            capacity_ratio_rear: ratio_rear,
-        }
-    });
-    AttitudeReport {
-        two_unit,
-        on_terrain: None,
-        stroke_changes_mm: changes_mm.to_vec(),
-        lowest_hitch_height_mm: a.lowest_hitch_height() * MM,
-        wall_height_mm: a.wall_height() * MM,
-        units: a
-            .units
-            .iter()
-            .enumerate()
-            .map(|(index, unit)| unit_report(vehicle, index, unit))
-            .collect(),
-        joints: a
-            .joints
-            .iter()
-            .enumerate()
-            .map(|(index, joint)| joint_report(vehicle, index, joint))
-            .collect(),
-        residual_force_n: a.residuals.force,
-        residual_moment_n_m: a.residuals.moment,
-        residual_contact_mm: a.residuals.contact * MM,
-        link_balance_n_m: a.link_balance(vehicle),
-        iterations: a.iterations,
-        method: method_name(a.method),
-    }
-}
-
-/// The report for an attitude on a terrain: the flat-ground keys plus the terrain's.
-fn terrain_report(
-    vehicle: &Vehicle,
-    changes_mm: &[f64],
-    terrain: &str,
-    position_mm: f64,
-    on: &TerrainAttitude,
-) -> AttitudeReport {
-    let mut out = report(vehicle, changes_mm, &on.attitude);
-    out.on_terrain = Some(TerrainKeys {
-        terrain: terrain.to_string(),
-        position_mm,
-        origin_x_mm: on.origin_x * MM,
-        min_clearance_mm: on.clearance.distance * MM,
-        min_clearance_part: on.clearance.part.clone(),
-        contacts: on.contacts.iter().map(contact_report).collect(),
-    });
-    out
-}
-
 /// How a failure on a terrain reaches the user: a contact the model lacks is the
 /// position's (exit 2), like a stroke that puts the vehicle through the ground.
 pub(crate) fn terrain_failure(error: TerrainSolveError, flag: &str) -> Failure {
@@ -311,7 +76,7 @@ pub(crate) fn terrain_failure(error: TerrainSolveError, flag: &str) -> Failure {
     }
 }
 
-fn table(r: &AttitudeReport) -> String {
+fn table(r: &AttitudeRecord) -> String {
     let mut out = String::new();
     let mut joints = Table::new([
         "joint",
@@ -426,18 +191,17 @@ pub fn run(source: &VehicleSource, args: &AttitudeArgs) -> Result<String, Failur
         .placement
         .solve(vehicle, &changes, args.strokes.flag())?
     {
-        Some((on, profile)) => terrain_report(
+        Some((on, profile)) => AttitudeRecord::on_terrain(
             vehicle,
-            &args.strokes.changes_mm(vehicle)?,
             profile.name(),
-            args.placement.position_mm.unwrap_or_default(),
+            args.placement.position_mm.unwrap_or_default() / MM,
             &on,
         ),
         None => {
             let attitude = StaticSolver::new(vehicle)
                 .solve(&changes)
                 .map_err(|error| solve_failure(error, args.strokes.flag()))?;
-            report(vehicle, &args.strokes.changes_mm(vehicle)?, &attitude)
+            AttitudeRecord::new(vehicle, &attitude)
         }
     };
     match args.format {

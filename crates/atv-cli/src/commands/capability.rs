@@ -1,13 +1,11 @@
 //! `atv capability`: the highest vertical wall the vehicle can climb by pitching
 //! (Section 4.3.4), and with `--wall-height-mm` what each phase needs for a given wall.
 
-use atv_dynamics::StaticAttitude;
-use atv_planning::capability::{CapabilityError, Phase, capability, clearances};
-use atv_vehicle::Vehicle;
+use atv_planning::capability::{CapabilityError, capability, clearances};
+use atv_records::CapabilityRecord;
+use atv_records::capability::PhaseAttitudeRecord;
 use clap::Args;
-use serde::Serialize;
 
-use crate::chain::{self, ChainJoint, ChainUnit};
 use crate::failure::{Failure, bad_input, internal};
 use crate::render::{SummaryFormat, Table, json};
 use crate::source::VehicleSource;
@@ -51,89 +49,14 @@ pub struct CapabilityArgs {
     format: SummaryFormat,
 }
 
-/// A two-unit vehicle's unit pitches (scripts read them).
-#[derive(Serialize)]
-struct TwoUnitPitches {
-    eta1_deg: f64,
-    eta2_deg: f64,
-}
-
-/// An attitude: a two-unit vehicle's pitches, and the chain for every vehicle.
-#[derive(Serialize)]
-struct AttitudeReport {
-    #[serde(flatten)]
-    two_unit: Option<TwoUnitPitches>,
-    units: Vec<ChainUnit>,
-    joints: Vec<ChainJoint>,
-}
-
-impl AttitudeReport {
-    fn of(vehicle: &Vehicle, a: &StaticAttitude) -> AttitudeReport {
-        AttitudeReport {
-            two_unit: (vehicle.unit_count() == 2).then(|| TwoUnitPitches {
-                eta1_deg: a.units[0].pitch.to_degrees(),
-                eta2_deg: a.units[1].pitch.to_degrees(),
-            }),
-            units: chain::units(vehicle, &a.units),
-            joints: chain::joints(&a.joints),
-        }
-    }
-
-    /// Every unit's pitch, degrees, joined for a table cell.
-    fn pitches(&self) -> String {
-        self.units
-            .iter()
-            .map(|u| format!("{:.3}", u.head.pitch_deg))
-            .collect::<Vec<_>>()
-            .join(" / ")
-    }
-}
-
-#[derive(Serialize)]
-struct PhaseReport {
-    phase: usize,
-    governing_point: String,
-    symbol: String,
-    /// The driving joint, 1-based.
-    joint: usize,
-    best_height_mm: f64,
-    best_stroke_change_mm: f64,
-    #[serde(flatten)]
-    attitude: AttitudeReport,
-}
-
-#[derive(Serialize)]
-struct ClearanceReport {
-    phase: usize,
-    governing_point: String,
-    /// The driving joint, 1-based.
-    joint: usize,
-    stroke_change_mm: f64,
-    whole_mm_stroke_change_mm: f64,
-    governing_height_mm: f64,
-    #[serde(flatten)]
-    attitude: AttitudeReport,
-}
-
-#[derive(Serialize)]
-struct CapabilityReport {
-    level_sprocket_height_mm: f64,
-    climbable_wall_height_mm: f64,
-    improvement_percent: f64,
-    limiting_phase: usize,
-    limiting_point: String,
-    stroke_change_min_mm: f64,
-    stroke_change_max_mm: f64,
-    phases: Vec<PhaseReport>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    wall_height_mm: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    clearances: Option<Vec<ClearanceReport>>,
-}
-
-/// A phase's driving joint, 1-based.
-fn joint_of(phase: Phase) -> usize {
-    phase.joint + 1
+/// Every unit's pitch, degrees, joined for a table cell.
+fn pitches(attitude: &PhaseAttitudeRecord) -> String {
+    attitude
+        .pitches_deg()
+        .iter()
+        .map(|pitch| format!("{pitch:.3}"))
+        .collect::<Vec<_>>()
+        .join(" / ")
 }
 
 fn failure(error: CapabilityError) -> Failure {
@@ -148,7 +71,7 @@ fn failure(error: CapabilityError) -> Failure {
     }
 }
 
-fn table(report: &CapabilityReport) -> String {
+fn table(report: &CapabilityRecord) -> String {
     // A two-unit vehicle prints today's columns; longer chains the driving joint and every
     // unit's pitch.
     let two_units = report.phases.iter().all(|p| p.attitude.two_unit.is_some());
@@ -236,7 +159,7 @@ fn table(report: &CapabilityReport) -> String {
 /// One table row: the phase and its point, the driving joint for a chain (a two-unit
 /// vehicle has one), the phase's own values, then the unit pitches (eta1, eta2 for two units).
 fn phase_row<const N: usize>(
-    attitude: &AttitudeReport,
+    attitude: &PhaseAttitudeRecord,
     two_units: bool,
     lead: [String; 2],
     joint: usize,
@@ -254,7 +177,7 @@ fn phase_row<const N: usize>(
         _ => {
             row.push(joint.to_string());
             row.extend(values);
-            row.push(attitude.pitches());
+            row.push(pitches(attitude));
         }
     }
     row
@@ -279,49 +202,21 @@ pub fn run(source: &VehicleSource, args: &CapabilityArgs) -> Result<String, Fail
     let vehicle = &loaded.vehicle;
     let step = args.step_mm / MM;
     let reach = capability(vehicle, step).map_err(failure)?;
-    let limiting = reach.limiting();
     let clearances = match args.wall_height_mm {
-        Some(wall) => Some(
+        Some(wall) => Some((
+            wall / MM,
             clearances(vehicle, wall / MM, step)
-                .map_err(|error| bad_input_or_internal(error, wall))?
-                .into_iter()
-                .map(|c| ClearanceReport {
-                    phase: c.phase.number(),
-                    governing_point: c.phase.governing_point(),
-                    joint: joint_of(c.phase),
-                    stroke_change_mm: c.stroke_change * MM,
-                    whole_mm_stroke_change_mm: (c.whole_mm_stroke_change * MM).round(),
-                    governing_height_mm: c.phase.height(&c.attitude) * MM,
-                    attitude: AttitudeReport::of(vehicle, &c.attitude),
-                })
-                .collect(),
-        ),
+                .map_err(|error| bad_input_or_internal(error, wall))?,
+        )),
         None => None,
     };
-    let report = CapabilityReport {
-        level_sprocket_height_mm: reach.level_sprocket_height * MM,
-        climbable_wall_height_mm: reach.wall_height() * MM,
-        improvement_percent: 100.0 * reach.improvement(),
-        limiting_phase: limiting.phase.number(),
-        limiting_point: limiting.phase.governing_point(),
-        stroke_change_min_mm: reach.stroke_range.0 * MM,
-        stroke_change_max_mm: reach.stroke_range.1 * MM,
-        phases: reach
-            .phases
-            .iter()
-            .map(|p| PhaseReport {
-                phase: p.phase.number(),
-                governing_point: p.phase.governing_point(),
-                symbol: p.phase.symbol(),
-                joint: joint_of(p.phase),
-                best_height_mm: p.best_height * MM,
-                best_stroke_change_mm: p.best_stroke_change * MM,
-                attitude: AttitudeReport::of(vehicle, &p.attitude),
-            })
-            .collect(),
-        wall_height_mm: args.wall_height_mm,
-        clearances,
-    };
+    let report = CapabilityRecord::new(
+        vehicle,
+        &reach,
+        clearances
+            .as_ref()
+            .map(|(wall, clearances)| (*wall, clearances.as_slice())),
+    );
     match args.format {
         SummaryFormat::Json => json(&report),
         SummaryFormat::Table => Ok(table(&report)),

@@ -6,22 +6,17 @@ use atv_dynamics::drive::{
     Condition, acceleration_sweep, coupling_sign_changes, stroke_change_for_relative_pitch,
     stroke_change_for_unit_pitch,
 };
-use atv_dynamics::{
-    DriveCondition, DriveError, DriveMode, DriveState, JointAttitude, SolveError, TrackDrive,
-    UnitAttitude, solve_drive,
-};
+use atv_dynamics::{DriveCondition, DriveError, DriveMode, SolveError, solve_drive};
 use atv_vehicle::Vehicle;
 use clap::{Args, ValueEnum};
-use serde::Serialize;
 
-use crate::chain::{self, ChainJoint, ChainUnit, display_name};
+use crate::chain::display_name;
 use crate::failure::{Failure, bad_input, internal};
 use crate::render::{RowsFormat, Table, csv, fixed, json};
 use crate::source::VehicleSource;
 use crate::strokes::StrokeArgs;
+use atv_records::drive::{DriveRecord, DriveSweepRecord, DriveTwoUnitAttitude, DriveTwoUnitTracks};
 
-const MM: f64 = 1e3;
-const KPA: f64 = 1e-3;
 /// More accelerations than this is a mistake in the step.
 const MAX_ACCELERATIONS: usize = 100_000;
 
@@ -141,266 +136,6 @@ pub struct DriveArgs {
     format: RowsFormat,
 }
 
-#[derive(Serialize)]
-struct PerTrack {
-    front: f64,
-    rear: f64,
-}
-
-#[derive(Serialize)]
-struct Nonuniformity {
-    /// Left out when an end wheel carries nothing, with `front_undefined` saying why.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    front_log10: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    rear_log10: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    front_undefined: Option<String>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    rear_undefined: Option<String>,
-}
-
-/// Minimum pressure of each unit's track; left out for a unit with no wheel on the
-/// ground, with `front_undefined` saying so.
-#[derive(Serialize)]
-struct MinPressure {
-    #[serde(skip_serializing_if = "Option::is_none")]
-    front: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    rear: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    front_undefined: Option<&'static str>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    rear_undefined: Option<&'static str>,
-}
-
-/// Why a unit's load non-uniformity log10(q_1 / q_n) is not a number: an end wheel hangs
-/// free (the ratio would be 0 or infinite).
-fn nonuniformity_undefined(unit: &UnitAttitude) -> Option<String> {
-    let n = unit.wheels.len();
-    let free = |index: usize| unit.wheels.get(index).is_none_or(|w| w.load <= 0.0);
-    let wheels = match (free(0), free(n.saturating_sub(1))) {
-        (false, false) => return None,
-        (true, false) => "wheel 1 carries".to_string(),
-        (false, true) => format!("wheel {n} carries"),
-        (true, true) => format!("wheels 1 and {n} carry"),
-    };
-    Some(format!(
-        "{wheels} no load (hangs free), so log10(q_1 / q_{n}) is unbounded"
-    ))
-}
-
-/// Why a unit has no minimum pressure.
-const NO_CONTACT: &str = "no wheel on the ground: the track bears on nothing";
-
-/// A two-unit vehicle's one joint and its units' pitches, at the top level (scripts read
-/// them); longer chains have them per joint and unit only.
-#[derive(Serialize)]
-struct TwoUnitAttitude {
-    front_stroke_change_mm: f64,
-    rear_stroke_change_mm: f64,
-    eta_a1_deg: f64,
-    eta_a2_deg: f64,
-    eta1_deg: f64,
-    eta2_deg: f64,
-    link_angle_deg: f64,
-}
-
-/// A two-unit vehicle's two tracks and one joint's loads, at the top level.
-#[derive(Serialize)]
-struct TwoUnitTracks {
-    traction_n: PerTrack,
-    external_resistance_n: PerTrack,
-    track_load_n: PerTrack,
-    coupling_force_x_n: f64,
-    coupling_force_z_n: f64,
-    pitch_moment_front_n_m: f64,
-    pitch_moment_rear_n_m: f64,
-    load_nonuniformity: Nonuniformity,
-    sprocket_torque_n_m: PerTrack,
-    min_pressure_kpa: MinPressure,
-    wheel_loads_front_n: Vec<f64>,
-    wheel_loads_rear_n: Vec<f64>,
-}
-
-/// One unit under way: the chain keys and its track (one side).
-#[derive(Serialize)]
-struct UnitReport {
-    #[serde(flatten)]
-    chain: ChainUnit,
-    traction_n: f64,
-    external_resistance_n: f64,
-    track_load_n: f64,
-    /// Left out when an end wheel carries nothing (`not_computed` says why).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    load_nonuniformity_log10: Option<f64>,
-    sprocket_torque_n_m: f64,
-    /// Left out for a unit with no wheel on the ground (`not_computed` says why).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    min_pressure_kpa: Option<f64>,
-    /// For each key left out, the key and why, e.g. "load_nonuniformity_log10: wheel 6
-    /// carries no load (hangs free): …".
-    #[serde(skip_serializing_if = "Vec::is_empty")]
-    not_computed: Vec<String>,
-}
-
-/// One joint under way: the chain keys (force_x_n is the longitudinal force) and its
-/// mechanism angles.
-#[derive(Serialize)]
-struct JointReport {
-    #[serde(flatten)]
-    chain: ChainJoint,
-    eta_a1_deg: f64,
-    eta_a2_deg: f64,
-}
-
-#[derive(Serialize)]
-struct DriveReport {
-    mode: &'static str,
-    pressure: &'static str,
-    speed_m_s: f64,
-    accel_m_s2: f64,
-    #[serde(flatten)]
-    two_unit_attitude: Option<TwoUnitAttitude>,
-    stroke_changes_mm: Vec<f64>,
-    slip: f64,
-    slip_percent: f64,
-    sprocket_speed_rad_s: f64,
-    sprocket_accel_rad_s2: f64,
-    #[serde(flatten)]
-    two_unit_tracks: Option<TwoUnitTracks>,
-    units: Vec<UnitReport>,
-    joints: Vec<JointReport>,
-    link_balance_n_m: f64,
-    ground_balance_n: f64,
-    /// Every track's external resistance, both sides (the CSV's total column).
-    #[serde(skip)]
-    total_external_resistance_n: f64,
-}
-
-#[derive(Serialize)]
-struct SweepReport {
-    mode: &'static str,
-    pressure: &'static str,
-    speed_m_s: f64,
-    /// Joint 1's, for a two-unit vehicle.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    coupling_force_x_sign_changes_m_s2: Option<Vec<f64>>,
-    /// Per joint, front to back.
-    joint_force_x_sign_changes_m_s2: Vec<Vec<f64>>,
-    rows: Vec<DriveReport>,
-}
-
-fn pressure_name(model: PressureModel) -> &'static str {
-    match model {
-        PressureModel::Linear => "linear",
-        PressureModel::Quadratic => "quadratic",
-    }
-}
-
-/// The track's lowest pressure, kPa; `None` with no wheel on the ground.
-fn min_pressure_kpa(track: &TrackDrive) -> Option<f64> {
-    track.pressure.map(|p| p.minimum().1 * KPA)
-}
-
-fn joint_report(joint: &JointAttitude) -> JointReport {
-    JointReport {
-        chain: chain::joint(joint),
-        eta_a1_deg: joint.mechanism.front.mechanism_angle.to_degrees(),
-        eta_a2_deg: joint.mechanism.rear.mechanism_angle.to_degrees(),
-    }
-}
-
-fn report(vehicle: &Vehicle, state: &DriveState) -> DriveReport {
-    let two_units = vehicle.unit_count() == 2;
-    let two_unit_attitude = two_units.then(|| {
-        let joint = &state.joints[0];
-        TwoUnitAttitude {
-            front_stroke_change_mm: joint.mechanism.front.stroke_change * MM,
-            rear_stroke_change_mm: joint.mechanism.rear.stroke_change * MM,
-            eta_a1_deg: joint.mechanism.front.mechanism_angle.to_degrees(),
-            eta_a2_deg: joint.mechanism.rear.mechanism_angle.to_degrees(),
-            eta1_deg: state.units[0].pitch.to_degrees(),
-            eta2_deg: state.units[1].pitch.to_degrees(),
-            link_angle_deg: joint.link_angle.to_degrees(),
-        }
-    });
-    let two_unit_tracks = two_units.then(|| {
-        let (front, rear) = (&state.tracks[0], &state.tracks[1]);
-        let track = |f: &dyn Fn(&TrackDrive) -> f64| PerTrack {
-            front: f(front),
-            rear: f(rear),
-        };
-        let loads = &state.joints[0].loads;
-        TwoUnitTracks {
-            traction_n: track(&|t| t.traction),
-            external_resistance_n: track(&|t| t.external_resistance),
-            track_load_n: track(&|t| t.wheel_force),
-            coupling_force_x_n: loads.force_x,
-            coupling_force_z_n: loads.force_z,
-            pitch_moment_front_n_m: loads.pitch_moment_front,
-            pitch_moment_rear_n_m: loads.pitch_moment_rear,
-            load_nonuniformity: Nonuniformity {
-                front_log10: front.load_nonuniformity,
-                rear_log10: rear.load_nonuniformity,
-                front_undefined: nonuniformity_undefined(&state.units[0]),
-                rear_undefined: nonuniformity_undefined(&state.units[1]),
-            },
-            sprocket_torque_n_m: track(&|t| t.sprocket_torque),
-            min_pressure_kpa: MinPressure {
-                front: min_pressure_kpa(front),
-                rear: min_pressure_kpa(rear),
-                front_undefined: front.pressure.is_none().then_some(NO_CONTACT),
-                rear_undefined: rear.pressure.is_none().then_some(NO_CONTACT),
-            },
-            wheel_loads_front_n: state.units[0].wheels.iter().map(|w| w.load).collect(),
-            wheel_loads_rear_n: state.units[1].wheels.iter().map(|w| w.load).collect(),
-        }
-    });
-    DriveReport {
-        mode: state.mode.name(),
-        pressure: pressure_name(state.condition.pressure),
-        speed_m_s: state.condition.speed,
-        accel_m_s2: state.condition.acceleration,
-        two_unit_attitude,
-        stroke_changes_mm: state.stroke_changes().iter().map(|c| c * MM).collect(),
-        slip: state.slip,
-        slip_percent: 100.0 * state.slip,
-        sprocket_speed_rad_s: state.sprocket_speed,
-        sprocket_accel_rad_s2: state.sprocket_acceleration,
-        two_unit_tracks,
-        units: state
-            .units
-            .iter()
-            .zip(&state.tracks)
-            .enumerate()
-            .map(|(index, (unit, track))| UnitReport {
-                chain: chain::unit(vehicle, index, unit),
-                traction_n: track.traction,
-                external_resistance_n: track.external_resistance,
-                track_load_n: track.wheel_force,
-                load_nonuniformity_log10: track.load_nonuniformity,
-                sprocket_torque_n_m: track.sprocket_torque,
-                min_pressure_kpa: min_pressure_kpa(track),
-                not_computed: nonuniformity_undefined(unit)
-                    .map(|why| format!("load_nonuniformity_log10: {why}"))
-                    .into_iter()
-                    .chain(
-                        track
-                            .pressure
-                            .is_none()
-                            .then(|| format!("min_pressure_kpa: {NO_CONTACT}")),
-                    )
-                    .collect(),
-            })
-            .collect(),
-        joints: state.joints.iter().map(joint_report).collect(),
-        link_balance_n_m: state.link_balance(vehicle),
-        ground_balance_n: state.ground_balance,
-        total_external_resistance_n: state.total_external_resistance(),
-    }
-}
-
 /// The CSV columns of a two-unit vehicle (today's contract), before the chain columns.
 const TWO_UNIT_HEADER: [&str; 19] = [
     "accel_m_s2",
@@ -464,7 +199,7 @@ fn csv_header(vehicle: &Vehicle) -> Vec<String> {
     header
 }
 
-fn csv_row(r: &DriveReport) -> Vec<String> {
+fn csv_row(r: &DriveRecord) -> Vec<String> {
     let optional = |v: Option<f64>| v.map_or_else(String::new, |v| fixed(v, 6));
     let external_total = r.total_external_resistance_n;
     let mut row = match (&r.two_unit_attitude, &r.two_unit_tracks) {
@@ -517,7 +252,7 @@ fn csv_row(r: &DriveReport) -> Vec<String> {
     row
 }
 
-fn two_unit_table(r: &DriveReport, a: &TwoUnitAttitude, t: &TwoUnitTracks) -> String {
+fn two_unit_table(r: &DriveRecord, a: &DriveTwoUnitAttitude, t: &DriveTwoUnitTracks) -> String {
     let mut out = format!(
         "{} mode, {} pressure, v = {:.3} m/s, a = {:+.3} m/s², stroke change {:+.3} / {:+.3} mm\n\n",
         r.mode,
@@ -602,7 +337,7 @@ fn joined(values: &[f64], decimals: usize) -> String {
 }
 
 /// The table of a chain other than two units: every unit, then every joint, front to back.
-fn chain_table(vehicle: &Vehicle, r: &DriveReport) -> String {
+fn chain_table(vehicle: &Vehicle, r: &DriveRecord) -> String {
     let mut out = format!(
         "{} mode, {} pressure, v = {:.3} m/s, a = {:+.3} m/s², stroke changes {} mm (chain order)\n\n",
         r.mode,
@@ -677,7 +412,7 @@ fn chain_table(vehicle: &Vehicle, r: &DriveReport) -> String {
     out
 }
 
-fn table(vehicle: &Vehicle, r: &DriveReport) -> String {
+fn table(vehicle: &Vehicle, r: &DriveRecord) -> String {
     match (&r.two_unit_attitude, &r.two_unit_tracks) {
         (Some(a), Some(t)) => two_unit_table(r, a, t),
         _ => chain_table(vehicle, r),
@@ -858,7 +593,7 @@ pub fn run(source: &VehicleSource, args: &DriveArgs) -> Result<String, Failure> 
             let flag = flag_of(&e, args);
             failure(e, &flag)
         })?;
-        let report = report(vehicle, &state);
+        let report = DriveRecord::new(vehicle, &state);
         return match args.format {
             RowsFormat::Json => json(&report),
             RowsFormat::Csv => Ok(csv(&header, [csv_row(&report)])),
@@ -885,10 +620,10 @@ pub fn run(source: &VehicleSource, args: &DriveArgs) -> Result<String, Failure> 
             )
         })
         .collect();
-    let rows: Vec<DriveReport> = sweep
+    let rows: Vec<DriveRecord> = sweep
         .iter()
         .filter_map(|(_, s)| s.as_ref().ok())
-        .map(|s| report(vehicle, s))
+        .map(|s| DriveRecord::new(vehicle, s))
         .collect();
     let changes_text = sign_change_text(&changes);
     match args.format {
@@ -896,15 +631,14 @@ pub fn run(source: &VehicleSource, args: &DriveArgs) -> Result<String, Failure> 
             crate::failure::note(format!("note: {changes_text}"));
             Ok(csv(&header, rows.iter().map(csv_row)))
         }
-        RowsFormat::Json => json(&SweepReport {
-            mode: mode.name(),
-            pressure: pressure_name(pressure),
-            speed_m_s: args.speed_m_s,
-            coupling_force_x_sign_changes_m_s2: (vehicle.unit_count() == 2)
-                .then(|| changes[0].clone()),
-            joint_force_x_sign_changes_m_s2: changes,
+        RowsFormat::Json => json(&DriveSweepRecord::new(
+            vehicle,
+            &mode,
+            pressure,
+            args.speed_m_s,
+            changes,
             rows,
-        }),
+        )),
         RowsFormat::Table => Ok(format!(
             "{}\n{changes_text}\n",
             sweep_table(vehicle, &rows).render()
@@ -914,7 +648,7 @@ pub fn run(source: &VehicleSource, args: &DriveArgs) -> Result<String, Failure> 
 
 /// The sweep's rows for people: today's columns for two units, every unit's pitch and
 /// traction and every joint's forces otherwise.
-fn sweep_table(vehicle: &Vehicle, rows: &[DriveReport]) -> Table {
+fn sweep_table(vehicle: &Vehicle, rows: &[DriveRecord]) -> Table {
     if vehicle.unit_count() == 2 {
         let mut table = Table::new([
             "accel_m_s2",

@@ -1,10 +1,9 @@
 //! `atv mechanism`: what the pitch mechanism can reach and hold (paper Section 4.2).
 
 use atv_kinematics::MechanismState;
-use atv_kinematics::mechanism::{CapacityExtreme, mechanism_range};
+use atv_records::mechanism::{CURVE_COLUMNS, MechanismCurveRecord, MechanismRecord};
 use atv_vehicle::Joint;
 use clap::Args;
-use serde::Serialize;
 
 use crate::failure::{BadInput, Failure, bad_input};
 use crate::render::{RowsFormat, Table, csv, fixed, json};
@@ -60,124 +59,11 @@ pub struct MechanismArgs {
     joint: usize,
 }
 
-#[derive(Serialize)]
-struct CurveRow {
-    stroke_change_mm: f64,
-    front_stroke_mm: f64,
-    rear_stroke_mm: f64,
-    eta_a1_deg: f64,
-    eta_a2_deg: f64,
-    relative_pitch_deg: f64,
-    lever_arm_front_mm: f64,
-    lever_arm_rear_mm: f64,
-    capacity_front_n_m: f64,
-    capacity_rear_n_m: f64,
-}
-
-const CURVE_HEADER: [&str; 10] = [
-    "stroke_change_mm",
-    "front_stroke_mm",
-    "rear_stroke_mm",
-    "eta_a1_deg",
-    "eta_a2_deg",
-    "relative_pitch_deg",
-    "lever_arm_front_mm",
-    "lever_arm_rear_mm",
-    "capacity_front_n_m",
-    "capacity_rear_n_m",
-];
-
-impl CurveRow {
-    fn cells(&self, decimals: [usize; 10]) -> Vec<String> {
-        [
-            self.stroke_change_mm,
-            self.front_stroke_mm,
-            self.rear_stroke_mm,
-            self.eta_a1_deg,
-            self.eta_a2_deg,
-            self.relative_pitch_deg,
-            self.lever_arm_front_mm,
-            self.lever_arm_rear_mm,
-            self.capacity_front_n_m,
-            self.capacity_rear_n_m,
-        ]
-        .iter()
-        .zip(decimals)
-        .map(|(value, decimals)| fixed(*value, decimals))
-        .collect()
-    }
-}
-
-#[derive(Serialize)]
-struct Summary {
-    /// 1-based joint number.
-    joint: usize,
-    relative_pitch_full_retraction_deg: f64,
-    relative_pitch_full_extension_deg: f64,
-    pitch_up_capacity_min_n_m: f64,
-    pitch_up_capacity_min_cylinder: String,
-    pitch_up_capacity_min_stroke_change_mm: f64,
-    pitch_up_capacity_max_n_m: f64,
-    pitch_up_capacity_max_cylinder: String,
-    pitch_up_capacity_max_stroke_change_mm: f64,
-    pitch_down_capacity_min_n_m: f64,
-    pitch_down_capacity_min_cylinder: String,
-    pitch_down_capacity_min_stroke_change_mm: f64,
-    pitch_down_capacity_max_n_m: f64,
-    pitch_down_capacity_max_cylinder: String,
-    pitch_down_capacity_max_stroke_change_mm: f64,
-    pitch_up_cylinder_force_n: f64,
-    pitch_down_cylinder_force_n: f64,
-    front_stroke_min_mm: f64,
-    front_stroke_max_mm: f64,
-    rear_stroke_min_mm: f64,
-    rear_stroke_max_mm: f64,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    curve: Option<Vec<CurveRow>>,
-}
-
-fn summary(number: usize, joint: &Joint) -> Summary {
-    let range = mechanism_range(joint);
-    let parts = |extreme: CapacityExtreme| {
-        (
-            extreme.moment,
-            extreme.cylinder.to_string(),
-            extreme.stroke_change * MM,
-        )
-    };
-    let (up_min, up_min_cyl, up_min_at) = parts(range.pitch_up.min);
-    let (up_max, up_max_cyl, up_max_at) = parts(range.pitch_up.max);
-    let (down_min, down_min_cyl, down_min_at) = parts(range.pitch_down.min);
-    let (down_max, down_max_cyl, down_max_at) = parts(range.pitch_down.max);
-    use atv_kinematics::PitchDirection;
-    use atv_kinematics::mechanism::cylinder_force;
-    Summary {
-        joint: number,
-        relative_pitch_full_retraction_deg: range.relative_pitch_full_retraction.to_degrees(),
-        relative_pitch_full_extension_deg: range.relative_pitch_full_extension.to_degrees(),
-        pitch_up_capacity_min_n_m: up_min,
-        pitch_up_capacity_min_cylinder: up_min_cyl,
-        pitch_up_capacity_min_stroke_change_mm: up_min_at,
-        pitch_up_capacity_max_n_m: up_max,
-        pitch_up_capacity_max_cylinder: up_max_cyl,
-        pitch_up_capacity_max_stroke_change_mm: up_max_at,
-        pitch_down_capacity_min_n_m: down_min,
-        pitch_down_capacity_min_cylinder: down_min_cyl,
-        pitch_down_capacity_min_stroke_change_mm: down_min_at,
-        pitch_down_capacity_max_n_m: down_max,
-        pitch_down_capacity_max_cylinder: down_max_cyl,
-        pitch_down_capacity_max_stroke_change_mm: down_max_at,
-        pitch_up_cylinder_force_n: cylinder_force(joint, PitchDirection::Up),
-        pitch_down_cylinder_force_n: cylinder_force(joint, PitchDirection::Down),
-        front_stroke_min_mm: joint.front_cylinder.stroke_min * MM,
-        front_stroke_max_mm: joint.front_cylinder.stroke_max * MM,
-        rear_stroke_min_mm: joint.rear_cylinder.stroke_min * MM,
-        rear_stroke_max_mm: joint.rear_cylinder.stroke_max * MM,
-        curve: None,
-    }
-}
-
-fn curve(index: usize, joint: &Joint, args: &MechanismArgs) -> Result<Vec<CurveRow>, Failure> {
+fn curve(
+    index: usize,
+    joint: &Joint,
+    args: &MechanismArgs,
+) -> Result<Vec<MechanismCurveRecord>, Failure> {
     let (low, high) = crate::grid::default_range_mm(std::slice::from_ref(joint));
     let from = args.from_mm.unwrap_or(low);
     let to = args.to_mm.unwrap_or(high);
@@ -187,23 +73,12 @@ fn curve(index: usize, joint: &Joint, args: &MechanismArgs) -> Result<Vec<CurveR
             let state = MechanismState::at(joint, index, change_mm / MM, change_mm / MM)
                 .map_err(|error| anyhow::anyhow!("--from-mm/--to-mm: {error}"))
                 .bad_input()?;
-            Ok(CurveRow {
-                stroke_change_mm: change_mm,
-                front_stroke_mm: state.front.stroke * MM,
-                rear_stroke_mm: state.rear.stroke * MM,
-                eta_a1_deg: state.front.mechanism_angle.to_degrees(),
-                eta_a2_deg: state.rear.mechanism_angle.to_degrees(),
-                relative_pitch_deg: state.relative_pitch().to_degrees(),
-                lever_arm_front_mm: state.front.lever_arm * MM,
-                lever_arm_rear_mm: state.rear.lever_arm * MM,
-                capacity_front_n_m: state.front.driven_capacity(),
-                capacity_rear_n_m: state.rear.driven_capacity(),
-            })
+            Ok(MechanismCurveRecord::new(change_mm / MM, &state))
         })
         .collect()
 }
 
-fn summary_table(summary: &Summary) -> String {
+fn summary_table(summary: &MechanismRecord) -> String {
     let mut table = Table::new(["pitch mechanism", "value", "where"]);
     table.row([
         "relative pitch, full retraction (pitch-up)".to_string(),
@@ -262,6 +137,15 @@ fn summary_table(summary: &Summary) -> String {
 
 const CURVE_DECIMALS: [usize; 10] = [3, 3, 3, 4, 4, 4, 3, 3, 2, 2];
 
+/// A curve row's cells with the decimals of each column.
+fn cells(row: &MechanismCurveRecord) -> Vec<String> {
+    row.values()
+        .iter()
+        .zip(CURVE_DECIMALS)
+        .map(|(value, decimals)| fixed(*value, decimals))
+        .collect()
+}
+
 /// Runs `atv mechanism`.
 pub fn run(source: &VehicleSource, args: &MechanismArgs) -> Result<String, Failure> {
     let loaded = source.load()?;
@@ -274,7 +158,7 @@ pub fn run(source: &VehicleSource, args: &MechanismArgs) -> Result<String, Failu
             joints.len()
         )));
     };
-    let mut summary = summary(args.joint, joint);
+    let mut summary = MechanismRecord::new(args.joint, joint);
     let rows = if args.curve {
         Some(curve(index, joint, args)?)
     } else {
@@ -285,10 +169,7 @@ pub fn run(source: &VehicleSource, args: &MechanismArgs) -> Result<String, Failu
             summary.curve = rows;
             json(&summary)
         }
-        (RowsFormat::Csv, Some(rows)) => Ok(csv(
-            &CURVE_HEADER,
-            rows.iter().map(|row| row.cells(CURVE_DECIMALS)),
-        )),
+        (RowsFormat::Csv, Some(rows)) => Ok(csv(&CURVE_COLUMNS, rows.iter().map(cells))),
         (RowsFormat::Csv, None) => {
             let value = serde_json::to_value(&summary).map_err(crate::failure::internal)?;
             let object = value.as_object().cloned().unwrap_or_default();
@@ -302,9 +183,9 @@ pub fn run(source: &VehicleSource, args: &MechanismArgs) -> Result<String, Failu
         (RowsFormat::Table, rows) => {
             let mut out = summary_table(&summary);
             if let Some(rows) = rows {
-                let mut table = Table::new(CURVE_HEADER);
+                let mut table = Table::new(CURVE_COLUMNS);
                 for row in &rows {
-                    table.row(row.cells(CURVE_DECIMALS));
+                    table.row(cells(row));
                 }
                 out.push('\n');
                 out.push_str(&table.render());

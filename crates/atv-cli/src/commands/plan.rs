@@ -4,15 +4,11 @@
 use atv_contact::PressureModel;
 use atv_planning::capability::CapabilityError;
 use atv_planning::pchip::EndSlopes;
-use atv_planning::plan::{
-    Check, Plan, PlanError, PlanPhase, PlanRequest, Sample, TIMED_RULE, TIMING_RULE, Timing,
-    plan_wall_crossing,
-};
+use atv_planning::plan::{PlanError, PlanRequest, Timing, plan_wall_crossing};
+use atv_records::{PhaseRecord, PlanRecord};
 use atv_vehicle::Vehicle;
 use clap::{Args, ValueEnum};
-use serde::Serialize;
 
-use crate::chain::{self, ChainJoint, ChainUnit};
 use crate::commands::drive::PressureChoice;
 use crate::failure::{Failure, bad_input, internal};
 use crate::render::{RowsFormat, Table, csv, fixed, json};
@@ -164,250 +160,6 @@ pub struct PlanArgs {
     format: RowsFormat,
 }
 
-/// A two-unit vehicle's unit pitches, kept per phase (scripts read them).
-#[derive(Serialize)]
-struct TwoUnitPitches {
-    eta1_deg: f64,
-    eta2_deg: f64,
-}
-
-#[derive(Serialize)]
-struct PhaseReport {
-    phase: usize,
-    name: String,
-    governing_point: Option<String>,
-    /// The driving joint, 1-based (None for the recovery).
-    joint: Option<usize>,
-    /// The driving joint's common stroke change.
-    stroke_change_mm: f64,
-    #[serde(flatten)]
-    two_unit: Option<TwoUnitPitches>,
-    /// Every cylinder, chain order.
-    stroke_changes_mm: Vec<f64>,
-    governing_height_mm: Option<f64>,
-    start_s: f64,
-    end_s: f64,
-    duration_s: f64,
-    distance_mm: f64,
-    /// distance / duration.
-    mean_speed_m_s: f64,
-    /// The limit holding the speed longest in the phase (timed plans only).
-    limiting: Option<String>,
-    units: Vec<ChainUnit>,
-    joints: Vec<ChainJoint>,
-}
-
-/// A two-unit vehicle's one joint's stroke and rate in a trajectory row.
-#[derive(Serialize)]
-struct TwoUnitStroke {
-    stroke_change_mm: f64,
-    stroke_rate_mm_s: f64,
-}
-
-/// A two-unit vehicle's pitches and one joint's moments in a trajectory row.
-#[derive(Serialize)]
-struct TwoUnitSample {
-    eta1_deg: f64,
-    eta2_deg: f64,
-    pitch_moment_front_n_m: f64,
-    pitch_moment_rear_n_m: f64,
-}
-
-#[derive(Serialize)]
-struct SampleReport {
-    t_s: f64,
-    #[serde(flatten)]
-    two_unit_stroke: Option<TwoUnitStroke>,
-    sprocket_speed_rad_s: f64,
-    sprocket_accel_rad_s2: f64,
-    #[serde(flatten)]
-    two_unit: Option<TwoUnitSample>,
-    capacity_ratio: f64,
-    /// Every cylinder, chain order.
-    stroke_changes_mm: Vec<f64>,
-    /// Every unit, front to back.
-    unit_pitches_deg: Vec<f64>,
-    /// Path travelled by the first unit's first pivot.
-    position_mm: f64,
-    speed_m_s: f64,
-    acceleration_m_s2: f64,
-    /// Every unit, each sprocket.
-    sprocket_torques_n_m: Vec<f64>,
-    /// Every unit, both sprockets.
-    motor_powers_w: Vec<f64>,
-}
-
-#[derive(Serialize)]
-struct CheckReport {
-    name: &'static str,
-    description: &'static str,
-    unit: &'static str,
-    value: f64,
-    limit: Option<f64>,
-    passed: bool,
-    worst_time_s: f64,
-    status: &'static str,
-    /// The limit's field path, where the vehicle gives one.
-    limiting: Option<String>,
-}
-
-#[derive(Serialize)]
-struct PlanReport {
-    wall_height_mm: f64,
-    wall_width_mm: f64,
-    start_distance_mm: f64,
-    speed_m_s: f64,
-    end_slopes: &'static str,
-    timing_rule: String,
-    phases: Vec<PhaseReport>,
-    total_duration_s: f64,
-    key_times_s: Vec<f64>,
-    /// A two-unit vehicle's joint's common stroke change at each key moment.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    key_stroke_changes_mm: Option<Vec<f64>>,
-    /// Every cylinder at each key moment, chain order.
-    key_cylinder_stroke_changes_mm: Vec<Vec<f64>>,
-    key_sprocket_speeds_rad_s: Vec<f64>,
-    feasible: bool,
-    checks: Vec<CheckReport>,
-    trajectory: Vec<SampleReport>,
-    /// reference, total_time or fastest.
-    timing: &'static str,
-    /// fail if any check fails, else unchecked if any is, else pass.
-    status: &'static str,
-    /// The same crossing at the reference speed.
-    reference_duration_s: f64,
-    /// reference_duration_s − total_duration_s.
-    time_saved_s: f64,
-}
-
-/// A check's value and limit in output units.
-fn check_report(check: &Check) -> CheckReport {
-    // Lengths go out in millimetres; every other unit as the library gives it.
-    let (unit, scale) = match check.kind.si_unit() {
-        "m" => ("mm", MM),
-        "m/s" => ("mm/s", MM),
-        unit => (unit, 1.0),
-    };
-    CheckReport {
-        name: check.name,
-        description: check.description,
-        unit,
-        value: check.value * scale,
-        limit: check.limit.map(|l| l * scale),
-        passed: check.passed,
-        worst_time_s: check.worst_time,
-        status: check.status.name(),
-        limiting: check.limiting.map(|l| l.describe()),
-    }
-}
-
-/// A stroke change in mm, rounded to 1e-6 mm: key strokes are whole millimetres, so this
-/// only strips the round-off of the m → mm conversion.
-fn key_mm(change: f64) -> f64 {
-    (change * MM * 1e6).round() / 1e6
-}
-
-fn phase_report(vehicle: &Vehicle, p: &PlanPhase) -> PhaseReport {
-    let a = &p.attitude;
-    PhaseReport {
-        phase: p.number,
-        name: p.name.clone(),
-        governing_point: p.governing.map(|g| g.governing_point()),
-        joint: p.governing.map(|g| g.joint + 1),
-        stroke_change_mm: key_mm(p.stroke_change),
-        two_unit: (vehicle.unit_count() == 2).then(|| TwoUnitPitches {
-            eta1_deg: a.units[0].pitch.to_degrees(),
-            eta2_deg: a.units[1].pitch.to_degrees(),
-        }),
-        stroke_changes_mm: p.stroke_changes.iter().map(|&c| key_mm(c)).collect(),
-        governing_height_mm: p.governing_height.map(|h| h * MM),
-        start_s: p.start,
-        end_s: p.end,
-        duration_s: p.end - p.start,
-        distance_mm: p.distance * MM,
-        mean_speed_m_s: p.distance / (p.end - p.start),
-        limiting: p.limiting.map(|l| l.describe()),
-        units: chain::units(vehicle, &a.units),
-        joints: chain::joints(&a.joints),
-    }
-}
-
-fn sample_report(vehicle: &Vehicle, s: &Sample) -> SampleReport {
-    let two_units = vehicle.unit_count() == 2;
-    SampleReport {
-        t_s: (s.time * 1e9).round() / 1e9,
-        two_unit_stroke: two_units.then(|| TwoUnitStroke {
-            stroke_change_mm: s.stroke_changes[0] * MM,
-            stroke_rate_mm_s: s.stroke_rates[0] * MM,
-        }),
-        sprocket_speed_rad_s: s.sprocket_speed,
-        sprocket_accel_rad_s2: s.sprocket_acceleration,
-        two_unit: two_units.then(|| TwoUnitSample {
-            eta1_deg: s.unit_pitches[0].to_degrees(),
-            eta2_deg: s.unit_pitches[1].to_degrees(),
-            pitch_moment_front_n_m: s.pitch_moments[0].0,
-            pitch_moment_rear_n_m: s.pitch_moments[0].1,
-        }),
-        capacity_ratio: s.capacity_ratio,
-        stroke_changes_mm: s.stroke_changes.iter().map(|c| c * MM).collect(),
-        unit_pitches_deg: s.unit_pitches.iter().map(|p| p.to_degrees()).collect(),
-        position_mm: s.position * MM,
-        speed_m_s: s.speed,
-        acceleration_m_s2: s.acceleration,
-        sprocket_torques_n_m: s.sprocket_torques.clone(),
-        motor_powers_w: s.motor_powers.clone(),
-    }
-}
-
-fn report(vehicle: &Vehicle, plan: &Plan, args: &PlanArgs) -> PlanReport {
-    let key_cylinder_stroke_changes_mm: Vec<Vec<f64>> = plan
-        .key_stroke_changes
-        .iter()
-        .map(|key| key.iter().map(|&c| key_mm(c)).collect())
-        .collect();
-    PlanReport {
-        wall_height_mm: args.wall_height_mm,
-        wall_width_mm: args.wall_width_mm,
-        start_distance_mm: args.start_distance_mm,
-        speed_m_s: args.speed_m_s,
-        end_slopes: match args.end_slopes {
-            EndSlopeChoice::Pchip => "pchip",
-            EndSlopeChoice::Zero => "zero",
-        },
-        timing_rule: match plan.request.timing {
-            Timing::Reference => TIMING_RULE.to_string(),
-            _ => format!("{TIMING_RULE}. Timed: {TIMED_RULE}"),
-        },
-        phases: plan
-            .phases
-            .iter()
-            .map(|p| phase_report(vehicle, p))
-            .collect(),
-        total_duration_s: plan.total_duration(),
-        key_times_s: plan.key_times.to_vec(),
-        key_stroke_changes_mm: (vehicle.unit_count() == 2).then(|| {
-            key_cylinder_stroke_changes_mm
-                .iter()
-                .map(|key| key[0])
-                .collect()
-        }),
-        key_cylinder_stroke_changes_mm,
-        key_sprocket_speeds_rad_s: plan.key_sprocket_speeds.to_vec(),
-        feasible: plan.feasible(),
-        checks: plan.checks.iter().map(check_report).collect(),
-        trajectory: plan
-            .trajectory
-            .iter()
-            .map(|s| sample_report(vehicle, s))
-            .collect(),
-        timing: plan.request.timing.name(),
-        status: plan.status().name(),
-        reference_duration_s: plan.reference_duration,
-        time_saved_s: plan.time_saved(),
-    }
-}
-
 /// Today's columns of a two-unit vehicle, before the chain columns.
 const TWO_UNIT_HEADER: [&str; 10] = [
     "t_s",
@@ -430,7 +182,7 @@ const COMMON_HEADER: [&str; 4] = [
     "capacity_ratio",
 ];
 
-fn csv_rows(vehicle: &Vehicle, report: &PlanReport) -> String {
+fn csv_rows(vehicle: &Vehicle, report: &PlanRecord) -> String {
     let leading: &[&str] = if vehicle.unit_count() == 2 {
         &TWO_UNIT_HEADER
     } else {
@@ -474,7 +226,7 @@ fn csv_rows(vehicle: &Vehicle, report: &PlanReport) -> String {
     )
 }
 
-fn table(report: &PlanReport) -> String {
+fn table(report: &PlanRecord) -> String {
     let mut out = format!(
         "Plan for a {:.1} mm wall, {:.1} mm wide, starting {:.1} mm away at {:.3} m/s: {:.3} s in all, {}\n\n",
         report.wall_height_mm,
@@ -547,8 +299,8 @@ fn table(report: &PlanReport) -> String {
 
 /// The phases for people: today's columns for two units; the driving joint and every
 /// unit's pitch for longer chains.
-fn phase_table(report: &PlanReport) -> Table {
-    let height = |p: &PhaseReport| {
+fn phase_table(report: &PlanRecord) -> Table {
+    let height = |p: &PhaseRecord| {
         p.governing_height_mm
             .map_or_else(|| "—".to_string(), |h| fixed(h, 2))
     };
@@ -680,7 +432,7 @@ pub fn run(source: &VehicleSource, args: &PlanArgs) -> Result<String, Failure> {
         },
     };
     let plan = plan_wall_crossing(&loaded.vehicle, &request).map_err(|e| failure(e, args))?;
-    let report = report(&loaded.vehicle, &plan, args);
+    let report = PlanRecord::new(&loaded.vehicle, &plan);
     match args.format {
         RowsFormat::Json => json(&report),
         RowsFormat::Csv => Ok(csv_rows(&loaded.vehicle, &report)),

@@ -1,19 +1,14 @@
 //! `atv pressure`: track–ground pressure under each unit at rest (Figures 7 and 21).
 
-use atv_contact::{Pressure, PressureModel};
-use atv_dynamics::{StaticAttitude, StaticSolver, UnitAttitude};
-use atv_vehicle::Vehicle;
+use atv_contact::PressureModel;
+use atv_dynamics::StaticSolver;
+use atv_records::PressureRecord;
 use clap::{Args, ValueEnum};
-use serde::Serialize;
 
-use crate::chain::{self, ChainJoint, ChainUnitHead, ChainWheel, display_name};
 use crate::failure::{Failure, bad_input};
 use crate::render::{RowsFormat, Table, csv, fixed, json};
 use crate::source::VehicleSource;
 use crate::strokes::{StrokeArgs, solve_failure};
-
-const MM: f64 = 1e3;
-const KPA: f64 = 1e-3;
 
 /// Which pressure laws to print.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
@@ -63,134 +58,7 @@ pub struct PressureArgs {
     format: RowsFormat,
 }
 
-#[derive(Serialize)]
-struct WheelReport {
-    wheel: usize,
-    /// From the contact midpoint, forward positive.
-    x_mm: f64,
-    /// The chain's keys: `centre_mm` [x, z] in the ground frame of the solve, `load_n`,
-    /// `state`.
-    #[serde(flatten)]
-    chain: ChainWheel,
-}
-
-#[derive(Serialize)]
-struct SampleReport {
-    x_mm: f64,
-    pressure_kpa: f64,
-}
-
-#[derive(Serialize)]
-struct DistributionReport {
-    model: &'static str,
-    min_pressure_kpa: f64,
-    min_at_x_mm: f64,
-    goes_negative: bool,
-    force_n: f64,
-    moment_n_m: f64,
-    samples: Vec<SampleReport>,
-}
-
-/// One unit: the chain's unit keys (`name`, `mass_kg`, `pitch_deg`, `centre_of_mass_mm`, and
-/// per wheel `centre_mm`, `load_n`, `state`; see [`crate::chain`]) and its track's pressure.
-#[derive(Serialize)]
-struct UnitReport {
-    unit: String,
-    #[serde(flatten)]
-    head: ChainUnitHead,
-    contact_length_mm: f64,
-    wheel_force_n: f64,
-    wheels: Vec<WheelReport>,
-    /// Empty when no wheel is on the ground (a lone wheel spreads its load over one wheel
-    /// spacing).
-    distributions: Vec<DistributionReport>,
-}
-
-/// A two-unit vehicle's strokes and pitches at the top level (scripts read them).
-#[derive(Serialize)]
-struct TwoUnitKeys {
-    front_stroke_change_mm: f64,
-    rear_stroke_change_mm: f64,
-    eta1_deg: f64,
-    eta2_deg: f64,
-}
-
-#[derive(Serialize)]
-struct PressureReport {
-    #[serde(flatten)]
-    two_unit: Option<TwoUnitKeys>,
-    /// Every cylinder, chain order, as given.
-    stroke_changes_mm: Vec<f64>,
-    units: Vec<UnitReport>,
-    joints: Vec<ChainJoint>,
-}
-
-fn model_name(model: PressureModel) -> &'static str {
-    match model {
-        PressureModel::Linear => "linear",
-        PressureModel::Quadratic => "quadratic",
-    }
-}
-
-fn unit_report(
-    vehicle: &Vehicle,
-    index: usize,
-    unit: &UnitAttitude,
-    width: f64,
-    models: &[PressureModel],
-    points: usize,
-) -> UnitReport {
-    let grounded = unit.grounded_wheels();
-    let middle = match (grounded.first(), grounded.last()) {
-        (Some(first), Some(last)) => 0.5 * (first.0 + last.0),
-        _ => 0.0,
-    };
-    let distributions = models
-        .iter()
-        .filter_map(|&model| {
-            let patch = vehicle.units()[index].pivot_pitch();
-            Pressure::from_grounded(model, width, &grounded, patch).ok()
-        })
-        .map(|p| {
-            let (x, minimum) = p.minimum();
-            DistributionReport {
-                model: model_name(p.model),
-                min_pressure_kpa: minimum * KPA,
-                min_at_x_mm: x * MM,
-                goes_negative: p.goes_negative(),
-                force_n: p.force(),
-                moment_n_m: p.moment(),
-                samples: p
-                    .samples(points)
-                    .into_iter()
-                    .map(|(x, value)| SampleReport {
-                        x_mm: x * MM,
-                        pressure_kpa: value * KPA,
-                    })
-                    .collect(),
-            }
-        })
-        .collect();
-    UnitReport {
-        unit: display_name(vehicle, index),
-        head: chain::unit_head(vehicle, index, unit),
-        contact_length_mm: unit.contact_length * MM,
-        wheel_force_n: unit.track_load,
-        wheels: unit
-            .wheels
-            .iter()
-            .enumerate()
-            .map(|(index, w)| WheelReport {
-                wheel: index + 1,
-                x_mm: (w.centre.x - middle) * MM,
-                chain: chain::wheel(w),
-            })
-            .collect(),
-        distributions,
-    }
-}
-
-fn table(report: &PressureReport) -> String {
+fn table(report: &PressureRecord) -> String {
     let mut out = match &report.two_unit {
         Some(two) => format!(
             "Pressure at rest, stroke change {:+.3} / {:+.3} mm: eta1 {:.3}°, eta2 {:.3}°\n",
@@ -264,7 +132,7 @@ fn table(report: &PressureReport) -> String {
     out
 }
 
-fn csv_rows(report: &PressureReport) -> String {
+fn csv_rows(report: &PressureRecord) -> String {
     let mut rows = Vec::new();
     for unit in &report.units {
         for w in &unit.wheels {
@@ -291,33 +159,6 @@ fn csv_rows(report: &PressureReport) -> String {
     csv(&["unit", "series", "x_mm", "pressure_kpa", "load_n"], rows)
 }
 
-/// The report for an attitude solved at `changes_mm` (echoed as given).
-fn report(
-    vehicle: &Vehicle,
-    changes_mm: &[f64],
-    attitude: &StaticAttitude,
-    models: &[PressureModel],
-    points: usize,
-) -> PressureReport {
-    let width = vehicle.track().width;
-    PressureReport {
-        two_unit: (vehicle.unit_count() == 2).then(|| TwoUnitKeys {
-            front_stroke_change_mm: changes_mm[0],
-            rear_stroke_change_mm: changes_mm[1],
-            eta1_deg: attitude.units[0].pitch.to_degrees(),
-            eta2_deg: attitude.units[1].pitch.to_degrees(),
-        }),
-        stroke_changes_mm: changes_mm.to_vec(),
-        units: attitude
-            .units
-            .iter()
-            .enumerate()
-            .map(|(index, unit)| unit_report(vehicle, index, unit, width, models, points))
-            .collect(),
-        joints: chain::joints(&attitude.joints),
-    }
-}
-
 /// Runs `atv pressure`.
 pub fn run(source: &VehicleSource, args: &PressureArgs) -> Result<String, Failure> {
     if !(2..=100_000).contains(&args.points) {
@@ -328,7 +169,6 @@ pub fn run(source: &VehicleSource, args: &PressureArgs) -> Result<String, Failur
     }
     let loaded = source.load()?;
     let vehicle = &loaded.vehicle;
-    let changes_mm = args.strokes.changes_mm(vehicle)?;
     let attitude = StaticSolver::new(vehicle)
         .solve(&args.strokes.changes(vehicle)?)
         .map_err(|error| solve_failure(error, args.strokes.flag()))?;
@@ -337,7 +177,7 @@ pub fn run(source: &VehicleSource, args: &PressureArgs) -> Result<String, Failur
         ModelChoice::Quadratic => &[PressureModel::Quadratic],
         ModelChoice::Both => &[PressureModel::Linear, PressureModel::Quadratic],
     };
-    let report = report(vehicle, &changes_mm, &attitude, models, args.points);
+    let report = PressureRecord::new(vehicle, &attitude, models, args.points);
     match args.format {
         RowsFormat::Json => json(&report),
         RowsFormat::Csv => Ok(csv_rows(&report)),

@@ -1,18 +1,18 @@
 //! `atv sweep`: the static attitude over a range of stroke changes, one flat row each
 //! (the data of the paper's Figures 13-18 and 20).
 
-use std::fmt::Write as _;
 use std::io::Write;
 
-use atv_dynamics::{SolveError, StaticAttitude, StaticSolver, WheelState};
+use atv_dynamics::sweep::{DESIGN_CHUNK, DesignAxis, DesignSweep, DesignSweepError, Strokes};
+use atv_numeric::GridError;
+use atv_records::SweepColumns;
+use atv_records::sweep::{SweepRow, csv_header, csv_prefix, json_prefix};
 use clap::{Args, ValueEnum};
 
-use crate::chain::state_name;
 use crate::failure::{Failure, bad_input};
 use crate::grid::{default_range_mm, round_mm, stroke_grid_mm, values_by_step};
-use crate::source::VehicleSource;
+use crate::source::{VehicleSource, describe};
 use crate::strokes::solve_failure;
-use atv_numeric::GridError;
 
 const MM: f64 = 1e3;
 
@@ -93,194 +93,8 @@ pub struct SweepArgs {
     format: SweepFormat,
 }
 
-enum Cell {
-    Number(f64),
-    Count(usize),
-    Word(&'static str),
-    /// No value: the row's attitude could not be found.
-    Empty,
-}
-
-/// Collects one row's cells, and its column names only when asked (once per sweep: the
-/// names are the same on every row, and building them per row would dominate a
-/// million-row sweep).
-struct Columns<'a> {
-    names: Option<&'a mut Vec<String>>,
-    cells: Vec<Cell>,
-}
-
-impl Columns<'_> {
-    fn push(&mut self, name: impl FnOnce() -> String, cell: Cell) {
-        if let Some(names) = self.names.as_deref_mut() {
-            names.push(name());
-        }
-        self.cells.push(cell);
-    }
-}
-
-/// The flat row of an attitude solved at `change_mm` on both cylinders; with `names`,
-/// also the column names.
-fn row(
-    change_mm: f64,
-    a: &StaticAttitude,
-    compact: bool,
-    names: Option<&mut Vec<String>>,
-) -> Vec<Cell> {
-    let mut c = Columns {
-        names,
-        cells: Vec::with_capacity(128),
-    };
-    c.push(|| "stroke_change_mm".to_string(), Cell::Number(change_mm));
-    // A two-unit vehicle keeps its one joint's columns unprefixed, as scripts expect;
-    // longer chains get them per joint, joint1_… front to back.
-    let two_units = a.units.len() == 2;
-    for (index, joint) in a.joints.iter().enumerate() {
-        let k = index + 1;
-        let (front, rear) = joint.capacities();
-        let name = |column: &'static str| {
-            move || {
-                if two_units {
-                    column.to_string()
-                } else {
-                    format!("joint{k}_{column}")
-                }
-            }
-        };
-        let mechanism = &joint.mechanism;
-        c.push(
-            name("eta_a1_deg"),
-            Cell::Number(mechanism.front.mechanism_angle.to_degrees()),
-        );
-        c.push(
-            name("eta_a2_deg"),
-            Cell::Number(mechanism.rear.mechanism_angle.to_degrees()),
-        );
-        if two_units {
-            c.push(
-                name("eta1_deg"),
-                Cell::Number(a.units[0].pitch.to_degrees()),
-            );
-            c.push(
-                name("eta2_deg"),
-                Cell::Number(a.units[1].pitch.to_degrees()),
-            );
-        }
-        c.push(
-            name("link_angle_deg"),
-            Cell::Number(joint.link_angle.to_degrees()),
-        );
-        c.push(
-            name("relative_pitch_deg"),
-            Cell::Number(joint.relative_pitch().to_degrees()),
-        );
-        c.push(
-            name(if two_units {
-                "coupling_force_z_n"
-            } else {
-                "force_z_n"
-            }),
-            Cell::Number(joint.loads.force_z),
-        );
-        c.push(
-            name("pitch_moment_front_n_m"),
-            Cell::Number(joint.loads.pitch_moment_front),
-        );
-        c.push(
-            name("pitch_moment_rear_n_m"),
-            Cell::Number(joint.loads.pitch_moment_rear),
-        );
-        c.push(name("capacity_front_n_m"), Cell::Number(front));
-        c.push(name("capacity_rear_n_m"), Cell::Number(rear));
-    }
-    c.push(
-        || "lowest_hitch_height_mm".to_string(),
-        Cell::Number(a.lowest_hitch_height() * MM),
-    );
-    c.push(
-        || "wall_height_mm".to_string(),
-        Cell::Number(a.wall_height() * MM),
-    );
-    for (index, unit) in a.units.iter().enumerate() {
-        let u = index + 1;
-        c.push(
-            || format!("unit{u}_pitch_deg"),
-            Cell::Number(unit.pitch.to_degrees()),
-        );
-        c.push(
-            || format!("unit{u}_unloaded_wheels"),
-            Cell::Count(unit.unloaded_wheels),
-        );
-        c.push(
-            || format!("unit{u}_contact_length_mm"),
-            Cell::Number(unit.contact_length * MM),
-        );
-        c.push(
-            || format!("unit{u}_sprocket_height_mm"),
-            Cell::Number(unit.sprocket_height() * MM),
-        );
-        c.push(
-            || format!("unit{u}_idler_height_mm"),
-            Cell::Number(unit.idler_height() * MM),
-        );
-        c.push(
-            || format!("unit{u}_hitch_height_mm"),
-            Cell::Number(unit.hitch_height() * MM),
-        );
-        if compact {
-            continue;
-        }
-        for (wheel, w) in unit.wheels.iter().enumerate() {
-            let k = wheel + 1;
-            let reaction = match w.state {
-                WheelState::OnStop { stop_reaction } => stop_reaction,
-                _ => 0.0,
-            };
-            c.push(|| format!("unit{u}_wheel{k}_load_n"), Cell::Number(w.load));
-            c.push(
-                || format!("unit{u}_wheel{k}_arm_angle_deg"),
-                Cell::Number(w.arm_angle.to_degrees()),
-            );
-            c.push(
-                || format!("unit{u}_wheel{k}_state"),
-                Cell::Word(state_name(w.state)),
-            );
-            c.push(
-                || format!("unit{u}_wheel{k}_stop_reaction_n"),
-                Cell::Number(reaction),
-            );
-        }
-    }
-    c.push(|| "status".to_string(), Cell::Word("ok"));
-    c.cells
-}
-
-fn write_csv_cell(out: &mut String, cell: &Cell) {
-    let _ = match cell {
-        Cell::Number(value) => write!(out, "{value:.6}"),
-        Cell::Count(count) => write!(out, "{count}"),
-        Cell::Word(word) => write!(out, "{word}"),
-        Cell::Empty => Ok(()),
-    };
-}
-
-fn write_json_cell(out: &mut String, cell: &Cell) {
-    let _ = match cell {
-        Cell::Number(value) if value.is_finite() => write!(out, "{value}"),
-        Cell::Number(_) => write!(out, "null"),
-        Cell::Count(count) => write!(out, "{count}"),
-        Cell::Word(word) => write!(out, "\"{word}\""),
-        // Never written: JSON lines leave such keys out.
-        Cell::Empty => Ok(()),
-    };
-}
-
-/// One `--over PATH=FROM:TO:STEP` axis: the values it takes, as override texts.
-struct Axis {
-    path: String,
-    values: Vec<String>,
-}
-
-fn axis(spec: &str) -> Result<Axis, Failure> {
+/// One `--over PATH=FROM:TO:STEP` axis: the field and the values it takes.
+fn axis(spec: &str) -> Result<DesignAxis, Failure> {
     let bad = |why: &str| {
         bad_input(format!(
             "--over {spec}: {why} (expected PATH=FROM:TO:STEP, e.g. units[*].mass_kg=400:500:25)"
@@ -295,23 +109,12 @@ fn axis(spec: &str) -> Result<Axis, Failure> {
     let (Some(from), Some(to), Some(step)) = (number(from), number(to), number(step)) else {
         return Err(bad("FROM, TO and STEP must be finite numbers"));
     };
-    let values = values_by_step(from, to, step, 10_000_000)
-        .map_err(|error| match error {
-            GridError::TooManyPoints { .. } => bad("more than 10 million values"),
-            _ => bad("need STEP > 0 and FROM ≤ TO"),
-        })?
-        .iter()
-        .map(|value| format!("{value}"))
-        .collect();
-    Ok(Axis {
-        path: path.trim().to_string(),
-        values,
-    })
+    let values = values_by_step(from, to, step, 10_000_000).map_err(|error| match error {
+        GridError::TooManyPoints { .. } => bad("more than 10 million values"),
+        _ => bad("need STEP > 0 and FROM ≤ TO"),
+    })?;
+    Ok(DesignAxis::new(path.trim(), values))
 }
-
-/// Rows solved together by one thread, warm-starting each from the one before: fixed, so
-/// the output is the same on any number of threads and in any shard.
-const CHUNK: usize = 256;
 
 /// Chunks solved in parallel before their rows are written: bounds the memory a sweep
 /// holds (a few megabytes) whatever its length.
@@ -320,89 +123,18 @@ const WINDOW: usize = 16;
 /// Most rows a sweep (every `--over` combination times every stroke) may have.
 const MAX_SWEEP_ROWS: usize = crate::grid::MAX_ROWS;
 
-/// The formatted rows (newline-terminated) of one chunk and how many have no attitude.
-type Block = (String, usize);
+/// The strokes of a sweep, from its millimetre grid: each point rounded by
+/// [`round_mm`] and converted to metres, computed when asked (a sweep may be too long to
+/// hold them).
+struct GridStrokes(atv_numeric::Grid);
 
-/// The column names of a vehicle's rows: they depend on the vehicle only, so they come
-/// from its attitude at neutral.
-fn columns(vehicle: &atv_vehicle::Vehicle, compact: bool) -> Result<Vec<String>, Failure> {
-    let neutral = StaticSolver::new(vehicle)
-        .solve_common(0.0)
-        .map_err(|error| solve_failure(error, "--vehicle (at neutral strokes)"))?;
-    let mut header = Vec::new();
-    row(0.0, &neutral, compact, Some(&mut header));
-    Ok(header)
-}
-
-/// One chunk of one vehicle's stroke sweep, formatted.
-fn lines(
-    vehicle: &atv_vehicle::Vehicle,
-    header: &[String],
-    prefix: &str,
-    changes: &[f64],
-    format: SweepFormat,
-    compact: bool,
-) -> Block {
-    let points: Vec<Vec<f64>> = changes
-        .iter()
-        .map(|&d| vec![d / MM; vehicle.cylinder_count()])
-        .collect();
-    let results = atv_dynamics::sweep::sweep_strokes_serial(vehicle, &points);
-    let columns = header.len();
-    let mut out = String::with_capacity(changes.len() * if compact { 400 } else { 1600 });
-    let mut failed = 0;
-    for (result, change_mm) in results.into_iter().zip(changes) {
-        let cells = match result {
-            Ok(attitude) => row(*change_mm, &attitude, compact, None),
-            // A stroke at which this vehicle has no attitude (a long chain bent so far that
-            // an end unit would need its arms past the vertical, or a part below the
-            // ground): the row says so and the sweep goes on.
-            Err(error) => {
-                failed += 1;
-                let mut cells = vec![Cell::Number(*change_mm)];
-                cells.resize_with(columns - 1, || Cell::Empty);
-                cells.push(Cell::Word(match error {
-                    SolveError::BelowGround { .. } => "below-ground",
-                    SolveError::CannotStand { .. } => "cannot-stand",
-                    SolveError::Stroke(_) => "stroke-out-of-range",
-                    _ => "no-equilibrium",
-                }));
-                cells
-            }
-        };
-        match format {
-            SweepFormat::Csv => {
-                out.push_str(prefix);
-                for (i, cell) in cells.iter().enumerate() {
-                    if i > 0 {
-                        out.push(',');
-                    }
-                    write_csv_cell(&mut out, cell);
-                }
-            }
-            SweepFormat::Jsonl => {
-                out.push('{');
-                out.push_str(prefix);
-                // A row without an attitude has its stroke and status only: no key stands
-                // for a number that could not be computed.
-                let mut first = true;
-                for (i, cell) in cells.iter().enumerate() {
-                    if matches!(cell, Cell::Empty) {
-                        continue;
-                    }
-                    if !first {
-                        out.push(',');
-                    }
-                    first = false;
-                    let _ = write!(out, "\"{}\":", header.get(i).map_or("", String::as_str));
-                    write_json_cell(&mut out, cell);
-                }
-                out.push('}');
-            }
-        }
-        out.push('\n');
+impl Strokes for GridStrokes {
+    fn count(&self) -> usize {
+        self.0.len()
     }
-    (out, failed)
+    fn at(&self, index: usize) -> f64 {
+        self.0.clone().nth(index).map_or(f64::NAN, round_mm) / MM
+    }
 }
 
 /// `--shard I/N`: the I-th (1-based) of N parts.
@@ -423,50 +155,21 @@ fn shard(spec: &str) -> Result<(usize, usize), Failure> {
     Ok((index, count))
 }
 
-/// The `--over` values of combination `index` (first axis slowest).
-fn combination(axes: &[Axis], mut index: usize) -> Vec<(&str, &str)> {
-    let mut values = vec![("", ""); axes.len()];
-    for (slot, axis) in axes.iter().enumerate().rev() {
-        let count = axis.values.len();
-        values[slot] = (axis.path.as_str(), axis.values[index % count].as_str());
-        index /= count;
+/// How a design sweep's failure reaches the user: every one is the input's.
+fn design_failure(source: &VehicleSource, error: DesignSweepError) -> Failure {
+    match error {
+        DesignSweepError::Vehicle { combination, error } => bad_input(format!(
+            "--over {combination}: {}",
+            describe(&source.origin(), &error)
+        )),
+        other => bad_input(format!("--over: {other}")),
     }
-    values
-}
-
-/// The vehicle of one `--over` combination, validated like a file.
-fn vehicle_of(
-    source: &VehicleSource,
-    values: &[(&str, &str)],
-) -> Result<atv_vehicle::Vehicle, Failure> {
-    let extra = values
-        .iter()
-        .map(|(path, value)| {
-            format!("{path}={value}")
-                .parse::<atv_vehicle::Override>()
-                .map_err(|error| bad_input(format!("--over: {error}")))
-        })
-        .collect::<Result<Vec<_>, _>>()?;
-    let named = values
-        .iter()
-        .map(|(path, value)| format!("{path}={value}"))
-        .collect::<Vec<_>>()
-        .join(" ");
-    source
-        .load_with(&extra)
-        .map(|loaded| loaded.vehicle)
-        .map_err(|failure| match failure {
-            Failure::BadInput(error) => bad_input(format!("--over {named}: {error:#}")),
-            other => other,
-        })
 }
 
 /// Runs `atv sweep`, writing rows to `out` as they are solved, in order, holding at most
 /// [`WINDOW`] chunks at a time. Everything that can be wrong with the input (flags, every
 /// `--over` combination, the strokes) is checked before the first byte is written.
 pub fn run(source: &VehicleSource, args: &SweepArgs, out: &mut dyn Write) -> Result<(), Failure> {
-    use rayon::prelude::*;
-
     let axes = args
         .over
         .iter()
@@ -495,13 +198,17 @@ pub fn run(source: &VehicleSource, args: &SweepArgs, out: &mut dyn Write) -> Res
                     .join(" × ")
             ))
         })?;
+    let loaded = source.load()?;
+    let probe = DesignSweep::new(&loaded.vehicle, axes.clone(), &[][..])
+        .map_err(|error| design_failure(source, error))?;
     // Every combination validated like a file, and its stroke range checked, before any
     // output (the vehicles are rebuilt as they are solved, so memory stays flat).
     let mut changes_mm: Option<atv_numeric::Grid> = None;
-    let mut header: Option<Vec<String>> = None;
+    let mut columns: Option<SweepColumns> = None;
     for index in 0..combinations {
-        let values = combination(&axes, index);
-        let vehicle = vehicle_of(source, &values)?;
+        let vehicle = probe
+            .vehicle(index)
+            .map_err(|error| design_failure(source, error))?;
         let (low, high) = default_range_mm(vehicle.joints());
         let from = args.stroke_change_mm.or(args.from_mm).unwrap_or(low);
         let to = args.stroke_change_mm.or(args.to_mm).unwrap_or(high);
@@ -528,20 +235,24 @@ pub fn run(source: &VehicleSource, args: &SweepArgs, out: &mut dyn Write) -> Res
             }
             changes_mm = Some(changes);
         }
-        if header.is_none() {
-            header = Some(columns(&vehicle, args.compact)?);
+        if columns.is_none() {
+            columns = Some(
+                SweepColumns::of(&vehicle, args.compact)
+                    .map_err(|error| solve_failure(error, "--vehicle (at neutral strokes)"))?,
+            );
         }
     }
-    let Some(changes) = changes_mm else {
+    let (Some(changes), Some(columns)) = (changes_mm, columns) else {
         return Ok(());
     };
-    let header = header.unwrap_or_default();
+    let strokes = GridStrokes(changes);
+    let sweep = DesignSweep::new(&loaded.vehicle, axes, &strokes)
+        .map_err(|error| design_failure(source, error))?;
     // The work: (combination, chunk of strokes), in output order, split into shards.
-    let chunks_per_vehicle = changes.len().div_ceil(CHUNK);
-    let items = combinations * chunks_per_vehicle;
+    let items = sweep.chunk_count();
     let first = items * (shard_index - 1) / shard_count;
     let last = items * shard_index / shard_count;
-    let total = ((last - first) * CHUNK).min(changes.len() * combinations) as u64;
+    let total = ((last - first) * DESIGN_CHUNK).min(strokes.count() * combinations) as u64;
     // A progress bar on a terminal only (indicatif hides it otherwise); stdout stays data.
     let progress = if total >= 20_000 {
         indicatif::ProgressBar::new(total).with_style(
@@ -553,58 +264,39 @@ pub fn run(source: &VehicleSource, args: &SweepArgs, out: &mut dyn Write) -> Res
     } else {
         indicatif::ProgressBar::hidden()
     };
-    let prefix_of = |values: &[(&str, &str)]| -> String {
-        match args.format {
-            SweepFormat::Csv => values
-                .iter()
-                .map(|(_, value)| format!("{value},"))
-                .collect(),
-            SweepFormat::Jsonl => values
-                .iter()
-                .map(|(path, value)| format!("\"{path}\":{value},"))
-                .collect(),
-        }
-    };
+    let paths: Vec<&str> = sweep.axes().iter().map(|a| a.path.as_str()).collect();
     let write = |out: &mut dyn Write, text: &str| -> Result<(), Failure> {
         out.write_all(text.as_bytes()).map_err(Failure::Write)
     };
     if shard_index == 1 && args.format == SweepFormat::Csv {
-        let mut names: Vec<String> = axes.iter().map(|a| a.path.clone()).collect();
-        names.extend(header.iter().cloned());
-        write(out, &(names.join(",") + "\n"))?;
+        write(out, &csv_header(&paths, &columns))?;
     }
     let mut failed = 0;
     let mut start = first;
     while start < last {
         let end = (start + WINDOW * rayon::current_num_threads().max(1)).min(last);
-        let blocks: Vec<Result<Block, Failure>> = (start..end)
-            .into_par_iter()
-            .map(|item| {
-                let values = combination(&axes, item / chunks_per_vehicle);
-                let chunk = item % chunks_per_vehicle;
-                let rows: Vec<f64> = changes
-                    .clone()
-                    .skip(chunk * CHUNK)
-                    .take(CHUNK)
-                    .map(round_mm)
-                    .collect();
-                let vehicle = vehicle_of(source, &values)?;
-                let block = lines(
-                    &vehicle,
-                    &header,
-                    &prefix_of(&values),
-                    &rows,
-                    args.format,
-                    args.compact,
-                );
-                progress.inc(rows.len() as u64);
-                Ok(block)
-            })
-            .collect();
-        for block in blocks {
-            let (rows, block_failed) = block?;
-            failed += block_failed;
-            write(out, &rows)?;
+        let chunks = sweep.solve_chunks(start..end, |solved| progress.inc(solved as u64));
+        for chunk in chunks {
+            let chunk = chunk.map_err(|error| design_failure(source, error))?;
+            let values: Vec<(&str, f64)> = paths.iter().copied().zip(chunk.values).collect();
+            let mut text =
+                String::with_capacity(chunk.results.len() * if args.compact { 400 } else { 1600 });
+            let prefix = match args.format {
+                SweepFormat::Csv => csv_prefix(&values),
+                SweepFormat::Jsonl => json_prefix(&values),
+            };
+            for (stroke, result) in &chunk.results {
+                // A stroke at which this vehicle has no attitude (a long chain bent so far
+                // that an end unit would need its arms past the vertical, or a part below
+                // the ground): the row says so and the sweep goes on.
+                let row = SweepRow::of_result(&columns, *stroke, result);
+                failed += usize::from(!row.is_solved());
+                match args.format {
+                    SweepFormat::Csv => row.write_csv(&prefix, &mut text),
+                    SweepFormat::Jsonl => row.write_json(&columns, &prefix, &mut text),
+                }
+            }
+            write(out, &text)?;
         }
         start = end;
     }
