@@ -498,6 +498,28 @@ fn converged(t: &TerminationReason) -> bool {
 }
 
 /// Fits `free` fields of the vehicle file `raw` to `model`'s observations.
+///
+/// ```
+/// use atv_calibration::{FreeParameter, Measurements, fit};
+/// use atv_vehicle::{RawVehicle, Vehicle};
+///
+/// // Pitches measured on a vehicle with softer torsion bars (k_t = 110, not 123).
+/// let csv = "stroke_change_mm,eta1_deg,eta1_deg_sigma,eta2_deg,eta2_deg_sigma
+/// -40,21.315,0.01,-16.250,0.01
+/// -20,10.428,0.01,-8.133,0.01
+/// -10,4.873,0.01,-4.395,0.01
+/// ";
+/// let measured = Measurements::from_csv(csv, &Vehicle::paper())?;
+/// let free: FreeParameter = "units[*].suspension.torsion_stiffness_n_m_per_rad=60:250".parse()?;
+/// let found = fit(&RawVehicle::paper(), &[free], &measured)?;
+/// assert!((found.parameters[0].value - 110.0).abs() < 5.0);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+///
+/// # Errors
+///
+/// [`FitError`]: a parameter path or bound that does not apply, a model that cannot
+/// predict at the start, or an optimiser that cannot go on.
 pub fn fit(raw: &RawVehicle, free: &[FreeParameter], model: &dyn Model) -> Result<Fit, FitError> {
     let tree = serde_json::to_value(raw).map_err(|e| FitError::Parameter {
         path: "(vehicle)".into(),

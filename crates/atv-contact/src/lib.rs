@@ -67,6 +67,22 @@ pub enum PressureModel {
     Quadratic,
 }
 
+impl PressureModel {
+    /// Short name for output: `linear` or `quadratic`.
+    pub fn name(self) -> &'static str {
+        match self {
+            PressureModel::Linear => "linear",
+            PressureModel::Quadratic => "quadratic",
+        }
+    }
+}
+
+impl std::fmt::Display for PressureModel {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// A pressure distribution p(x) = c2 x² + c1 x + c0 over one contact, Pa.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pressure {
@@ -143,6 +159,26 @@ impl Pressure {
     /// `lone_wheel_patch` (m) centred on it — the track from half way to one neighbour to
     /// half way to the other, one wheel spacing — where the paper's contact length is 0 and
     /// its eq 38 would divide by it. Two or more wheels: [`Pressure::from_wheels`].
+    ///
+    /// ```
+    /// use atv_contact::{Pressure, PressureModel};
+    ///
+    /// // Three wheels 0.2 m apart under a 0.3 m wide track, the front one heaviest.
+    /// let wheels = [(0.2, 1500.0), (0.0, 1000.0), (-0.2, 500.0)];
+    /// for model in [PressureModel::Linear, PressureModel::Quadratic] {
+    ///     let p = Pressure::from_grounded(model, 0.3, &wheels, 0.2)?;
+    ///     // Either law carries the wheels' 3000 N.
+    ///     assert!((p.force() - 3000.0).abs() < 1e-6);
+    /// }
+    /// // A lone wheel spreads its load over the patch.
+    /// let lone = Pressure::from_grounded(PressureModel::Linear, 0.3, &[(0.0, 600.0)], 0.2)?;
+    /// assert!((lone.minimum().1 - 600.0 / (0.3 * 0.2)).abs() < 1e-6);
+    /// # Ok::<(), atv_contact::ContactError>(())
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// [`ContactError`] for no wheel, or wheels and sizes that give no distribution.
     pub fn from_grounded(
         model: PressureModel,
         width: f64,

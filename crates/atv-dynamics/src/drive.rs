@@ -62,6 +62,13 @@ pub enum DriveMode {
     Compliant,
 }
 
+/// The mode's [`DriveMode::name`].
+impl std::fmt::Display for DriveMode {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 impl DriveMode {
     /// Active mode with every cylinder at the same stroke change (m).
     pub fn active_common(vehicle: &Vehicle, stroke_change: f64) -> DriveMode {
@@ -89,6 +96,39 @@ pub struct DriveCondition {
     pub acceleration: f64,
     /// Pressure law under each track.
     pub pressure: PressureModel,
+}
+
+impl DriveCondition {
+    /// A condition checked as [`solve_drive`] checks it: `speed` (m/s) a number > 0 and at
+    /// most [`MAX_SPEED`], `acceleration` (m/s²) finite.
+    ///
+    /// ```
+    /// use atv_contact::PressureModel;
+    /// use atv_dynamics::{Condition, DriveCondition, DriveError};
+    ///
+    /// let cruising = DriveCondition::new(3.0, 0.0, PressureModel::Quadratic)?;
+    /// assert_eq!(cruising.speed, 3.0);
+    /// let error = DriveCondition::new(0.0, 0.0, PressureModel::Linear).unwrap_err();
+    /// assert!(matches!(error, DriveError::BadCondition { condition: Condition::Speed, .. }));
+    /// # Ok::<(), DriveError>(())
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// [`DriveError::BadCondition`] naming the [`Condition`] out of range.
+    pub fn new(
+        speed: f64,
+        acceleration: f64,
+        pressure: PressureModel,
+    ) -> Result<DriveCondition, DriveError> {
+        let condition = DriveCondition {
+            speed,
+            acceleration,
+            pressure,
+        };
+        check(&condition)?;
+        Ok(condition)
+    }
 }
 
 /// Why a driving state could not be found.

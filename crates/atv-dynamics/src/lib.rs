@@ -54,8 +54,8 @@ pub use drive::{
 };
 pub use joints::{JointLoads, UnitForces, joint_loads};
 pub use statics::{
-    Hint, JointAttitude, Residuals, RigidPoint, SolveError, SolveMethod, StaticAttitude,
-    StaticSolver, StopSet, UnitAttitude, WheelAttitude, WheelState,
+    Hint, JointAttitude, NoEquilibriumReason, Residuals, RigidPoint, SolveError, SolveMethod,
+    StaticAttitude, StaticSolver, StopSet, UnitAttitude, WheelAttitude, WheelState,
 };
 pub use sweep::{
     DESIGN_CHUNK, DesignAxis, DesignChunk, DesignSweep, DesignSweepError, Strokes, SweepResult,

@@ -87,7 +87,7 @@ pub enum SolveError {
         /// The stroke changes, m, one per cylinder in chain order.
         stroke_changes: Vec<f64>,
         /// What failed.
-        reason: String,
+        reason: NoEquilibriumReason,
         /// The smallest residual any attempt reached.
         residuals: Residuals,
     },
@@ -142,6 +142,58 @@ fn show_mm(changes: &[f64]) -> String {
 /// round-off only.
 const GROUND_CLEARANCE: f64 = 1e-9;
 
+/// Why the static solver found no equilibrium ([`SolveError::NoEquilibrium`]). Both
+/// carry the first-link angles (rad) between which every arm stays within ±90° of the
+/// ground, the attitudes the trailing-arm model can carry.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum NoEquilibriumReason {
+    /// Neither Newton on any stop set from any start nor the bracketed search converged.
+    NotConverged {
+        /// Smallest such first-link angle, rad.
+        min_link_angle: f64,
+        /// Largest, rad.
+        max_link_angle: f64,
+    },
+    /// Every attitude tried puts a suspension arm past the vertical where it would have to
+    /// carry a wheel.
+    ArmPastVertical {
+        /// Smallest such first-link angle, rad.
+        min_link_angle: f64,
+        /// Largest, rad.
+        max_link_angle: f64,
+    },
+}
+
+impl std::fmt::Display for NoEquilibriumReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            NoEquilibriumReason::NotConverged {
+                min_link_angle,
+                max_link_angle,
+            } => write!(
+                f,
+                "neither Newton on any stop set from any start nor the bracketed search converged (every \
+                 arm stays within ±90° of the ground for first-link angles from {:.2}° to {:.2}° here; beyond, \
+                 a unit can only stand clear of the ground, since an arm past the vertical cannot carry a wheel)",
+                min_link_angle.to_degrees(),
+                max_link_angle.to_degrees()
+            ),
+            NoEquilibriumReason::ArmPastVertical {
+                min_link_angle,
+                max_link_angle,
+            } => write!(
+                f,
+                "every attitude tried puts a suspension arm past the vertical where it would have to carry \
+                 a wheel (the trailing-arm model needs θ0 + η < 90° and θx + η > −90° for a wheel on the \
+                 ground; here that holds for first-link angles from {:.2}° to {:.2}° only)",
+                min_link_angle.to_degrees(),
+                max_link_angle.to_degrees()
+            ),
+        }
+    }
+}
+
 /// The state of one road wheel at rest.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum WheelState {
@@ -154,6 +206,23 @@ pub enum WheelState {
         /// Load carried by the stop on top of the bar's, N.
         stop_reaction: f64,
     },
+}
+
+impl WheelState {
+    /// Short name for output: `free`, `spring` or `stop`.
+    pub fn name(self) -> &'static str {
+        match self {
+            WheelState::Free => "free",
+            WheelState::Spring => "spring",
+            WheelState::OnStop { .. } => "stop",
+        }
+    }
+}
+
+impl std::fmt::Display for WheelState {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
 }
 
 /// One road wheel (per track side) at rest.
@@ -238,6 +307,23 @@ pub enum SolveMethod {
     StopSetSearch,
     /// The bracketed search on the link angle.
     Bracketed,
+}
+
+impl SolveMethod {
+    /// Short name for output: `newton`, `stop-set-search` or `bracketed`.
+    pub fn name(self) -> &'static str {
+        match self {
+            SolveMethod::Newton => "newton",
+            SolveMethod::StopSetSearch => "stop-set-search",
+            SolveMethod::Bracketed => "bracketed",
+        }
+    }
+}
+
+impl std::fmt::Display for SolveMethod {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
 }
 
 /// Every cylinder's stroke change, m, in chain order, from the joints front to back.
@@ -622,11 +708,51 @@ impl<'a> StaticSolver<'a> {
 
     /// Solves for the attitude at `stroke_changes` (m, one per cylinder in chain order:
     /// joint 0 front, joint 0 rear, joint 1 front, …), from a cold start.
+    ///
+    /// ```
+    /// use atv_dynamics::{SolveError, StaticSolver};
+    /// use atv_vehicle::Vehicle;
+    ///
+    /// let vehicle = Vehicle::paper();
+    /// // Front cylinder retracted 10 mm, rear extended 5 mm.
+    /// let attitude = StaticSolver::new(&vehicle).solve(&[-0.010, 0.005])?;
+    /// let joint = &attitude.joints[0];
+    /// assert!((joint.mechanism.front.stroke_change + 0.010).abs() < 1e-15);
+    /// // An equilibrium: the force residual is round-off.
+    /// assert!(attitude.residuals.force < 1e-6);
+    /// // A stroke beyond the cylinder is the caller's error, not a failure to solve.
+    /// let beyond = StaticSolver::new(&vehicle).solve(&[-0.5, -0.5]).unwrap_err();
+    /// assert!(matches!(beyond, SolveError::Stroke(_)));
+    /// # Ok::<(), SolveError>(())
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// [`SolveError`]: a stroke out of range, a chain that cannot stand or would rest
+    /// below the ground, or no equilibrium found.
     pub fn solve(&self, stroke_changes: &[f64]) -> Result<StaticAttitude, SolveError> {
         self.solve_from(stroke_changes, None)
     }
 
     /// Solves with every cylinder at the same stroke change (m), as the paper does.
+    ///
+    /// ```
+    /// use atv_dynamics::StaticSolver;
+    /// use atv_vehicle::Vehicle;
+    ///
+    /// let vehicle = Vehicle::paper();
+    /// let level = StaticSolver::new(&vehicle).solve_common(0.0)?;
+    /// // At mid-stroke the paper's vehicle stands (nearly) level.
+    /// assert!(level.units[0].pitch.abs().to_degrees() < 0.01);
+    /// // Retracting 26 mm lifts the front unit's nose by 13.77° (the paper's Table 7, phase 4).
+    /// let pitched = StaticSolver::new(&vehicle).solve_common(-0.026)?;
+    /// assert!((pitched.units[0].pitch.to_degrees() - 13.77).abs() < 0.01);
+    /// # Ok::<(), atv_dynamics::SolveError>(())
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// As [`StaticSolver::solve`].
     pub fn solve_common(&self, stroke_change: f64) -> Result<StaticAttitude, SolveError> {
         self.solve_common_from(stroke_change, None)
     }
@@ -679,9 +805,9 @@ impl<'a> StaticSolver<'a> {
             moment: f64::INFINITY,
             contact: f64::INFINITY,
         };
-        let fail = |reason: &str, best: Residuals| SolveError::NoEquilibrium {
+        let fail = |reason: NoEquilibriumReason, best: Residuals| SolveError::NoEquilibrium {
             stroke_changes: stroke_changes.to_vec(),
-            reason: reason.to_string(),
+            reason,
             residuals: best,
         };
 
@@ -743,24 +869,19 @@ impl<'a> StaticSolver<'a> {
                 }),
                 Err(None) => {
                     let (low, high) = self.assembly.reachable_link_angles(&rigid.shape);
+                    let (min_link_angle, max_link_angle) = (low, high);
                     let reason = if best.force.is_finite() {
-                        format!(
-                            "neither Newton on any stop set from any start nor the bracketed search converged (every \
-                         arm stays within ±90° of the ground for first-link angles from {:.2}° to {:.2}° here; beyond, \
-                         a unit can only stand clear of the ground, since an arm past the vertical cannot carry a wheel)",
-                            low.to_degrees(),
-                            high.to_degrees()
-                        )
+                        NoEquilibriumReason::NotConverged {
+                            min_link_angle,
+                            max_link_angle,
+                        }
                     } else {
-                        format!(
-                            "every attitude tried puts a suspension arm past the vertical where it would have to carry \
-                         a wheel (the trailing-arm model needs θ0 + η < 90° and θx + η > −90° for a wheel on the \
-                         ground; here that holds for first-link angles from {:.2}° to {:.2}° only)",
-                            low.to_degrees(),
-                            high.to_degrees()
-                        )
+                        NoEquilibriumReason::ArmPastVertical {
+                            min_link_angle,
+                            max_link_angle,
+                        }
                     };
-                    Err(fail(&reason, best))
+                    Err(fail(reason, best))
                 }
             },
         }

@@ -24,6 +24,17 @@ pub type SweepResult = Result<StaticAttitude, SolveError>;
 
 /// Solves the attitude at every point, each a list of stroke changes (m, one per cylinder
 /// in chain order), in parallel; the result for each point is at its index.
+///
+/// ```
+/// use atv_dynamics::sweep_strokes;
+/// use atv_vehicle::Vehicle;
+///
+/// // The front cylinder alone retracted 0 to 20 mm, the rear held at mid-stroke.
+/// let points: Vec<[f64; 2]> = (0..=20).map(|mm| [-f64::from(mm) * 1e-3, 0.0]).collect();
+/// let attitudes = sweep_strokes(&Vehicle::paper(), &points);
+/// assert_eq!(attitudes.len(), 21);
+/// assert!(attitudes.iter().all(Result::is_ok));
+/// ```
 pub fn sweep_strokes<P: AsRef<[f64]> + Sync>(vehicle: &Vehicle, points: &[P]) -> Vec<SweepResult> {
     let solver = StaticSolver::new(vehicle);
     parallel(points, |point, hint| {

@@ -142,6 +142,25 @@ fn leading_edge(vehicle: &Vehicle, attitude: &StaticAttitude) -> f64 {
 
 /// Solves the static attitude at `stroke_changes` (m, chain order) on `ground` (in its own
 /// x), with the first unit's track leading edge at ground x = `position` (m).
+///
+/// ```
+/// use atv_dynamics::{StaticSolver, solve_on_terrain};
+/// use atv_terrain::Flat;
+/// use atv_vehicle::Vehicle;
+///
+/// let vehicle = Vehicle::paper();
+/// // On level ground the terrain solve is the flat one, wherever the vehicle stands.
+/// let on = solve_on_terrain(&vehicle, &Flat::LEVEL, &[-0.026, -0.026], 1.5)?;
+/// let flat = StaticSolver::new(&vehicle).solve_common(-0.026)?;
+/// assert!((on.attitude.units[0].pitch - flat.units[0].pitch).abs() < 1e-9);
+/// assert!(on.contacts.iter().all(|c| c.normal_force >= 0.0));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+///
+/// # Errors
+///
+/// [`TerrainSolveError`]: the static solve's, or a contact the model lacks
+/// ([`TerrainSolveError::Unmodelled`]).
 pub fn solve_on_terrain(
     vehicle: &Vehicle,
     ground: &dyn Ground,

@@ -206,7 +206,7 @@ fn check_solve(vehicle: &Vehicle, front: f64, rear: f64) -> Result<(), TestCaseE
                     prop_assert_eq!(stroke_changes.len(), 2);
                     prop_assert!((stroke_changes[0] - front).abs() < 1e-15);
                     prop_assert!((stroke_changes[1] - rear).abs() < 1e-15);
-                    prop_assert!(!reason.is_empty());
+                    prop_assert!(!reason.to_string().is_empty());
                     prop_assert!(
                         !residuals.force.is_nan()
                             && !residuals.moment.is_nan()

@@ -43,10 +43,10 @@ fn attitude_of_a_three_unit_chain() {
 
 #[test]
 fn plan_for_a_400_mm_wall() {
-    let request = PlanRequest {
-        sample_step: 0.1,
-        ..PlanRequest::paper(0.4)
-    };
+    let request = PlanRequest::default()
+        .with_wall_height(0.4)
+        .and_then(|request| request.with_sample_step(0.1))
+        .expect("a valid request");
     let text = plan_json(&Vehicle::paper(), &request).expect("plans");
     assert_eq!(text, golden("plan-paper-400.json"));
 }

@@ -71,6 +71,16 @@ pub enum PitchDirection {
     Down,
 }
 
+/// `pitch-up` (retracting) or `pitch-down` (extending).
+impl std::fmt::Display for PitchDirection {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            PitchDirection::Up => "pitch-up",
+            PitchDirection::Down => "pitch-down",
+        })
+    }
+}
+
 impl PitchDirection {
     /// The direction a stroke change from neutral drives: retraction (≤ 0) pitches up.
     pub fn of_stroke_change(stroke_change: f64) -> PitchDirection {

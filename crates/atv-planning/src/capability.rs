@@ -379,6 +379,24 @@ pub fn maximise_over_stroke(
 
 /// The highest wall the vehicle can climb, searching each phase's joint stroke range on a
 /// grid of `step` (m) and refining each phase's best between grid neighbours.
+///
+/// ```
+/// use atv_planning::capability;
+/// use atv_vehicle::Vehicle;
+///
+/// let reach = capability(&Vehicle::paper(), 0.5e-3)?;
+/// // Section 4.3.4: 592.8 mm by pitching, limited by the rear idler (phase 4), against
+/// // 263.0 mm standing level.
+/// assert!((reach.wall_height() - 0.59281).abs() < 1e-5);
+/// assert_eq!(reach.limiting().phase.number(), 4);
+/// assert!((reach.level_sprocket_height - 0.26304).abs() < 1e-5);
+/// # Ok::<(), atv_planning::CapabilityError>(())
+/// ```
+///
+/// # Errors
+///
+/// [`CapabilityError`]: a step that is not a number > 0 or too fine, a vehicle standing at
+/// no stroke, or a solver failure.
 pub fn capability(vehicle: &Vehicle, step: f64) -> Result<Capability, CapabilityError> {
     let grid = grid(vehicle, step)?;
     let solver = StaticSolver::new(vehicle);
@@ -447,6 +465,22 @@ fn standing_refinement(
 /// For each phase, the smallest stroke change of its joint (either sign) with which its
 /// point clears `wall_height` (m), searched on a grid of `step` (m) and refined by
 /// bisection; an error naming the first phase that cannot clear it anywhere in the range.
+///
+/// ```
+/// use atv_planning::clearances;
+/// use atv_vehicle::Vehicle;
+///
+/// // The paper's Table 7: a 400 mm wall needs −19, +22, +26 and −26 mm.
+/// let needs = clearances(&Vehicle::paper(), 0.4, 0.5e-3)?;
+/// let whole_mm: Vec<f64> = needs.iter().map(|c| (c.whole_mm_stroke_change * 1e3).round()).collect();
+/// assert_eq!(whole_mm, [-19.0, 22.0, 26.0, -26.0]);
+/// # Ok::<(), atv_planning::CapabilityError>(())
+/// ```
+///
+/// # Errors
+///
+/// [`CapabilityError::NotClimbable`] naming the first phase that cannot reach the wall,
+/// or the errors of [`capability`].
 pub fn clearances(
     vehicle: &Vehicle,
     wall_height: f64,

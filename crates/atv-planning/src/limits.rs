@@ -48,6 +48,13 @@ pub enum Limit {
     ModelSpeed,
 }
 
+/// The limit's [`Limit::describe`].
+impl std::fmt::Display for Limit {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.describe())
+    }
+}
+
 impl Limit {
     /// The limit as a field path of the vehicle file (or the flag it came from), e.g.
     /// `joints[0].front_cylinder.max_speed_mm_s (extending)`.

@@ -24,6 +24,22 @@ pub enum EndSlopes {
     Zero,
 }
 
+impl EndSlopes {
+    /// Short name for output: `pchip` or `zero`.
+    pub fn name(self) -> &'static str {
+        match self {
+            EndSlopes::Pchip => "pchip",
+            EndSlopes::Zero => "zero",
+        }
+    }
+}
+
+impl std::fmt::Display for EndSlopes {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// Knots that cannot be interpolated.
 #[derive(Debug, Clone, Copy, PartialEq, Error)]
 #[non_exhaustive]

@@ -153,6 +153,12 @@ impl Timing {
     }
 }
 
+impl std::fmt::Display for Timing {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// The outcome of a check.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Status {
@@ -245,6 +251,146 @@ impl PlanRequest {
             search_step: 0.5e-3,
             timing: Timing::Reference,
         }
+    }
+}
+
+/// The paper's case for a 400 mm wall ([`PlanRequest::paper`]).
+impl Default for PlanRequest {
+    fn default() -> Self {
+        PlanRequest::paper(0.4)
+    }
+}
+
+/// Validated setters, each checking its value as [`plan_wall_crossing`] does
+/// ([`PlanError::BadRequest`] naming the [`RequestField`]).
+///
+/// ```
+/// use atv_planning::{PlanError, PlanRequest, RequestField, Timing};
+///
+/// let request = PlanRequest::default()
+///     .with_wall_height(0.3)?
+///     .with_sample_step(0.05)?
+///     .with_timing(Timing::TotalTime(30.0))?;
+/// assert_eq!(request.wall_height, 0.3);
+/// let error = PlanRequest::default().with_speed(-1.0).unwrap_err();
+/// assert!(matches!(error, PlanError::BadRequest { field: RequestField::Speed, .. }));
+/// # Ok::<(), PlanError>(())
+/// ```
+impl PlanRequest {
+    /// The wall height, m (> 0).
+    ///
+    /// # Errors
+    ///
+    /// [`PlanError::BadRequest`] for a value that is not a number > 0.
+    pub fn with_wall_height(mut self, wall_height: f64) -> Result<Self, PlanError> {
+        self.wall_height = positive(RequestField::WallHeight, wall_height)?;
+        Ok(self)
+    }
+
+    /// The wall width along the travel, m (> 0).
+    ///
+    /// # Errors
+    ///
+    /// [`PlanError::BadRequest`] for a value that is not a number > 0.
+    pub fn with_wall_width(mut self, wall_width: f64) -> Result<Self, PlanError> {
+        self.wall_width = positive(RequestField::WallWidth, wall_width)?;
+        Ok(self)
+    }
+
+    /// The gap from the first sprocket envelope to the wall face at the start, m (> 0).
+    ///
+    /// # Errors
+    ///
+    /// [`PlanError::BadRequest`] for a value that is not a number > 0.
+    pub fn with_start_distance(mut self, start_distance: f64) -> Result<Self, PlanError> {
+        self.start_distance = positive(RequestField::StartDistance, start_distance)?;
+        Ok(self)
+    }
+
+    /// The reference speed of the first unit, m/s (> 0).
+    ///
+    /// # Errors
+    ///
+    /// [`PlanError::BadRequest`] for a value that is not a number > 0.
+    pub fn with_speed(mut self, speed: f64) -> Result<Self, PlanError> {
+        self.speed = positive(RequestField::Speed, speed)?;
+        Ok(self)
+    }
+
+    /// The duration of the recovery phase, s (> 0).
+    ///
+    /// # Errors
+    ///
+    /// [`PlanError::BadRequest`] for a value that is not a number > 0.
+    pub fn with_recovery_duration(mut self, duration: f64) -> Result<Self, PlanError> {
+        self.recovery_duration = positive(RequestField::RecoveryDuration, duration)?;
+        Ok(self)
+    }
+
+    /// The trajectory sample spacing, s (> 0).
+    ///
+    /// # Errors
+    ///
+    /// [`PlanError::BadRequest`] for a value that is not a number > 0.
+    pub fn with_sample_step(mut self, step: f64) -> Result<Self, PlanError> {
+        self.sample_step = positive(RequestField::SampleStep, step)?;
+        Ok(self)
+    }
+
+    /// The stroke grid of the key-state search, m (> 0).
+    ///
+    /// # Errors
+    ///
+    /// [`PlanError::BadRequest`] for a value that is not a number > 0.
+    pub fn with_search_step(mut self, step: f64) -> Result<Self, PlanError> {
+        self.search_step = positive(RequestField::SearchStep, step)?;
+        Ok(self)
+    }
+
+    /// A stroke-rate limit for every cylinder, m/s (> 0), in place of the vehicle's.
+    ///
+    /// # Errors
+    ///
+    /// [`PlanError::BadRequest`] for a value that is not a number > 0.
+    pub fn with_max_stroke_rate(mut self, rate: f64) -> Result<Self, PlanError> {
+        self.max_stroke_rate = Some(positive(RequestField::MaxStrokeRate, rate)?);
+        Ok(self)
+    }
+
+    /// A sprocket-acceleration limit, rad/s² (> 0), in place of the vehicle's.
+    ///
+    /// # Errors
+    ///
+    /// [`PlanError::BadRequest`] for a value that is not a number > 0.
+    pub fn with_max_sprocket_acceleration(mut self, limit: f64) -> Result<Self, PlanError> {
+        self.max_sprocket_acceleration =
+            Some(positive(RequestField::MaxSprocketAcceleration, limit)?);
+        Ok(self)
+    }
+
+    /// How the time along the path is chosen (a total time must be > 0).
+    ///
+    /// # Errors
+    ///
+    /// [`PlanError::BadRequest`] for a total time that is not a number > 0.
+    pub fn with_timing(mut self, timing: Timing) -> Result<Self, PlanError> {
+        if let Timing::TotalTime(total) = timing {
+            positive(RequestField::TotalTime, total)?;
+        }
+        self.timing = timing;
+        Ok(self)
+    }
+
+    /// The end slopes of the PCHIP trajectories.
+    pub fn with_end_slopes(mut self, end_slopes: EndSlopes) -> Self {
+        self.end_slopes = end_slopes;
+        self
+    }
+
+    /// The pressure law of the traction balance.
+    pub fn with_pressure(mut self, pressure: PressureModel) -> Self {
+        self.pressure = pressure;
+        self
     }
 }
 

@@ -243,11 +243,7 @@ pub struct AttitudeRecord {
 
 /// The name of a solve method in output.
 pub fn method_name(method: SolveMethod) -> &'static str {
-    match method {
-        SolveMethod::Newton => "newton",
-        SolveMethod::StopSetSearch => "stop-set-search",
-        SolveMethod::Bracketed => "bracketed",
-    }
+    method.name()
 }
 
 impl AttitudeRecord {

@@ -16,13 +16,10 @@ use serde::Serialize;
 
 use crate::MM;
 
-/// The name of a wheel state in output: `free`, `spring` or `stop`.
+/// The name of a wheel state in output: `free`, `spring` or `stop`
+/// ([`WheelState::name`]).
 pub fn state_name(state: WheelState) -> &'static str {
-    match state {
-        WheelState::Free => "free",
-        WheelState::Spring => "spring",
-        WheelState::OnStop { .. } => "stop",
-    }
+    state.name()
 }
 
 /// A point as `[x, z]` in millimetres.

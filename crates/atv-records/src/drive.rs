@@ -233,10 +233,7 @@ pub struct DriveSweepRecord {
 
 /// The name of a pressure law in output.
 pub fn pressure_name(model: PressureModel) -> &'static str {
-    match model {
-        PressureModel::Linear => "linear",
-        PressureModel::Quadratic => "quadratic",
-    }
+    model.name()
 }
 
 /// The track's lowest pressure, kPa; `None` with no wheel on the ground.

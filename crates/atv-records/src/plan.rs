@@ -208,10 +208,7 @@ fn key_mm(change: f64) -> f64 {
 
 /// The name of an end-slope rule in output.
 pub fn end_slopes_name(end_slopes: EndSlopes) -> &'static str {
-    match end_slopes {
-        EndSlopes::Pchip => "pchip",
-        EndSlopes::Zero => "zero",
-    }
+    end_slopes.name()
 }
 
 impl PhaseRecord {

@@ -58,10 +58,7 @@ pub struct DistributionRecord {
 
 /// The name of a pressure law in output.
 pub fn model_name(model: PressureModel) -> &'static str {
-    match model {
-        PressureModel::Linear => "linear",
-        PressureModel::Quadratic => "quadratic",
-    }
+    model.name()
 }
 
 impl DistributionRecord {

@@ -28,6 +28,8 @@ pub mod facts;
 pub mod figures;
 pub mod model;
 pub mod rows;
+pub mod summary;
+pub mod text;
 
 use std::fmt::Write as _;
 

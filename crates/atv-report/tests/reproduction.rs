@@ -21,7 +21,7 @@ fn calibrations() -> Vec<atv_report::calibration::Calibrated> {
 
 /// The paper calibration: the fitted values and χ² held as numbers, not only as text.
 /// The stiffness alone comes out at 0.90 × 123 N·m/rad; with the static arm angle and the
-/// masses free too, at 0.936 × 123 (MODEL.md §11 found 0.937 by hand) with θs and m all
+/// masses free too, at 0.936 × 123 (docs/model.md, "The paper, calibrated", found 0.937 by hand) with θs and m all
 /// but unchanged. χ² far above its dof: the offsets exceed the printing's rounding, so no
 /// fit of these fields explains every row.
 #[test]

@@ -69,6 +69,11 @@ pub mod prelude {
         Override, PAPER_VEHICLE_JSON, RawVehicle, ValidationErrors, Vehicle, VehicleError, load,
     };
 
+    pub use atv_dynamics::{DesignAxis, DesignSweep};
+
     #[cfg(feature = "serde")]
-    pub use atv_records::{AttitudeRecord, PlanRecord, SweepColumns, SweepRow, to_json};
+    pub use atv_records::{
+        AttitudeRecord, CapabilityRecord, DriveRecord, MechanismRecord, PlanRecord, PressureRecord,
+        SweepColumns, SweepRow, to_json,
+    };
 }
