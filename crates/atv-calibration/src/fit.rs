@@ -197,6 +197,7 @@ pub enum FitError {
 
 /// One fitted parameter.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[non_exhaustive]
 pub struct FittedParameter {
     /// The field path.
     pub path: String,
@@ -244,6 +245,7 @@ pub struct Residual {
 
 /// A finished fit.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[non_exhaustive]
 pub struct Fit {
     /// The fitted parameters, in the order given.
     pub parameters: Vec<FittedParameter>,

@@ -175,14 +175,63 @@ pub enum DriveError {
     #[error("no compliant-mode equilibrium: {reason}; best scaled residual {residual:.3e}")]
     NoEquilibrium {
         /// What went wrong.
-        reason: String,
+        reason: CompliantFailure,
         /// Largest scaled residual at the best iterate.
         residual: f64,
     },
 }
 
+/// Why the compliant-mode equilibrium was not found ([`DriveError::NoEquilibrium`]).
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum CompliantFailure {
+    /// Newton made no progress.
+    Stalled,
+    /// An attitude tried puts a road-wheel arm past the vertical.
+    ArmPastVertical,
+    /// An attitude tried puts a wheel on its bump stop (the mode needs every arm free).
+    AtBumpStop {
+        /// Unit, front = 0.
+        unit: usize,
+        /// Wheel of the unit, front = 0.
+        wheel: usize,
+        /// The unit as named in messages, `units[i] (name)`.
+        unit_name: String,
+    },
+    /// The Newton system was singular.
+    Singular {
+        /// The linear solve's residual.
+        residual: f64,
+    },
+    /// The equilibrium lies at the edge of the model (an arm at its stop).
+    AtModelEdge,
+}
+
+impl std::fmt::Display for CompliantFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            CompliantFailure::Stalled => f.write_str("Newton stalled"),
+            CompliantFailure::ArmPastVertical => f.write_str("an arm would pass the vertical"),
+            CompliantFailure::AtBumpStop {
+                wheel, unit_name, ..
+            } => write!(
+                f,
+                "wheel {} of {unit_name} would reach its bump stop (compliant mode needs every arm free of its stop)",
+                wheel + 1
+            ),
+            CompliantFailure::Singular { residual } => {
+                write!(f, "singular Newton system (solve residual {residual:.3e})")
+            }
+            CompliantFailure::AtModelEdge => {
+                f.write_str("the equilibrium lies at the edge of the model (an arm at its stop)")
+            }
+        }
+    }
+}
+
 /// One unit's track (one side) while driving.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct TrackDrive {
     /// Vertical load of the track side, N (Σq).
     pub wheel_force: f64,
@@ -201,6 +250,7 @@ pub struct TrackDrive {
 
 /// The vehicle driving.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct DriveState {
     /// The mode.
     pub mode: DriveMode,
@@ -620,11 +670,11 @@ fn compliant(
     // The attitude at x (every cylinder floating), or why there is none.
     // Units, each joint's hitches (o_A1, o_A2) and the first link angle, or why not.
     type Floating = (Vec<UnitAttitude>, Vec<(Point, Point)>, f64);
-    let attitude = |x: &[f64]| -> Result<Floating, String> {
+    let attitude = |x: &[f64]| -> Result<Floating, CompliantFailure> {
         let shape = ChainShape::new(vehicle, &angles_of(x));
         let pose = asm
             .pose(&shape, x[0], x[1])
-            .ok_or_else(|| "an arm would pass the vertical".to_string())?;
+            .ok_or(CompliantFailure::ArmPastVertical)?;
         for unit in 0..asm.unit_count() {
             let mut at_stop = None;
             let mut past_vertical = false;
@@ -640,21 +690,21 @@ fn compliant(
                 },
             );
             if past_vertical {
-                return Err("an arm would pass the vertical".to_string());
+                return Err(CompliantFailure::ArmPastVertical);
             }
             if let Some(wheel) = at_stop {
-                return Err(format!(
-                    "wheel {} of {} would reach its bump stop (compliant mode needs every arm free of its stop)",
-                    wheel + 1,
-                    unit_name(vehicle, unit)
-                ));
+                return Err(CompliantFailure::AtBumpStop {
+                    unit,
+                    wheel,
+                    unit_name: unit_name(vehicle, unit),
+                });
             }
         }
         let units = unit_attitudes(&asm, &pose, |_| None);
         let hitches = (0..joints).map(|k| pose.joint_hitches(k)).collect();
         Ok((units, hitches, pose.link_angle_of(0)))
     };
-    let residual = |x: &Vector| -> Result<Vector, String> {
+    let residual = |x: &Vector| -> Result<Vector, CompliantFailure> {
         let (units, hitches, link_angle) = attitude(&x[..n])?;
         let tracks = Tracks::of(vehicle, &units, condition.pressure);
         let net = tracks.net(vehicle, rule, x[n - 1]);
@@ -680,7 +730,7 @@ fn compliant(
     options.max_iterations = 60;
     // Any decrease of the merit will do (the steps are full Newton steps, halved).
     options.armijo = 0.0;
-    let last_reason = std::cell::RefCell::new("Newton stalled".to_string());
+    let last_reason = std::cell::RefCell::new(CompliantFailure::Stalled);
     let mut jacobian_failed = false;
     let outcome = damped_newton(
         x0,
@@ -709,12 +759,8 @@ fn compliant(
     let x = &outcome.x[..n];
     let reason = match outcome.termination {
         Termination::Converged => None,
-        Termination::Singular { residual } => Some(format!(
-            "singular Newton system (solve residual {residual:.3e})"
-        )),
-        Termination::Diverged if jacobian_failed => {
-            Some("the equilibrium lies at the edge of the model (an arm at its stop)".to_string())
-        }
+        Termination::Singular { residual } => Some(CompliantFailure::Singular { residual }),
+        Termination::Diverged if jacobian_failed => Some(CompliantFailure::AtModelEdge),
         _ => Some(last_reason.borrow().clone()),
     };
     if let Some(reason) = reason {

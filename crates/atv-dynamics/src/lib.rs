@@ -48,9 +48,9 @@ pub use design::{
     DesignError, DesignSpace, MAX_MID_STROKE_MECHANISM_ANGLE, StandOutcome, check_design,
 };
 pub use drive::{
-    Condition, DriveCondition, DriveError, DriveMode, DriveState, TrackDrive, acceleration_sweep,
-    coupling_sign_changes, locked_stroke_changes, solve_drive, stroke_change_for_relative_pitch,
-    stroke_change_for_unit_pitch,
+    CompliantFailure, Condition, DriveCondition, DriveError, DriveMode, DriveState, TrackDrive,
+    acceleration_sweep, coupling_sign_changes, locked_stroke_changes, solve_drive,
+    stroke_change_for_relative_pitch, stroke_change_for_unit_pitch,
 };
 pub use joints::{JointLoads, UnitForces, joint_loads};
 pub use statics::{

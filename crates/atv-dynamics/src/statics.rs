@@ -227,6 +227,7 @@ impl std::fmt::Display for WheelState {
 
 /// One road wheel (per track side) at rest.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct WheelAttitude {
     /// Arm angle from the ground, rad.
     pub arm_angle: f64,
@@ -243,6 +244,7 @@ pub struct WheelAttitude {
 /// One unit at rest. Points are in the ground frame: X forward from joint 0's front hitch
 /// (the first unit's rear hitch), Z up from the ground.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct UnitAttitude {
     /// Pitch η_i to the ground, rad.
     pub pitch: f64,
@@ -369,6 +371,7 @@ impl std::fmt::Display for RigidPoint {
 
 /// One joint at rest.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct JointAttitude {
     /// Its two cylinders at the given stroke changes (η_A1, η_A2, capacities).
     pub mechanism: MechanismState,
@@ -437,6 +440,7 @@ impl JointAttitude {
 
 /// The vehicle at rest for given strokes.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct StaticAttitude {
     /// Every unit, front to back.
     pub units: Vec<UnitAttitude>,

@@ -215,6 +215,7 @@ pub enum CapabilityError {
 
 /// The best a phase's governing point reaches over the stroke range.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct PhaseReach {
     /// The phase.
     pub phase: Phase,
@@ -228,6 +229,7 @@ pub struct PhaseReach {
 
 /// The highest wall the vehicle can climb with pitch adjustment.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct Capability {
     /// Front-sprocket height standing level: the wall a rigid vehicle could climb, m.
     pub level_sprocket_height: f64,
@@ -259,6 +261,7 @@ impl Capability {
 
 /// Smallest stroke change with which one phase clears a wall.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct PhaseClearance {
     /// The phase.
     pub phase: Phase,

@@ -485,6 +485,7 @@ pub enum PlanError {
 
 /// One phase of the plan.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct PlanPhase {
     /// 1 … 2N + 1.
     pub number: usize,
@@ -520,6 +521,7 @@ impl PlanPhase {
 
 /// One trajectory sample.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct Sample {
     /// Time, s.
     pub time: f64,
@@ -630,6 +632,7 @@ impl std::fmt::Display for CheckKind {
 
 /// One feasibility check over the sampled trajectory.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct Check {
     /// What it checks (and the unit of `value` and `limit`).
     pub kind: CheckKind,
@@ -656,6 +659,7 @@ pub struct Check {
 
 /// A complete wall-crossing plan.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct Plan {
     /// The request.
     pub request: PlanRequest,

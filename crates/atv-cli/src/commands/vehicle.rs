@@ -4,17 +4,14 @@ use std::path::PathBuf;
 
 use anyhow::anyhow;
 use atv_dynamics::{DesignSpace, StandOutcome, check_design};
-use atv_kinematics::{LevelAttitude, LevelHitch, LevelJoint, level_attitude};
-use atv_vehicle::{RawVehicle, Vehicle};
+use atv_kinematics::level_attitude;
+use atv_records::vehicle::{LevelRecord, LevelUnitRecord, VehicleRecord};
+use atv_vehicle::RawVehicle;
 use clap::{Args, Subcommand};
-use serde::Serialize;
 
-use crate::chain;
 use crate::failure::Failure;
 use crate::render::{SummaryFormat, Table, fixed, json};
 use crate::source::{VehicleSource, read_file};
-
-const MM: f64 = 1e3;
 
 /// `atv vehicle`: the validated vehicle plus its level geometry.
 #[derive(Debug, Args)]
@@ -47,110 +44,12 @@ enum VehicleAction {
     },
 }
 
-#[derive(Serialize)]
-struct DerivedUnit {
-    name: String,
-    theta0_deg: f64,
-    static_wheel_load_n: f64,
-    level_sprocket_height_mm: f64,
-    level_idler_height_mm: f64,
-    /// The unit's one hitch (first and last units); `None` for a middle unit, which has two.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    level_hitch_height_mm: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    level_front_hitch_height_mm: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    level_rear_hitch_height_mm: Option<f64>,
-    level_centre_of_mass_height_mm: f64,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    centre_of_mass_to_hitch_mm: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    centre_of_mass_to_front_hitch_mm: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    centre_of_mass_to_rear_hitch_mm: Option<f64>,
-    level_contact_length_mm: f64,
-}
-
-#[derive(Serialize)]
-struct DerivedJoint {
-    front_cylinder_neutral_stroke_mm: f64,
-    rear_cylinder_neutral_stroke_mm: f64,
-    eta_a1_at_neutral_deg: f64,
-    eta_a2_at_neutral_deg: f64,
-}
-
-#[derive(Serialize)]
-struct Derived {
-    total_mass_kg: f64,
-    unit_count: usize,
-    /// The highest wall the vehicle can climb without pitching: the first unit's sprocket.
-    level_sprocket_height_mm: f64,
-    /// A two-unit vehicle's one joint, at the top level as before.
-    #[serde(flatten)]
-    two_unit: Option<DerivedJoint>,
-    units: Vec<DerivedUnit>,
-    joints: Vec<DerivedJoint>,
-}
-
-#[derive(Serialize)]
-struct VehicleReport<'a> {
-    vehicle: &'a RawVehicle,
-    derived: Derived,
-}
-
-fn derive(vehicle: &Vehicle, level: &LevelAttitude) -> Derived {
-    let joint_of = |joint: &LevelJoint| DerivedJoint {
-        front_cylinder_neutral_stroke_mm: joint.neutral_strokes.0 * MM,
-        rear_cylinder_neutral_stroke_mm: joint.neutral_strokes.1 * MM,
-        eta_a1_at_neutral_deg: joint.neutral_mechanism_angles.0.to_degrees(),
-        eta_a2_at_neutral_deg: joint.neutral_mechanism_angles.1.to_degrees(),
-    };
-    let joints: Vec<DerivedJoint> = level.joints.iter().map(joint_of).collect();
-    let two_unit = (vehicle.unit_count() == 2).then(|| joint_of(&level.joints[0]));
-    Derived {
-        total_mass_kg: vehicle.mass(),
-        unit_count: vehicle.unit_count(),
-        level_sprocket_height_mm: level.units[0].sprocket_height * MM,
-        two_unit,
-        units: level
-            .units
-            .iter()
-            .enumerate()
-            .map(|(index, unit)| {
-                let height = |h: Option<LevelHitch>| h.map(|h| h.height * MM);
-                let distance = |h: Option<LevelHitch>| h.map(|h| h.centre_of_mass_distance * MM);
-                // An end unit has one hitch: today's keys name it.
-                let only = match (unit.front_hitch, unit.rear_hitch) {
-                    (Some(_), Some(_)) => None,
-                    (front, rear) => front.or(rear),
-                };
-                DerivedUnit {
-                    name: chain::display_name(vehicle, index),
-                    theta0_deg: unit.free_arm_angle.to_degrees(),
-                    static_wheel_load_n: unit.wheel_load,
-                    level_sprocket_height_mm: unit.sprocket_height * MM,
-                    level_idler_height_mm: unit.idler_height * MM,
-                    level_hitch_height_mm: height(only),
-                    level_front_hitch_height_mm: height(unit.front_hitch),
-                    level_rear_hitch_height_mm: height(unit.rear_hitch),
-                    level_centre_of_mass_height_mm: unit.centre_of_mass_height * MM,
-                    centre_of_mass_to_hitch_mm: distance(only),
-                    centre_of_mass_to_front_hitch_mm: distance(unit.front_hitch),
-                    centre_of_mass_to_rear_hitch_mm: distance(unit.rear_hitch),
-                    level_contact_length_mm: unit.contact_length * MM,
-                }
-            })
-            .collect(),
-        joints,
-    }
-}
-
 /// A cell for an optional value ("—" where the unit has no such hitch).
 fn maybe(value: Option<f64>, decimals: usize) -> String {
     value.map_or_else(|| "—".to_string(), |v| fixed(v, decimals))
 }
 
-fn table(raw: &RawVehicle, derived: &Derived) -> String {
+fn table(raw: &RawVehicle, derived: &LevelRecord) -> String {
     let mut out = format!("Vehicle: {}\n\n", raw.name);
 
     let mut header = vec!["unit".to_string()];
@@ -183,7 +82,7 @@ fn table(raw: &RawVehicle, derived: &Derived) -> String {
         units.row(row);
     }
     let two_units = derived.units.len() == 2;
-    type Pick = fn(&DerivedUnit) -> Option<f64>;
+    type Pick = fn(&LevelUnitRecord) -> Option<f64>;
     let mut derived_rows: Vec<(&str, Pick, usize)> = vec![
         ("theta0_deg (derived)", |d| Some(d.theta0_deg), 3),
         ("static_wheel_load_n", |d| Some(d.static_wheel_load_n), 3),
@@ -351,12 +250,9 @@ pub fn run(source: &VehicleSource, args: &VehicleArgs) -> Result<String, Failure
     let loaded = source.load()?;
     let vehicle = &loaded.vehicle;
     let level = level_attitude(vehicle);
-    let derived = derive(vehicle, &level);
+    let record = VehicleRecord::new(&loaded.raw, vehicle, &level);
     match args.format {
-        SummaryFormat::Json => json(&VehicleReport {
-            vehicle: &loaded.raw,
-            derived,
-        }),
-        SummaryFormat::Table => Ok(table(&loaded.raw, &derived)),
+        SummaryFormat::Json => json(&record),
+        SummaryFormat::Table => Ok(table(&loaded.raw, &record.derived)),
     }
 }
