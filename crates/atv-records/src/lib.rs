@@ -12,6 +12,7 @@
 //!   lines, with the `--over` values leading);
 //! - [`capability`]: [`CapabilityRecord`], `atv capability --format json`;
 //! - [`drive`]: [`DriveRecord`], [`DriveSweepRecord`], `atv drive --format json`;
+//! - [`fit`]: [`FitRecord`], `atv fit --format json`;
 //! - [`mechanism`]: [`MechanismRecord`], `atv mechanism --format json`;
 //! - [`plan`]: [`PlanRecord`], `atv plan --format json` and its CSV trajectory.
 //!
@@ -37,6 +38,7 @@ pub mod attitude;
 pub mod capability;
 pub mod chain;
 pub mod drive;
+pub mod fit;
 pub mod mechanism;
 pub mod plan;
 pub mod pressure;
@@ -50,6 +52,7 @@ pub use attitude::{
 pub use capability::{CapabilityRecord, ClearanceRecord, PhaseReachRecord};
 pub use chain::{JointRecord, UnitHeadRecord, UnitRecord, WheelRecord};
 pub use drive::{DriveRecord, DriveSweepRecord};
+pub use fit::FitRecord;
 pub use mechanism::{MechanismCurveRecord, MechanismRecord};
 pub use plan::{CheckRecord, PhaseRecord, PlanRecord, SampleRecord};
 pub use pressure::PressureRecord;
@@ -80,3 +83,6 @@ pub fn to_json(value: &impl serde::Serialize) -> Result<String, serde_json::Erro
     text.push('\n');
     Ok(text)
 }
+
+#[cfg(test)]
+mod tests;

@@ -4,9 +4,9 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use anyhow::anyhow;
-use atv_calibration::{Fit, FitError, FreeParameter, KeyUnit, Measurements, PredictError, fit};
+use atv_calibration::{FitError, FreeParameter, Measurements, PredictError, fit};
+use atv_records::FitRecord;
 use clap::Args;
-use serde::Serialize;
 
 use crate::failure::{Failure, bad_input, internal};
 use crate::files::write_atomically;
@@ -70,145 +70,6 @@ pub struct FitArgs {
     format: SummaryFormat,
 }
 
-#[derive(Serialize)]
-struct ParameterReport {
-    path: String,
-    start: f64,
-    value: f64,
-    /// Left out, with `not_computed` saying why, for a field the data do not determine.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    std_error: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    std_error_scaled: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    interval: Option<[f64; 2]>,
-    /// The keys left out and why.
-    #[serde(skip_serializing_if = "Vec::is_empty")]
-    not_computed: Vec<&'static str>,
-    identifiable: bool,
-    at_bound: bool,
-    bounds: Option<[f64; 2]>,
-}
-
-#[derive(Serialize)]
-struct ResidualReport {
-    line: usize,
-    key: String,
-    unit: &'static str,
-    measured: f64,
-    model: f64,
-    sigma: f64,
-    weighted: f64,
-}
-
-#[derive(Serialize)]
-struct CombinationReport {
-    /// One coefficient per parameter, of its relative change.
-    relative_coefficients: Vec<f64>,
-    /// `None` (null) for a combination the data do not move at all.
-    std_error: Option<f64>,
-    determined: bool,
-}
-
-#[derive(Serialize)]
-struct FitReport {
-    parameters: Vec<ParameterReport>,
-    correlation: Vec<Vec<Option<f64>>>,
-    combinations: Vec<CombinationReport>,
-    residuals: Vec<ResidualReport>,
-    chi_square: f64,
-    dof: usize,
-    reduced_chi_square: f64,
-    start_chi_square: f64,
-    condition_number: Option<f64>,
-    all_identifiable: bool,
-    evaluations: usize,
-    termination: String,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    vehicle_written: Option<String>,
-}
-
-fn unit_name(unit: KeyUnit) -> &'static str {
-    match unit {
-        KeyUnit::Degrees => "deg",
-        KeyUnit::Millimetres => "mm",
-        KeyUnit::Newtons => "N",
-        KeyUnit::NewtonMetres => "N·m",
-        KeyUnit::Count => "",
-    }
-}
-
-/// A finite number or `None` (JSON null): no NaN or infinity in output.
-fn finite(value: f64) -> Option<f64> {
-    value.is_finite().then_some(value)
-}
-
-fn report(data: &Measurements, result: &Fit, written: Option<String>) -> FitReport {
-    let measured = data
-        .conditions
-        .iter()
-        .flat_map(|c| c.measurements.iter().map(move |m| (c.line, m)));
-    FitReport {
-        parameters: result
-            .parameters
-            .iter()
-            .map(|p| ParameterReport {
-                path: p.path.clone(),
-                start: p.start,
-                value: p.value,
-                std_error: p.std_error,
-                std_error_scaled: p.std_error_scaled,
-                interval: p.interval,
-                not_computed: if p.std_error.is_none() {
-                    vec![
-                        "std_error, std_error_scaled, interval: the data do not determine this field \
-                         on its own (see combinations for what they do determine)",
-                    ]
-                } else {
-                    Vec::new()
-                },
-                identifiable: p.identifiable,
-                at_bound: p.at_bound,
-                bounds: p.bounds,
-            })
-            .collect(),
-        correlation: result.correlation.clone(),
-        combinations: result
-            .combinations
-            .iter()
-            .map(|c| CombinationReport {
-                relative_coefficients: c.coefficients.clone(),
-                std_error: finite(c.std_error),
-                determined: c.determined,
-            })
-            .collect(),
-        residuals: measured
-            .zip(&result.residuals)
-            .map(|((line, m), r)| {
-                let per = 1.0 / m.key.unit.to_si();
-                ResidualReport {
-                    line,
-                    key: m.key.text.clone(),
-                    unit: unit_name(m.key.unit),
-                    measured: m.value * per,
-                    model: r.model * per,
-                    sigma: m.sigma * per,
-                    weighted: r.weighted,
-                }
-            })
-            .collect(),
-        chi_square: result.chi_square,
-        dof: result.dof,
-        reduced_chi_square: result.chi_square / result.dof as f64,
-        start_chi_square: result.start_chi_square,
-        condition_number: result.condition_number.and_then(finite),
-        all_identifiable: result.all_identifiable(),
-        evaluations: result.evaluations,
-        termination: result.termination.clone(),
-        vehicle_written: written,
-    }
-}
-
 /// Significant digits enough for a value with this standard error.
 fn show(value: f64) -> String {
     if value == 0.0 {
@@ -218,7 +79,7 @@ fn show(value: f64) -> String {
     format!("{value:.digits$}")
 }
 
-fn table(r: &FitReport) -> String {
+fn table(r: &FitRecord) -> String {
     let mut out = String::new();
     let mut parameters = Table::new([
         "parameter",
@@ -348,7 +209,7 @@ pub fn run(source: &VehicleSource, args: &FitArgs) -> Result<String, Failure> {
         }
         None => None,
     };
-    let report = report(&data, &result, written);
+    let report = FitRecord::new(&data, &result, written);
     match args.format {
         SummaryFormat::Json => json(&report),
         SummaryFormat::Table => Ok(table(&report)),
