@@ -103,6 +103,20 @@ pub enum StandOutcome {
     NoAttitude,
 }
 
+/// What the outcome means, for people: "stands on its road wheels", …
+impl std::fmt::Display for StandOutcome {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            StandOutcome::Stands => "stands on its road wheels",
+            StandOutcome::CannotStand => {
+                "cannot stand on its road wheels (a unit tips until its arms pass the vertical)"
+            }
+            StandOutcome::Interference => "interference (a rigid part would be below the ground)",
+            StandOutcome::NoAttitude => "no attitude found",
+        })
+    }
+}
+
 impl StandOutcome {
     fn of(result: &Result<crate::StaticAttitude, SolveError>) -> Self {
         match result {

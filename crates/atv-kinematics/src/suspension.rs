@@ -172,6 +172,18 @@ pub enum ArmKind {
     PastVertical,
 }
 
+/// `free`, `loaded`, `past-stop` or `past-vertical`.
+impl std::fmt::Display for ArmKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            ArmKind::Free => "free",
+            ArmKind::Loaded => "loaded",
+            ArmKind::PastStop => "past-stop",
+            ArmKind::PastVertical => "past-vertical",
+        })
+    }
+}
+
 /// A torsion bar on a unit at one pitch: what every wheel of the unit shares.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PitchedBar {

@@ -44,6 +44,18 @@ pub enum Governing {
     },
 }
 
+/// The point, 1-based: `unit 1 sprocket`, `unit 2 idler`, `joint 1 lowest hitch`
+/// ([`Phase::governing_point`] names units by their file names).
+impl std::fmt::Display for Governing {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            Governing::Sprocket { unit } => write!(f, "unit {} sprocket", unit + 1),
+            Governing::Idler { unit } => write!(f, "unit {} idler", unit + 1),
+            Governing::Hitch { joint } => write!(f, "joint {} lowest hitch", joint + 1),
+        }
+    }
+}
+
 /// One phase of a vertical-wall crossing: its number, the point that governs it and the
 /// joint that drives it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

@@ -189,14 +189,7 @@ fn table(raw: &RawVehicle, derived: &LevelRecord) -> String {
 
 /// The common strokes at which the vehicle stands, in runs of one outcome.
 fn design_summary(space: &DesignSpace) -> String {
-    let what = |outcome: StandOutcome| match outcome {
-        StandOutcome::Stands => "stands on its road wheels",
-        StandOutcome::CannotStand => {
-            "cannot stand on its road wheels (a unit tips until its arms pass the vertical)"
-        }
-        StandOutcome::Interference => "interference (a rigid part would be below the ground)",
-        StandOutcome::NoAttitude => "no attitude found",
-    };
+    let what = |outcome: StandOutcome| outcome.to_string();
     let mut runs: Vec<(f64, f64, StandOutcome)> = Vec::new();
     for &(change, outcome) in &space.samples {
         match runs.last_mut() {
