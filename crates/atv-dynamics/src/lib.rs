@@ -59,7 +59,7 @@ pub use statics::{
 };
 pub use sweep::{
     DESIGN_CHUNK, DesignAxis, DesignChunk, DesignSweep, DesignSweepError, Strokes, SweepResult,
-    sweep_common, sweep_strokes, sweep_strokes_serial,
+    common_stroke_grid, sweep_common, sweep_strokes, sweep_strokes_serial,
 };
 pub use terrain::{
     Clearance, Contact, ContactPart, TerrainAttitude, TerrainSolveError, solve_on_terrain,

@@ -107,25 +107,69 @@ pub const DESIGN_CHUNK: usize = 256;
 /// hold them computes each one, see `atv_numeric::Grid`).
 pub trait Strokes: Sync {
     /// How many there are.
-    fn count(&self) -> usize;
-    /// Stroke change `index` (< `count()`), m, every cylinder.
-    fn at(&self, index: usize) -> f64;
+    fn stroke_count(&self) -> usize;
+    /// Stroke change `index` (< `stroke_count()`), m, every cylinder.
+    fn stroke_at(&self, index: usize) -> f64;
 }
 
 impl Strokes for [f64] {
-    fn count(&self) -> usize {
+    fn stroke_count(&self) -> usize {
         self.len()
     }
-    fn at(&self, index: usize) -> f64 {
+    fn stroke_at(&self, index: usize) -> f64 {
         self[index]
     }
 }
 
-impl Strokes for Vec<f64> {
-    fn count(&self) -> usize {
+/// A grid streamed by index (`nth` is O(1)): a sweep of millions of strokes is never held.
+impl Strokes for atv_numeric::Grid {
+    fn stroke_count(&self) -> usize {
         self.len()
     }
-    fn at(&self, index: usize) -> f64 {
+    fn stroke_at(&self, index: usize) -> f64 {
+        self.clone().nth(index).unwrap_or(f64::NAN)
+    }
+}
+
+/// Most points [`common_stroke_grid`] gives.
+pub const MAX_STROKE_GRID_POINTS: usize = 10_000_000;
+
+/// The common stroke changes (m) every cylinder of `vehicle` takes, from full retraction
+/// by `step` (m) up to full extension (the last point within round-off of it): the grid of
+/// a stroke sweep, for [`DesignSweep`] or [`sweep_common`].
+///
+/// ```
+/// use atv_dynamics::sweep::{DesignSweep, Strokes, common_stroke_grid};
+/// use atv_vehicle::Vehicle;
+///
+/// let vehicle = Vehicle::paper();
+/// let strokes = common_stroke_grid(&vehicle, 0.005)?;
+/// // The paper's cylinders take −50 to +50 mm: 21 points 5 mm apart.
+/// assert_eq!(strokes.stroke_count(), 21);
+/// assert!((strokes.stroke_at(0) + 0.050).abs() < 1e-12);
+/// let sweep = DesignSweep::new(&vehicle, Vec::new(), &strokes).expect("one combination");
+/// let rows = sweep.solve_chunks(0..sweep.chunk_count(), |_| {});
+/// assert_eq!(rows[0].as_ref().map(|chunk| chunk.results.len()).ok(), Some(21));
+/// # Ok::<(), atv_numeric::GridError>(())
+/// ```
+///
+/// # Errors
+///
+/// [`atv_numeric::GridError`] for a step that is not a number > 0 or gives more than
+/// [`MAX_STROKE_GRID_POINTS`] points.
+pub fn common_stroke_grid(
+    vehicle: &Vehicle,
+    step: f64,
+) -> Result<atv_numeric::Grid, atv_numeric::GridError> {
+    let (low, high) = atv_kinematics::mechanism::common_stroke_change_range(vehicle.joints());
+    atv_numeric::by_step(low, high, step, MAX_STROKE_GRID_POINTS)
+}
+
+impl Strokes for Vec<f64> {
+    fn stroke_count(&self) -> usize {
+        self.len()
+    }
+    fn stroke_at(&self, index: usize) -> f64 {
         self[index]
     }
 }
@@ -251,7 +295,7 @@ impl<'a, S: Strokes + ?Sized> DesignSweep<'a, S> {
 
     /// Items per combination: its strokes in chunks of [`DESIGN_CHUNK`].
     pub fn chunks_per_combination(&self) -> usize {
-        self.strokes.count().div_ceil(DESIGN_CHUNK)
+        self.strokes.stroke_count().div_ceil(DESIGN_CHUNK)
     }
 
     /// How many items the whole sweep has.
@@ -316,9 +360,9 @@ impl<'a, S: Strokes + ?Sized> DesignSweep<'a, S> {
         let per = self.chunks_per_combination().max(1);
         let combination = item / per;
         let first = (item % per) * DESIGN_CHUNK;
-        let last = (first + DESIGN_CHUNK).min(self.strokes.count());
+        let last = (first + DESIGN_CHUNK).min(self.strokes.stroke_count());
         let vehicle = self.vehicle(combination)?;
-        let changes: Vec<f64> = (first..last).map(|i| self.strokes.at(i)).collect();
+        let changes: Vec<f64> = (first..last).map(|i| self.strokes.stroke_at(i)).collect();
         let points: Vec<Vec<f64>> = changes
             .iter()
             .map(|&d| vec![d; vehicle.cylinder_count()])

@@ -129,10 +129,10 @@ const MAX_SWEEP_ROWS: usize = crate::grid::MAX_ROWS;
 struct GridStrokes(atv_numeric::Grid);
 
 impl Strokes for GridStrokes {
-    fn count(&self) -> usize {
+    fn stroke_count(&self) -> usize {
         self.0.len()
     }
-    fn at(&self, index: usize) -> f64 {
+    fn stroke_at(&self, index: usize) -> f64 {
         self.0.clone().nth(index).map_or(f64::NAN, round_mm) / MM
     }
 }
@@ -252,7 +252,7 @@ pub fn run(source: &VehicleSource, args: &SweepArgs, out: &mut dyn Write) -> Res
     let items = sweep.chunk_count();
     let first = items * (shard_index - 1) / shard_count;
     let last = items * shard_index / shard_count;
-    let total = ((last - first) * DESIGN_CHUNK).min(strokes.count() * combinations) as u64;
+    let total = ((last - first) * DESIGN_CHUNK).min(strokes.stroke_count() * combinations) as u64;
     // A progress bar on a terminal only (indicatif hides it otherwise); stdout stays data.
     let progress = if total >= 20_000 {
         indicatif::ProgressBar::new(total).with_style(
