@@ -7,6 +7,7 @@
 //! - [`chain`]: a unit, a wheel, a joint of any attitude (the keys every command shares);
 //! - [`attitude`]: [`AttitudeRecord`], `atv attitude --format json`;
 //! - [`pressure`]: [`PressureRecord`], `atv pressure --format json`;
+//! - [`terrain`]: [`TerrainCheckRecord`], `atv terrain check --format json`;
 //! - [`vehicle`]: [`VehicleRecord`], `atv vehicle --format json`;
 //! - [`sweep`]: [`SweepColumns`] and [`SweepRow`], one row of `atv sweep` (CSV or JSON
 //!   lines, with the `--over` values leading);
@@ -43,6 +44,7 @@ pub mod mechanism;
 pub mod plan;
 pub mod pressure;
 pub mod sweep;
+pub mod terrain;
 pub mod vehicle;
 
 pub use attitude::{
@@ -57,6 +59,7 @@ pub use mechanism::{MechanismCurveRecord, MechanismRecord};
 pub use plan::{CheckRecord, PhaseRecord, PlanRecord, SampleRecord};
 pub use pressure::PressureRecord;
 pub use sweep::{NamedSweepRow, SweepCell, SweepColumns, SweepRow};
+pub use terrain::TerrainCheckRecord;
 pub use vehicle::{LevelRecord, VehicleRecord};
 
 /// `serde_json`, for programs that write records without naming it themselves.

@@ -2,15 +2,13 @@
 
 use std::path::PathBuf;
 
+use atv_records::TerrainCheckRecord;
 use atv_terrain::{DEFAULT_AT_MM, Obstacle, Profile, RawTerrain};
 use clap::{Args, Subcommand, ValueEnum};
-use serde::Serialize;
 
 use crate::failure::{Failure, bad_input, internal};
 use crate::render::{Table, csv, fixed, json};
 use crate::source::load_terrain;
-
-const MM: f64 = 1e3;
 
 /// `atv terrain`.
 #[derive(Debug, Args)]
@@ -178,35 +176,6 @@ fn points_csv(raw: &RawTerrain) -> String {
     )
 }
 
-#[derive(Serialize)]
-struct CheckReport {
-    valid: bool,
-    name: String,
-    points: usize,
-    x_range_mm: [f64; 2],
-    z_range_mm: [f64; 2],
-    vertical_faces: usize,
-}
-
-fn check_report(profile: &Profile) -> CheckReport {
-    let points = profile.points();
-    let (low, high) = points
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(low, high), p| {
-            (low.min(p.y), high.max(p.y))
-        });
-    let first_x = points.first().map_or(0.0, |p| p.x);
-    let last_x = points.last().map_or(0.0, |p| p.x);
-    CheckReport {
-        valid: true,
-        name: profile.name().to_string(),
-        points: points.len(),
-        x_range_mm: [first_x * MM, last_x * MM],
-        z_range_mm: [low * MM, high * MM],
-        vertical_faces: profile.vertical_faces().count(),
-    }
-}
-
 fn obstacle(kind: &Kind) -> Option<(Obstacle, &Common)> {
     Some(match kind {
         Kind::StepUp { height_mm, common } => (
@@ -275,7 +244,7 @@ fn obstacle(kind: &Kind) -> Option<(Obstacle, &Common)> {
 pub fn run(args: &TerrainArgs) -> Result<String, Failure> {
     if let Kind::Check { file, format } = &args.kind {
         let profile = load_terrain(file)?;
-        let report = check_report(&profile);
+        let report = TerrainCheckRecord::new(&profile);
         return match format {
             TerrainFormat::Json => json(&report),
             TerrainFormat::Table => Ok(format!(
