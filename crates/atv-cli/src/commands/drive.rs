@@ -12,9 +12,11 @@ use clap::{Args, ValueEnum};
 
 use crate::chain::display_name;
 use crate::failure::{Failure, bad_input, internal};
+use crate::grid::values_by_step;
 use crate::render::{RowsFormat, Table, csv, fixed, json};
 use crate::source::VehicleSource;
 use crate::strokes::StrokeArgs;
+use atv_numeric::GridError;
 use atv_records::drive::{DriveRecord, DriveSweepRecord, DriveTwoUnitAttitude, DriveTwoUnitTracks};
 
 /// More accelerations than this is a mistake in the step.
@@ -520,21 +522,16 @@ fn mode(vehicle: &Vehicle, args: &DriveArgs) -> Result<DriveMode, Failure> {
     }
 }
 
+/// from, from + step, … up to `to` (m/s²), on the workspace's one grid.
 fn accelerations(from: f64, to: f64, step: f64) -> Result<Vec<f64>, Failure> {
-    if !(from.is_finite() && to.is_finite() && step.is_finite()) || step <= 0.0 || from > to {
-        return Err(bad_input(format!(
-            "--accel-from {from} --accel-to {to} --accel-step {step}: need finite numbers, from ≤ to, step > 0"
-        )));
-    }
-    let intervals = ((to - from) / step + 1e-9).floor();
-    if intervals >= MAX_ACCELERATIONS as f64 {
-        return Err(bad_input(format!(
+    values_by_step(from, to, step, MAX_ACCELERATIONS).map_err(|error| match error {
+        GridError::TooManyPoints { intervals, .. } => bad_input(format!(
             "--accel-step {step}: {intervals} rows; at most {MAX_ACCELERATIONS}"
-        )));
-    }
-    Ok((0..=intervals as usize)
-        .map(|i| ((from + i as f64 * step) * 1e9).round() / 1e9)
-        .collect())
+        )),
+        _ => bad_input(format!(
+            "--accel-from {from} --accel-to {to} --accel-step {step}: need finite numbers, from ≤ to, step > 0"
+        )),
+    })
 }
 
 /// Where each joint's F_Ax changes sign, in words.
