@@ -11,7 +11,8 @@
 //!   its pressure distribution, the joint forces; active, locked and compliant modes.
 //! - [`joints`]: what each joint carries (forces, pitch moments), the one law for statics
 //!   and driving;
-//! - [`sweep`]: many strokes in parallel (rayon), results in order;
+//! - [`sweep`]: many strokes in parallel (rayon), results in order; design sweeps
+//!   ([`DesignSweep`]: vehicle-file fields as outer axes, in fixed chunks);
 //! - [`design`]: whether a vehicle stands on its wheels at mid-stroke, and where it does.
 //! - [`terrain`]: the static attitude on a terrain profile at a position along it, with
 //!   its contacts ([`solve_on_terrain`]); [`StaticSolver::on_ground`] stands the chain on
@@ -48,16 +49,19 @@ pub use design::{
     DesignError, DesignSpace, MAX_MID_STROKE_MECHANISM_ANGLE, StandOutcome, check_design,
 };
 pub use drive::{
-    Condition, DriveCondition, DriveError, DriveMode, DriveState, TrackDrive, acceleration_sweep,
-    coupling_sign_changes, locked_stroke_changes, solve_drive, stroke_change_for_relative_pitch,
-    stroke_change_for_unit_pitch,
+    CompliantFailure, Condition, DriveCondition, DriveError, DriveMode, DriveState, TrackDrive,
+    acceleration_sweep, coupling_sign_changes, locked_stroke_changes, solve_drive,
+    stroke_change_for_relative_pitch, stroke_change_for_unit_pitch,
 };
 pub use joints::{JointLoads, UnitForces, joint_loads};
 pub use statics::{
-    Hint, JointAttitude, Residuals, RigidPoint, SolveError, SolveMethod, StaticAttitude,
-    StaticSolver, StopSet, UnitAttitude, WheelAttitude, WheelState,
+    Hint, JointAttitude, NoEquilibriumReason, Residuals, RigidPoint, SolveError, SolveMethod,
+    StaticAttitude, StaticSolver, StopSet, UnitAttitude, WheelAttitude, WheelState,
 };
-pub use sweep::{SweepResult, sweep_common, sweep_strokes, sweep_strokes_serial};
+pub use sweep::{
+    DESIGN_CHUNK, DesignAxis, DesignChunk, DesignSweep, DesignSweepError, Strokes, SweepResult,
+    common_stroke_grid, sweep_common, sweep_strokes, sweep_strokes_serial,
+};
 pub use terrain::{
     Anchor, Clearance, Contact, ContactPart, FrictionCheck, TerrainAttitude, TerrainSolveError,
     solve_on_terrain, solve_on_terrain_at, solve_on_terrain_from,

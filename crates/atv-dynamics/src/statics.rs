@@ -90,7 +90,7 @@ pub enum SolveError {
         /// The stroke changes, m, one per cylinder in chain order.
         stroke_changes: Vec<f64>,
         /// What failed.
-        reason: String,
+        reason: NoEquilibriumReason,
         /// The smallest residual any attempt reached.
         residuals: Residuals,
     },
@@ -145,6 +145,75 @@ fn show_mm(changes: &[f64]) -> String {
 /// round-off only.
 const GROUND_CLEARANCE: f64 = 1e-9;
 
+/// Why the static solver found no equilibrium ([`SolveError::NoEquilibrium`]). The first
+/// two carry the first-link angles (rad) between which every arm stays within ±90° of the
+/// ground, the attitudes the trailing-arm model can carry; the others are the terrain's.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum NoEquilibriumReason {
+    /// Neither Newton on any stop set from any start nor the bracketed search converged.
+    NotConverged {
+        /// Smallest such first-link angle, rad.
+        min_link_angle: f64,
+        /// Largest, rad.
+        max_link_angle: f64,
+    },
+    /// Every attitude tried puts a suspension arm past the vertical where it would have to
+    /// carry a wheel.
+    ArmPastVertical {
+        /// Smallest such first-link angle, rad.
+        min_link_angle: f64,
+        /// Largest, rad.
+        max_link_angle: f64,
+    },
+    /// On a terrain, the track model's Newton (contacts on corners, spans and envelopes)
+    /// did not converge from any start.
+    TrackModel {
+        /// The smallest scaled residual it reached (force / W, moment / (W l_p), …).
+        norm: f64,
+    },
+    /// On a terrain, more than two rigid parts (sprocket, idler, wheels on stops) would
+    /// bear at once: the chain's two coordinates cannot meet them all.
+    TooManyRigidContacts,
+}
+
+impl std::fmt::Display for NoEquilibriumReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            NoEquilibriumReason::NotConverged {
+                min_link_angle,
+                max_link_angle,
+            } => write!(
+                f,
+                "neither Newton on any stop set from any start nor the bracketed search converged (every \
+                 arm stays within ±90° of the ground for first-link angles from {:.2}° to {:.2}° here; beyond, \
+                 a unit can only stand clear of the ground, since an arm past the vertical cannot carry a wheel)",
+                min_link_angle.to_degrees(),
+                max_link_angle.to_degrees()
+            ),
+            NoEquilibriumReason::ArmPastVertical {
+                min_link_angle,
+                max_link_angle,
+            } => write!(
+                f,
+                "every attitude tried puts a suspension arm past the vertical where it would have to carry \
+                 a wheel (the trailing-arm model needs θ0 + η < 90° and θx + η > −90° for a wheel on the \
+                 ground; here that holds for first-link angles from {:.2}° to {:.2}° only)",
+                min_link_angle.to_degrees(),
+                max_link_angle.to_degrees()
+            ),
+            NoEquilibriumReason::TrackModel { norm } => write!(
+                f,
+                "the track model's Newton did not converge on the terrain (scaled residual {norm:.2e})"
+            ),
+            NoEquilibriumReason::TooManyRigidContacts => write!(
+                f,
+                "more than two rigid parts (sprocket, idler, wheels on stops) would bear on the terrain at once"
+            ),
+        }
+    }
+}
+
 /// The state of one road wheel at rest.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum WheelState {
@@ -159,8 +228,26 @@ pub enum WheelState {
     },
 }
 
+impl WheelState {
+    /// Short name for output: `free`, `spring` or `stop`.
+    pub fn name(self) -> &'static str {
+        match self {
+            WheelState::Free => "free",
+            WheelState::Spring => "spring",
+            WheelState::OnStop { .. } => "stop",
+        }
+    }
+}
+
+impl std::fmt::Display for WheelState {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// One road wheel (per track side) at rest.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct WheelAttitude {
     /// Arm angle from the ground, rad.
     pub arm_angle: f64,
@@ -180,6 +267,7 @@ pub struct WheelAttitude {
 /// One unit at rest. Points are in the ground frame: X forward from joint 0's front hitch
 /// (the first unit's rear hitch), Z up from the ground.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct UnitAttitude {
     /// Pitch η_i to the ground, rad.
     pub pitch: f64,
@@ -251,6 +339,23 @@ pub enum SolveMethod {
     Bracketed,
 }
 
+impl SolveMethod {
+    /// Short name for output: `newton`, `stop-set-search` or `bracketed`.
+    pub fn name(self) -> &'static str {
+        match self {
+            SolveMethod::Newton => "newton",
+            SolveMethod::StopSetSearch => "stop-set-search",
+            SolveMethod::Bracketed => "bracketed",
+        }
+    }
+}
+
+impl std::fmt::Display for SolveMethod {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// Every cylinder's stroke change, m, in chain order, from the joints front to back.
 pub fn chain_stroke_changes(joints: &[JointAttitude]) -> Vec<f64> {
     joints
@@ -294,6 +399,7 @@ impl std::fmt::Display for RigidPoint {
 
 /// One joint at rest.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct JointAttitude {
     /// Its two cylinders at the given stroke changes (η_A1, η_A2, capacities).
     pub mechanism: MechanismState,
@@ -380,6 +486,7 @@ impl JointAttitude {
 
 /// The vehicle at rest for given strokes.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct StaticAttitude {
     /// Every unit, front to back.
     pub units: Vec<UnitAttitude>,
@@ -651,11 +758,51 @@ impl<'a> StaticSolver<'a> {
 
     /// Solves for the attitude at `stroke_changes` (m, one per cylinder in chain order:
     /// joint 0 front, joint 0 rear, joint 1 front, …), from a cold start.
+    ///
+    /// ```
+    /// use atv_dynamics::{SolveError, StaticSolver};
+    /// use atv_vehicle::Vehicle;
+    ///
+    /// let vehicle = Vehicle::paper();
+    /// // Front cylinder retracted 10 mm, rear extended 5 mm.
+    /// let attitude = StaticSolver::new(&vehicle).solve(&[-0.010, 0.005])?;
+    /// let joint = &attitude.joints[0];
+    /// assert!((joint.mechanism.front.stroke_change + 0.010).abs() < 1e-15);
+    /// // An equilibrium: the force residual is round-off.
+    /// assert!(attitude.residuals.force < 1e-6);
+    /// // A stroke beyond the cylinder is the caller's error, not a failure to solve.
+    /// let beyond = StaticSolver::new(&vehicle).solve(&[-0.5, -0.5]).unwrap_err();
+    /// assert!(matches!(beyond, SolveError::Stroke(_)));
+    /// # Ok::<(), SolveError>(())
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// [`SolveError`]: a stroke out of range, a chain that cannot stand or would rest
+    /// below the ground, or no equilibrium found.
     pub fn solve(&self, stroke_changes: &[f64]) -> Result<StaticAttitude, SolveError> {
         self.solve_from(stroke_changes, None)
     }
 
     /// Solves with every cylinder at the same stroke change (m), as the paper does.
+    ///
+    /// ```
+    /// use atv_dynamics::StaticSolver;
+    /// use atv_vehicle::Vehicle;
+    ///
+    /// let vehicle = Vehicle::paper();
+    /// let level = StaticSolver::new(&vehicle).solve_common(0.0)?;
+    /// // At mid-stroke the paper's vehicle stands (nearly) level.
+    /// assert!(level.units[0].pitch.abs().to_degrees() < 0.01);
+    /// // Retracting 26 mm lifts the front unit's nose by 13.77° (the paper's Table 7, phase 4).
+    /// let pitched = StaticSolver::new(&vehicle).solve_common(-0.026)?;
+    /// assert!((pitched.units[0].pitch.to_degrees() - 13.77).abs() < 0.01);
+    /// # Ok::<(), atv_dynamics::SolveError>(())
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// As [`StaticSolver::solve`].
     pub fn solve_common(&self, stroke_change: f64) -> Result<StaticAttitude, SolveError> {
         self.solve_common_from(stroke_change, None)
     }
@@ -708,9 +855,9 @@ impl<'a> StaticSolver<'a> {
             moment: f64::INFINITY,
             contact: f64::INFINITY,
         };
-        let fail = |reason: &str, best: Residuals| SolveError::NoEquilibrium {
+        let fail = |reason: NoEquilibriumReason, best: Residuals| SolveError::NoEquilibrium {
             stroke_changes: stroke_changes.to_vec(),
-            reason: reason.to_string(),
+            reason,
             residuals: best,
         };
 
@@ -772,24 +919,19 @@ impl<'a> StaticSolver<'a> {
                 }),
                 Err(None) => {
                     let (low, high) = self.assembly.reachable_link_angles(&rigid.shape);
+                    let (min_link_angle, max_link_angle) = (low, high);
                     let reason = if best.force.is_finite() {
-                        format!(
-                            "neither Newton on any stop set from any start nor the bracketed search converged (every \
-                         arm stays within ±90° of the ground for first-link angles from {:.2}° to {:.2}° here; beyond, \
-                         a unit can only stand clear of the ground, since an arm past the vertical cannot carry a wheel)",
-                            low.to_degrees(),
-                            high.to_degrees()
-                        )
+                        NoEquilibriumReason::NotConverged {
+                            min_link_angle,
+                            max_link_angle,
+                        }
                     } else {
-                        format!(
-                            "every attitude tried puts a suspension arm past the vertical where it would have to carry \
-                         a wheel (the trailing-arm model needs θ0 + η < 90° and θx + η > −90° for a wheel on the \
-                         ground; here that holds for first-link angles from {:.2}° to {:.2}° only)",
-                            low.to_degrees(),
-                            high.to_degrees()
-                        )
+                        NoEquilibriumReason::ArmPastVertical {
+                            min_link_angle,
+                            max_link_angle,
+                        }
                     };
-                    Err(fail(&reason, best))
+                    Err(fail(reason, best))
                 }
             },
         }

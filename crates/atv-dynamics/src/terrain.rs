@@ -28,8 +28,8 @@ use thiserror::Error;
 
 use crate::joints::UnitForces;
 use crate::statics::{
-    Hint, Residuals, SolveError, SolveMethod, StaticAttitude, StaticSolver, UnitAttitude,
-    WheelAttitude, WheelState, joint_attitudes,
+    Hint, NoEquilibriumReason, Residuals, SolveError, SolveMethod, StaticAttitude, StaticSolver,
+    UnitAttitude, WheelAttitude, WheelState, joint_attitudes,
 };
 use crate::track::CONTACT_TOLERANCE;
 pub use crate::track::ContactPart;
@@ -240,10 +240,25 @@ fn leading_edge(vehicle: &Vehicle, attitude: &StaticAttitude) -> f64 {
 /// Solves the static attitude at `stroke_changes` (m, chain order) on `ground` (in its own
 /// x), with the first unit's track leading edge at ground x = `position` (m).
 ///
+/// ```
+/// use atv_dynamics::{StaticSolver, solve_on_terrain};
+/// use atv_terrain::Flat;
+/// use atv_vehicle::Vehicle;
+///
+/// let vehicle = Vehicle::paper();
+/// // On level ground the terrain solve is the flat one, wherever the vehicle stands.
+/// let on = solve_on_terrain(&vehicle, &Flat::LEVEL, &[-0.026, -0.026], 1.5)?;
+/// let flat = StaticSolver::new(&vehicle).solve_common(-0.026)?;
+/// assert!((on.attitude.units[0].pitch - flat.units[0].pitch).abs() < 1e-9);
+/// assert!(on.contacts.iter().all(|c| c.normal_force >= 0.0));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+///
 /// # Errors
 ///
 /// [`TerrainSolveError`]: the strokes, no attitude (cannot stand, a rigid part below the
-/// ground, no equilibrium), a contact the model does not have, or no placement.
+/// ground, no equilibrium), a sprocket or idler into a face ([`TerrainSolveError::Blocked`]),
+/// or no placement.
 pub fn solve_on_terrain(
     vehicle: &Vehicle,
     ground: &dyn Ground,
@@ -329,7 +344,8 @@ pub fn solve_on_terrain_at(
                     failure = Some(other);
                     return Err(SolveError::NoEquilibrium {
                         stroke_changes: stroke_changes.to_vec(),
-                        reason: String::from("a contact the model does not have"),
+                        // Never shown: the closure's real failure is kept in `failure`.
+                        reason: NoEquilibriumReason::TrackModel { norm: f64::NAN },
                         residuals: Residuals::default(),
                     });
                 }
@@ -575,17 +591,14 @@ fn attitude_at_offset(
             Err(TrackSolveFailure::Overconstrained) => {
                 failure.get_or_insert(TerrainSolveError::Solve(SolveError::NoEquilibrium {
                     stroke_changes: stroke_changes.to_vec(),
-                    reason: "more than two rigid parts (sprocket, idler, wheels on stops) would bear on the terrain at once"
-                        .to_string(),
+                    reason: NoEquilibriumReason::TooManyRigidContacts,
                     residuals: Residuals::default(),
                 }));
             }
             Err(TrackSolveFailure::NoEquilibrium { norm }) => {
                 failure.get_or_insert(TerrainSolveError::Solve(SolveError::NoEquilibrium {
                     stroke_changes: stroke_changes.to_vec(),
-                    reason: format!(
-                        "the track model's Newton did not converge on the terrain (scaled residual {norm:.2e})"
-                    ),
+                    reason: NoEquilibriumReason::TrackModel { norm },
                     residuals: Residuals::default(),
                 }));
             }
@@ -626,7 +639,9 @@ fn attitude_at_offset(
     Err(
         failure.unwrap_or(TerrainSolveError::Solve(SolveError::NoEquilibrium {
             stroke_changes: stroke_changes.to_vec(),
-            reason: "no start for the track model".to_string(),
+            reason: NoEquilibriumReason::TrackModel {
+                norm: f64::INFINITY,
+            },
             residuals: Residuals::default(),
         })),
     )

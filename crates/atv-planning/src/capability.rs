@@ -44,6 +44,18 @@ pub enum Governing {
     },
 }
 
+/// The point, 1-based: `unit 1 sprocket`, `unit 2 idler`, `joint 1 lowest hitch`
+/// ([`Phase::governing_point`] names units by their file names).
+impl std::fmt::Display for Governing {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            Governing::Sprocket { unit } => write!(f, "unit {} sprocket", unit + 1),
+            Governing::Idler { unit } => write!(f, "unit {} idler", unit + 1),
+            Governing::Hitch { joint } => write!(f, "joint {} lowest hitch", joint + 1),
+        }
+    }
+}
+
 /// One phase of a vertical-wall crossing: its number, the point that governs it and the
 /// joint that drives it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -215,6 +227,7 @@ pub enum CapabilityError {
 
 /// The best a phase's governing point reaches over the stroke range.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct PhaseReach {
     /// The phase.
     pub phase: Phase,
@@ -228,6 +241,7 @@ pub struct PhaseReach {
 
 /// The highest wall the vehicle can climb with pitch adjustment.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct Capability {
     /// Front-sprocket height standing level: the wall a rigid vehicle could climb, m.
     pub level_sprocket_height: f64,
@@ -259,6 +273,7 @@ impl Capability {
 
 /// Smallest stroke change with which one phase clears a wall.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct PhaseClearance {
     /// The phase.
     pub phase: Phase,
@@ -379,6 +394,24 @@ pub fn maximise_over_stroke(
 
 /// The highest wall the vehicle can climb, searching each phase's joint stroke range on a
 /// grid of `step` (m) and refining each phase's best between grid neighbours.
+///
+/// ```
+/// use atv_planning::capability;
+/// use atv_vehicle::Vehicle;
+///
+/// let reach = capability(&Vehicle::paper(), 0.5e-3)?;
+/// // Section 4.3.4: 592.8 mm by pitching, limited by the rear idler (phase 4), against
+/// // 263.0 mm standing level.
+/// assert!((reach.wall_height() - 0.59281).abs() < 1e-5);
+/// assert_eq!(reach.limiting().phase.number(), 4);
+/// assert!((reach.level_sprocket_height - 0.26304).abs() < 1e-5);
+/// # Ok::<(), atv_planning::CapabilityError>(())
+/// ```
+///
+/// # Errors
+///
+/// [`CapabilityError`]: a step that is not a number > 0 or too fine, a vehicle standing at
+/// no stroke, or a solver failure.
 pub fn capability(vehicle: &Vehicle, step: f64) -> Result<Capability, CapabilityError> {
     let grid = grid(vehicle, step)?;
     let solver = StaticSolver::new(vehicle);
@@ -447,6 +480,22 @@ fn standing_refinement(
 /// For each phase, the smallest stroke change of its joint (either sign) with which its
 /// point clears `wall_height` (m), searched on a grid of `step` (m) and refined by
 /// bisection; an error naming the first phase that cannot clear it anywhere in the range.
+///
+/// ```
+/// use atv_planning::clearances;
+/// use atv_vehicle::Vehicle;
+///
+/// // The paper's Table 7: a 400 mm wall needs −19, +22, +26 and −26 mm.
+/// let needs = clearances(&Vehicle::paper(), 0.4, 0.5e-3)?;
+/// let whole_mm: Vec<f64> = needs.iter().map(|c| (c.whole_mm_stroke_change * 1e3).round()).collect();
+/// assert_eq!(whole_mm, [-19.0, 22.0, 26.0, -26.0]);
+/// # Ok::<(), atv_planning::CapabilityError>(())
+/// ```
+///
+/// # Errors
+///
+/// [`CapabilityError::NotClimbable`] naming the first phase that cannot reach the wall,
+/// or the errors of [`capability`].
 pub fn clearances(
     vehicle: &Vehicle,
     wall_height: f64,
