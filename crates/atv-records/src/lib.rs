@@ -12,6 +12,7 @@
 //! - [`sweep`]: [`SweepColumns`] and [`SweepRow`], one row of `atv sweep` (CSV or JSON
 //!   lines, with the `--over` values leading);
 //! - [`capability`]: [`CapabilityRecord`], `atv capability --format json`;
+//! - [`cross`]: [`CrossRecord`], `atv cross --format json`;
 //! - [`drive`]: [`DriveRecord`], [`DriveSweepRecord`], `atv drive --format json`;
 //! - [`fit`]: [`FitRecord`], `atv fit --format json`;
 //! - [`mechanism`]: [`MechanismRecord`], `atv mechanism --format json`;
@@ -38,6 +39,7 @@
 pub mod attitude;
 pub mod capability;
 pub mod chain;
+pub mod cross;
 pub mod drive;
 pub mod fit;
 pub mod mechanism;
@@ -53,6 +55,9 @@ pub use attitude::{
 };
 pub use capability::{CapabilityRecord, ClearanceRecord, PhaseReachRecord};
 pub use chain::{JointRecord, UnitHeadRecord, UnitRecord, WheelRecord};
+pub use cross::{
+    CrossContactRecord, CrossFailureRecord, CrossRecord, CrossSampleRecord, CrossUnitRecord,
+};
 pub use drive::{DriveRecord, DriveSweepRecord};
 pub use fit::FitRecord;
 pub use mechanism::{MechanismCurveRecord, MechanismRecord};

@@ -4,11 +4,11 @@
 use std::path::PathBuf;
 
 use atv_planning::plan::{PlanRequest, plan_wall_crossing};
-use atv_planning::{CrossFailureReason, CrossRequest, Crossing, Schedule, simulate_crossing};
+use atv_planning::{CrossRequest, Crossing, Schedule, simulate_crossing};
+use atv_records::CrossRecord;
 use atv_terrain::Profile;
 use atv_vehicle::Vehicle;
 use clap::Args;
-use serde::Serialize;
 
 use crate::failure::{Failure, bad_input};
 use crate::files::write_atomically;
@@ -95,62 +95,6 @@ pub struct CrossArgs {
     /// Output format: table (every 100 mm and the last sample), json or csv (every sample).
     #[arg(long, value_enum, default_value_t = RowsFormat::Table)]
     format: RowsFormat,
-}
-
-#[derive(Serialize)]
-struct CrossJson {
-    terrain: String,
-    crosses: bool,
-    failure: Option<FailureJson>,
-    samples: Vec<SampleJson>,
-}
-
-#[derive(Serialize)]
-struct FailureJson {
-    time_s: f64,
-    position_mm: f64,
-    kind: &'static str,
-    reason: String,
-}
-
-#[derive(Serialize)]
-struct SampleJson {
-    time_s: f64,
-    position_mm: f64,
-    stroke_changes_mm: Vec<f64>,
-    eta1_deg: f64,
-    units: Vec<UnitJson>,
-    min_clearance_mm: f64,
-    min_clearance_part: String,
-    required_friction: f64,
-    available_friction: f64,
-    contacts: Vec<ContactJson>,
-}
-
-#[derive(Serialize)]
-struct UnitJson {
-    pitch_deg: f64,
-    sprocket_height_mm: f64,
-    idler_height_mm: f64,
-    track_load_n: f64,
-}
-
-#[derive(Serialize)]
-struct ContactJson {
-    part: String,
-    point_mm: [f64; 2],
-    normal_force_n: f64,
-    tangential_force_n: f64,
-}
-
-fn kind(reason: &CrossFailureReason) -> &'static str {
-    match reason {
-        CrossFailureReason::Interference { .. } => "interference",
-        CrossFailureReason::Traction { .. } => "traction",
-        CrossFailureReason::TipsOver(_) => "tips-over",
-        CrossFailureReason::Stroke(_) => "stroke-limit",
-        _ => "no-equilibrium",
-    }
 }
 
 /// Reads a stroke schedule: a header `time_s,<one column per cylinder>` (mm), then rows.
@@ -258,55 +202,9 @@ pub fn run(source: &VehicleSource, args: &CrossArgs) -> Result<String, Failure> 
     Ok(text)
 }
 
-fn sample_json(s: &atv_planning::CrossSample) -> SampleJson {
-    let a = &s.attitude;
-    SampleJson {
-        time_s: s.time,
-        position_mm: s.position / MM,
-        stroke_changes_mm: s.stroke_changes.iter().map(|c| c / MM).collect(),
-        eta1_deg: a.attitude.units[0].pitch.to_degrees(),
-        units: a
-            .attitude
-            .units
-            .iter()
-            .map(|u| UnitJson {
-                pitch_deg: u.pitch.to_degrees(),
-                sprocket_height_mm: u.sprocket.y / MM,
-                idler_height_mm: u.idler.y / MM,
-                track_load_n: u.track_load,
-            })
-            .collect(),
-        min_clearance_mm: a.clearance.distance / MM,
-        min_clearance_part: a.clearance.part.clone(),
-        required_friction: s.required_friction,
-        available_friction: s.available_friction,
-        contacts: a
-            .contacts
-            .iter()
-            .map(|c| ContactJson {
-                part: c.part.to_string(),
-                point_mm: [(c.point.x + a.origin_x) / MM, c.point.y / MM],
-                normal_force_n: c.normal_force,
-                tangential_force_n: c.tangential_force,
-            })
-            .collect(),
-    }
-}
-
 fn render(terrain: &Profile, crossing: &Crossing, format: RowsFormat) -> Result<String, Failure> {
-    let failure = crossing.failure.as_ref().map(|f| FailureJson {
-        time_s: f.time,
-        position_mm: f.position / MM,
-        kind: kind(&f.reason),
-        reason: f.reason.to_string(),
-    });
     match format {
-        RowsFormat::Json => json(&CrossJson {
-            terrain: terrain.name().to_string(),
-            crosses: crossing.crosses(),
-            failure,
-            samples: crossing.samples.iter().map(sample_json).collect(),
-        }),
+        RowsFormat::Json => json(&CrossRecord::new(terrain.name(), crossing)),
         RowsFormat::Csv => {
             let units = crossing
                 .samples
