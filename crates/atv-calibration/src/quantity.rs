@@ -22,6 +22,19 @@ pub enum KeyUnit {
     Count,
 }
 
+impl fmt::Display for KeyUnit {
+    /// The key suffix that names the unit (`_deg`, `_mm`, `_n`, `_n_m`; empty for a count).
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            KeyUnit::Degrees => "_deg",
+            KeyUnit::Millimetres => "_mm",
+            KeyUnit::Newtons => "_n",
+            KeyUnit::NewtonMetres => "_n_m",
+            KeyUnit::Count => "",
+        })
+    }
+}
+
 impl KeyUnit {
     /// SI value per file unit.
     pub fn to_si(self) -> f64 {

@@ -50,6 +50,18 @@ pub enum ArmState {
     },
 }
 
+impl std::fmt::Display for ArmState {
+    /// `free`, `loaded` or `past stop`, with the arm angle in degrees.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let state = match self {
+            ArmState::Free { .. } => "free",
+            ArmState::Loaded { .. } => "loaded",
+            ArmState::PastStop { .. } => "past stop",
+        };
+        write!(f, "{state} at {:.2}°", self.arm_angle().to_degrees())
+    }
+}
+
 impl ArmState {
     /// The arm angle from the ground, rad.
     pub fn arm_angle(&self) -> f64 {

@@ -64,6 +64,13 @@ pub const MAX_SIZE_MM: f64 = 1.0e5;
 /// 1e-300 mm trench is two repeated points, not a trench).
 pub const MIN_SIZE_MM: f64 = 1.0;
 
+impl std::fmt::Display for Obstacle {
+    /// Its kind as `atv terrain` names it (`step-up`, `wall`, …).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.kind())
+    }
+}
+
 impl Obstacle {
     /// The shorthand's kind as written on the command line (`step-up`, `trench`, …).
     pub fn kind(&self) -> &'static str {
