@@ -112,3 +112,36 @@ fn climbing_a_step_the_front_span_bears_on_its_edge_in_balance() {
     assert!(s.attitude.attitude.units[0].pitch > 0.0);
     assert!(s.required_friction > 0.1 && s.required_friction < 0.68);
 }
+
+#[test]
+fn a_three_unit_chain_crosses_flat_ground_and_stops_at_the_wall() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/vehicles/three-unit.json"
+    );
+    let vehicle =
+        atv_vehicle::load(&std::fs::read_to_string(path).expect("fixture"), &[]).expect("valid");
+    let neutral = Schedule::Fixed(vec![0.0; vehicle.cylinder_count()]);
+    let flat = simulate_crossing(
+        &vehicle,
+        &terrain("flat"),
+        &neutral,
+        &CrossRequest::default(),
+    )
+    .expect("a crossing");
+    assert!(flat.crosses(), "{:?}", flat.failure);
+    assert_eq!(flat.samples[0].attitude.attitude.units.len(), 3);
+    let wall = simulate_crossing(
+        &vehicle,
+        &terrain("wall-400"),
+        &neutral,
+        &CrossRequest::default(),
+    )
+    .expect("a crossing");
+    let failure = wall.failure.expect("it does not cross");
+    assert!((failure.position - 1.005).abs() < 1e-9);
+    assert!(matches!(
+        failure.reason,
+        CrossFailureReason::Interference { .. }
+    ));
+}
