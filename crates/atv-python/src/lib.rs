@@ -1,0 +1,34 @@
+//! Python bindings of the `atv` library: the extension module `atv._atv`, which the
+//! Python package in `python/` (`import atv`) re-exports.
+//!
+//! It wraps the library (the `atv` facade crate), not the command line: every quantity
+//! crossing into Python carries its unit in its name (`stroke_change_mm`, `eta1_deg`), as
+//! on the command line, and is converted once, here; inside, everything is SI. Results'
+//! `to_dict()` keys come from the library's `Serialize` types, the same the command line's
+//! JSON is made from. Library errors become `atv.VehicleError`, `atv.SolveError`, … (never
+//! a crash of the interpreter); long solves release the GIL.
+//!
+//! This crate does file I/O (`Vehicle.from_file`) like the command line: it is a boundary.
+
+mod convert;
+mod errors;
+mod sweep;
+mod table;
+mod vehicle;
+
+use pyo3::prelude::*;
+
+/// Millimetres per metre: the one conversion of lengths at the boundary.
+pub(crate) const MM_PER_M: f64 = 1e3;
+
+/// The extension module `atv._atv`.
+#[pymodule]
+fn _atv(module: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = module.py();
+    module.add_class::<vehicle::Vehicle>()?;
+    module.add_class::<sweep::Sweep>()?;
+    module.add("AtvError", py.get_type::<errors::AtvError>())?;
+    module.add("VehicleError", py.get_type::<errors::VehicleError>())?;
+    module.add("SolveError", py.get_type::<errors::SolveError>())?;
+    Ok(())
+}
