@@ -18,7 +18,16 @@ from collections.abc import Mapping as _Mapping
 import numpy as _numpy  # noqa: F401  (the extension builds numpy arrays: numpy must import first)
 
 from ._atv import (
+    Attitude,
     AtvError,
+    Capability,
+    CapabilityError,
+    Drive,
+    DriveError,
+    DriveSweep,
+    Plan,
+    PlanError,
+    Pressure,
     SolveError,
     Sweep,
     Vehicle,
@@ -28,7 +37,16 @@ from ._atv import (
 _Mapping.register(Sweep)
 
 __all__ = [
+    "Attitude",
     "AtvError",
+    "Capability",
+    "CapabilityError",
+    "Drive",
+    "DriveError",
+    "DriveSweep",
+    "Plan",
+    "PlanError",
+    "Pressure",
     "SolveError",
     "Sweep",
     "Vehicle",

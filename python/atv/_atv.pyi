@@ -1,8 +1,8 @@
 """Type stubs of the extension module `atv._atv` (re-exported by `atv`)."""
 
 import os
-from collections.abc import Iterator
-from typing import Any, TypedDict, TypeVar, overload
+from collections.abc import Iterator, Sequence
+from typing import Any, Literal, TypedDict, TypeVar, overload
 
 import numpy.typing as npt
 
@@ -37,6 +37,54 @@ class SolveError(AtvError):
     """`stroke_out_of_range`, `no_equilibrium`, `cannot_stand` or `below_ground`."""
     stroke_changes_mm: list[float] | None
 
+class DriveError(AtvError):
+    """No driving state for the condition asked; a failed attitude raises SolveError."""
+
+    kind: str
+
+class CapabilityError(AtvError):
+    """No climbing capability or clearance (e.g. kind `not_climbable`)."""
+
+    kind: str
+
+class PlanError(AtvError):
+    """No wall-crossing plan for the request (e.g. kind `bad_request`, `no_feasible_speed`)."""
+
+    kind: str
+
+class _Record:
+    """A result: the library's record, keys as the command line's JSON. Every top-level key
+    is an attribute (`attitude.eta1_deg`) and an item (`attitude["eta1_deg"]`)."""
+
+    def to_dict(self) -> dict[str, Any]:
+        """The command line's JSON keys and values, as a new dict."""
+    def to_json(self) -> str:
+        """The command line's `--format json` output, byte for byte."""
+    def keys(self) -> list[str]: ...
+    def __getattr__(self, name: str) -> Any: ...
+    def __getitem__(self, name: str) -> Any: ...
+    def __contains__(self, name: object) -> bool: ...
+
+class Attitude(_Record):
+    """A static attitude (`atv attitude`): units, wheels, joints; `eta1_deg`, … for two units."""
+
+class Pressure(_Record):
+    """Track pressures at rest (`atv pressure`)."""
+
+class Drive(_Record):
+    """A driving state (`atv drive`)."""
+
+class DriveSweep(_Record):
+    """Driving states over accelerations (`atv drive --accel-from …`): `rows`, sign changes."""
+
+class Capability(_Record):
+    """The climbable wall (`atv capability`): `climbable_wall_height_mm`, `phases`, `clearances`."""
+
+class Plan(_Record):
+    """A wall-crossing plan (`atv plan`): `total_duration_s`, `phases`, `checks`, `trajectory`."""
+
+_PressureLaw = Literal["linear", "quadratic"]
+
 class Vehicle:
     """A validated vehicle: a chain of tracked units joined by pitch joints."""
 
@@ -65,13 +113,89 @@ class Vehicle:
     @property
     def stroke_change_range_mm(self) -> tuple[float, float]:
         """(full retraction, full extension) every cylinder takes, mm."""
+    def attitude(
+        self,
+        stroke_change_mm: float | None = None,
+        *,
+        cylinder_stroke_changes_mm: Sequence[float] | None = None,
+        front_stroke_change_mm: float | None = None,
+        rear_stroke_change_mm: float | None = None,
+    ) -> Attitude:
+        """The static attitude at the strokes given (none: 0 mm); raises SolveError."""
+    def pressure(
+        self,
+        stroke_change_mm: float | None = None,
+        *,
+        cylinder_stroke_changes_mm: Sequence[float] | None = None,
+        front_stroke_change_mm: float | None = None,
+        rear_stroke_change_mm: float | None = None,
+        model: Literal["linear", "quadratic", "both"] = "both",
+        points: int = 201,
+    ) -> Pressure:
+        """Track-ground pressure under each unit at rest."""
+    def drive(
+        self,
+        speed_m_s: float = 3.0,
+        accel_m_s2: float = 0.0,
+        *,
+        mode: Literal["active", "locked", "compliant"] = "active",
+        stroke_change_mm: float | None = None,
+        cylinder_stroke_changes_mm: Sequence[float] | None = None,
+        front_stroke_change_mm: float | None = None,
+        rear_stroke_change_mm: float | None = None,
+        eta1_deg: float | None = None,
+        relative_pitch_deg: float | None = None,
+        pressure: _PressureLaw = "quadratic",
+    ) -> Drive:
+        """The driving state; active mode takes strokes, eta1_deg or relative_pitch_deg."""
+    def drive_sweep(
+        self,
+        accel_from_m_s2: float,
+        accel_to_m_s2: float,
+        accel_step_m_s2: float,
+        *,
+        speed_m_s: float = 3.0,
+        mode: Literal["active", "locked", "compliant"] = "active",
+        stroke_change_mm: float | None = None,
+        cylinder_stroke_changes_mm: Sequence[float] | None = None,
+        front_stroke_change_mm: float | None = None,
+        rear_stroke_change_mm: float | None = None,
+        eta1_deg: float | None = None,
+        relative_pitch_deg: float | None = None,
+        pressure: _PressureLaw = "quadratic",
+    ) -> DriveSweep:
+        """Driving states over accelerations; GIL released."""
+    def capability(
+        self, wall_height_mm: float | None = None, *, step_mm: float = 0.5
+    ) -> Capability:
+        """The highest climbable wall; with wall_height_mm, each phase's clearance."""
+    def plan(
+        self,
+        wall_height_mm: float = 400.0,
+        *,
+        wall_width_mm: float = 100.0,
+        start_distance_mm: float = 1000.0,
+        speed_m_s: float = 0.5,
+        recovery_s: float = 1.0,
+        sample_s: float = 0.01,
+        end_slopes: Literal["pchip", "zero"] = "pchip",
+        max_stroke_rate_mm_s: float | None = None,
+        max_sprocket_accel_rad_s2: float | None = None,
+        pressure: _PressureLaw = "quadratic",
+        total_time_s: float | None = None,
+        fastest: bool = False,
+    ) -> Plan:
+        """A wall-crossing plan (the paper's case by default); GIL released."""
     def sweep(
         self,
         step_mm: float = 0.5,
         from_mm: float | None = None,
         to_mm: float | None = None,
+        *,
+        compact: bool = False,
     ) -> Sweep:
-        """The attitude at every common stroke change, as numpy columns; GIL released."""
+        """The attitude at every common stroke change, as numpy columns (float64 for
+        quantities, int64 for counts, str for wheel states); GIL released."""
     def __eq__(self, other: object) -> bool: ...
 
 class Sweep:
@@ -97,4 +221,19 @@ class Sweep:
     def to_pandas(self) -> Any:
         """A pandas DataFrame of the columns (pandas must be installed)."""
 
-__all__ = ["AtvError", "SolveError", "Sweep", "Vehicle", "VehicleError"]
+__all__ = [
+    "Attitude",
+    "AtvError",
+    "Capability",
+    "CapabilityError",
+    "Drive",
+    "DriveError",
+    "DriveSweep",
+    "Plan",
+    "PlanError",
+    "Pressure",
+    "SolveError",
+    "Sweep",
+    "Vehicle",
+    "VehicleError",
+]

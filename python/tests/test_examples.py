@@ -15,3 +15,10 @@ def test_figure13_draws_a_png(tmp_path, monkeypatch):
     monkeypatch.setattr(sys, "argv", ["figure13.py", str(out)])
     runpy.run_path(str(EXAMPLES / "figure13.py"), run_name="__main__")
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_the_readme_python_example_runs(capsys):
+    readme = (EXAMPLES.parents[1] / "README.md").read_text(encoding="utf-8")
+    block = readme.split("```python\n", 1)[1].split("```", 1)[0]
+    exec(compile(block, "README.md", "exec"), {})
+    assert "units[1].suspension.arm_length_mm" in capsys.readouterr().out

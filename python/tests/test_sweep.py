@@ -21,28 +21,42 @@ def test_columns_are_float64_arrays_of_one_length():
     s = atv.Vehicle.paper().sweep(step_mm=0.5)
     assert s.row_count == 201
     assert s.failures == []
-    for name in ("stroke_change_mm", "eta1_deg", "eta2_deg", "wall_height_mm"):
+    for name in s:
         column = s[name]
         assert isinstance(column, np.ndarray)
-        assert column.dtype == np.float64
         assert column.shape == (201,)
-        assert np.all(np.isfinite(column))
+        # Quantities carry their unit in their name and are float64; counts are int64,
+        # wheel states words.
+        if name.endswith(("_mm", "_deg", "_n", "_n_m")):
+            assert column.dtype == np.float64, name
+            assert np.all(np.isfinite(column)), name
+        elif name.endswith("_state"):
+            assert column.dtype.kind == "U", name
+        else:
+            assert column.dtype == np.int64, name
+    assert s["unit1_wheel1_state"][0] in ("free", "spring", "stop")
     assert s["stroke_change_mm"][0] == pytest.approx(-50.0)
     assert s["stroke_change_mm"][-1] == pytest.approx(50.0)
     assert np.all(np.diff(s["stroke_change_mm"]) > 0)
 
 
-def test_values_are_the_command_lines(cli):
+def test_columns_are_the_command_lines(cli):
     s = atv.Vehicle.paper().sweep(step_mm=5)
     rows = cli_sweep(cli, "--step-mm", "5")
     assert s.row_count == len(rows) == 21
+    # Every column but status (every row here is solved; failures are listed apart).
+    assert s.keys() == [name for name in rows[0] if name != "status"]
     for name in s:
-        if name not in rows[0]:
+        values = [row[name] for row in rows]
+        if isinstance(values[0], str):
+            assert s[name].tolist() == values, name
             continue
-        expected = np.array([row[name] for row in rows], dtype=np.float64)
+        if isinstance(values[0], int) and not name.endswith(("_n", "_mm", "_deg", "_n_m")):
+            assert s[name].dtype == np.int64, name
         # Warm starts come from other neighbours (the library's chunks against the
         # command line's), so the last digits of the solve may differ.
-        np.testing.assert_allclose(s[name], expected, rtol=1e-9, atol=1e-9, err_msg=name)
+        np.testing.assert_allclose(s[name], np.array(values, dtype=np.float64),
+                                   rtol=1e-9, atol=1e-9, err_msg=name)
     # Real values: the front unit noses up by 26.87° at full retraction (Figure 13).
     assert s["eta1_deg"][0] == pytest.approx(26.8747, abs=1e-4)
 
@@ -71,6 +85,13 @@ def test_to_pandas():
     assert frame["eta1_deg"].dtype == np.float64
 
 
+def test_compact_leaves_out_the_wheels():
+    full = atv.Vehicle.paper().sweep(step_mm=25)
+    compact = atv.Vehicle.paper().sweep(step_mm=25, compact=True)
+    assert "unit1_wheel1_load_n" in full and "unit1_wheel1_load_n" not in compact
+    assert set(compact.keys()) < set(full.keys())
+
+
 def test_three_units(cli):
     three = atv.Vehicle.from_file(VEHICLES / "three-unit.json")
     s = three.sweep(step_mm=10, from_mm=-20, to_mm=20)
@@ -79,9 +100,9 @@ def test_three_units(cli):
     solved = [row for row in rows if row["status"] == "ok"]
     assert s.row_count == len(solved)
     assert len(s.failures) == len(rows) - len(solved)
-    np.testing.assert_allclose(
-        s["wall_height_mm"], [row["wall_height_mm"] for row in solved], rtol=1e-9
-    )
+    assert "joint2_eta_a1_deg" in s and "eta1_deg" not in s
+    for name in ("wall_height_mm", "unit3_pitch_deg", "joint2_force_z_n"):
+        np.testing.assert_allclose(s[name], [row[name] for row in solved], rtol=1e-9)
 
 
 @pytest.mark.parametrize(

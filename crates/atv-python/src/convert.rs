@@ -16,7 +16,11 @@ pub fn json_to_python<'py, T: Serialize>(
     py: Python<'py>,
     value: &T,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let text = to_json(value)?;
+    parse_json(py, &to_json(value)?)
+}
+
+/// JSON text as Python objects, by `json.loads`.
+pub fn parse_json<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>> {
     py.import("json")?.getattr("loads")?.call1((text,))
 }
 

@@ -12,14 +12,21 @@
 
 mod convert;
 mod errors;
+mod records;
+mod strokes;
 mod sweep;
-mod table;
 mod vehicle;
 
 use pyo3::prelude::*;
 
 /// Millimetres per metre: the one conversion of lengths at the boundary.
 pub(crate) const MM_PER_M: f64 = 1e3;
+
+/// A grid value rounded to 1e-9 of its unit, as the command line's grids are, so that a
+/// stroke of -49.7 mm is solved (and shown) as -49.7, not -49.699999999999996.
+pub(crate) fn round_grid(value: f64) -> f64 {
+    (value * 1e9).round() / 1e9
+}
 
 /// The extension module `atv._atv`.
 #[pymodule]
@@ -30,5 +37,9 @@ fn _atv(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add("AtvError", py.get_type::<errors::AtvError>())?;
     module.add("VehicleError", py.get_type::<errors::VehicleError>())?;
     module.add("SolveError", py.get_type::<errors::SolveError>())?;
+    module.add("DriveError", py.get_type::<errors::DriveError>())?;
+    module.add("CapabilityError", py.get_type::<errors::CapabilityError>())?;
+    module.add("PlanError", py.get_type::<errors::PlanError>())?;
+    records::add_classes(module)?;
     Ok(())
 }

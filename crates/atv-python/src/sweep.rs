@@ -4,55 +4,31 @@
 
 use std::collections::HashMap;
 
-use atv::dynamics::{StaticAttitude, sweep_common};
+use atv::dynamics::{SolveError, sweep_common};
+use atv::records::{SweepCell, SweepColumns, SweepRow};
 use atv::vehicle::Vehicle as RustVehicle;
 use numpy::PyArray1;
-use pyo3::exceptions::{PyKeyError, PyRuntimeError};
+use pyo3::exceptions::PyKeyError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use serde::Serialize;
 
 use crate::MM_PER_M;
 use crate::errors::bad_argument;
-use crate::table::{Column, Table};
 
 /// Most points a sweep from Python may have: it is held in memory, about a kilobyte a
 /// point for a two-unit vehicle (the command line streams up to 10 million rows).
 pub const MAX_SWEEP_POINTS: usize = 1_000_000;
 
-/// One row of a sweep: a provisional set of the command line's sweep columns, until the
-/// library's own sweep records (issue 12) give every column.
-#[derive(Serialize)]
-struct Row {
-    stroke_change_mm: f64,
-    eta1_deg: f64,
-    eta2_deg: f64,
-    link_angle_deg: f64,
-    wall_height_mm: f64,
-    lowest_hitch_height_mm: f64,
+/// One column's values: the kind of its cells in the first row.
+enum Column {
+    Float(Vec<f64>),
+    Int(Vec<i64>),
+    Text(Vec<&'static str>),
 }
 
-impl Row {
-    fn new(change_mm: f64, attitude: &StaticAttitude) -> Row {
-        let pitch = |unit: usize| {
-            attitude
-                .units
-                .get(unit)
-                .map_or(0.0, |u| u.pitch.to_degrees())
-        };
-        Row {
-            stroke_change_mm: change_mm,
-            eta1_deg: pitch(0),
-            eta2_deg: pitch(1),
-            link_angle_deg: attitude
-                .joints
-                .first()
-                .map_or(0.0, |j| j.link_angle.to_degrees()),
-            wall_height_mm: attitude.wall_height() * MM_PER_M,
-            lowest_hitch_height_mm: attitude.lowest_hitch_height() * MM_PER_M,
-        }
-    }
-}
+/// The `status` column of the command line's rows: every row here is solved ("ok"), and
+/// the strokes without an attitude are in `failures`, so it is left out.
+const STATUS: &str = "status";
 
 /// A point of the sweep at which the vehicle has no attitude.
 struct Failure {
@@ -63,29 +39,92 @@ struct Failure {
 
 /// What a sweep computed, before it is handed to Python.
 struct Computed {
-    table: Table,
+    names: Vec<String>,
+    columns: Vec<Column>,
+    rows: usize,
     failures: Vec<Failure>,
 }
 
-/// Solves the sweep on the library's thread pool; called with the GIL released.
-fn compute(vehicle: &RustVehicle, changes_mm: &[f64]) -> Result<Computed, String> {
+/// Why a sweep gave no columns.
+enum ComputeError {
+    /// No attitude at neutral strokes, where the columns are named.
+    Neutral(SolveError),
+    /// A row that does not fit the columns (a bug: the records hold finite numbers).
+    Cell(String),
+}
+
+/// Solves the sweep on the library's thread pool and collects the library's sweep rows
+/// (`atv::records::SweepRow`, the command line's `atv sweep` rows) into columns; called
+/// with the GIL released.
+fn compute(
+    vehicle: &RustVehicle,
+    changes_mm: &[f64],
+    compact: bool,
+) -> Result<Computed, ComputeError> {
+    let layout = SweepColumns::of(vehicle, compact).map_err(ComputeError::Neutral)?;
     let changes: Vec<f64> = changes_mm.iter().map(|mm| mm / MM_PER_M).collect();
     let results = sweep_common(vehicle, &changes);
-    let mut table = Table::new();
+    let keep: Vec<bool> = layout.names.iter().map(|name| name != STATUS).collect();
+    let mut columns: Option<Vec<Column>> = None;
+    let mut rows = 0;
     let mut failures = Vec::new();
-    for (result, &change_mm) in results.iter().zip(changes_mm) {
-        match result {
-            Ok(attitude) => table
-                .push(&Row::new(change_mm, attitude))
-                .map_err(|error| error.to_string())?,
-            Err(error) => failures.push(Failure {
-                stroke_change_mm: change_mm,
-                kind: crate::errors::solve_kind(error),
-                message: error.to_string(),
-            }),
+    for (result, (&change, &change_mm)) in results.iter().zip(changes.iter().zip(changes_mm)) {
+        let attitude = match result {
+            Ok(attitude) => attitude,
+            Err(error) => {
+                failures.push(Failure {
+                    stroke_change_mm: change_mm,
+                    kind: crate::errors::kind_of(error),
+                    message: error.to_string(),
+                });
+                continue;
+            }
+        };
+        let row = SweepRow::solved(&layout, change, attitude);
+        let cells = row.cells.iter().zip(&keep).filter(|(_, keep)| **keep);
+        let columns = columns.get_or_insert_with(|| {
+            cells
+                .clone()
+                .map(|(cell, _)| match cell {
+                    SweepCell::Count(_) => Column::Int(Vec::with_capacity(changes.len())),
+                    SweepCell::Word(_) => Column::Text(Vec::with_capacity(changes.len())),
+                    SweepCell::Number(_) | SweepCell::Empty => {
+                        Column::Float(Vec::with_capacity(changes.len()))
+                    }
+                })
+                .collect()
+        });
+        for (column, (cell, _)) in columns.iter_mut().zip(cells) {
+            match (column, cell) {
+                (Column::Float(values), SweepCell::Number(v)) if v.is_finite() => values.push(*v),
+                (Column::Int(values), SweepCell::Count(n)) => {
+                    values.push(i64::try_from(*n).unwrap_or(i64::MAX));
+                }
+                (Column::Text(values), SweepCell::Word(word)) => values.push(word),
+                // A solved row has a finite number in every number column (the records
+                // hold no NaN); anything else would misalign the columns, so it is a
+                // failure of this stroke, not a silent gap.
+                (_, cell) => {
+                    return Err(ComputeError::Cell(format!(
+                        "the sweep row at {change_mm} mm has {cell:?} where its first row had another kind of cell"
+                    )));
+                }
+            }
         }
+        rows += 1;
     }
-    Ok(Computed { table, failures })
+    let names = layout
+        .names
+        .into_iter()
+        .zip(keep)
+        .filter_map(|(name, keep)| keep.then_some(name))
+        .collect();
+    Ok(Computed {
+        names,
+        columns: columns.unwrap_or_default(),
+        rows,
+        failures,
+    })
 }
 
 /// The stroke changes of a sweep, mm, checked against the vehicle's range.
@@ -95,10 +134,8 @@ fn grid(
     from_mm: Option<f64>,
     to_mm: Option<f64>,
 ) -> PyResult<Vec<f64>> {
-    let (low, high) = atv::kinematics::mechanism::common_stroke_change_range(vehicle.joints());
-    let (low_mm, high_mm) = (low * MM_PER_M, high * MM_PER_M);
-    // The range ends computed in metres and scaled may miss a millimetre value typed by
-    // hand by a few ulps; a nanometre of slack takes them.
+    let (low_mm, high_mm) = stroke_range_mm(vehicle);
+    // A value typed by hand may miss a range end by a few ulps; a nanometre takes them.
     let slack_mm = 1e-6;
     let from = from_mm.unwrap_or(low_mm);
     let to = to_mm.unwrap_or(high_mm);
@@ -127,7 +164,18 @@ fn grid(
             _ => bad_argument("from_mm", format!("{from} to {to}: need from_mm ≤ to_mm")),
         }
     })?;
-    Ok(points.map(|mm| mm.clamp(low_mm, high_mm)).collect())
+    Ok(points
+        .map(|mm| crate::round_grid(mm).clamp(low_mm, high_mm))
+        .collect())
+}
+
+/// The stroke changes every cylinder takes, mm, rounded to a nanometre as the command
+/// line's default range is (the paper vehicle's runs from -50 mm, not from
+/// -49.999999999999986).
+pub fn stroke_range_mm(vehicle: &RustVehicle) -> (f64, f64) {
+    let (low, high) = atv::kinematics::mechanism::common_stroke_change_range(vehicle.joints());
+    let to_mm = |metres: f64| (metres * MM_PER_M * 1e6).round() / 1e6;
+    (to_mm(low), to_mm(high))
 }
 
 /// Runs a sweep: the grid checked, the solves with the GIL released, the columns handed
@@ -138,15 +186,19 @@ pub fn run(
     step_mm: f64,
     from_mm: Option<f64>,
     to_mm: Option<f64>,
+    compact: bool,
 ) -> PyResult<Sweep> {
     let changes_mm = grid(vehicle, step_mm, from_mm, to_mm)?;
     let computed = py
-        .detach(|| compute(vehicle, &changes_mm))
-        .map_err(PyRuntimeError::new_err)?;
-    let rows = computed.table.rows();
+        .detach(|| compute(vehicle, &changes_mm, compact))
+        .map_err(|error| match error {
+            ComputeError::Neutral(error) => crate::errors::solve_error(py, &error),
+            ComputeError::Cell(message) => crate::errors::AtvError::new_err(message),
+        })?;
+    let rows = computed.rows;
     let mut names = Vec::new();
     let mut arrays = Vec::new();
-    for (name, column) in computed.table.into_columns() {
+    for (name, column) in computed.names.into_iter().zip(computed.columns) {
         let array: Py<PyAny> = match column {
             Column::Float(values) => PyArray1::from_vec(py, values).into_any().unbind(),
             Column::Int(values) => PyArray1::from_vec(py, values).into_any().unbind(),
@@ -181,7 +233,7 @@ pub fn run(
 }
 
 /// A column of words as a numpy array of str.
-fn numpy_text<'py>(py: Python<'py>, values: Vec<String>) -> PyResult<Bound<'py, PyAny>> {
+fn numpy_text<'py>(py: Python<'py>, values: Vec<&'static str>) -> PyResult<Bound<'py, PyAny>> {
     let list = PyList::new(py, values)?;
     py.import("numpy")?.getattr("array")?.call1((list,))
 }

@@ -10,8 +10,112 @@ use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyFloat, PyInt, PyString};
 
+use atv::contact::PressureModel;
+use atv::dynamics::{DriveCondition, DriveError, DriveMode, StaticSolver, solve_drive};
+use atv::planning::pchip::EndSlopes;
+use atv::planning::{
+    CapabilityError, PlanRequest, Timing, capability, clearances, plan_wall_crossing,
+};
+use atv::records::{
+    AttitudeRecord, CapabilityRecord, DriveRecord, DriveSweepRecord, PlanRecord, PressureRecord,
+};
+
 use crate::convert::{json_to_python, python_to_json};
-use crate::errors::vehicle_error;
+use crate::errors::{
+    bad_argument, capability_error, drive_error, plan_error, solve_error, vehicle_error,
+};
+use crate::records::{Attitude, CapabilityResult, Drive, DriveSweep, PlanResult, PressureResult};
+use crate::strokes::Strokes;
+
+/// Most samples along a pressure contact (as the command line's `--points`).
+const MAX_PRESSURE_POINTS: usize = 100_000;
+/// Most accelerations of a drive sweep (as the command line).
+const MAX_ACCELERATIONS: usize = 100_000;
+/// Most samples of a plan (as the command line's `--sample-s` bound).
+const MAX_PLAN_SAMPLES: f64 = 2e6;
+
+/// `"quadratic"` or `"linear"`, the `pressure` argument.
+fn pressure_model(name: &str) -> PyResult<PressureModel> {
+    match name {
+        "quadratic" => Ok(PressureModel::Quadratic),
+        "linear" => Ok(PressureModel::Linear),
+        other => Err(bad_argument(
+            "pressure",
+            format!("{other:?}: \"quadratic\" or \"linear\""),
+        )),
+    }
+}
+
+/// The pitch-mechanism mode of `drive`, from its `mode` and stroke arguments.
+fn drive_mode(
+    py: Python<'_>,
+    vehicle: &RustVehicle,
+    mode: &str,
+    strokes: &Strokes,
+    eta1_deg: Option<f64>,
+    relative_pitch_deg: Option<f64>,
+) -> PyResult<DriveMode> {
+    use atv::dynamics::drive::{stroke_change_for_relative_pitch, stroke_change_for_unit_pitch};
+    let given = [
+        (strokes.given(), "the stroke arguments"),
+        (eta1_deg.is_some(), "eta1_deg"),
+        (relative_pitch_deg.is_some(), "relative_pitch_deg"),
+    ];
+    let named: Vec<&str> = given
+        .iter()
+        .filter(|(set, _)| *set)
+        .map(|(_, n)| *n)
+        .collect();
+    match mode {
+        "locked" | "compliant" if !named.is_empty() => Err(bad_argument(
+            "mode",
+            format!(
+                "{mode:?} takes no strokes; {} only go with mode=\"active\"",
+                named.join(", ")
+            ),
+        )),
+        "locked" => Ok(DriveMode::Locked),
+        "compliant" => Ok(DriveMode::Compliant),
+        "active" if named.len() > 1 => Err(bad_argument(
+            named[1],
+            format!("give one of {}, not several", named.join(", ")),
+        )),
+        "active" => {
+            if strokes.given() {
+                return Ok(DriveMode::Active {
+                    stroke_changes: strokes.changes(vehicle)?,
+                });
+            }
+            let finite = |name: &str, value: f64| {
+                if value.is_finite() {
+                    Ok(value)
+                } else {
+                    Err(bad_argument(
+                        name,
+                        format!("{value}: must be a finite number"),
+                    ))
+                }
+            };
+            let change = match (eta1_deg, relative_pitch_deg) {
+                (Some(eta), _) => {
+                    let pitch = finite("eta1_deg", eta)?.to_radians();
+                    py.detach(|| stroke_change_for_unit_pitch(vehicle, 0, pitch))
+                }
+                (None, Some(eta)) => {
+                    let pitch = finite("relative_pitch_deg", eta)?.to_radians();
+                    py.detach(|| stroke_change_for_relative_pitch(vehicle, 0, pitch))
+                }
+                (None, None) => Ok(0.0),
+            }
+            .map_err(|error| drive_error(py, &error))?;
+            Ok(DriveMode::active_common(vehicle, change))
+        }
+        other => Err(bad_argument(
+            "mode",
+            format!("{other:?}: \"active\", \"locked\" or \"compliant\""),
+        )),
+    }
+}
 
 /// A vehicle that passed validation (every `Vehicle` does): the chain of tracked units and
 /// their pitch joints. Immutable; `with_set` returns a changed copy.
@@ -142,24 +246,320 @@ impl Vehicle {
     /// The stroke changes every cylinder can take, mm: (full retraction, full extension).
     #[getter]
     fn stroke_change_range_mm(&self) -> (f64, f64) {
-        let (low, high) =
-            atv::kinematics::mechanism::common_stroke_change_range(self.inner.joints());
-        (low * crate::MM_PER_M, high * crate::MM_PER_M)
+        crate::sweep::stroke_range_mm(&self.inner)
+    }
+
+    /// The static attitude (`atv attitude`) with the cylinders at the stroke changes
+    /// given: `stroke_change_mm` for every cylinder, `front_stroke_change_mm` with
+    /// `rear_stroke_change_mm` on a two-unit vehicle, or `cylinder_stroke_changes_mm`, one
+    /// per cylinder in chain order; none is 0 mm. Raises `SolveError` where the vehicle has
+    /// no attitude.
+    #[pyo3(signature = (stroke_change_mm=None, *, cylinder_stroke_changes_mm=None, front_stroke_change_mm=None, rear_stroke_change_mm=None))]
+    fn attitude(
+        &self,
+        py: Python<'_>,
+        stroke_change_mm: Option<f64>,
+        cylinder_stroke_changes_mm: Option<Vec<f64>>,
+        front_stroke_change_mm: Option<f64>,
+        rear_stroke_change_mm: Option<f64>,
+    ) -> PyResult<Attitude> {
+        let changes = Strokes {
+            every_mm: stroke_change_mm,
+            each_mm: cylinder_stroke_changes_mm,
+            front_mm: front_stroke_change_mm,
+            rear_mm: rear_stroke_change_mm,
+        }
+        .changes(&self.inner)?;
+        let vehicle = &self.inner;
+        let attitude = py
+            .detach(|| StaticSolver::new(vehicle).solve(&changes))
+            .map_err(|error| solve_error(py, &error))?;
+        Attitude::new(py, &AttitudeRecord::new(vehicle, &attitude))
+    }
+
+    /// Track–ground pressure under each unit at rest (`atv pressure`): strokes as
+    /// `attitude`; `model` `"linear"`, `"quadratic"` or `"both"`; `points` samples along
+    /// each contact.
+    #[pyo3(signature = (stroke_change_mm=None, *, cylinder_stroke_changes_mm=None, front_stroke_change_mm=None, rear_stroke_change_mm=None, model="both", points=201))]
+    #[allow(clippy::too_many_arguments)]
+    fn pressure(
+        &self,
+        py: Python<'_>,
+        stroke_change_mm: Option<f64>,
+        cylinder_stroke_changes_mm: Option<Vec<f64>>,
+        front_stroke_change_mm: Option<f64>,
+        rear_stroke_change_mm: Option<f64>,
+        model: &str,
+        points: usize,
+    ) -> PyResult<PressureResult> {
+        let models: &[PressureModel] = match model {
+            "linear" => &[PressureModel::Linear],
+            "quadratic" => &[PressureModel::Quadratic],
+            "both" => &[PressureModel::Linear, PressureModel::Quadratic],
+            other => {
+                return Err(bad_argument(
+                    "model",
+                    format!("{other:?}: one of \"linear\", \"quadratic\", \"both\""),
+                ));
+            }
+        };
+        if !(2..=MAX_PRESSURE_POINTS).contains(&points) {
+            return Err(bad_argument(
+                "points",
+                format!("{points}: must be between 2 and {MAX_PRESSURE_POINTS}"),
+            ));
+        }
+        let changes = Strokes {
+            every_mm: stroke_change_mm,
+            each_mm: cylinder_stroke_changes_mm,
+            front_mm: front_stroke_change_mm,
+            rear_mm: rear_stroke_change_mm,
+        }
+        .changes(&self.inner)?;
+        let vehicle = &self.inner;
+        let attitude = py
+            .detach(|| StaticSolver::new(vehicle).solve(&changes))
+            .map_err(|error| solve_error(py, &error))?;
+        PressureResult::new(py, &PressureRecord::new(vehicle, &attitude, models, points))
+    }
+
+    /// The driving state (`atv drive`) at `speed_m_s` and `accel_m_s2`. `mode`:
+    /// `"active"` (cylinders held: strokes as `attitude`, or `eta1_deg`, the common stroke
+    /// giving the first unit that pitch at rest, or `relative_pitch_deg`, the common stroke
+    /// giving joint 1 that inter-unit angle; default 0 mm), `"locked"` or `"compliant"`.
+    /// `pressure`: `"quadratic"` or `"linear"`.
+    #[pyo3(signature = (speed_m_s=3.0, accel_m_s2=0.0, *, mode="active", stroke_change_mm=None, cylinder_stroke_changes_mm=None, front_stroke_change_mm=None, rear_stroke_change_mm=None, eta1_deg=None, relative_pitch_deg=None, pressure="quadratic"))]
+    #[allow(clippy::too_many_arguments)]
+    fn drive(
+        &self,
+        py: Python<'_>,
+        speed_m_s: f64,
+        accel_m_s2: f64,
+        mode: &str,
+        stroke_change_mm: Option<f64>,
+        cylinder_stroke_changes_mm: Option<Vec<f64>>,
+        front_stroke_change_mm: Option<f64>,
+        rear_stroke_change_mm: Option<f64>,
+        eta1_deg: Option<f64>,
+        relative_pitch_deg: Option<f64>,
+        pressure: &str,
+    ) -> PyResult<Drive> {
+        let strokes = Strokes {
+            every_mm: stroke_change_mm,
+            each_mm: cylinder_stroke_changes_mm,
+            front_mm: front_stroke_change_mm,
+            rear_mm: rear_stroke_change_mm,
+        };
+        let vehicle = &self.inner;
+        let mode = drive_mode(py, vehicle, mode, &strokes, eta1_deg, relative_pitch_deg)?;
+        let condition = DriveCondition {
+            speed: speed_m_s,
+            acceleration: accel_m_s2,
+            pressure: pressure_model(pressure)?,
+        };
+        let state = py
+            .detach(|| solve_drive(vehicle, mode, condition))
+            .map_err(|error| drive_error(py, &error))?;
+        Drive::new(py, &DriveRecord::new(vehicle, &state))
+    }
+
+    /// Driving states over accelerations `accel_from_m_s2` to `accel_to_m_s2` by
+    /// `accel_step_m_s2` (`atv drive --accel-from …`), with the accelerations at which each
+    /// joint's longitudinal force changes sign; other arguments as `drive`. Solved in
+    /// parallel with the GIL released.
+    #[pyo3(signature = (accel_from_m_s2, accel_to_m_s2, accel_step_m_s2, *, speed_m_s=3.0, mode="active", stroke_change_mm=None, cylinder_stroke_changes_mm=None, front_stroke_change_mm=None, rear_stroke_change_mm=None, eta1_deg=None, relative_pitch_deg=None, pressure="quadratic"))]
+    #[allow(clippy::too_many_arguments)]
+    fn drive_sweep(
+        &self,
+        py: Python<'_>,
+        accel_from_m_s2: f64,
+        accel_to_m_s2: f64,
+        accel_step_m_s2: f64,
+        speed_m_s: f64,
+        mode: &str,
+        stroke_change_mm: Option<f64>,
+        cylinder_stroke_changes_mm: Option<Vec<f64>>,
+        front_stroke_change_mm: Option<f64>,
+        rear_stroke_change_mm: Option<f64>,
+        eta1_deg: Option<f64>,
+        relative_pitch_deg: Option<f64>,
+        pressure: &str,
+    ) -> PyResult<DriveSweep> {
+        let strokes = Strokes {
+            every_mm: stroke_change_mm,
+            each_mm: cylinder_stroke_changes_mm,
+            front_mm: front_stroke_change_mm,
+            rear_mm: rear_stroke_change_mm,
+        };
+        let vehicle = &self.inner;
+        let mode = drive_mode(py, vehicle, mode, &strokes, eta1_deg, relative_pitch_deg)?;
+        let pressure = pressure_model(pressure)?;
+        let accelerations: Vec<f64> = atv::numeric::by_step(
+            accel_from_m_s2,
+            accel_to_m_s2,
+            accel_step_m_s2,
+            MAX_ACCELERATIONS,
+        )
+        .map_err(|error| bad_argument("accel_step_m_s2", error))?
+        .map(crate::round_grid)
+        .collect();
+        let record = py.detach(|| -> Result<DriveSweepRecord, DriveError> {
+            use atv::dynamics::drive::{acceleration_sweep, coupling_sign_changes};
+            let results = acceleration_sweep(vehicle, &mode, speed_m_s, pressure, &accelerations);
+            let mut sweep = Vec::with_capacity(results.len());
+            for (&a, result) in accelerations.iter().zip(results) {
+                sweep.push((a, Ok(result?)));
+            }
+            let changes = (0..vehicle.joints().len())
+                .map(|joint| {
+                    coupling_sign_changes(vehicle, &mode, joint, speed_m_s, pressure, &sweep, 1e-4)
+                })
+                .collect();
+            let rows = sweep
+                .iter()
+                .filter_map(|(_, state)| state.as_ref().ok())
+                .map(|state| DriveRecord::new(vehicle, state))
+                .collect();
+            Ok(DriveSweepRecord::new(
+                vehicle, &mode, pressure, speed_m_s, changes, rows,
+            ))
+        });
+        let record = record.map_err(|error| drive_error(py, &error))?;
+        DriveSweep::new(py, &record)
+    }
+
+    /// The highest wall the vehicle climbs (`atv capability`), searched over the stroke
+    /// range on a grid of `step_mm` (each best refined between grid points); with
+    /// `wall_height_mm`, also the strokes each crossing phase needs for that wall.
+    #[pyo3(signature = (wall_height_mm=None, *, step_mm=0.5))]
+    fn capability(
+        &self,
+        py: Python<'_>,
+        wall_height_mm: Option<f64>,
+        step_mm: f64,
+    ) -> PyResult<CapabilityResult> {
+        if let Some(wall) = wall_height_mm
+            && !(wall.is_finite() && wall > 0.0)
+        {
+            return Err(bad_argument(
+                "wall_height_mm",
+                format!("{wall}: must be a number > 0"),
+            ));
+        }
+        if !(step_mm.is_finite() && step_mm > 0.0) {
+            return Err(bad_argument(
+                "step_mm",
+                format!("{step_mm}: must be a number > 0"),
+            ));
+        }
+        let vehicle = &self.inner;
+        let step = step_mm / crate::MM_PER_M;
+        let wall = wall_height_mm.map(|mm| mm / crate::MM_PER_M);
+        let record = py.detach(|| -> Result<CapabilityRecord, CapabilityError> {
+            let reach = capability(vehicle, step)?;
+            let needs = match wall {
+                Some(height) => Some((height, clearances(vehicle, height, step)?)),
+                None => None,
+            };
+            Ok(CapabilityRecord::new(
+                vehicle,
+                &reach,
+                needs.as_ref().map(|(height, c)| (*height, c.as_slice())),
+            ))
+        });
+        let record = record.map_err(|error| capability_error(py, &error))?;
+        CapabilityResult::new(py, &record)
+    }
+
+    /// A wall-crossing plan (`atv plan`) for a wall `wall_height_mm` high and
+    /// `wall_width_mm` wide, `start_distance_mm` ahead: the paper's case by default (0.5 m/s,
+    /// 1 s recovery, 10 ms samples). Timing: the reference speed, `total_time_s` for a
+    /// crossing of that duration, or `fastest=True` under every actuator limit. Solved with
+    /// the GIL released.
+    #[pyo3(signature = (wall_height_mm=400.0, *, wall_width_mm=100.0, start_distance_mm=1000.0, speed_m_s=0.5, recovery_s=1.0, sample_s=0.01, end_slopes="pchip", max_stroke_rate_mm_s=None, max_sprocket_accel_rad_s2=None, pressure="quadratic", total_time_s=None, fastest=false))]
+    #[allow(clippy::too_many_arguments)]
+    fn plan(
+        &self,
+        py: Python<'_>,
+        wall_height_mm: f64,
+        wall_width_mm: f64,
+        start_distance_mm: f64,
+        speed_m_s: f64,
+        recovery_s: f64,
+        sample_s: f64,
+        end_slopes: &str,
+        max_stroke_rate_mm_s: Option<f64>,
+        max_sprocket_accel_rad_s2: Option<f64>,
+        pressure: &str,
+        total_time_s: Option<f64>,
+        fastest: bool,
+    ) -> PyResult<PlanResult> {
+        let mm = |value: f64| value / crate::MM_PER_M;
+        let timing = match (total_time_s, fastest) {
+            (Some(_), true) => {
+                return Err(bad_argument(
+                    "total_time_s",
+                    "give total_time_s or fastest=True, not both",
+                ));
+            }
+            (Some(total), false) => Timing::TotalTime(total),
+            (None, true) => Timing::Fastest,
+            (None, false) => Timing::Reference,
+        };
+        let mut request = PlanRequest::paper(mm(wall_height_mm));
+        request.wall_width = mm(wall_width_mm);
+        request.start_distance = mm(start_distance_mm);
+        request.speed = speed_m_s;
+        request.recovery_duration = recovery_s;
+        request.sample_step = sample_s;
+        request.end_slopes = match end_slopes {
+            "pchip" => EndSlopes::Pchip,
+            "zero" => EndSlopes::Zero,
+            other => {
+                return Err(bad_argument(
+                    "end_slopes",
+                    format!("{other:?}: \"pchip\" or \"zero\""),
+                ));
+            }
+        };
+        request.max_stroke_rate = max_stroke_rate_mm_s.map(mm);
+        request.max_sprocket_acceleration = max_sprocket_accel_rad_s2;
+        request.pressure = pressure_model(pressure)?;
+        request.timing = timing;
+        // The samples a plan would hold, bounded before anything is solved (the plan's
+        // duration is not known yet: the reference speed's gives the scale).
+        let duration = total_time_s.unwrap_or(request.start_distance / speed_m_s + 10.0);
+        let samples = 1.0 + duration / sample_s;
+        if !(samples.is_finite() && samples <= MAX_PLAN_SAMPLES) {
+            return Err(bad_argument(
+                "sample_s",
+                format!("{sample_s}: about {samples:.0} samples; use a coarser step"),
+            ));
+        }
+        let vehicle = &self.inner;
+        let record = py
+            .detach(|| {
+                plan_wall_crossing(vehicle, &request).map(|plan| PlanRecord::new(vehicle, &plan))
+            })
+            .map_err(|error| plan_error(py, &error))?;
+        PlanResult::new(py, &record)
     }
 
     /// The static attitude at every stroke change from `from_mm` to `to_mm` (default: the
     /// whole range every cylinder takes) by `step_mm`, all cylinders moved together: a
     /// mapping of unit-named numpy float64 columns (`s["eta1_deg"]`). Solved in parallel
     /// with the GIL released.
-    #[pyo3(signature = (step_mm=0.5, from_mm=None, to_mm=None))]
+    /// `compact=True` leaves out the per-wheel columns.
+    #[pyo3(signature = (step_mm=0.5, from_mm=None, to_mm=None, *, compact=false))]
     fn sweep(
         &self,
         py: Python<'_>,
         step_mm: f64,
         from_mm: Option<f64>,
         to_mm: Option<f64>,
+        compact: bool,
     ) -> PyResult<crate::sweep::Sweep> {
-        crate::sweep::run(py, &self.inner, step_mm, from_mm, to_mm)
+        crate::sweep::run(py, &self.inner, step_mm, from_mm, to_mm, compact)
     }
 
     fn __repr__(&self) -> String {

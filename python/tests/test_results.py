@@ -1,0 +1,165 @@
+"""Results: attitude, pressure, drive, capability and plan. Each `to_json()` must be the
+`atv` binary's `--format json` output byte for byte (both come from the library's
+records), and `to_dict()` that output parsed."""
+
+import json
+
+import pytest
+
+import atv
+from conftest import VEHICLES
+
+THREE = str(VEHICLES / "three-unit.json")
+
+
+def same_as_cli(result, cli, *args):
+    out = cli(*args, "--format", "json")
+    assert result.to_json() == out
+    assert result.to_dict() == json.loads(out)
+
+
+def test_attitude_is_the_command_lines(cli):
+    a = atv.Vehicle.paper().attitude(stroke_change_mm=-26)
+    same_as_cli(a, cli, "attitude", "--stroke-change-mm", "-26")
+    # Attributes are the JSON's top-level keys.
+    assert a.eta1_deg == a.to_dict()["eta1_deg"] == a["eta1_deg"]
+    assert a.eta1_deg == pytest.approx(13.7723, abs=1e-4)
+    assert a.stroke_changes_mm == [-26.0, -26.0]
+    assert "eta1_deg" in dir(a) and "eta1_deg" in a.keys()
+    assert len(a.units) == 2 and len(a.joints) == 1
+    with pytest.raises(AttributeError):
+        a.eta9_deg
+    # to_dict() is a new dict each time: editing it changes nothing.
+    a.to_dict()["eta1_deg"] = 0
+    assert a.eta1_deg != 0
+
+
+def test_attitude_stroke_arguments(cli):
+    v = atv.Vehicle.paper()
+    same_as_cli(
+        v.attitude(front_stroke_change_mm=-20, rear_stroke_change_mm=10),
+        cli, "attitude", "--front-stroke-change-mm", "-20", "--rear-stroke-change-mm", "10",
+    )
+    assert v.attitude(cylinder_stroke_changes_mm=[-20, 10]).to_json() == v.attitude(
+        front_stroke_change_mm=-20, rear_stroke_change_mm=10
+    ).to_json()
+    assert v.attitude().stroke_changes_mm == [0.0, 0.0]
+    with pytest.raises(ValueError, match="cylinder_stroke_changes_mm"):
+        v.attitude(cylinder_stroke_changes_mm=[1, 2, 3])
+    with pytest.raises(ValueError, match="not several"):
+        v.attitude(stroke_change_mm=1, cylinder_stroke_changes_mm=[1, 2])
+    with pytest.raises(ValueError, match="finite"):
+        v.attitude(stroke_change_mm=float("inf"))
+
+
+def test_three_unit_attitude(cli):
+    three = atv.Vehicle.from_file(THREE)
+    a = three.attitude(cylinder_stroke_changes_mm=[-20, -20, 10, 10])
+    same_as_cli(a, cli, "attitude", "--vehicle", THREE,
+                "--cylinder-stroke-changes-mm=-20,-20,10,10")
+    assert len(a.units) == 3 and len(a.joints) == 2
+    assert "eta1_deg" not in a  # the two-unit keys are for two units only
+    with pytest.raises(ValueError, match="two-unit"):
+        three.attitude(front_stroke_change_mm=1, rear_stroke_change_mm=1)
+
+
+def test_solve_errors():
+    v = atv.Vehicle.paper()
+    with pytest.raises(atv.SolveError) as raised:
+        v.attitude(stroke_change_mm=80)
+    assert raised.value.kind == "stroke_out_of_range"
+    assert "outside its range" in str(raised.value)
+    assert isinstance(raised.value, atv.AtvError)
+
+
+def test_pressure_is_the_command_lines(cli):
+    p = atv.Vehicle.paper().pressure(stroke_change_mm=10)
+    same_as_cli(p, cli, "pressure", "--stroke-change-mm", "10")
+    laws = [d["model"] for d in p.units[0]["distributions"]]
+    assert laws == ["linear", "quadratic"]
+    linear = atv.Vehicle.paper().pressure(10, model="linear", points=11)
+    same_as_cli(linear, cli, "pressure", "--stroke-change-mm", "10", "--model", "linear",
+                "--points", "11")
+    with pytest.raises(ValueError, match="model"):
+        atv.Vehicle.paper().pressure(10, model="cubic")
+    with pytest.raises(ValueError, match="points"):
+        atv.Vehicle.paper().pressure(10, points=1)
+
+
+def test_drive_is_the_command_lines(cli):
+    v = atv.Vehicle.paper()
+    same_as_cli(v.drive(eta1_deg=3), cli, "drive", "--eta1-deg", "3")
+    same_as_cli(
+        v.drive(2.0, 0.5, relative_pitch_deg=3, pressure="linear"),
+        cli, "drive", "--speed-m-s", "2", "--accel-m-s2", "0.5", "--relative-pitch-deg", "3",
+        "--pressure", "linear",
+    )
+    same_as_cli(v.drive(mode="locked"), cli, "drive", "--mode", "locked")
+    same_as_cli(v.drive(mode="compliant"), cli, "drive", "--mode", "compliant")
+    same_as_cli(v.drive(stroke_change_mm=-10), cli, "drive", "--stroke-change-mm", "-10")
+    d = v.drive(eta1_deg=3)
+    assert d.eta1_deg == pytest.approx(3.0, abs=1e-6)
+    assert d.speed_m_s == 3.0
+    with pytest.raises(ValueError, match="mode"):
+        v.drive(mode="locked", eta1_deg=3)
+    with pytest.raises(ValueError, match="not several"):
+        v.drive(eta1_deg=3, relative_pitch_deg=3)
+    with pytest.raises(atv.DriveError) as raised:
+        v.drive(speed_m_s=-1)
+    assert raised.value.kind == "bad_condition"
+
+
+def test_drive_sweep_is_the_command_lines(cli):
+    s = atv.Vehicle.paper().drive_sweep(-1, 1, 0.5, relative_pitch_deg=3)
+    same_as_cli(s, cli, "drive", "--relative-pitch-deg", "3", "--accel-from", "-1",
+                "--accel-to", "1", "--accel-step", "0.5")
+    assert [row["accel_m_s2"] for row in s.rows] == [-1.0, -0.5, 0.0, 0.5, 1.0]
+
+
+def test_capability_is_the_command_lines(cli):
+    v = atv.Vehicle.paper()
+    c = v.capability(wall_height_mm=400)
+    same_as_cli(c, cli, "capability", "--wall-height-mm", "400")
+    assert c.climbable_wall_height_mm == pytest.approx(592.81, abs=0.01)
+    assert len(c.clearances) == len(c.phases) == 4
+    same_as_cli(v.capability(step_mm=1), cli, "capability", "--step-mm", "1")
+    with pytest.raises(atv.CapabilityError) as raised:
+        v.capability(wall_height_mm=1000)
+    assert raised.value.kind == "not_climbable"
+    with pytest.raises(ValueError, match="step_mm"):
+        v.capability(step_mm=0)
+
+
+def test_plan_is_the_command_lines(cli):
+    v = atv.Vehicle.paper()
+    p = v.plan(wall_height_mm=400)
+    same_as_cli(p, cli, "plan", "--wall-height-mm", "400")
+    assert p.total_duration_s == pytest.approx(10.076, abs=5e-4)
+    assert len(p.phases) == 5  # 2N + 1 for two units
+    fastest = v.plan(wall_height_mm=400, fastest=True)
+    same_as_cli(fastest, cli, "plan", "--wall-height-mm", "400", "--fastest")
+    assert fastest.total_duration_s == pytest.approx(2.639, abs=5e-4)
+    timed = v.plan(wall_height_mm=400, total_time_s=12)
+    assert timed.total_duration_s == pytest.approx(12.0, abs=1e-6)
+
+
+def test_plan_for_three_units(cli):
+    three = atv.Vehicle.from_file(THREE)
+    p = three.plan(wall_height_mm=300)
+    same_as_cli(p, cli, "plan", "--vehicle", THREE, "--wall-height-mm", "300")
+    assert len(p.phases) == 7
+
+
+def test_plan_errors():
+    v = atv.Vehicle.paper()
+    with pytest.raises(ValueError, match="total_time_s"):
+        v.plan(total_time_s=6, fastest=True)
+    with pytest.raises(ValueError, match="end_slopes"):
+        v.plan(end_slopes="cubic")
+    with pytest.raises(atv.PlanError) as raised:
+        v.plan(speed_m_s=-1)
+    assert raised.value.kind == "bad_request"
+    limited = v.with_set("joints[*].front_cylinder.max_speed_mm_s", 12)
+    with pytest.raises(atv.PlanError) as raised:
+        limited.plan(total_time_s=6)
+    assert "joints[0].front_cylinder.max_speed_mm_s" in str(raised.value)
