@@ -3,11 +3,13 @@
     python python/bench/sweep.py            # Python only
     python python/bench/sweep.py --rust     # and the Rust library's criterion benchmark
 
-Python: `atv.Vehicle.paper().sweep(step_mm=0.01)` (-50 to 50 mm, every column as numpy
-arrays), timed over repeated runs. Rust: `cargo bench -p atv-dynamics --bench
+Python: `atv.Vehicle.paper().sweep(step_mm=0.01)` (-50 to 50 mm, all 74 columns as numpy
+arrays), the median of `--runs` calls. Rust: `cargo bench -p atv-dynamics --bench
 static_solve -- "10,001-point sweep/rayon"`, the same points solved by the library's
-parallel sweep (criterion's median). Install the package in release first
-(`pip install ./python`, or `maturin develop --release` in python/).
+parallel sweep (criterion's median, 1 s warm-up, 3 s measurement). With --rust the two
+alternate for `--rounds` rounds, so that both see the same load on a shared machine,
+and the ratio of the medians is printed per round and over all. Install the package in
+release first (`pip install ./python`, or `maturin develop --release` in python/).
 """
 
 import argparse
@@ -38,8 +40,8 @@ def python_times(runs):
 
 def rust_median_s():
     done = subprocess.run(
-        ["cargo", "bench", "-p", "atv-dynamics", "--bench", "static_solve", "--",
-         "10,001-point sweep/rayon"],
+        ["cargo", "bench", "-q", "-p", "atv-dynamics", "--bench", "static_solve", "--",
+         "--warm-up-time", "1", "--measurement-time", "3", "10,001-point sweep/rayon"],
         cwd=REPO, capture_output=True, text=True, check=True,
     )
     match = re.search(
@@ -54,16 +56,23 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=30)
     parser.add_argument("--rust", action="store_true", help="also run the Rust benchmark")
+    parser.add_argument("--rounds", type=int, default=3, help="rounds with --rust")
     args = parser.parse_args()
-    times, sweep = python_times(args.runs)
-    median = statistics.median(times)
-    print(f"python: {sweep.row_count} points x {len(sweep)} columns, "
-          f"median {median * 1e3:.1f} ms (min {min(times) * 1e3:.1f}, "
-          f"max {max(times) * 1e3:.1f}) over {args.runs} runs")
-    if args.rust:
-        rust = rust_median_s()
-        print(f"rust:   median {rust * 1e3:.1f} ms (criterion)")
-        print(f"ratio:  {median / rust:.2f} (target <= 2)")
+    ratios = []
+    for round_ in range(args.rounds if args.rust else 1):
+        times, sweep = python_times(args.runs)
+        median = statistics.median(times)
+        print(f"python: {sweep.row_count} points x {len(sweep)} columns, "
+              f"median {median * 1e3:.1f} ms (min {min(times) * 1e3:.1f}, "
+              f"max {max(times) * 1e3:.1f}) over {args.runs} runs")
+        if args.rust:
+            rust = rust_median_s()
+            ratios.append(median / rust)
+            print(f"rust:   median {rust * 1e3:.1f} ms (criterion); "
+                  f"round {round_ + 1} ratio {ratios[-1]:.2f}")
+    if ratios:
+        print(f"ratio python / rust, median of {len(ratios)} rounds: "
+              f"{statistics.median(ratios):.2f} (target <= 2)")
 
 
 if __name__ == "__main__":

@@ -4,7 +4,7 @@
 
 use std::collections::HashMap;
 
-use atv::dynamics::{SolveError, sweep_common};
+use atv::dynamics::{SolveError, StaticSolver, sweep_common};
 use atv::records::{SweepCell, SweepColumns, SweepRow};
 use atv::vehicle::Vehicle as RustVehicle;
 use numpy::PyArray1;
@@ -23,7 +23,12 @@ pub const MAX_SWEEP_POINTS: usize = 1_000_000;
 enum Column {
     Float(Vec<f64>),
     Int(Vec<i64>),
-    Text(Vec<&'static str>),
+    /// Words, as indices into the column's distinct words (a wheel state is one of three):
+    /// numpy builds the str array from them in one indexing, not one object per row.
+    Text {
+        words: Vec<&'static str>,
+        codes: Vec<u8>,
+    },
 }
 
 /// The `status` column of the command line's rows: every row here is solved ("ok"), and
@@ -65,7 +70,27 @@ fn compute(
     let changes: Vec<f64> = changes_mm.iter().map(|mm| mm / MM_PER_M).collect();
     let results = sweep_common(vehicle, &changes);
     let keep: Vec<bool> = layout.names.iter().map(|name| name != STATUS).collect();
-    let mut columns: Option<Vec<Column>> = None;
+    // The kind of each column from the row at neutral strokes (where the columns are
+    // named), so that a sweep with no solved stroke still has every column, empty.
+    let neutral = StaticSolver::new(vehicle)
+        .solve_common(0.0)
+        .map_err(ComputeError::Neutral)?;
+    let mut columns: Vec<Column> = SweepRow::solved(&layout, 0.0, &neutral)
+        .cells
+        .iter()
+        .zip(&keep)
+        .filter(|(_, keep)| **keep)
+        .map(|(cell, _)| match cell {
+            SweepCell::Count(_) => Column::Int(Vec::with_capacity(changes.len())),
+            SweepCell::Word(_) => Column::Text {
+                words: Vec::new(),
+                codes: Vec::with_capacity(changes.len()),
+            },
+            SweepCell::Number(_) | SweepCell::Empty => {
+                Column::Float(Vec::with_capacity(changes.len()))
+            }
+        })
+        .collect();
     let mut rows = 0;
     let mut failures = Vec::new();
     for (result, (&change, &change_mm)) in results.iter().zip(changes.iter().zip(changes_mm)) {
@@ -82,31 +107,32 @@ fn compute(
         };
         let row = SweepRow::solved(&layout, change, attitude);
         let cells = row.cells.iter().zip(&keep).filter(|(_, keep)| **keep);
-        let columns = columns.get_or_insert_with(|| {
-            cells
-                .clone()
-                .map(|(cell, _)| match cell {
-                    SweepCell::Count(_) => Column::Int(Vec::with_capacity(changes.len())),
-                    SweepCell::Word(_) => Column::Text(Vec::with_capacity(changes.len())),
-                    SweepCell::Number(_) | SweepCell::Empty => {
-                        Column::Float(Vec::with_capacity(changes.len()))
-                    }
-                })
-                .collect()
-        });
         for (column, (cell, _)) in columns.iter_mut().zip(cells) {
             match (column, cell) {
                 (Column::Float(values), SweepCell::Number(v)) if v.is_finite() => values.push(*v),
                 (Column::Int(values), SweepCell::Count(n)) => {
                     values.push(i64::try_from(*n).unwrap_or(i64::MAX));
                 }
-                (Column::Text(values), SweepCell::Word(word)) => values.push(word),
+                (Column::Text { words, codes }, SweepCell::Word(word)) => {
+                    let code = match words.iter().position(|w| w == word) {
+                        Some(code) => code,
+                        None => {
+                            words.push(word);
+                            words.len() - 1
+                        }
+                    };
+                    codes.push(u8::try_from(code).map_err(|_| {
+                        ComputeError::Cell(format!(
+                            "more than 256 distinct words in a column, at {change_mm} mm"
+                        ))
+                    })?);
+                }
                 // A solved row has a finite number in every number column (the records
                 // hold no NaN); anything else would misalign the columns, so it is a
                 // failure of this stroke, not a silent gap.
                 (_, cell) => {
                     return Err(ComputeError::Cell(format!(
-                        "the sweep row at {change_mm} mm has {cell:?} where its first row had another kind of cell"
+                        "the sweep row at {change_mm} mm has {cell:?} where the row at neutral strokes has another kind of cell"
                     )));
                 }
             }
@@ -121,7 +147,7 @@ fn compute(
         .collect();
     Ok(Computed {
         names,
-        columns: columns.unwrap_or_default(),
+        columns,
         rows,
         failures,
     })
@@ -202,7 +228,7 @@ pub fn run(
         let array: Py<PyAny> = match column {
             Column::Float(values) => PyArray1::from_vec(py, values).into_any().unbind(),
             Column::Int(values) => PyArray1::from_vec(py, values).into_any().unbind(),
-            Column::Text(values) => numpy_text(py, values)?.unbind(),
+            Column::Text { words, codes } => numpy_text(py, &words, codes)?.unbind(),
         };
         names.push(name);
         arrays.push(array);
@@ -232,10 +258,19 @@ pub fn run(
     })
 }
 
-/// A column of words as a numpy array of str.
-fn numpy_text<'py>(py: Python<'py>, values: Vec<&'static str>) -> PyResult<Bound<'py, PyAny>> {
-    let list = PyList::new(py, values)?;
-    py.import("numpy")?.getattr("array")?.call1((list,))
+/// A column of words as a numpy array of str: `numpy.array(words)[codes]`.
+fn numpy_text<'py>(
+    py: Python<'py>,
+    words: &[&'static str],
+    codes: Vec<u8>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let kwargs = PyDict::new(py);
+    kwargs.set_item("dtype", "str")?;
+    let words = py
+        .import("numpy")?
+        .getattr("array")?
+        .call((PyList::new(py, words)?,), Some(&kwargs))?;
+    words.get_item(PyArray1::from_vec(py, codes))
 }
 
 /// The result of `Vehicle.sweep`: a read-only mapping from column name (its unit in its
