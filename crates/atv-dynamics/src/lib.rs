@@ -48,14 +48,14 @@ pub use design::{
     DesignError, DesignSpace, MAX_MID_STROKE_MECHANISM_ANGLE, StandOutcome, check_design,
 };
 pub use drive::{
-    Condition, DriveCondition, DriveError, DriveMode, DriveState, TrackDrive, acceleration_sweep,
-    coupling_sign_changes, locked_stroke_changes, solve_drive, stroke_change_for_relative_pitch,
-    stroke_change_for_unit_pitch,
+    CompliantFailure, Condition, DriveCondition, DriveError, DriveMode, DriveState, TrackDrive,
+    acceleration_sweep, coupling_sign_changes, locked_stroke_changes, solve_drive,
+    stroke_change_for_relative_pitch, stroke_change_for_unit_pitch,
 };
 pub use joints::{JointLoads, UnitForces, joint_loads};
 pub use statics::{
-    Hint, JointAttitude, Residuals, RigidPoint, SolveError, SolveMethod, StaticAttitude,
-    StaticSolver, StopSet, UnitAttitude, WheelAttitude, WheelState,
+    Hint, JointAttitude, NoEquilibriumReason, Residuals, RigidPoint, SolveError, SolveMethod,
+    StaticAttitude, StaticSolver, StopSet, UnitAttitude, WheelAttitude, WheelState,
 };
 pub use sweep::{
     DESIGN_CHUNK, DesignAxis, DesignChunk, DesignSweep, DesignSweepError, Strokes, SweepResult,

@@ -7,10 +7,12 @@
 //! - [`chain`]: a unit, a wheel, a joint of any attitude (the keys every command shares);
 //! - [`attitude`]: [`AttitudeRecord`], `atv attitude --format json`;
 //! - [`pressure`]: [`PressureRecord`], `atv pressure --format json`;
+//! - [`vehicle`]: [`VehicleRecord`], `atv vehicle --format json`;
 //! - [`sweep`]: [`SweepColumns`] and [`SweepRow`], one row of `atv sweep` (CSV or JSON
 //!   lines, with the `--over` values leading);
 //! - [`capability`]: [`CapabilityRecord`], `atv capability --format json`;
 //! - [`drive`]: [`DriveRecord`], [`DriveSweepRecord`], `atv drive --format json`;
+//! - [`fit`]: [`FitRecord`], `atv fit --format json`;
 //! - [`mechanism`]: [`MechanismRecord`], `atv mechanism --format json`;
 //! - [`plan`]: [`PlanRecord`], `atv plan --format json` and its CSV trajectory.
 //!
@@ -36,10 +38,12 @@ pub mod attitude;
 pub mod capability;
 pub mod chain;
 pub mod drive;
+pub mod fit;
 pub mod mechanism;
 pub mod plan;
 pub mod pressure;
 pub mod sweep;
+pub mod vehicle;
 
 pub use attitude::{
     AttitudeJointRecord, AttitudeRecord, AttitudeUnitRecord, ContactRecord, TerrainKeys,
@@ -48,10 +52,12 @@ pub use attitude::{
 pub use capability::{CapabilityRecord, ClearanceRecord, PhaseReachRecord};
 pub use chain::{JointRecord, UnitHeadRecord, UnitRecord, WheelRecord};
 pub use drive::{DriveRecord, DriveSweepRecord};
+pub use fit::FitRecord;
 pub use mechanism::{MechanismCurveRecord, MechanismRecord};
 pub use plan::{CheckRecord, PhaseRecord, PlanRecord, SampleRecord};
 pub use pressure::PressureRecord;
 pub use sweep::{NamedSweepRow, SweepCell, SweepColumns, SweepRow};
+pub use vehicle::{LevelRecord, VehicleRecord};
 
 /// `serde_json`, for programs that write records without naming it themselves.
 pub use serde_json;
@@ -77,3 +83,6 @@ pub fn to_json(value: &impl serde::Serialize) -> Result<String, serde_json::Erro
     text.push('\n');
     Ok(text)
 }
+
+#[cfg(test)]
+mod tests;
