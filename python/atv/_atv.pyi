@@ -48,7 +48,8 @@ class CapabilityError(AtvError):
     kind: str
 
 class PlanError(AtvError):
-    """No wall-crossing plan for the request (e.g. kind `bad_request`, `no_feasible_speed`)."""
+    """No wall-crossing plan for the request (e.g. kind `too_short`); request values out of
+    range raise ValueError naming the argument."""
 
     kind: str
 

@@ -156,10 +156,20 @@ def test_plan_errors():
         v.plan(total_time_s=6, fastest=True)
     with pytest.raises(ValueError, match="end_slopes"):
         v.plan(end_slopes="cubic")
-    with pytest.raises(atv.PlanError) as raised:
+    # Values the library's request setters refuse name the argument, in its unit.
+    with pytest.raises(ValueError, match="speed_m_s: -1"):
         v.plan(speed_m_s=-1)
-    assert raised.value.kind == "bad_request"
-    limited = v.with_set("joints[*].front_cylinder.max_speed_mm_s", 12)
+    with pytest.raises(ValueError, match="wall_height_mm: 0"):
+        v.plan(wall_height_mm=0)
+    with pytest.raises(ValueError, match="total_time_s"):
+        v.plan(total_time_s=-2)
+    with pytest.raises(ValueError, match="max_stroke_rate_mm_s"):
+        v.plan(max_stroke_rate_mm_s=float("nan"))
+    with pytest.raises(ValueError, match="sample_s"):
+        v.plan(sample_s=1e-7)
+    # What only the planner can tell is a PlanError with its kind.
     with pytest.raises(atv.PlanError) as raised:
-        limited.plan(total_time_s=6)
+        v.with_set("joints[*].front_cylinder.max_speed_mm_s", 12).plan(total_time_s=6)
+    assert raised.value.kind == "too_short"
+    assert "12.395 s" in str(raised.value)
     assert "joints[0].front_cylinder.max_speed_mm_s" in str(raised.value)

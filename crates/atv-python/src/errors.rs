@@ -45,8 +45,8 @@ create_exception!(
     atv,
     PlanError,
     AtvError,
-    "No wall-crossing plan for the request (`kind`: e.g. `bad_request`, `too_short`, \
-     `no_feasible_speed`)."
+    "No wall-crossing plan for the request (`kind`: e.g. `too_short`, `no_feasible_speed`); \
+     request values out of range are ValueError naming the argument."
 );
 
 /// One problem of a [`VehicleError`], as Python sees it: a dict with `path`, `value`,

@@ -14,7 +14,7 @@ use atv::contact::PressureModel;
 use atv::dynamics::{DriveCondition, DriveError, DriveMode, StaticSolver, solve_drive};
 use atv::planning::pchip::EndSlopes;
 use atv::planning::{
-    CapabilityError, PlanRequest, Timing, capability, clearances, plan_wall_crossing,
+    CapabilityError, PlanError, PlanRequest, Timing, capability, clearances, plan_wall_crossing,
 };
 use atv::records::{
     AttitudeRecord, CapabilityRecord, DriveRecord, DriveSweepRecord, PlanRecord, PressureRecord,
@@ -352,11 +352,8 @@ impl Vehicle {
         };
         let vehicle = &self.inner;
         let mode = drive_mode(py, vehicle, mode, &strokes, eta1_deg, relative_pitch_deg)?;
-        let condition = DriveCondition {
-            speed: speed_m_s,
-            acceleration: accel_m_s2,
-            pressure: pressure_model(pressure)?,
-        };
+        let condition = DriveCondition::new(speed_m_s, accel_m_s2, pressure_model(pressure)?)
+            .map_err(|error| drive_error(py, &error))?;
         let state = py
             .detach(|| solve_drive(vehicle, mode, condition))
             .map_err(|error| drive_error(py, &error))?;
@@ -506,13 +503,17 @@ impl Vehicle {
             (None, true) => Timing::Fastest,
             (None, false) => Timing::Reference,
         };
-        let mut request = PlanRequest::paper(mm(wall_height_mm));
-        request.wall_width = mm(wall_width_mm);
-        request.start_distance = mm(start_distance_mm);
-        request.speed = speed_m_s;
-        request.recovery_duration = recovery_s;
-        request.sample_step = sample_s;
-        request.end_slopes = match end_slopes {
+        // Each value checked by the library's validated setter, its error naming the
+        // argument as given (in the argument's unit).
+        let argument = |name: &'static str, value: f64| {
+            move |error: PlanError| match error {
+                PlanError::BadRequest { reason, .. } => {
+                    bad_argument(name, format!("{value}: {reason}"))
+                }
+                other => plan_error(py, &other),
+            }
+        };
+        let end_slopes = match end_slopes {
             "pchip" => EndSlopes::Pchip,
             "zero" => EndSlopes::Zero,
             other => {
@@ -522,10 +523,33 @@ impl Vehicle {
                 ));
             }
         };
-        request.max_stroke_rate = max_stroke_rate_mm_s.map(mm);
-        request.max_sprocket_acceleration = max_sprocket_accel_rad_s2;
-        request.pressure = pressure_model(pressure)?;
-        request.timing = timing;
+        let mut request = PlanRequest::default()
+            .with_wall_height(mm(wall_height_mm))
+            .map_err(argument("wall_height_mm", wall_height_mm))?
+            .with_wall_width(mm(wall_width_mm))
+            .map_err(argument("wall_width_mm", wall_width_mm))?
+            .with_start_distance(mm(start_distance_mm))
+            .map_err(argument("start_distance_mm", start_distance_mm))?
+            .with_speed(speed_m_s)
+            .map_err(argument("speed_m_s", speed_m_s))?
+            .with_recovery_duration(recovery_s)
+            .map_err(argument("recovery_s", recovery_s))?
+            .with_sample_step(sample_s)
+            .map_err(argument("sample_s", sample_s))?
+            .with_timing(timing)
+            .map_err(argument("total_time_s", total_time_s.unwrap_or_default()))?
+            .with_end_slopes(end_slopes)
+            .with_pressure(pressure_model(pressure)?);
+        if let Some(rate) = max_stroke_rate_mm_s {
+            request = request
+                .with_max_stroke_rate(mm(rate))
+                .map_err(argument("max_stroke_rate_mm_s", rate))?;
+        }
+        if let Some(limit) = max_sprocket_accel_rad_s2 {
+            request = request
+                .with_max_sprocket_acceleration(limit)
+                .map_err(argument("max_sprocket_accel_rad_s2", limit))?;
+        }
         // The samples a plan would hold, bounded before anything is solved (the plan's
         // duration is not known yet: the reference speed's gives the scale).
         let duration = total_time_s.unwrap_or(request.start_distance / speed_m_s + 10.0);
