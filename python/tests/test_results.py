@@ -173,3 +173,18 @@ def test_plan_errors():
     assert raised.value.kind == "too_short"
     assert "12.395 s" in str(raised.value)
     assert "joints[0].front_cylinder.max_speed_mm_s" in str(raised.value)
+
+
+@pytest.mark.parametrize("path", [THREE, str(VEHICLES / "four-unit.json")])
+def test_longer_chains_are_the_command_lines(cli, path):
+    chain = atv.Vehicle.from_file(path)
+    changes = [-10.0, 5.0] * (chain.cylinder_count // 2)
+    flag = "--cylinder-stroke-changes-mm=" + ",".join(f"{c:g}" for c in changes)
+    same_as_cli(chain.pressure(cylinder_stroke_changes_mm=changes), cli,
+                "pressure", "--vehicle", path, flag)
+    same_as_cli(chain.drive(cylinder_stroke_changes_mm=changes), cli,
+                "drive", "--vehicle", path, flag)
+    same_as_cli(chain.drive(relative_pitch_deg=2), cli,
+                "drive", "--vehicle", path, "--relative-pitch-deg", "2")
+    same_as_cli(chain.capability(), cli, "capability", "--vehicle", path)
+    assert len(chain.attitude(cylinder_stroke_changes_mm=changes).units) == chain.unit_count
