@@ -128,3 +128,10 @@ def test_unreadable_and_broken_files():
         atv.Vehicle.from_file(VEHICLES / "invalid" / "unknown-field.json")
     with pytest.raises(atv.VehicleError):
         atv.Vehicle.from_json("[1, 2]")
+
+
+def test_oversized_files_are_refused(tmp_path):
+    huge = tmp_path / "huge.json"
+    huge.write_text(" " * ((1 << 20) + 1))
+    with pytest.raises(ValueError, match="larger than"):
+        atv.Vehicle.from_file(huge)

@@ -3,13 +3,6 @@
 
 use std::path::PathBuf;
 
-use atv::vehicle::{
-    Override, RawVehicle, Vehicle as RustVehicle, VehicleError as RustVehicleError,
-};
-use pyo3::exceptions::PyTypeError;
-use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyFloat, PyInt, PyString};
-
 use atv::contact::PressureModel;
 use atv::dynamics::{DriveCondition, DriveError, DriveMode, StaticSolver, solve_drive};
 use atv::planning::pchip::EndSlopes;
@@ -19,6 +12,12 @@ use atv::planning::{
 use atv::records::{
     AttitudeRecord, CapabilityRecord, DriveRecord, DriveSweepRecord, PlanRecord, PressureRecord,
 };
+use atv::vehicle::{
+    Override, RawVehicle, Vehicle as RustVehicle, VehicleError as RustVehicleError,
+};
+use pyo3::exceptions::PyTypeError;
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyFloat, PyInt, PyString};
 
 use crate::convert::{json_to_python, python_to_json};
 use crate::errors::{
@@ -27,6 +26,8 @@ use crate::errors::{
 use crate::records::{Attitude, CapabilityResult, Drive, DriveSweep, PlanResult, PressureResult};
 use crate::strokes::Strokes;
 
+/// Largest vehicle file read, bytes (as the command line: a real one is a few kilobytes).
+const MAX_VEHICLE_FILE_BYTES: u64 = 1 << 20;
 /// Most samples along a pressure contact (as the command line's `--points`).
 const MAX_PRESSURE_POINTS: usize = 100_000;
 /// Most accelerations of a drive sweep (as the command line).
@@ -174,8 +175,22 @@ impl Vehicle {
     /// Reads and validates a vehicle file (JSON, file units in field names).
     #[staticmethod]
     fn from_file(py: Python<'_>, path: PathBuf) -> PyResult<Vehicle> {
-        let text = std::fs::read_to_string(&path)?;
-        Vehicle::from_text(py, &format!("vehicle file {}", path.display()), &text)
+        use std::io::Read as _;
+        let origin = format!("vehicle file {}", path.display());
+        let mut text = String::new();
+        // One byte past the cap tells an oversized file from one exactly at it.
+        std::fs::File::open(&path)?
+            .take(MAX_VEHICLE_FILE_BYTES + 1)
+            .read_to_string(&mut text)?;
+        if text.len() as u64 > MAX_VEHICLE_FILE_BYTES {
+            return Err(bad_argument(
+                "path",
+                format!(
+                    "{origin} is larger than {MAX_VEHICLE_FILE_BYTES} bytes, far beyond any vehicle file"
+                ),
+            ));
+        }
+        Vehicle::from_text(py, &origin, &text)
     }
 
     /// Reads and validates vehicle-file text (JSON).
