@@ -7,7 +7,8 @@
 //!   `fixtures/paper/`) and refresh the insta snapshots of `atv-report`;
 //! - `figures`: write the paper's curves as SVG to `docs/figures/`;
 //! - `ci`: the checks `.ci/run` makes on a clean clone (fmt, clippy, tests with
-//!   `INSTA_UPDATE=no`), for running locally before a commit.
+//!   `INSTA_UPDATE=no`, then `python/ci.sh`: the Python package installed in a fresh venv
+//!   and its pytest suite), for running locally before a commit.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -20,7 +21,7 @@ const USAGE: &str = "usage: cargo xtask <task>
 tasks:
   tables    regenerate docs/reproduction.md and the atv-report snapshots
   figures   write the paper's figures as SVG to docs/figures/
-  ci        run the checks CI runs: fmt, clippy, tests (INSTA_UPDATE=no)";
+  ci        run the checks CI runs: fmt, clippy, tests (INSTA_UPDATE=no), python/ci.sh";
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
@@ -117,7 +118,17 @@ fn ci() -> Result<()> {
         &frozen,
         &[],
     )?;
-    cargo(&["test", "--workspace"], &frozen, &[])
+    cargo(&["test", "--workspace"], &frozen, &[])?;
+    eprintln!("$ bash python/ci.sh");
+    let status = Command::new("bash")
+        .arg("python/ci.sh")
+        .current_dir(root())
+        .status()
+        .context("cannot run bash python/ci.sh")?;
+    if !status.success() {
+        bail!("python/ci.sh failed ({status})");
+    }
+    Ok(())
 }
 
 fn main() -> Result<()> {
