@@ -2,20 +2,20 @@
 
 import os
 from collections.abc import Iterator, Sequence
-from typing import Any, Literal, TypedDict, TypeVar, overload
+from typing import Any, Literal, TypedDict, TypeVar, final, overload
 
 import numpy.typing as npt
 
 _T = TypeVar("_T")
 
-class Problem(TypedDict):
+class _Problem(TypedDict):
     """One problem of a vehicle: the field path, the value as written, what it must be."""
 
     path: str
     value: str
     expected: str
 
-class SweepFailure(TypedDict):
+class _SweepFailure(TypedDict):
     """A stroke of a sweep at which the vehicle has no attitude."""
 
     stroke_change_mm: float
@@ -28,7 +28,7 @@ class AtvError(Exception):
 class VehicleError(AtvError):
     """A vehicle that cannot be read, changed or validated."""
 
-    problems: list[Problem]
+    problems: list[_Problem]
 
 class SolveError(AtvError):
     """No static attitude at the strokes asked for."""
@@ -62,30 +62,37 @@ class _Record:
     def to_json(self) -> str:
         """The command line's `--format json` output, byte for byte."""
     def keys(self) -> list[str]: ...
-    def __getattr__(self, name: str) -> Any: ...
-    def __getitem__(self, name: str) -> Any: ...
-    def __contains__(self, name: object) -> bool: ...
+    def __getattr__(self, name: str, /) -> Any: ...
+    def __getitem__(self, name: str, /) -> Any: ...
+    def __contains__(self, name: object, /) -> bool: ...
 
+@final
 class Attitude(_Record):
     """A static attitude (`atv attitude`): units, wheels, joints; `eta1_deg`, … for two units."""
 
+@final
 class Pressure(_Record):
     """Track pressures at rest (`atv pressure`)."""
 
+@final
 class Drive(_Record):
     """A driving state (`atv drive`)."""
 
+@final
 class DriveSweep(_Record):
     """Driving states over accelerations (`atv drive --accel-from …`): `rows`, sign changes."""
 
+@final
 class Capability(_Record):
     """The climbable wall (`atv capability`): `climbable_wall_height_mm`, `phases`, `clearances`."""
 
+@final
 class Plan(_Record):
     """A wall-crossing plan (`atv plan`): `total_duration_s`, `phases`, `checks`, `trajectory`."""
 
 _PressureLaw = Literal["linear", "quadratic"]
 
+@final
 class Vehicle:
     """A validated vehicle: a chain of tracked units joined by pitch joints."""
 
@@ -197,15 +204,16 @@ class Vehicle:
     ) -> Sweep:
         """The attitude at every common stroke change, as numpy columns (float64 for
         quantities, int64 for counts, str for wheel states); GIL released."""
-    def __eq__(self, other: object) -> bool: ...
+    def __eq__(self, other: object, /) -> bool: ...
 
+@final
 class Sweep:
     """Column name (unit in the name, e.g. `eta1_deg`) to a numpy array, one value per
     solved stroke; `failures` lists the strokes without an attitude."""
 
-    def __getitem__(self, name: str) -> npt.NDArray[Any]: ...
+    def __getitem__(self, name: str, /) -> npt.NDArray[Any]: ...
     def __len__(self) -> int: ...
-    def __contains__(self, name: object) -> bool: ...
+    def __contains__(self, name: object, /) -> bool: ...
     def __iter__(self) -> Iterator[str]: ...
     def keys(self) -> list[str]: ...
     def values(self) -> list[npt.NDArray[Any]]: ...
@@ -217,7 +225,7 @@ class Sweep:
     @property
     def row_count(self) -> int: ...
     @property
-    def failures(self) -> list[SweepFailure]: ...
+    def failures(self) -> list[_SweepFailure]: ...
     def to_dict(self) -> dict[str, npt.NDArray[Any]]: ...
     def to_pandas(self) -> Any:
         """A pandas DataFrame of the columns (pandas must be installed)."""
