@@ -205,6 +205,7 @@ class Vehicle:
         """The attitude at every common stroke change, as numpy columns (float64 for
         quantities, int64 for counts, str for wheel states); GIL released."""
     def __eq__(self, other: object, /) -> bool: ...
+    def __reduce__(self) -> tuple[Any, tuple[str]]: ...
 
 @final
 class Sweep:

@@ -135,3 +135,12 @@ def test_oversized_files_are_refused(tmp_path):
     huge.write_text(" " * ((1 << 20) + 1))
     with pytest.raises(ValueError, match="larger than"):
         atv.Vehicle.from_file(huge)
+
+
+def test_vehicles_pickle_as_their_file():
+    import pickle
+
+    heavier = atv.Vehicle.paper().with_set("units[0].mass_kg", 480)
+    again = pickle.loads(pickle.dumps(heavier))
+    assert again == heavier
+    assert again.to_dict()["units"][0]["mass_kg"] == 480

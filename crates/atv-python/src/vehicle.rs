@@ -601,6 +601,12 @@ impl Vehicle {
         crate::sweep::run(py, &self.inner, step_mm, from_mm, to_mm, compact)
     }
 
+    /// Pickled as its vehicle file (for multiprocessing and saving).
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, (String,))> {
+        let from_json = py.get_type::<Vehicle>().getattr("from_json")?;
+        Ok((from_json, (self.to_json()?,)))
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "atv.Vehicle({} units, {} cylinders)",
