@@ -144,3 +144,19 @@ def test_vehicles_pickle_as_their_file():
     again = pickle.loads(pickle.dumps(heavier))
     assert again == heavier
     assert again.to_dict()["units"][0]["mass_kg"] == 480
+
+
+def test_numpy_numbers_are_numbers():
+    import numpy as np
+
+    paper = atv.Vehicle.paper()
+    assert paper.with_set("units[0].mass_kg", np.float64(480.5)).to_dict()["units"][0]["mass_kg"] == 480.5
+    assert paper.with_set("units[0].mass_kg", np.int64(480)).to_dict()["units"][0]["mass_kg"] == 480
+    assert paper.with_set("units[0].mass_kg", 480 + 0.1).to_dict()["units"][0]["mass_kg"] == 480 + 0.1
+    data = paper.to_dict()
+    data["units"][1]["mass_kg"] = np.float64(540.0)
+    data["units"][1]["road_wheels_per_side"] = np.int64(6)
+    assert atv.Vehicle.from_dict(data).to_dict()["units"][1]["mass_kg"] == 540.0
+    data["units"][1]["mass_kg"] = object()
+    with pytest.raises(TypeError, match="JSON serializable"):
+        atv.Vehicle.from_dict(data)

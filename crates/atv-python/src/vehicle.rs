@@ -149,12 +149,22 @@ fn override_text(value: &Bound<'_, PyAny>) -> PyResult<String> {
             "with_set: value must be a number or a string, not a bool",
         ));
     }
-    if value.is_instance_of::<PyInt>() || value.is_instance_of::<PyFloat>() {
-        // repr gives the shortest text that reads back as the same float.
-        return Ok(value.repr()?.to_string());
-    }
     if let Ok(text) = value.cast::<PyString>() {
         return Ok(text.to_string());
+    }
+    // Whole numbers exactly (int, numpy integers: anything with __index__), other numbers
+    // (float, numpy floats: anything with __float__) in the shortest text that reads back
+    // as the same f64. Not repr: numpy 2 writes `np.float64(500.0)`.
+    if value.is_instance_of::<PyInt>() || value.hasattr("__index__")? {
+        let whole = value
+            .py()
+            .import("operator")?
+            .call_method1("index", (value,))?;
+        return Ok(whole.str()?.to_string());
+    }
+    if value.is_instance_of::<PyFloat>() || value.hasattr("__float__")? {
+        let number: f64 = value.extract()?;
+        return Ok(format!("{number}"));
     }
     Err(PyTypeError::new_err(format!(
         "with_set: value must be a number or a string, not {}",
