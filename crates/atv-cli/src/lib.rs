@@ -62,6 +62,7 @@ Examples:
   atv vehicle --format json              the vehicle and its level geometry
   atv vehicle check my-vehicle.json      list every problem in a vehicle file
   atv draw --stroke-change-mm -26 --out pose.svg   the pose, drawn to scale
+  atv plan --wall-height-mm 400 --animate crossing.html   the plan animated (HTML)
   atv fit --data measured.csv --free 'units[*].suspension.torsion_stiffness_n_m_per_rad=60:250'
                                          calibrate a field to measurements, with its interval
   atv terrain wall --height-mm 400 --width-mm 100 > wall.json   a terrain file for a wall
@@ -106,6 +107,8 @@ enum Command {
     Draw(commands::draw::DrawArgs),
     /// A terrain file for a common obstacle (step, wall, trench, stairs, slope); `check` a file.
     Terrain(commands::terrain::TerrainArgs),
+    /// Drive over a terrain under a stroke schedule: the attitude at every step and a verdict.
+    Cross(commands::cross::CrossArgs),
 }
 
 /// Runs a parsed command line, writing what it prints to `out`. Commands build their
@@ -125,6 +128,7 @@ pub fn run(cli: &Cli, out: &mut dyn Write) -> Result<(), Failure> {
         Command::Fit(args) => commands::fit::run(&cli.source, args),
         Command::Draw(args) => commands::draw::run(&cli.source, args),
         Command::Terrain(args) => commands::terrain::run(args),
+        Command::Cross(args) => commands::cross::run(&cli.source, args),
     }?;
     out.write_all(text.as_bytes()).map_err(Failure::Write)
 }

@@ -17,13 +17,16 @@
 use std::f64::consts::FRAC_PI_2;
 
 use atv_kinematics::geometry::{Point, contact_length};
-use atv_kinematics::{ChainPose, KinematicsError, MechanismState, PitchDirection};
+use atv_kinematics::mechanism::cylinder_eyes;
+use atv_kinematics::{
+    ChainPose, CylinderEyes, CylinderSide, KinematicsError, MechanismState, PitchDirection,
+};
 use atv_numeric::{
     Evaluation, NewtonOptions, SafeguardedOptions, Sample, Side, Stop, Termination, bisect,
     damped_newton, grid, safeguarded_newton_1d,
 };
 use atv_terrain::{Flat, Ground};
-use atv_vehicle::Vehicle;
+use atv_vehicle::{Joint, Vehicle};
 use thiserror::Error;
 
 use crate::assembly::{ArmMode, Assembly, Rigid, WheelEval, WheelId};
@@ -142,9 +145,9 @@ fn show_mm(changes: &[f64]) -> String {
 /// round-off only.
 const GROUND_CLEARANCE: f64 = 1e-9;
 
-/// Why the static solver found no equilibrium ([`SolveError::NoEquilibrium`]). Both
-/// carry the first-link angles (rad) between which every arm stays within ±90° of the
-/// ground, the attitudes the trailing-arm model can carry.
+/// Why the static solver found no equilibrium ([`SolveError::NoEquilibrium`]). The first
+/// two carry the first-link angles (rad) between which every arm stays within ±90° of the
+/// ground, the attitudes the trailing-arm model can carry; the others are the terrain's.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub enum NoEquilibriumReason {
@@ -163,6 +166,15 @@ pub enum NoEquilibriumReason {
         /// Largest, rad.
         max_link_angle: f64,
     },
+    /// On a terrain, the track model's Newton (contacts on corners, spans and envelopes)
+    /// did not converge from any start.
+    TrackModel {
+        /// The smallest scaled residual it reached (force / W, moment / (W l_p), …).
+        norm: f64,
+    },
+    /// On a terrain, more than two rigid parts (sprocket, idler, wheels on stops) would
+    /// bear at once: the chain's two coordinates cannot meet them all.
+    TooManyRigidContacts,
 }
 
 impl std::fmt::Display for NoEquilibriumReason {
@@ -189,6 +201,14 @@ impl std::fmt::Display for NoEquilibriumReason {
                  ground; here that holds for first-link angles from {:.2}° to {:.2}° only)",
                 min_link_angle.to_degrees(),
                 max_link_angle.to_degrees()
+            ),
+            NoEquilibriumReason::TrackModel { norm } => write!(
+                f,
+                "the track model's Newton did not converge on the terrain (scaled residual {norm:.2e})"
+            ),
+            NoEquilibriumReason::TooManyRigidContacts => write!(
+                f,
+                "more than two rigid parts (sprocket, idler, wheels on stops) would bear on the terrain at once"
             ),
         }
     }
@@ -239,6 +259,9 @@ pub struct WheelAttitude {
     pub pivot: Point,
     /// Wheel centre, m.
     pub centre: Point,
+    /// Where its envelope bears on the ground, m: straight below the centre on level
+    /// ground (the point the ground's force acts at).
+    pub contact_point: Point,
 }
 
 /// One unit at rest. Points are in the ground frame: X forward from joint 0's front hitch
@@ -268,6 +291,11 @@ pub struct UnitAttitude {
     pub front_hitch: Option<Point>,
     /// Hitch to the unit behind (o_A1 of the joint behind); `None` on the last unit.
     pub rear_hitch: Option<Point>,
+    /// Every ground force on one track side, as (contact point m, force (x, z) N), when
+    /// the attitude comes from the terrain's track model (road wheels, spans pressed by
+    /// terrain corners, sprocket and idler envelopes; with their tangential parts). Empty
+    /// from the level-ground solver, whose ground forces are the wheel loads, vertical.
+    pub ground_forces: Vec<(Point, (f64, f64))>,
 }
 
 impl UnitAttitude {
@@ -435,6 +463,24 @@ impl JointAttitude {
     /// M_A1 − M_A2 − l_A (F_Az cos η_A + F_Ax sin η_A), N·m: zero for a massless rigid link.
     pub fn link_balance(&self, link_length: f64) -> f64 {
         self.loads.link_balance(link_length, self.link_angle)
+    }
+    /// Where each cylinder's eyes are (front, rear), for `joint`, this joint's parameters
+    /// in the vehicle: [`cylinder_eyes`] at each hitch, at this link angle and these
+    /// mechanism angles.
+    pub fn cylinder_eyes(&self, joint: &Joint) -> (CylinderEyes, CylinderEyes) {
+        let eyes = |side: CylinderSide, hitch: Point, state: &atv_kinematics::CylinderState| {
+            cylinder_eyes(
+                side.of(joint),
+                side,
+                hitch,
+                self.link_angle,
+                state.mechanism_angle,
+            )
+        };
+        (
+            eyes(CylinderSide::Front, self.front_hitch, &self.mechanism.front),
+            eyes(CylinderSide::Rear, self.rear_hitch, &self.mechanism.rear),
+        )
     }
 }
 
@@ -665,7 +711,7 @@ pub(crate) struct Converged {
 /// The static solver for one vehicle: constants computed once, solves in microseconds.
 #[derive(Debug, Clone)]
 pub struct StaticSolver<'a> {
-    assembly: Assembly<'a>,
+    pub(crate) assembly: Assembly<'a>,
     moment_scale: f64,
     /// Steady longitudinal acceleration, m/s²: its inertia forces −m a act at the centres
     /// of mass (zero for the static attitude).
@@ -1640,6 +1686,10 @@ pub(crate) fn unit_attitudes(
                         state,
                         pivot: eval.pivot,
                         centre: eval.centre,
+                        contact_point: Point::new(
+                            eval.centre.x,
+                            eval.centre.y - asm.envelope_radius,
+                        ),
                     });
                 },
             );
@@ -1669,6 +1719,7 @@ pub(crate) fn unit_attitudes(
                 front_hitch: unit.checked_sub(1).map(|ahead| hitches[ahead].1),
                 rear_hitch: hitches.get(unit).map(|joint| joint.0),
                 wheels,
+                ground_forces: Vec::new(),
             }
         })
         .collect()
