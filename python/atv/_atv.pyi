@@ -90,6 +90,10 @@ class Capability(_Record):
 class Plan(_Record):
     """A wall-crossing plan (`atv plan`): `total_duration_s`, `phases`, `checks`, `trajectory`."""
 
+@final
+class Crossing(_Record):
+    """A simulated crossing of a terrain (`atv cross`): `crosses`, `failure`, `samples`."""
+
 _PressureLaw = Literal["linear", "quadratic"]
 
 @final
@@ -194,6 +198,18 @@ class Vehicle:
         fastest: bool = False,
     ) -> Plan:
         """A wall-crossing plan (the paper's case by default); GIL released."""
+    def cross(
+        self,
+        terrain: str | os.PathLike[str],
+        *,
+        stroke_changes_mm: Sequence[float] | None = None,
+        start_mm: float = 0.0,
+        speed_m_s: float = 0.5,
+        step_mm: float = 5.0,
+        distance_mm: float | None = None,
+        edge_friction: float = 0.8,
+    ) -> Crossing:
+        """A simulated crossing of a terrain file, strokes held fixed; GIL released."""
     def sweep(
         self,
         step_mm: float = 0.5,

@@ -188,3 +188,25 @@ def test_longer_chains_are_the_command_lines(cli, path):
                 "drive", "--vehicle", path, "--relative-pitch-deg", "2")
     same_as_cli(chain.capability(), cli, "capability", "--vehicle", path)
     assert len(chain.attitude(cylinder_stroke_changes_mm=changes).units) == chain.unit_count
+
+
+def test_crossing_is_the_command_lines(cli):
+    terrains = VEHICLES.parent / "terrain"
+    wall = str(terrains / "wall-400.json")
+    c = atv.Vehicle.paper().cross(wall)
+    same_as_cli(c, cli, "cross", "--terrain", wall)
+    # The level front unit runs into the wall's face one step past it.
+    assert c.crosses is False
+    assert c.failure["kind"] == "interference"
+    assert c.failure["position_mm"] == pytest.approx(1005.0)
+    assert c.samples[0]["units"][1]["pitch_deg"] == pytest.approx(0.0, abs=1e-2)
+    flat = atv.Vehicle.from_file(THREE).cross(str(terrains / "flat.json"), distance_mm=100)
+    same_as_cli(
+        flat, cli, "--vehicle", THREE, "cross", "--terrain", str(terrains / "flat.json"),
+        "--distance-mm", "100",
+    )
+    assert flat.crosses and len(flat.samples) == 21
+    with pytest.raises(ValueError, match="step_mm"):
+        atv.Vehicle.paper().cross(wall, step_mm=6)
+    with pytest.raises(ValueError, match="stroke_changes_mm"):
+        atv.Vehicle.paper().cross(wall, stroke_changes_mm=[0.0])

@@ -138,6 +138,12 @@ result_class!(
     "A wall-crossing plan (`atv plan`): phases, key states, samples, checks, total_duration_s."
 );
 
+result_class!(
+    CrossResult,
+    "Crossing",
+    "A simulated crossing of a terrain (`atv cross`): crosses, failure, samples."
+);
+
 /// Registers the result classes.
 pub fn add_classes(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_class::<Attitude>()?;
@@ -146,5 +152,6 @@ pub fn add_classes(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_class::<DriveSweep>()?;
     module.add_class::<CapabilityResult>()?;
     module.add_class::<PlanResult>()?;
+    module.add_class::<CrossResult>()?;
     Ok(())
 }

@@ -10,7 +10,8 @@ use atv::planning::{
     CapabilityError, PlanError, PlanRequest, Timing, capability, clearances, plan_wall_crossing,
 };
 use atv::records::{
-    AttitudeRecord, CapabilityRecord, DriveRecord, DriveSweepRecord, PlanRecord, PressureRecord,
+    AttitudeRecord, CapabilityRecord, CrossRecord, DriveRecord, DriveSweepRecord, PlanRecord,
+    PressureRecord,
 };
 use atv::vehicle::{
     Override, RawVehicle, Vehicle as RustVehicle, VehicleError as RustVehicleError,
@@ -23,7 +24,9 @@ use crate::convert::{json_to_python, python_to_json};
 use crate::errors::{
     bad_argument, capability_error, drive_error, plan_error, solve_error, vehicle_error,
 };
-use crate::records::{Attitude, CapabilityResult, Drive, DriveSweep, PlanResult, PressureResult};
+use crate::records::{
+    Attitude, CapabilityResult, CrossResult, Drive, DriveSweep, PlanResult, PressureResult,
+};
 use crate::strokes::Strokes;
 
 /// Largest vehicle file read, bytes (as the command line: a real one is a few kilobytes).
@@ -592,6 +595,72 @@ impl Vehicle {
             })
             .map_err(|error| plan_error(py, &error))?;
         PlanResult::new(py, &record)
+    }
+
+    /// A simulated crossing (`atv cross`) of the terrain file `terrain` (JSON, see `atv
+    /// terrain`): the vehicle starts with its front track's leading edge at `start_mm` and
+    /// travels at `speed_m_s`, the attitude solved every `step_mm` (≤ 5) with every
+    /// cylinder held at `stroke_changes_mm` (chain order; default neutral). The result's
+    /// keys are the command line's JSON keys (`crosses`, `failure`, `samples`). Solved
+    /// with the GIL released.
+    #[pyo3(signature = (terrain, *, stroke_changes_mm=None, start_mm=0.0, speed_m_s=0.5, step_mm=5.0, distance_mm=None, edge_friction=atv::planning::crossing::DEFAULT_EDGE_FRICTION))]
+    #[allow(clippy::too_many_arguments)]
+    fn cross(
+        &self,
+        py: Python<'_>,
+        terrain: PathBuf,
+        stroke_changes_mm: Option<Vec<f64>>,
+        start_mm: f64,
+        speed_m_s: f64,
+        step_mm: f64,
+        distance_mm: Option<f64>,
+        edge_friction: f64,
+    ) -> PyResult<CrossResult> {
+        use atv::planning::{CrossError, CrossRequest, Schedule, simulate_crossing};
+        let text = std::fs::read_to_string(&terrain)
+            .map_err(|error| bad_argument("terrain", format!("{}: {error}", terrain.display())))?;
+        let profile = atv::terrain::load(&text)
+            .map_err(|error| bad_argument("terrain", format!("{}: {error}", terrain.display())))?;
+        let vehicle = &self.inner;
+        let cylinders = vehicle.cylinder_count();
+        let strokes = match stroke_changes_mm {
+            Some(mm) if mm.len() != cylinders => {
+                return Err(bad_argument(
+                    "stroke_changes_mm",
+                    format!("{} values for {cylinders} cylinders", mm.len()),
+                ));
+            }
+            Some(mm) => mm.iter().map(|v| v / crate::MM_PER_M).collect(),
+            None => vec![0.0; cylinders],
+        };
+        let request = CrossRequest {
+            start: start_mm / crate::MM_PER_M,
+            speed: speed_m_s,
+            step: step_mm / crate::MM_PER_M,
+            distance: distance_mm.map(|d| d / crate::MM_PER_M),
+            edge_friction,
+        };
+        let schedule = Schedule::Fixed(strokes);
+        let record = py
+            .detach(|| {
+                simulate_crossing(vehicle, &profile, &schedule, &request)
+                    .map(|crossing| CrossRecord::new(profile.name(), &crossing))
+            })
+            .map_err(|error| match error {
+                CrossError::BadRequest { field, value, rule } => {
+                    let name = match field {
+                        "start" => "start_mm",
+                        "speed" => "speed_m_s",
+                        "step" => "step_mm",
+                        "distance" => "distance_mm",
+                        other => other,
+                    };
+                    bad_argument(name, format!("{value}: {rule}"))
+                }
+                CrossError::Start(error) => crate::errors::solve_error(py, &error),
+                other => bad_argument("stroke_changes_mm", other),
+            })?;
+        CrossResult::new(py, &record)
     }
 
     /// The static attitude at every stroke change from `from_mm` to `to_mm` (default: the

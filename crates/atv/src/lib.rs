@@ -7,7 +7,8 @@
 //! | [`kinematics`] | `atv-kinematics` | pitch-mechanism and torsion-bar geometry, the rigid chain |
 //! | [`contact`] | `atv-contact` | track–ground pressure and Janosi–Wong traction |
 //! | [`dynamics`] | `atv-dynamics` | static attitudes, driving states, sweeps, the design space |
-//! | [`planning`] | `atv-planning` | wall-climbing capability and crossing plans |
+//! | [`terrain`] | `atv-terrain` | ground profiles (terrain files, obstacle shorthands), the `Ground` the solvers stand on |
+//! | [`planning`] | `atv-planning` | wall-climbing capability, crossing plans, crossings of a terrain simulated |
 //! | [`report`] | `atv-report` | the paper comparison and figures |
 //! | [`calibration`] | `atv-calibration` | fitting vehicle-file fields to measured attitudes |
 //! | [`numeric`] | `atv-numeric` | the one Newton, root finders, grids |
@@ -44,6 +45,7 @@ pub use atv_kinematics as kinematics;
 pub use atv_numeric as numeric;
 pub use atv_planning as planning;
 pub use atv_report as report;
+pub use atv_terrain as terrain;
 pub use atv_vehicle as vehicle;
 pub use nalgebra;
 
