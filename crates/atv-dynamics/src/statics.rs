@@ -299,6 +299,42 @@ pub struct UnitAttitude {
 }
 
 impl UnitAttitude {
+    /// Unit `unit` of `pose` with its `wheels`, its (contact length m, track load N) and
+    /// its ground forces; the free and stopped wheels are counted from the wheels' states,
+    /// the key points and hitches (`hitches`: every joint's (o_A1, o_A2)) taken from the pose.
+    pub(crate) fn from_parts(
+        pose: &ChainPose<'_, '_>,
+        unit: usize,
+        hitches: &[(Point, Point)],
+        wheels: Vec<WheelAttitude>,
+        (contact_length, track_load): (f64, f64),
+        ground_forces: Vec<(Point, (f64, f64))>,
+    ) -> UnitAttitude {
+        let body = pose.body(unit);
+        UnitAttitude {
+            pitch: pose.unit_pitch(unit),
+            unloaded_wheels: wheels
+                .iter()
+                .filter(|w| w.state == WheelState::Free)
+                .count(),
+            wheels_on_stop: wheels
+                .iter()
+                .enumerate()
+                .filter(|(_, w)| matches!(w.state, WheelState::OnStop { .. }))
+                .map(|(i, _)| i)
+                .collect(),
+            contact_length,
+            track_load,
+            sprocket: body.sprocket(),
+            idler: body.idler(),
+            centre_of_mass: body.centre_of_mass(),
+            front_hitch: unit.checked_sub(1).map(|ahead| hitches[ahead].1),
+            rear_hitch: hitches.get(unit).map(|joint| joint.0),
+            wheels,
+            ground_forces,
+        }
+    }
+
     /// The grounded wheels as (wheel-centre X m, load N) pairs, front to back: what a
     /// pressure distribution is built from.
     pub fn grounded_wheels(&self) -> Vec<(f64, f64)> {
@@ -1657,7 +1693,6 @@ pub(crate) fn unit_attitudes(
     let hitches: Vec<(Point, Point)> = (0..joints).map(|k| pose.joint_hitches(k)).collect();
     (0..asm.unit_count())
         .map(|unit| {
-            let body = pose.body(unit);
             let mut wheels: Vec<WheelAttitude> = Vec::with_capacity(asm.wheel_count(unit));
             asm.unit_wheels(
                 pose,
@@ -1699,28 +1734,15 @@ pub(crate) fn unit_attitudes(
                     .filter(|w| w.state != WheelState::Free)
                     .map(|w| w.centre.x),
             );
-            UnitAttitude {
-                pitch: pose.unit_pitch(unit),
-                unloaded_wheels: wheels
-                    .iter()
-                    .filter(|w| w.state == WheelState::Free)
-                    .count(),
-                wheels_on_stop: wheels
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, w)| matches!(w.state, WheelState::OnStop { .. }))
-                    .map(|(i, _)| i)
-                    .collect(),
-                contact_length: contact,
-                track_load: wheels.iter().map(|w| w.load).sum(),
-                sprocket: body.sprocket(),
-                idler: body.idler(),
-                centre_of_mass: body.centre_of_mass(),
-                front_hitch: unit.checked_sub(1).map(|ahead| hitches[ahead].1),
-                rear_hitch: hitches.get(unit).map(|joint| joint.0),
+            let wheels_load = wheels.iter().map(|w| w.load).sum();
+            UnitAttitude::from_parts(
+                pose,
+                unit,
+                &hitches,
                 wheels,
-                ground_forces: Vec::new(),
-            }
+                (contact, wheels_load),
+                Vec::new(),
+            )
         })
         .collect()
 }

@@ -705,7 +705,6 @@ fn track_attitude(
         .iter()
         .enumerate()
         .map(|(unit, track)| {
-            let body = pose.body(unit);
             let wheel_points: Vec<Option<Point>> = track
                 .wheels
                 .iter()
@@ -743,29 +742,17 @@ fn track_attitude(
                 .iter()
                 .map(|b| (b.point, force_of(b, solution.traction_ratio)))
                 .collect();
-            let bearing_x = wheels.iter().filter(|w| w.load > 0.0).map(|w| w.centre.x);
-            UnitAttitude {
-                pitch: pose.unit_pitch(unit),
-                unloaded_wheels: wheels
-                    .iter()
-                    .filter(|w| w.state == WheelState::Free)
-                    .count(),
-                wheels_on_stop: wheels
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, w)| matches!(w.state, WheelState::OnStop { .. }))
-                    .map(|(i, _)| i)
-                    .collect(),
-                contact_length: atv_kinematics::contact_length(bearing_x),
-                track_load: track.bearings.iter().map(|b| b.force).sum(),
-                sprocket: body.sprocket(),
-                idler: body.idler(),
-                centre_of_mass: body.centre_of_mass(),
-                front_hitch: unit.checked_sub(1).map(|ahead| hitches[ahead].1),
-                rear_hitch: hitches.get(unit).map(|joint| joint.0),
+            let contact = atv_kinematics::contact_length(
+                wheels.iter().filter(|w| w.load > 0.0).map(|w| w.centre.x),
+            );
+            UnitAttitude::from_parts(
+                &pose,
+                unit,
+                &hitches,
                 wheels,
+                (contact, track.bearings.iter().map(|b| b.force).sum()),
                 ground_forces,
-            }
+            )
         })
         .collect();
     let forces: Vec<UnitForces> = units
