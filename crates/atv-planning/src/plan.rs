@@ -204,6 +204,7 @@ speed and acceleration; for a total time, capped at the one cruise speed that ma
 
 /// What to plan for.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct PlanRequest {
     /// Wall height, m.
     pub wall_height: f64,

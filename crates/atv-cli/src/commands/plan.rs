@@ -414,29 +414,29 @@ pub fn run(source: &VehicleSource, args: &PlanArgs) -> Result<String, Failure> {
         )));
     }
     let loaded = source.load()?;
-    let request = PlanRequest {
-        wall_height: args.wall_height_mm / MM,
-        wall_width: args.wall_width_mm / MM,
-        start_distance: args.start_distance_mm / MM,
-        speed: args.speed_m_s,
-        recovery_duration: args.recovery_s,
-        sample_step: args.sample_s,
-        end_slopes: match args.end_slopes {
-            EndSlopeChoice::Pchip => EndSlopes::Pchip,
-            EndSlopeChoice::Zero => EndSlopes::Zero,
-        },
-        max_stroke_rate: args.max_stroke_rate_mm_s.map(|v| v / MM),
-        max_sprocket_acceleration: args.max_sprocket_accel_rad_s2,
-        pressure: match args.pressure {
-            PressureChoice::Linear => PressureModel::Linear,
-            PressureChoice::Quadratic => PressureModel::Quadratic,
-        },
-        search_step: 0.5e-3,
-        timing: match (args.total_time_s, args.fastest) {
-            (Some(total), _) => Timing::TotalTime(total),
-            (None, true) => Timing::Fastest,
-            (None, false) => Timing::Reference,
-        },
+    // Field by field on the default request: PlanRequest may grow (`#[non_exhaustive]`).
+    let mut request = PlanRequest::default();
+    request.wall_height = args.wall_height_mm / MM;
+    request.wall_width = args.wall_width_mm / MM;
+    request.start_distance = args.start_distance_mm / MM;
+    request.speed = args.speed_m_s;
+    request.recovery_duration = args.recovery_s;
+    request.sample_step = args.sample_s;
+    request.end_slopes = match args.end_slopes {
+        EndSlopeChoice::Pchip => EndSlopes::Pchip,
+        EndSlopeChoice::Zero => EndSlopes::Zero,
+    };
+    request.max_stroke_rate = args.max_stroke_rate_mm_s.map(|v| v / MM);
+    request.max_sprocket_acceleration = args.max_sprocket_accel_rad_s2;
+    request.pressure = match args.pressure {
+        PressureChoice::Linear => PressureModel::Linear,
+        PressureChoice::Quadratic => PressureModel::Quadratic,
+    };
+    request.search_step = 0.5e-3;
+    request.timing = match (args.total_time_s, args.fastest) {
+        (Some(total), _) => Timing::TotalTime(total),
+        (None, true) => Timing::Fastest,
+        (None, false) => Timing::Reference,
     };
     let plan = plan_wall_crossing(&loaded.vehicle, &request).map_err(|e| failure(e, args))?;
     if let Some(path) = &args.animate {
