@@ -17,8 +17,10 @@ def test_figure13_draws_a_png(tmp_path, monkeypatch):
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_the_readme_python_example_runs(capsys):
+def test_the_readme_python_example_runs(capsys, monkeypatch):
     readme = (EXAMPLES.parents[1] / "README.md").read_text(encoding="utf-8")
     block = readme.split("```python\n", 1)[1].split("```", 1)[0]
+    # As a reader runs it: from the repository root (its paths are the repository's).
+    monkeypatch.chdir(EXAMPLES.parents[1])
     exec(compile(block, "README.md", "exec"), {})
     assert "units[1].suspension.arm_length_mm" in capsys.readouterr().out
