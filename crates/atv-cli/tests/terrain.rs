@@ -438,6 +438,44 @@ fn cross_reports_samples_and_the_first_failure() {
     assert!(text.starts_with("<svg xmlns"));
     assert_eq!(text.matches("<svg ").count(), 4);
     assert!(text.contains("unit 2 pitch") && text.contains("min clearance"));
+    // A stroke schedule from a CSV: linear between its rows, held beyond; the strokes of
+    // each sample are the schedule's at its time (position / speed).
+    let schedule = dir.join("strokes.csv");
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    std::fs::write(&schedule, "time_s,front_mm,rear_mm\n0,0,0\n0.1,-10,-10\n").expect("csv");
+    let output = atv(&[
+        "cross",
+        "--terrain",
+        FLAT,
+        "--distance-mm",
+        "100",
+        "--strokes-csv",
+        schedule.to_str().expect("utf-8 path"),
+        "--format",
+        "json",
+    ]);
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    let report: serde_json::Value = serde_json::from_str(&stdout(&output)).expect("json");
+    let samples = report["samples"].as_array().expect("samples");
+    // 25 mm at 0.5 m/s is 0.05 s: halfway to -10 mm.
+    let strokes = &samples[5]["stroke_changes_mm"];
+    assert!(
+        (strokes[0].as_f64().unwrap() + 5.0).abs() < 1e-9,
+        "{strokes}"
+    );
+    assert!((samples[20]["stroke_changes_mm"][1].as_f64().unwrap() + 10.0).abs() < 1e-9);
+    assert!(samples[20]["eta1_deg"].as_f64().unwrap() > samples[0]["eta1_deg"].as_f64().unwrap());
+    std::fs::write(&schedule, "time_s,front_mm\n0,0\n").expect("csv");
+    assert_bad_input(
+        &[
+            "cross",
+            "--terrain",
+            FLAT,
+            "--strokes-csv",
+            schedule.to_str().unwrap(),
+        ],
+        &["time_s and 2 stroke column(s)"],
+    );
     std::fs::remove_dir_all(&dir).ok();
     // Bad input is named.
     assert_bad_input(
