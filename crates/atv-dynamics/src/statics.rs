@@ -172,8 +172,8 @@ pub enum NoEquilibriumReason {
         /// The smallest scaled residual it reached (force / W, moment / (W l_p), …).
         norm: f64,
     },
-    /// On a terrain, more than two rigid parts (sprocket, idler, wheels on stops) would
-    /// bear at once: the chain's two coordinates cannot meet them all.
+    /// On a terrain, more contacts held as unknowns of the pose (pressed spans, sprocket,
+    /// idler, wheels on stops) than the track model takes would bear at once.
     TooManyRigidContacts,
 }
 
@@ -208,7 +208,7 @@ impl std::fmt::Display for NoEquilibriumReason {
             ),
             NoEquilibriumReason::TooManyRigidContacts => write!(
                 f,
-                "more than two rigid parts (sprocket, idler, wheels on stops) would bear on the terrain at once"
+                "more track parts held rigid (pressed spans, sprocket, idler, wheels on stops) than the track model takes would bear on the terrain at once"
             ),
         }
     }

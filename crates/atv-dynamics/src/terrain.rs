@@ -181,24 +181,6 @@ pub enum TerrainSolveError {
     /// The static solve failed (strokes, cannot stand, below the ground, no equilibrium).
     #[error(transparent)]
     Solve(#[from] SolveError),
-    /// The attitude needs a contact the model does not have yet.
-    #[error(
-        "at position {:.1} mm the vehicle would rest with {part} {why} (at x = {:.1} mm, z = {:.1} mm on the terrain): \
-         the contact model has no such contact",
-        position * 1e3, point_x * 1e3, point_z * 1e3
-    )]
-    Unmodelled {
-        /// The position asked for, m.
-        position: f64,
-        /// The part, e.g. `units[0].sprocket envelope`.
-        part: String,
-        /// What it does, e.g. `cuts 12.3 mm into the terrain`.
-        why: String,
-        /// Where, terrain x, m.
-        point_x: f64,
-        /// Where, z, m.
-        point_z: f64,
-    },
     /// A sprocket or idler envelope runs into a face of the terrain: the vehicle cannot
     /// stand there without climbing it (no contact force at a face can hold it up).
     #[error(

@@ -545,8 +545,8 @@ impl Assembly<'_> {
     }
 }
 
-/// Most rigid contacts at once: the chain has two coordinates (ψ, Z_A), so a third
-/// would over-determine it.
+/// Most contacts held as unknowns of the pose at once (pressed spans, sprocket and idler
+/// envelopes, wheels on stops); one more takes the place of the one carrying least.
 pub(crate) const MAX_RIGID: usize = 6;
 const TRACK_DIM: usize = 3 + MAX_RIGID;
 /// Converged when every scaled residual is below this (force / W, moment / (W l_p), gap / r_b).

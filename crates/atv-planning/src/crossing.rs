@@ -177,98 +177,136 @@ pub enum CrossError {
         /// Cylinders.
         expected: usize,
     },
+    /// A schedule row that breaks a rule (times not increasing, a stroke not a number).
+    #[error("stroke schedule row {row}: {rule}")]
+    ScheduleRows {
+        /// The row, 0-based.
+        row: usize,
+        /// The rule it breaks.
+        rule: &'static str,
+    },
     /// The vehicle has no attitude at the start.
     #[error("the vehicle has no attitude at the start: {0}")]
     Start(#[from] SolveError),
 }
 
 impl Schedule {
+    /// The stroke changes (m) at `travel` (m) and `time` (s).
     fn strokes_at(&self, travel: f64, time: f64) -> Vec<f64> {
         match self {
             Schedule::Fixed(strokes) => strokes.clone(),
-            Schedule::Timed { times, strokes } => interpolate(times, strokes, time),
+            Schedule::Timed { times, strokes } => {
+                let (i, j, f) = bracket(times.len(), |k| times[k], time);
+                mix(&strokes[i], &strokes[j], f)
+            }
             Schedule::Plan(plan) => {
-                let xs: Vec<f64> = plan.trajectory.iter().map(|s| s.position).collect();
-                let rows: Vec<Vec<f64>> = plan
-                    .trajectory
-                    .iter()
-                    .map(|s| s.stroke_changes.clone())
-                    .collect();
-                interpolate(&xs, &rows, travel)
+                let samples = &plan.trajectory;
+                let (i, j, f) = bracket(samples.len(), |k| samples[k].position, travel);
+                mix(&samples[i].stroke_changes, &samples[j].stroke_changes, f)
             }
         }
     }
 
+    /// The time (s) at `travel` (m): the plan's own timing, else at the reference speed.
     fn time_at(&self, travel: f64, speed: f64) -> f64 {
         match self {
             Schedule::Plan(plan) => {
-                let xs: Vec<f64> = plan.trajectory.iter().map(|s| s.position).collect();
-                let ts: Vec<Vec<f64>> = plan.trajectory.iter().map(|s| vec![s.time]).collect();
-                interpolate(&xs, &ts, travel)[0]
+                let samples = &plan.trajectory;
+                let (i, j, f) = bracket(samples.len(), |k| samples[k].position, travel);
+                samples[i].time + f * (samples[j].time - samples[i].time)
             }
             _ => travel / speed,
         }
     }
 
-    fn width(&self) -> Option<usize> {
-        match self {
-            Schedule::Fixed(strokes) => Some(strokes.len()),
-            Schedule::Timed { strokes, .. } => strokes.first().map(Vec::len),
-            Schedule::Plan(plan) => plan.trajectory.first().map(|s| s.stroke_changes.len()),
+    /// Checks that every row has one finite stroke per cylinder and the knots increase.
+    fn check(&self, cylinders: usize) -> Result<(), CrossError> {
+        let rows: Vec<&[f64]> = match self {
+            Schedule::Fixed(strokes) => vec![strokes.as_slice()],
+            Schedule::Timed { times, strokes } => {
+                if times.len() != strokes.len() || times.is_empty() {
+                    return Err(CrossError::ScheduleRows {
+                        row: times.len().min(strokes.len()),
+                        rule: "one row of strokes per time, at least one",
+                    });
+                }
+                if let Some(row) = (0..times.len())
+                    .find(|&k| !times[k].is_finite() || (k > 0 && times[k] <= times[k - 1]))
+                {
+                    return Err(CrossError::ScheduleRows {
+                        row,
+                        rule: "times finite and increasing",
+                    });
+                }
+                strokes.iter().map(Vec::as_slice).collect()
+            }
+            Schedule::Plan(plan) => plan
+                .trajectory
+                .iter()
+                .map(|s| s.stroke_changes.as_slice())
+                .collect(),
+        };
+        if rows.is_empty() {
+            return Err(CrossError::Schedule {
+                got: 0,
+                expected: cylinders,
+            });
         }
+        for (row, strokes) in rows.iter().enumerate() {
+            if strokes.len() != cylinders {
+                return Err(CrossError::Schedule {
+                    got: strokes.len(),
+                    expected: cylinders,
+                });
+            }
+            if !strokes.iter().all(|v| v.is_finite()) {
+                return Err(CrossError::ScheduleRows {
+                    row,
+                    rule: "every stroke change a finite number",
+                });
+            }
+        }
+        Ok(())
     }
 }
 
-/// Rows linear in `x` between the knots `xs` (increasing), held beyond the ends.
-fn interpolate(xs: &[f64], rows: &[Vec<f64>], x: f64) -> Vec<f64> {
-    let Some(last) = xs.len().checked_sub(1) else {
-        return Vec::new();
-    };
-    if x <= xs[0] {
-        return rows[0].clone();
+/// For knots `key(0..count)` (increasing, count ≥ 1), the interval holding `x` as
+/// (i, j, f): the value at `x` is (1 − f) v_i + f v_j; beyond the ends the end's (i = j).
+fn bracket(count: usize, key: impl Fn(usize) -> f64, x: f64) -> (usize, usize, f64) {
+    let last = count.saturating_sub(1);
+    if count < 2 || x <= key(0) {
+        return (0, 0, 0.0);
     }
-    if x >= xs[last] {
-        return rows[last].clone();
+    if x >= key(last) {
+        return (last, last, 0.0);
     }
-    let i = xs
-        .partition_point(|&k| k <= x)
-        .saturating_sub(1)
-        .min(last - 1);
-    let (a, b) = (xs[i], xs[i + 1]);
-    let f = if b > a { (x - a) / (b - a) } else { 0.0 };
-    rows[i]
-        .iter()
-        .zip(&rows[i + 1])
-        .map(|(p, q)| p + f * (q - p))
-        .collect()
+    // key(low) < x < key(high): bisect on the index.
+    let (mut low, mut high) = (0, last);
+    while high - low > 1 {
+        let middle = (low + high) / 2;
+        if key(middle) <= x {
+            low = middle;
+        } else {
+            high = middle;
+        }
+    }
+    let (a, b) = (key(low), key(high));
+    (low, high, if b > a { (x - a) / (b - a) } else { 0.0 })
+}
+
+/// (1 − f) a + f b, entry by entry.
+fn mix(a: &[f64], b: &[f64], f: f64) -> Vec<f64> {
+    a.iter().zip(b).map(|(p, q)| p + f * (q - p)).collect()
 }
 
 /// Solves at `travel` by smaller steps from the attitude `near` at travel `from`: 4, 16
-/// then 64 sub-steps, each warm-started from the last.
-#[allow(clippy::too_many_arguments)]
+/// then 64 sub-steps, each warm-started from the last, with `solve_at(travel, near)`.
 fn approach(
-    vehicle: &Vehicle,
-    terrain: &Profile,
-    schedule: &Schedule,
-    request: &CrossRequest,
+    solve_at: &dyn Fn(f64, &TerrainAttitude) -> Result<TerrainAttitude, TerrainSolveError>,
     near: &TerrainAttitude,
     from: f64,
     travel: f64,
-    pivot_offset: f64,
 ) -> Result<TerrainAttitude, TerrainSolveError> {
-    let solve_at = |at: f64, near: &TerrainAttitude| {
-        let time = schedule.time_at(at, request.speed);
-        let strokes = schedule.strokes_at(at, time);
-        let anchor_x = request.start + pivot_offset + at;
-        solve_on_terrain_at(
-            vehicle,
-            terrain,
-            &strokes,
-            Anchor::FrontPivot,
-            anchor_x,
-            Some(near),
-        )
-    };
     let mut last = solve_at(travel, near);
     for pieces in [4usize, 16, 64] {
         if !matches!(
@@ -317,16 +355,7 @@ pub fn simulate_crossing(
     if !request.start.is_finite() {
         return bad("start", request.start, "a finite position");
     }
-    let cylinders = vehicle.cylinder_count();
-    match schedule.width() {
-        Some(width) if width == cylinders => {}
-        got => {
-            return Err(CrossError::Schedule {
-                got: got.unwrap_or(0),
-                expected: cylinders,
-            });
-        }
-    }
+    schedule.check(vehicle.cylinder_count())?;
     // The start attitude on level ground sets p_11's offset from the leading edge.
     let strokes0 = schedule.strokes_at(0.0, 0.0);
     let level = StaticSolver::new(vehicle).solve(&strokes0)?;
@@ -350,6 +379,19 @@ pub fn simulate_crossing(
     }
     let steps = (distance / request.step).ceil() as usize;
     let soil = vehicle.ground().friction_coefficient;
+    // The attitude at `travel` with p_11 moved by it, from a nearby one.
+    let solve_at = |travel: f64, near: Option<&TerrainAttitude>| {
+        let strokes = schedule.strokes_at(travel, schedule.time_at(travel, request.speed));
+        let anchor_x = request.start + (pivot0 - edge0) + travel;
+        solve_on_terrain_at(
+            vehicle,
+            terrain,
+            &strokes,
+            Anchor::FrontPivot,
+            anchor_x,
+            near,
+        )
+    };
     let mut samples: Vec<CrossSample> = Vec::with_capacity(steps + 1);
     let mut failure = None;
     for k in 0..=steps {
@@ -358,35 +400,18 @@ pub fn simulate_crossing(
         let position = request.start + travel;
         let strokes = schedule.strokes_at(travel, time);
         let near = samples.last().map(|s| &s.attitude);
-        let anchor_x = request.start + (pivot0 - edge0) + travel;
         let fail = |reason| CrossFailure {
             time,
             position,
             reason,
         };
-        let solved = solve_on_terrain_at(
-            vehicle,
-            terrain,
-            &strokes,
-            Anchor::FrontPivot,
-            anchor_x,
-            near,
-        );
+        let solved = solve_at(travel, near);
         // Where Newton loses the branch (a contact appearing or leaving), approach the
         // position in smaller steps from the last attitude: continuation, not a new start.
         let solved = match (solved, near) {
             (Err(TerrainSolveError::Solve(SolveError::NoEquilibrium { .. })), Some(near)) => {
                 let previous = samples.last().map_or(0.0, |s| s.position - request.start);
-                approach(
-                    vehicle,
-                    terrain,
-                    schedule,
-                    request,
-                    near,
-                    previous,
-                    travel,
-                    pivot0 - edge0,
-                )
+                approach(&|at, near| solve_at(at, Some(near)), near, previous, travel)
             }
             (solved, _) => solved,
         };
@@ -454,12 +479,6 @@ pub fn simulate_crossing(
                             "runs into a face of the terrain ({:.2} mm into it)",
                             depth * 1e3
                         ),
-                    },
-                    TerrainSolveError::Unmodelled {
-                        ref part, ref why, ..
-                    } => CrossFailureReason::Interference {
-                        part: part.clone(),
-                        detail: why.clone(),
                     },
                     other => CrossFailureReason::NoEquilibrium(other.to_string()),
                 };

@@ -145,3 +145,70 @@ fn a_three_unit_chain_crosses_flat_ground_and_stops_at_the_wall() {
         CrossFailureReason::Interference { .. }
     ));
 }
+
+#[test]
+fn a_bad_schedule_is_an_error_naming_the_row_not_a_panic() {
+    let vehicle = Vehicle::paper();
+    let flat = terrain("flat");
+    let request = CrossRequest::default();
+    let timed = |times: Vec<f64>, strokes: Vec<Vec<f64>>| {
+        simulate_crossing(
+            &vehicle,
+            &flat,
+            &Schedule::Timed { times, strokes },
+            &request,
+        )
+    };
+    // More times than rows.
+    let error = timed(vec![0.0, 1.0], vec![vec![0.0, 0.0]]).unwrap_err();
+    assert!(
+        matches!(error, atv_planning::CrossError::ScheduleRows { row: 1, .. }),
+        "{error}"
+    );
+    // Times that do not increase.
+    let error = timed(vec![0.0, 0.0], vec![vec![0.0, 0.0]; 2]).unwrap_err();
+    assert!(
+        matches!(error, atv_planning::CrossError::ScheduleRows { row: 1, .. }),
+        "{error}"
+    );
+    // A row with one stroke for two cylinders, and a stroke that is not a number.
+    let error = timed(vec![0.0, 1.0], vec![vec![0.0, 0.0], vec![0.0]]).unwrap_err();
+    assert!(
+        matches!(
+            error,
+            atv_planning::CrossError::Schedule {
+                got: 1,
+                expected: 2
+            }
+        ),
+        "{error}"
+    );
+    let error = simulate_crossing(
+        &vehicle,
+        &flat,
+        &Schedule::Fixed(vec![f64::NAN, 0.0]),
+        &request,
+    )
+    .unwrap_err();
+    assert!(
+        matches!(error, atv_planning::CrossError::ScheduleRows { row: 0, .. }),
+        "{error}"
+    );
+    // Between rows the strokes are linear in time, held beyond the last.
+    let crossing = simulate_crossing(
+        &vehicle,
+        &flat,
+        &Schedule::Timed {
+            times: vec![0.0, 0.1],
+            strokes: vec![vec![0.0, 0.0], vec![-0.01, -0.01]],
+        },
+        &CrossRequest {
+            distance: Some(0.1),
+            ..CrossRequest::default()
+        },
+    )
+    .expect("a crossing");
+    let at = |k: usize| crossing.samples[k].stroke_changes[0];
+    assert!((at(5) + 0.005).abs() < 1e-15, "{}", at(5));
+    assert!((at(20) + 0.01).abs() < 1e-15);
+}

@@ -16,6 +16,8 @@ use plotters::prelude::*;
 use crate::{ReportError, grid_by_step};
 
 const MM: f64 = 1e3;
+/// Width and height of every figure, px.
+const FIGURE_SIZE: (u32, u32) = (720, 450);
 
 /// One curve.
 #[derive(Debug, Clone, PartialEq)]
@@ -103,7 +105,7 @@ pub fn svg(figure: &Figure) -> Result<String, ReportError> {
     let ((x0, x1), (y0, y1)) = (pad(x0, x1), pad(y0, y1));
     let mut text = String::new();
     {
-        let root = SVGBackend::with_string(&mut text, (720, 450)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut text, FIGURE_SIZE).into_drawing_area();
         root.fill(&WHITE).map_err(plot_error)?;
         let mut chart = ChartBuilder::on(&root)
             .caption(&figure.title, ("sans-serif", 18))
@@ -599,28 +601,13 @@ pub fn crossing_histories(
     for figure in &figures {
         parts.push(svg(figure)?);
     }
-    // Each chart is a whole SVG document; nest them one under the other.
-    let height_of = |doc: &str| -> f64 {
-        doc.split("height=\"")
-            .nth(1)
-            .and_then(|rest| rest.split('"').next())
-            .and_then(|h| h.parse().ok())
-            .unwrap_or(0.0)
-    };
-    let width_of = |doc: &str| -> f64 {
-        doc.split("width=\"")
-            .nth(1)
-            .and_then(|rest| rest.split('"').next())
-            .and_then(|w| w.parse().ok())
-            .unwrap_or(0.0)
-    };
-    let width = parts.iter().map(|p| width_of(p)).fold(0.0, f64::max);
-    let total: f64 = parts.iter().map(|p| height_of(p)).sum();
+    // Each chart is a whole SVG document of FIGURE_SIZE; nest them one under the other.
+    let (width, height) = FIGURE_SIZE;
+    let total = height as usize * parts.len();
     let mut out = format!(
         "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{width}\" height=\"{total}\" viewBox=\"0 0 {width} {total}\">\n"
     );
-    let mut y = 0.0;
-    for part in &parts {
+    for (index, part) in parts.iter().enumerate() {
         let body = part.trim_start_matches(|c| c != '<');
         let body = if body.starts_with("<?xml") {
             body.split_once("?>")
@@ -628,9 +615,9 @@ pub fn crossing_histories(
         } else {
             body
         };
+        let y = height as usize * index;
         out.push_str(&body.replacen("<svg ", &format!("<svg y=\"{y}\" "), 1));
         out.push('\n');
-        y += height_of(part);
     }
     out.push_str("</svg>\n");
     Ok(out)

@@ -64,14 +64,12 @@ pub struct AttitudeArgs {
     format: SummaryFormat,
 }
 
-/// How a failure on a terrain reaches the user: a contact the model lacks is the
+/// How a failure on a terrain reaches the user: a sprocket or idler into a face is the
 /// position's (exit 2), like a stroke that puts the vehicle through the ground.
 pub(crate) fn terrain_failure(error: TerrainSolveError, flag: &str) -> Failure {
     match error {
         TerrainSolveError::Solve(error) => solve_failure(error, flag),
-        error @ (TerrainSolveError::Unmodelled { .. } | TerrainSolveError::Blocked { .. }) => {
-            bad_input(format!("--position-mm: {error}"))
-        }
+        error @ TerrainSolveError::Blocked { .. } => bad_input(format!("--position-mm: {error}")),
         other => internal(other),
     }
 }
