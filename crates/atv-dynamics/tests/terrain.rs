@@ -200,8 +200,13 @@ fn corners_and_edges_bear_with_the_forces_balanced() {
         "{:?}",
         short.clearance
     );
-    // 1 mm into the face with the front unit level, no attitude (no panic, no answer).
-    assert!(solve_on_terrain(&vehicle, &wall, &[0.0, 0.0], 1.001).is_err());
+    // 1 mm into the face with the front unit level: the sprocket envelope runs into it.
+    let error = solve_on_terrain(&vehicle, &wall, &[0.0, 0.0], 1.001).unwrap_err();
+    let atv_dynamics::TerrainSolveError::Blocked { part, depth, .. } = &error else {
+        panic!("expected the sprocket against the face, got {error}");
+    };
+    assert_eq!(part, "units[0].sprocket envelope");
+    assert!((depth - 0.001).abs() < 1e-9, "{depth}");
     // A front wheel on a trench's near edge: a contact on the corner, tilted, with the
     // tangential force it needs, and every balance closed.
     let trench = Profile::try_from(
