@@ -342,22 +342,31 @@ fn bad_terrain_flags_are_named() {
         ],
         &["cannot read terrain file /nonexistent.json"],
     );
-    assert_bad_input(
-        &[
-            "attitude",
-            "--stroke-change-mm",
-            "0",
-            "--terrain",
-            WALL,
-            "--position-mm",
-            "1001",
-        ],
-        &[
-            "--position-mm",
-            "units[0].sprocket envelope would cut 1.00 mm into a face of the terrain",
-            "runs into the obstacle",
-        ],
-    );
+    // 1 mm past the wall's face the vehicle stands with its sprocket envelope on the
+    // wall's top corner (nose up), not in the face.
+    let output = atv(&[
+        "attitude",
+        "--stroke-change-mm",
+        "0",
+        "--terrain",
+        WALL,
+        "--position-mm",
+        "1001",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    let report: serde_json::Value = serde_json::from_str(&stdout(&output)).expect("json");
+    let origin = report["origin_x_mm"].as_f64().expect("origin");
+    let sprocket = report["contacts"]
+        .as_array()
+        .expect("contacts")
+        .iter()
+        .find(|c| c["part"] == "units[0].sprocket")
+        .expect("the sprocket bears");
+    assert!((sprocket["point_mm"][0].as_f64().expect("x") + origin - 1000.0).abs() < 1e-9);
+    assert!((sprocket["point_mm"][1].as_f64().expect("z") - 400.0).abs() < 1e-9);
+    assert!(report["units"][0]["pitch_deg"].as_f64().expect("pitch") > 3.0);
     assert_bad_input(
         &[
             "attitude",
@@ -393,19 +402,20 @@ fn cross_reports_samples_and_the_first_failure() {
         assert!(samples[0][key].is_number(), "{key}");
     }
     assert!(samples[0]["units"][1]["pitch_deg"].is_number());
-    // The 400 mm wall with the front unit level: it runs into the face (exit 0: a
-    // verdict, not an error).
+    // The 400 mm wall with the strokes at neutral: the front unit climbs it on its
+    // sprocket and tracks, slides forward off its back edge, and the link's hitch comes
+    // down on that edge (exit 0: a verdict, not an error).
     let output = atv(&["cross", "--terrain", WALL, "--format", "json"]);
     assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
     let report: serde_json::Value = serde_json::from_str(&stdout(&output)).expect("json");
     assert_eq!(report["crosses"], serde_json::json!(false));
-    assert_eq!(report["failure"]["position_mm"], serde_json::json!(1005.0));
+    assert_eq!(report["failure"]["position_mm"], serde_json::json!(2605.0));
     assert_eq!(report["failure"]["kind"], serde_json::json!("interference"));
     assert!(
         report["failure"]["reason"]
             .as_str()
             .expect("reason")
-            .contains("units[0].sprocket envelope")
+            .contains("units[0] rear hitch")
     );
     // CSV: a header and one row per sample.
     let output = atv(&[

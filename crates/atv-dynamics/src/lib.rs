@@ -64,7 +64,7 @@ pub use sweep::{
 };
 pub use terrain::{
     Anchor, Clearance, Contact, ContactPart, FrictionCheck, TerrainAttitude, TerrainSolveError,
-    solve_on_terrain, solve_on_terrain_at, solve_on_terrain_from,
+    settle_on_terrain_at, solve_on_terrain, solve_on_terrain_at, solve_on_terrain_from,
 };
 
 #[cfg(test)]

@@ -31,17 +31,12 @@ use crate::statics::{
     Hint, NoEquilibriumReason, Residuals, SolveError, SolveMethod, StaticAttitude, StaticSolver,
     UnitAttitude, WheelAttitude, WheelState, joint_attitudes,
 };
-use crate::track::CONTACT_TOLERANCE;
 pub use crate::track::ContactPart;
-use crate::track::{
-    Bearing, RigidId, RigidSite, TrackSolution, TrackSolveFailure, TrackWheelState,
-    horizontal_per_vertical,
-};
+use crate::track::{Bearing, TrackSolution, TrackSolveFailure, TrackWheelState};
+use crate::track::{COMPLIANCE_DEPTH, CONTACT_TOLERANCE};
 
-/// A contact normal whose horizontal component exceeds this is not level.
-const LEVEL_NORMAL: f64 = 1e-9;
 /// Placement converged when the leading edge is within this of the position, m.
-const PLACEMENT_TOLERANCE: f64 = 1e-12;
+const PLACEMENT_TOLERANCE: f64 = 1e-9;
 /// Most solves spent on the placement.
 const MAX_PLACEMENT_SOLVES: usize = 60;
 /// How far below the ground a rigid point may sit: round-off only, m.
@@ -132,10 +127,9 @@ pub struct TerrainAttitude {
 struct TerrainStart {
     hint: Hint,
     traction: f64,
-    /// Every road wheel's arm angle below its free angle, rad, per unit: which resting
-    /// state a wheel on a corner is in.
-    references: Vec<Vec<f64>>,
-    sites: Vec<(RigidId, f64)>,
+    /// Every road wheel's reach (sin of its arm angle), per unit: where the arms'
+    /// balance starts (which side of a corner a wheel is on).
+    reaches: Vec<Vec<f64>>,
     /// Whether the track model (not the static solver) gave the attitude.
     track_model: bool,
 }
@@ -310,6 +304,53 @@ pub fn solve_on_terrain_at(
     position: f64,
     near: Option<&TerrainAttitude>,
 ) -> Result<TerrainAttitude, TerrainSolveError> {
+    solve_placed(
+        vehicle,
+        ground,
+        stroke_changes,
+        anchor,
+        position,
+        near,
+        false,
+    )
+}
+
+/// [`solve_on_terrain_at`] where the branch of `near` has ended (the pose it stood in
+/// stops existing as the vehicle moves: it tips over an edge, or drops off a corner):
+/// the equilibrium the vehicle settles into, the nearest stable one found turning the
+/// chain from `near` either way (up to ±30°).
+///
+/// # Errors
+///
+/// As [`solve_on_terrain`].
+pub fn settle_on_terrain_at(
+    vehicle: &Vehicle,
+    ground: &dyn Ground,
+    stroke_changes: &[f64],
+    anchor: Anchor,
+    position: f64,
+    near: &TerrainAttitude,
+) -> Result<TerrainAttitude, TerrainSolveError> {
+    solve_placed(
+        vehicle,
+        ground,
+        stroke_changes,
+        anchor,
+        position,
+        Some(near),
+        true,
+    )
+}
+
+fn solve_placed(
+    vehicle: &Vehicle,
+    ground: &dyn Ground,
+    stroke_changes: &[f64],
+    anchor: Anchor,
+    position: f64,
+    near: Option<&TerrainAttitude>,
+    settle: bool,
+) -> Result<TerrainAttitude, TerrainSolveError> {
     // Frame x = terrain x + offset: Shifted's offset is where the terrain's x = 0 lies in
     // the frame, so the leading edge e (frame) sits at terrain e − offset.
     let mut solves = 0;
@@ -318,20 +359,27 @@ pub fn solve_on_terrain_at(
     let mut failure: Option<TerrainSolveError> = None;
     let mut solve = |offset: f64| -> Result<f64, SolveError> {
         let start = last.as_ref().map(|(_, s)| &s.start).or(carried.as_ref());
-        let solved =
-            match attitude_at_offset(vehicle, ground, offset, stroke_changes, start, position) {
-                Ok(solved) => solved,
-                Err(TerrainSolveError::Solve(error)) => return Err(error),
-                Err(other) => {
-                    failure = Some(other);
-                    return Err(SolveError::NoEquilibrium {
-                        stroke_changes: stroke_changes.to_vec(),
-                        // Never shown: the closure's real failure is kept in `failure`.
-                        reason: NoEquilibriumReason::TrackModel { norm: f64::NAN },
-                        residuals: Residuals::default(),
-                    });
-                }
-            };
+        let solved = match attitude_at_offset(
+            vehicle,
+            ground,
+            offset,
+            stroke_changes,
+            start,
+            position,
+            settle,
+        ) {
+            Ok(solved) => solved,
+            Err(TerrainSolveError::Solve(error)) => return Err(error),
+            Err(other) => {
+                failure = Some(other);
+                return Err(SolveError::NoEquilibrium {
+                    stroke_changes: stroke_changes.to_vec(),
+                    // Never shown: the closure's real failure is kept in `failure`.
+                    reason: NoEquilibriumReason::TrackModel { norm: f64::NAN },
+                    residuals: Residuals::default(),
+                });
+            }
+        };
         solves += 1;
         let miss = anchor.x(vehicle, &solved.attitude) - offset - position;
         carried = None;
@@ -417,21 +465,20 @@ struct Solved {
 
 /// A bearing's force (x, z), N per side, at traction ratio μ.
 fn force_of(bearing: &Bearing, traction: f64) -> (f64, f64) {
-    let ratio = horizontal_per_vertical(bearing.normal, traction).unwrap_or(0.0);
-    (bearing.force * ratio, bearing.force)
+    let force = bearing.force(traction);
+    (force.x, force.y)
 }
 
-/// The contact as reported: its force split along the normal and the tangent.
+/// The contact as reported: its normal force and its tangential one, μ times it along
+/// the tangent t = (n_z, −n_x) (forward along level ground).
 fn contact_of(bearing: &Bearing, traction: f64) -> Contact {
     let n = bearing.normal;
-    let (fx, fz) = force_of(bearing, traction);
     Contact {
         part: bearing.part,
         point: bearing.point,
         normal: (n.x, n.y),
-        normal_force: fx * n.x + fz * n.y,
-        // Tangent t = (n_z, −n_x): forward along level ground.
-        tangential_force: fx * n.y - fz * n.x,
+        normal_force: bearing.normal_force,
+        tangential_force: traction * bearing.normal_force,
         on_edge: bearing.on_edge,
     }
 }
@@ -444,6 +491,7 @@ fn attitude_at_offset(
     stroke_changes: &[f64],
     start: Option<&TerrainStart>,
     position: f64,
+    settle: bool,
 ) -> Result<Solved, TerrainSolveError> {
     let shifted = Shifted { ground, offset };
     let solver = StaticSolver::on_ground(vehicle, &shifted);
@@ -454,53 +502,34 @@ fn attitude_at_offset(
     } else {
         Some(solver.solve_from(stroke_changes, start.map(|s| &s.hint)))
     };
-    // The static solver's answer stands when only road wheels bear, on level ground.
-    let mut starts: Vec<(TrackStart, Sites, Option<ArmReferences>)> = Vec::new();
+    // The static solver's answer stands when the ground is level under the whole vehicle
+    // (only road wheels can bear there, each on a vertical normal).
+    let mut starts: Vec<(TrackStart, ArmReaches)> = Vec::new();
     if let Some(Ok(attitude)) = &standard {
-        let sites = stop_sites(attitude);
         let hint = attitude.hint();
-        let pose = asm.pose(&rigid.shape, hint.link_angle, hint.hitch_height);
-        let mut simple = pose.is_some();
-        let mut bearings = Vec::new();
-        if let Some(pose) = &pose {
-            for unit in 0..asm.unit_count() {
-                let own: Vec<(RigidSite, f64)> = sites
-                    .iter()
-                    .filter(|(id, _)| id.unit == unit)
-                    .map(|(id, r)| (id.site, *r))
-                    .collect();
-                match asm.unit_track(pose, unit, &own, None, 0.0) {
-                    Ok(track) => {
-                        let level = track.bearings.iter().all(|b| {
-                            matches!(b.part, ContactPart::Wheel(_))
-                                && b.normal.x.abs() <= LEVEL_NORMAL
-                        });
-                        simple &= level && track.penetrations.is_empty();
-                    }
-                    Err(_) => simple = false,
-                }
+        if level_under(vehicle, &shifted, attitude) {
+            let mut bearings = Vec::new();
+            for (unit, body) in attitude.units.iter().enumerate() {
                 // The contacts are the static solver's own wheel loads.
-                for (wheel, w) in attitude.units[unit].wheels.iter().enumerate() {
+                for (wheel, w) in body.wheels.iter().enumerate() {
                     if w.load > 0.0 {
                         let near = shifted.nearest(w.centre);
                         bearings.push(Bearing {
                             part: ContactPart::Wheel(crate::WheelId { unit, wheel }),
                             point: near.point,
                             normal: near.normal,
-                            force: w.load,
+                            normal_force: w.load,
+                            depth: 0.0,
                             on_edge: false,
                         });
                     }
                 }
             }
-        }
-        if simple {
             return Ok(Solved {
                 start: TerrainStart {
                     hint,
                     traction: 0.0,
-                    references: arm_references(vehicle, attitude),
-                    sites,
+                    reaches: arm_reaches(attitude),
                     track_model: false,
                 },
                 attitude: attitude.clone(),
@@ -509,8 +538,7 @@ fn attitude_at_offset(
         }
         starts.push((
             (hint.link_angle, hint.hitch_height, 0.0),
-            sites,
-            Some(arm_references(vehicle, attitude)),
+            arm_reaches(attitude),
         ));
     }
     if let Some(start) = start {
@@ -522,8 +550,7 @@ fn attitude_at_offset(
                     start.hint.hitch_height,
                     start.traction,
                 ),
-                start.sites.clone(),
-                Some(start.references.clone()),
+                start.reaches.clone(),
             ),
         );
     }
@@ -534,13 +561,27 @@ fn attitude_at_offset(
         let raise = shifted.height_at(leading_edge(vehicle, &level));
         starts.push((
             (hint.link_angle, hint.hitch_height + raise, 0.0),
-            stop_sites(&level),
-            None,
+            arm_reaches(&level),
         ));
     }
     let mut failure = None;
-    for (start, sites, references) in starts {
-        match asm.solve_tracks(&rigid, start, sites, references.as_deref()) {
+    let settling = start.filter(|_| settle).map(|s| {
+        (
+            (s.hint.link_angle, s.hint.hitch_height, s.traction),
+            s.reaches.clone(),
+        )
+    });
+    let attempts = starts
+        .into_iter()
+        .map(|(start, reaches)| (start, reaches, false))
+        .chain(settling.map(|(start, reaches)| (start, reaches, true)));
+    for (start, reaches, settle) in attempts {
+        let solution = if settle {
+            asm.settle_tracks(&rigid, start, &reaches)
+        } else {
+            asm.solve_tracks(&rigid, start, &reaches)
+        };
+        match solution {
             Ok(solution) => {
                 let attitude = track_attitude(&solver, &rigid, &solution);
                 if let Some((point, height)) = attitude.lowest_rigid_clearance(&shifted)
@@ -553,29 +594,40 @@ fn attitude_at_offset(
                     }));
                     continue;
                 }
-                let bearings = solution
+                let bearings: Vec<Bearing> = solution
                     .tracks
                     .iter()
                     .flat_map(|t| t.bearings.clone())
                     .collect();
+                // A sprocket or idler pressed further into a face than the contact's
+                // compliance (its whole weight's sinking) is not leaning on the obstacle
+                // but running into it.
+                let blocked = bearings.iter().find(|b| {
+                    matches!(
+                        b.part,
+                        ContactPart::Sprocket { .. } | ContactPart::Idler { .. }
+                    ) && b.normal.x.abs() > b.normal.y.abs()
+                        && b.depth > COMPLIANCE_DEPTH
+                });
+                if let Some(b) = blocked {
+                    return Err(TerrainSolveError::Blocked {
+                        position,
+                        part: format!("{} envelope", b.part),
+                        depth: b.depth,
+                        point_x: b.point.x - offset,
+                        point_z: b.point.y,
+                    });
+                }
                 return Ok(Solved {
                     start: TerrainStart {
                         hint: attitude.hint(),
                         traction: solution.traction_ratio,
-                        references: arm_references(vehicle, &attitude),
-                        sites: solution.sites.clone(),
+                        reaches: solution.tracks.iter().map(|t| t.reaches.clone()).collect(),
                         track_model: true,
                     },
                     attitude,
                     bearings,
                 });
-            }
-            Err(TrackSolveFailure::Overconstrained) => {
-                failure.get_or_insert(TerrainSolveError::Solve(SolveError::NoEquilibrium {
-                    stroke_changes: stroke_changes.to_vec(),
-                    reason: NoEquilibriumReason::TooManyRigidContacts,
-                    residuals: Residuals::default(),
-                }));
             }
             Err(TrackSolveFailure::NoEquilibrium { norm }) => {
                 failure.get_or_insert(TerrainSolveError::Solve(SolveError::NoEquilibrium {
@@ -629,45 +681,36 @@ fn attitude_at_offset(
     )
 }
 
-/// Every road wheel's arm angle below its free angle θ0 + η, rad, unit by unit.
-fn arm_references(vehicle: &Vehicle, attitude: &StaticAttitude) -> Vec<Vec<f64>> {
+/// Every road wheel's reach (sin of its arm angle), unit by unit.
+fn arm_reaches(attitude: &StaticAttitude) -> Vec<Vec<f64>> {
     attitude
         .units
         .iter()
-        .zip(vehicle.units())
-        .map(|(unit, data)| {
-            let free = data.suspension.free_arm_angle + unit.pitch;
-            unit.wheels.iter().map(|w| free - w.arm_angle).collect()
-        })
+        .map(|unit| unit.wheels.iter().map(|w| w.arm_angle.sin()).collect())
         .collect()
 }
 
-/// Rigid contacts with their reactions, N per side.
-type Sites = Vec<(RigidId, f64)>;
-
-/// Every road wheel's arm angle below its free angle, per unit (see [`arm_references`]).
-type ArmReferences = Vec<Vec<f64>>;
+/// Every road wheel's reach, per unit (see [`arm_reaches`]).
+type ArmReaches = Vec<Vec<f64>>;
 
 /// (ψ, Z_A, μ) to start the track model from.
 type TrackStart = (f64, f64, f64);
 
-/// The wheels on their stops of a static attitude, as rigid sites with their reactions.
-fn stop_sites(attitude: &StaticAttitude) -> Vec<(RigidId, f64)> {
-    let mut sites = Vec::new();
-    for (unit, body) in attitude.units.iter().enumerate() {
-        for (wheel, w) in body.wheels.iter().enumerate() {
-            if let WheelState::OnStop { stop_reaction } = w.state {
-                sites.push((
-                    RigidId {
-                        unit,
-                        site: RigidSite::Stop(wheel),
-                    },
-                    stop_reaction,
-                ));
-            }
+/// Whether the ground is level under the whole vehicle of `attitude`: from behind the
+/// rearmost envelope and arm to ahead of the foremost.
+fn level_under(vehicle: &Vehicle, ground: &dyn Ground, attitude: &StaticAttitude) -> bool {
+    let radius = vehicle.track().wheel_centre_height();
+    let (mut low, mut high) = (f64::INFINITY, f64::NEG_INFINITY);
+    for body in &attitude.units {
+        let points = [body.sprocket, body.idler]
+            .into_iter()
+            .chain(body.wheels.iter().flat_map(|w| [w.pivot, w.centre]));
+        for p in points {
+            low = low.min(p.x);
+            high = high.max(p.x);
         }
     }
-    sites
+    low.is_finite() && ground.level_centre_height(low, high, radius).is_some()
 }
 
 /// The static attitude of a track-model solution.
@@ -708,7 +751,7 @@ fn track_attitude(
                     load: w.ground_load,
                     state: match w.state {
                         TrackWheelState::Free => WheelState::Free,
-                        TrackWheelState::Resting | TrackWheelState::Lifted => WheelState::Spring,
+                        TrackWheelState::Resting => WheelState::Spring,
                         TrackWheelState::OnStop { reaction } => WheelState::OnStop {
                             stop_reaction: reaction,
                         },
@@ -727,12 +770,13 @@ fn track_attitude(
             let contact = atv_kinematics::contact_length(
                 wheels.iter().filter(|w| w.load > 0.0).map(|w| w.centre.x),
             );
+            let vertical = ground_forces.iter().map(|(_, (_, fz))| fz).sum();
             UnitAttitude::from_parts(
                 &pose,
                 unit,
                 &hitches,
                 wheels,
-                (contact, track.bearings.iter().map(|b| b.force).sum()),
+                (contact, vertical),
                 ground_forces,
             )
         })
@@ -748,7 +792,7 @@ fn track_attitude(
         residuals: Residuals {
             force: solution.residuals[0],
             moment: solution.residuals[1],
-            contact: solution.residuals[3],
+            contact: 0.0,
         },
         iterations: solution.iterations,
         method: SolveMethod::Newton,
@@ -764,7 +808,25 @@ fn clearance(
     bearings: &[Bearing],
 ) -> Clearance {
     let radius = vehicle.track().wheel_centre_height();
-    let bears = |part: ContactPart| bearings.iter().any(|b| b.part == part);
+    // An envelope sinks into the ground where it bears (the compliant contact), and
+    // beside a span that bears, whose corner stands a little inside it near the span's
+    // tangent point: neither is a gap.
+    let span_bears = |unit: usize, span: usize| {
+        bearings.iter().any(|b| {
+            matches!(b.part, ContactPart::Span { unit: u, span: s, .. } if u == unit && s == span)
+        })
+    };
+    let bears = |part: ContactPart| {
+        bearings.iter().any(|b| b.part == part)
+            || match part {
+                ContactPart::Sprocket { unit } => span_bears(unit, 0),
+                ContactPart::Idler { unit } => span_bears(unit, attitude.units[unit].wheels.len()),
+                ContactPart::Wheel(id) => {
+                    span_bears(id.unit, id.wheel) || span_bears(id.unit, id.wheel + 1)
+                }
+                _ => false,
+            }
+    };
     let mut best = Clearance {
         part: String::new(),
         distance: f64::INFINITY,

@@ -1,40 +1,47 @@
 //! Each unit's track on a terrain profile: which of its parts bear on the ground in a
 //! pose, and with what force (docs/model.md, "Contact on a profile").
 //!
-//! A unit's lower run is its sprocket envelope (front), its road-wheel envelopes and its
-//! idler envelope (rear), all of radius R = r + h_t, joined by straight spans tangent to
-//! each pair in turn. In a pose (ψ, Z_A fixed):
+//! A unit's lower run is the lower convex hull of its sprocket envelope (front), its
+//! road-wheel envelopes and its idler envelope (rear), all of radius R = r + h_t: the
+//! belt wraps each envelope on the hull along an arc and runs straight (a span) from one
+//! to the next. The ground bears on that run wherever it cuts into it:
 //!
-//! - a road wheel rests where its envelope meets the ground on its arm (the arm law of
-//!   [`Assembly`]), hangs free, or sits on its bump stop;
-//! - a terrain vertex above a span presses on it with a force N that the lever rule along
-//!   the span shares between its two ends: N(1 − t) to the front one and N t to the rear
-//!   one, t the vertex's fraction of the way between the span's tangent points. A road
-//!   wheel's share loads its arm and lifts it off the ground once it exceeds what the bar
-//!   carried there; N is the smallest force that keeps the vertex on the span (the span
-//!   rises with N, so it is unique), found by the one safeguarded 1-D Newton;
-//! - the sprocket, the idler, a wheel on its stop and a span whose ends are all rigid are
-//!   rigid on the body: their contacts are unknowns of the pose ([`RigidSite`]), each
-//!   with a reaction and the condition that it touches.
+//! - on an envelope's arc, at the nearest point of a straight stretch of ground or at a
+//!   terrain corner (a convex vertex), along the line through the envelope's centre;
+//! - on a span, at a terrain corner between its tangent points; the lever rule shares
+//!   that force between the span's two ends, N(1 − t) to the front one and N t to the
+//!   rear one, t the corner's fraction of the way along the span.
 //!
-//! Every ground force is vertical (the vehicle at rest under its weights alone: no
-//! contact pushes another along the ground), applied at its contact point. Its components
-//! along the contact's normal and tangent are what the ground must supply: a contact whose
-//! normal leans by φ needs a friction coefficient tan φ.
+//! Contact is compliant: a contact cut δ into the ground carries N = k (δ − ε/2) (k δ² /
+//! 2ε below ε), with k the vehicle's weight over [`COMPLIANCE_DEPTH`]. That makes every
+//! force a continuous function of the pose, so a wheel rolls over a corner, or a corner
+//! passes from an envelope to a span, without a jump or a change of unknowns. Each road
+//! wheel's arm then sits where its bar's load balances the normal forces on its envelope
+//! (own contacts and span shares, through its centre), between its stop and its free
+//! angle: one small bound-constrained system per unit (spans couple neighbours). The
+//! sprocket and idler are rigid on the body.
+//!
+//! Traction: every contact's tangential force is μ times its normal force, one ratio μ
+//! for the whole vehicle, found with the pose by the horizontal balance.
 
 use atv_kinematics::geometry::Point;
 use atv_kinematics::{ChainPose, PitchedBar};
-use atv_numeric::{SafeguardedOptions, Sample, safeguarded_newton_1d};
+use atv_numeric::{
+    Evaluation, NewtonOptions, central_difference_jacobian, damped_newton, solve_dense,
+};
 use nalgebra::Vector2;
 
-use crate::assembly::{ArmMode, Assembly, WheelEval, WheelId};
+use crate::assembly::{Assembly, Rigid, WheelId};
 
-/// Where a vertex must stand above a span, or a circle cut into the ground, before it
-/// counts as a contact: round-off only, m.
+/// How far a contact carrying the whole vehicle's weight (per track side: half of it)
+/// sinks into the ground, m: sets the contact stiffness k = W / this. Small beside every
+/// length of the model (a wheel carrying its static share sinks about 40 µm on the paper
+/// vehicle), large enough for the pose's Newton to see each contact's force change.
+pub(crate) const COMPLIANCE_DEPTH: f64 = 1e-3;
+/// The depth over which a contact's force law starts smoothly (so that it is C¹), m.
+const SMOOTHING_DEPTH: f64 = 1e-6;
+/// Where a rigid part may stand inside the ground before it is reported, m: round-off.
 pub(crate) const CONTACT_TOLERANCE: f64 = 1e-9;
-/// A vertex this close to an envelope (m) is on it: it bears on the envelope where the
-/// belt wraps it (the span leaves the envelope within this of the vertex).
-const ON_ENVELOPE: f64 = 1e-4;
 
 /// A part of the track, by unit.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -52,8 +59,9 @@ pub enum ContactPart {
         /// Unit index, front = 0.
         unit: usize,
     },
-    /// A straight span of a unit's lower run: 0 from the sprocket to wheel 0, k from
-    /// wheel k − 1 to wheel k, n (the wheel count) from the last wheel to the idler.
+    /// A straight span of a unit's lower run, named by its front end: 0 from the
+    /// sprocket, k from wheel k − 1 (to the next envelope on the run); n (the wheel
+    /// count) from the last wheel to the idler.
     Span {
         /// Unit index, front = 0.
         unit: usize,
@@ -81,40 +89,30 @@ impl std::fmt::Display for ContactPart {
     }
 }
 
-/// A contact rigid on a unit's body: an unknown of the pose with a reaction.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum RigidSite {
-    /// A road wheel on its bump stop, on the ground.
-    Stop(usize),
-    /// The sprocket envelope.
-    Sprocket,
-    /// The idler envelope.
-    Idler,
-    /// A span (index as in [`ContactPart::Span`]) pressed by a terrain corner: its force
-    /// is an unknown of the pose, its condition that the vertex lies on the span.
-    Span(usize),
-}
-
-/// A rigid contact of one unit.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) struct RigidId {
-    pub unit: usize,
-    pub site: RigidSite,
-}
-
 /// One ground force on a unit's track side.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Bearing {
     pub part: ContactPart,
-    /// The contact point, m.
+    /// The contact point on the ground, m.
     pub point: Point,
     /// Unit normal out of the ground.
     pub normal: Vector2<f64>,
-    /// The (vertical) force, N, ≥ 0, per track side.
-    pub force: f64,
+    /// The normal force, N, ≥ 0, per track side.
+    pub normal_force: f64,
+    /// How far the part sinks into the ground there (the compliant contact), m.
+    pub depth: f64,
     /// Whether the contact is on a terrain vertex or a vertical face (an obstacle's edge)
     /// rather than inside a straight stretch of ground.
     pub on_edge: bool,
+}
+
+impl Bearing {
+    /// The force on the track, (x, z), N per side, at traction ratio μ: N (n + μ t) with
+    /// the tangent t = (n_z, −n_x), forward along level ground.
+    pub fn force(&self, traction: f64) -> Vector2<f64> {
+        let n = self.normal;
+        self.normal_force * Vector2::new(n.x + traction * n.y, n.y - traction * n.x)
+    }
 }
 
 /// How a road wheel ends up in a pose.
@@ -122,11 +120,9 @@ pub(crate) struct Bearing {
 pub(crate) enum TrackWheelState {
     /// Hanging at θ0 + η, unloaded.
     Free,
-    /// Resting on the ground, carried by its bar (part of the load may come from spans).
+    /// Carried by its bar.
     Resting,
-    /// Lifted off the ground by the spans beside it: its bar carries their shares.
-    Lifted,
-    /// On its bump stop on the ground, with the stop's reaction.
+    /// On its bump stop, with the stop's share of the load (N, load units of the bar law).
     OnStop { reaction: f64 },
 }
 
@@ -137,7 +133,8 @@ pub(crate) struct TrackWheel {
     pub arm_angle: f64,
     pub pivot: Point,
     pub centre: Point,
-    /// The force of the ground on its envelope, N per side (0 unless resting or on stop).
+    /// The vertical force of the ground on its own envelope, N per side (span shares not
+    /// included), at the solution's traction ratio.
     pub ground_load: f64,
 }
 
@@ -147,10 +144,8 @@ pub(crate) struct UnitTrack {
     pub wheels: Vec<TrackWheel>,
     /// Every ground force, wheels included.
     pub bearings: Vec<Bearing>,
-    /// Rigid sites not in the active set that cut into the ground, with how far (m).
-    pub penetrations: Vec<(RigidSite, f64)>,
-    /// Gaps (m) of the active rigid sites, in the order asked: 0 at a solution.
-    pub gaps: Vec<f64>,
+    /// Each road wheel's reach (sin of its arm angle): where the next solve starts.
+    pub reaches: Vec<f64>,
 }
 
 /// Why a pose has no track evaluation.
@@ -158,402 +153,561 @@ pub(crate) struct UnitTrack {
 pub(crate) enum TrackFailure {
     /// The pose is outside the suspension model (an arm past the vertical).
     OutOfModel,
+    /// The arms' balance did not converge (scaled residual).
+    Arms { norm: f64 },
 }
 
-/// The lower side's tangent points of the span joining circles of radius `radius` at
-/// `front` and `rear`, and the unit normal pointing down from it.
-fn span_line(front: Point, rear: Point, radius: f64) -> Option<(Point, Point, Vector2<f64>)> {
-    let along = rear - front;
-    let length = along.norm();
-    if length.is_nan() || length <= 0.0 {
-        return None;
-    }
-    let mut down = Vector2::new(-along.y, along.x) / length;
-    if down.y > 0.0 {
-        down = -down;
-    }
-    Some((front + down * radius, rear + down * radius, down))
-}
-
-/// The vertex pressing hardest on a span, with its fraction t along the span from the
-/// front tangent point and its depth above the span (m, > 0 presses).
-fn deepest_vertex(
-    asm: &Assembly<'_>,
-    front: Point,
-    rear: Point,
-) -> Option<(Point, f64, f64, Vector2<f64>)> {
-    let (p, q, down) = span_line(front, rear, asm.envelope_radius)?;
-    let (low, high) = (p.x.min(q.x), p.x.max(q.x));
-    let mut best: Option<(Point, f64, f64, Vector2<f64>)> = None;
-    let radius = asm.envelope_radius;
-    for x in asm.ground.vertices_between(low, high) {
-        let vertex = Point::new(x, asm.ground.height_at(x));
-        // A vertex on (or in) an end's envelope bears on that envelope, where the belt
-        // wraps the wheel: the end's own contact, not the span's.
-        if (vertex - front).norm() <= radius + ON_ENVELOPE
-            || (vertex - rear).norm() <= radius + ON_ENVELOPE
-        {
-            continue;
-        }
-        let depth = -(vertex - p).dot(&down);
-        let t = ((vertex - p).dot(&(q - p)) / (q - p).norm_squared()).clamp(0.0, 1.0);
-        if best.is_none_or(|(_, _, d, _)| depth > d) {
-            best = Some((vertex, t, depth, down));
-        }
-    }
-    best
-}
-
-/// The gap of `vertex` below the span joining `front` and `rear` (m, > 0 clear).
-fn vertex_gap(front: Point, rear: Point, radius: f64, vertex: Point) -> f64 {
-    match span_line(front, rear, radius) {
-        Some((p, _, down)) => (vertex - p).dot(&down),
-        None => f64::INFINITY,
-    }
-}
-
-/// A road wheel before any span share: where its own ground puts it.
+/// The compliant contact law.
 #[derive(Debug, Clone, Copy)]
-struct Grounded {
-    eval: WheelEval,
-    /// Bar load where it rests on the ground (0 when it hangs free), N.
-    load: f64,
-    /// Rigid: on its stop (in the active set, or pushed past it).
-    rigid: bool,
-    reaction: f64,
+struct ContactLaw {
+    stiffness: f64,
 }
 
-/// The reach (sin of the arm angle) at which the bar carries `load`, between the stop's
-/// reach and `upper` (where it carries less): the inverse of the arm law.
-fn reach_for_load(pitched: &PitchedBar, upper: f64, load: f64) -> f64 {
-    let stop = pitched.stop_reach();
-    let at = |reach: f64| {
-        let arm = pitched.arm(reach);
-        (arm.load - load, arm.dload.1)
-    };
-    let (value, slope) = at(upper);
-    if value >= 0.0 {
-        return upper;
+impl ContactLaw {
+    /// The normal force at depth δ, N.
+    fn force(self, depth: f64) -> f64 {
+        if depth <= 0.0 {
+            0.0
+        } else if depth < SMOOTHING_DEPTH {
+            self.stiffness * depth * depth / (2.0 * SMOOTHING_DEPTH)
+        } else {
+            self.stiffness * (depth - 0.5 * SMOOTHING_DEPTH)
+        }
     }
-    let root = safeguarded_newton_1d(
-        stop,
-        upper,
-        Sample {
-            x: upper,
-            value,
-            slope,
-        },
-        &SafeguardedOptions {
-            value_tolerance: 1e-12 * load.max(1.0),
-            width: 1e-15,
-            max_iterations: 80,
-        },
-        |reach| Ok::<_, ()>(at(reach)),
-    );
-    root.map_or(stop, |root| root.last.x)
+}
+
+/// A contact found on the run, before its force.
+#[derive(Debug, Clone, Copy)]
+struct Touch {
+    point: Point,
+    normal: Vector2<f64>,
+    depth: f64,
+    on_edge: bool,
+}
+
+/// The ground near one unit: its polyline and which vertices are corners (convex: the
+/// ground turns clockwise there, left to right).
+struct GroundNear {
+    points: Vec<Point>,
+    corner: Vec<bool>,
+}
+
+impl GroundNear {
+    fn new(asm: &Assembly<'_>, low: f64, high: f64) -> Self {
+        let mut points = Vec::new();
+        asm.ground.polyline_between(low, high, &mut points);
+        let corner = (0..points.len())
+            .map(|i| {
+                if i == 0 || i + 1 == points.len() {
+                    return false;
+                }
+                let (a, v, b) = (points[i - 1], points[i], points[i + 1]);
+                let (u, w) = (v - a, b - v);
+                u.x * w.y - u.y * w.x < 0.0
+            })
+            .collect();
+        GroundNear { points, corner }
+    }
+
+    /// Where a circle at `centre` of `radius` cuts into a straight stretch of ground
+    /// (corners: [`Self::corner_in_circle`]).
+    fn circle(&self, centre: Point, radius: f64, out: &mut Vec<Touch>) {
+        let points = &self.points;
+        for i in 0..points.len().saturating_sub(1) {
+            let (a, b) = (points[i], points[i + 1]);
+            if a.x.max(b.x) < centre.x - radius || a.x.min(b.x) > centre.x + radius {
+                continue;
+            }
+            let along = b - a;
+            let length = along.norm();
+            if length <= 0.0 {
+                continue;
+            }
+            let u = along / length;
+            let t = (centre - a).dot(&u);
+            if t <= 0.0 || t >= length {
+                continue;
+            }
+            let normal = Vector2::new(-u.y, u.x);
+            let distance = (centre - a).dot(&normal);
+            let depth = radius - distance;
+            if depth > 0.0 {
+                out.push(Touch {
+                    point: a + u * t,
+                    normal,
+                    depth,
+                    on_edge: u.x.abs() < 1e-12,
+                });
+            }
+        }
+    }
+
+    /// How far corner `v` (index `i`) cuts into a circle at `centre` of `radius`, with the
+    /// contact's normal (from the corner towards the centre), when the centre is in the
+    /// corner's normal cone (elsewhere a straight stretch beside it is nearer).
+    fn corner_in_circle(
+        &self,
+        i: usize,
+        centre: Point,
+        radius: f64,
+    ) -> Option<(f64, Vector2<f64>)> {
+        let points = &self.points;
+        let v = points[i];
+        let offset = centre - v;
+        if offset.dot(&(v - points[i - 1])) < 0.0 || offset.dot(&(points[i + 1] - v)) > 0.0 {
+            return None;
+        }
+        let distance = offset.norm();
+        let depth = radius - distance;
+        (depth > 0.0 && distance > 0.0).then(|| (depth, offset / distance))
+    }
+}
+
+/// What a terrain corner bears on.
+#[derive(Debug, Clone, Copy)]
+enum Piece {
+    /// An envelope: 0 the sprocket, k + 1 wheel k, n + 1 the idler.
+    Envelope(usize),
+    /// The span from envelope `front` to the next, at fraction `t` along it.
+    Span { front: usize, t: f64 },
+}
+
+/// One side of a settling scan: where it stands and what it last found.
+struct ScanSide {
+    link_angle: f64,
+    hitch_height: f64,
+    reaches: Vec<Vec<f64>>,
+    moment: Option<f64>,
+    alive: bool,
+}
+
+/// One unit in one pose: what its arms' balance needs.
+struct UnitFrame {
+    unit: usize,
+    pitched: PitchedBar,
+    arm_length: f64,
+    pivots: Vec<Point>,
+    sprocket: Point,
+    idler: Point,
+    /// The unit's up direction (normal to the sprocket–idler line).
+    up: Vector2<f64>,
+    ground: GroundNear,
+    law: ContactLaw,
+    radius: f64,
+    /// Reach bounds (sin of the stop and free arm angles).
+    low: f64,
+    high: f64,
+}
+
+/// A unit's run at given reaches.
+struct RunForces {
+    /// The wheels' generalised loads: Σ normal forces on each envelope, as the bar's
+    /// vertical-equivalent load F_z − F_x tan θ.
+    loads: Vec<f64>,
+    centres: Vec<Point>,
+    /// (envelope, touch, force): envelope 0 the sprocket, k + 1 wheel k, n + 1 the idler;
+    /// span touches carry the span's front envelope, its rear one and t.
+    bearings: Vec<(ContactPart, Touch, f64)>,
+    /// Normal forces on each wheel envelope from its own contacts, as vectors.
+    own: Vec<Vector2<f64>>,
+}
+
+impl UnitFrame {
+    fn wheel_count(&self) -> usize {
+        self.pivots.len()
+    }
+
+    fn centre(&self, wheel: usize, reach: f64) -> Point {
+        let cos = (1.0 - reach * reach).max(0.0).sqrt();
+        let pivot = self.pivots[wheel];
+        Point::new(
+            pivot.x - self.arm_length * cos,
+            pivot.y - self.arm_length * reach,
+        )
+    }
+
+    /// The bar's load at `reach` (the one arm law).
+    fn bar_load(&self, reach: f64) -> f64 {
+        self.pitched.arm(reach).load
+    }
+
+    fn forces(&self, reaches: &[f64]) -> RunForces {
+        let n = self.wheel_count();
+        let centres: Vec<Point> = (0..n).map(|k| self.centre(k, reaches[k])).collect();
+        // Envelopes front to back: sprocket, wheels, idler.
+        let envelope = |e: usize| -> Point {
+            if e == 0 {
+                self.sprocket
+            } else if e == n + 1 {
+                self.idler
+            } else {
+                centres[e - 1]
+            }
+        };
+        // Each span's direction (front end to rear end) and down normal, front to back.
+        let spans: Vec<(Vector2<f64>, Vector2<f64>)> = (0..=n)
+            .map(|j| {
+                let d = envelope(j + 1) - envelope(j);
+                let length = d.norm();
+                let along = if length > 0.0 {
+                    d / length
+                } else {
+                    Vector2::new(-1.0, 0.0)
+                };
+                let mut normal = Vector2::new(-along.y, along.x);
+                if normal.dot(&self.up) > 0.0 {
+                    normal = -normal;
+                }
+                (along, normal)
+            })
+            .collect();
+        let part_of = |e: usize| -> ContactPart {
+            if e == 0 {
+                ContactPart::Sprocket { unit: self.unit }
+            } else if e == n + 1 {
+                ContactPart::Idler { unit: self.unit }
+            } else {
+                ContactPart::Wheel(WheelId {
+                    unit: self.unit,
+                    wheel: e - 1,
+                })
+            }
+        };
+        let mut own = vec![Vector2::zeros(); n];
+        let mut shares = vec![Vector2::zeros(); n];
+        let mut bearings = Vec::new();
+        let mut touches = Vec::new();
+        type Found = Vec<(ContactPart, Touch, f64)>;
+        let push =
+            |e: usize, touch: Touch, force: f64, own: &mut [Vector2<f64>], found: &mut Found| {
+                if (1..=n).contains(&e) {
+                    own[e - 1] += force * touch.normal;
+                }
+                found.push((part_of(e), touch, force));
+            };
+        for e in 0..n + 2 {
+            touches.clear();
+            self.ground.circle(envelope(e), self.radius, &mut touches);
+            for touch in &touches {
+                let force = self.law.force(touch.depth);
+                if force > 0.0 {
+                    push(e, *touch, force, &mut own, &mut bearings);
+                }
+            }
+        }
+        // A corner bears on the part of the run it cuts deepest into: an envelope, or a
+        // span's strip (between its tangent points, within R of it). Where two meet (a
+        // span's tangent point) both depths agree, so the force does not jump.
+        for (i, v) in self.ground.points.iter().enumerate() {
+            if !self.ground.corner[i] {
+                continue;
+            }
+            // Every envelope that wraps the corner, and every span whose strip holds it
+            // (two at once only beside a wheel the belt does not wrap, at a concave kink).
+            let mut pieces: Vec<(f64, Vector2<f64>, Piece)> = Vec::new();
+            for e in 0..n + 2 {
+                // The belt wraps the envelope from the end of the span before it to the
+                // start of the one after it.
+                let wrapped = |offset: Vector2<f64>| {
+                    e.checked_sub(1)
+                        .is_none_or(|j| offset.dot(&spans[j].0) <= 0.0)
+                        && (e > n || offset.dot(&spans[e].0) >= 0.0)
+                };
+                if let Some((depth, normal)) =
+                    self.ground.corner_in_circle(i, envelope(e), self.radius)
+                    && wrapped(envelope(e) - v)
+                {
+                    pieces.push((depth, normal, Piece::Envelope(e)));
+                }
+            }
+            for (front, &(along, normal)) in spans.iter().enumerate() {
+                let p = envelope(front) + self.radius * normal;
+                let length = (envelope(front + 1) - envelope(front)).dot(&along);
+                if length <= 0.0 {
+                    continue;
+                }
+                let t = (v - p).dot(&along) / length;
+                let depth = -(v - p).dot(&normal);
+                if t > 0.0 && t < 1.0 && depth > 0.0 {
+                    pieces.push((depth, -normal, Piece::Span { front, t }));
+                }
+            }
+            for (depth, normal, piece) in pieces {
+                let force = self.law.force(depth);
+                if force <= 0.0 {
+                    continue;
+                }
+                let touch = Touch {
+                    point: *v,
+                    normal,
+                    depth,
+                    on_edge: true,
+                };
+                match piece {
+                    Piece::Envelope(e) => push(e, touch, force, &mut own, &mut bearings),
+                    Piece::Span { front, t } => {
+                        let back = front + 1;
+                        if (1..=n).contains(&front) {
+                            shares[front - 1] += (1.0 - t) * force * normal;
+                        }
+                        if (1..=n).contains(&back) {
+                            shares[back - 1] += t * force * normal;
+                        }
+                        bearings.push((
+                            ContactPart::Span {
+                                unit: self.unit,
+                                span: front,
+                                wheels: n,
+                            },
+                            touch,
+                            force,
+                        ));
+                    }
+                }
+            }
+        }
+        let loads = (0..n)
+            .map(|k| {
+                let f = own[k] + shares[k];
+                let reach = reaches[k];
+                let cos = (1.0 - reach * reach).max(f64::MIN_POSITIVE).sqrt();
+                f.y - f.x * reach / cos
+            })
+            .collect();
+        RunForces {
+            loads,
+            centres,
+            bearings,
+            own,
+        }
+    }
+
+    /// The complementarity residual of the arms' balance: for each wheel, reach − clamp(
+    /// reach + (bar load − ground load) / c, stop, free), zero exactly where the bar
+    /// balances the ground between the bounds, or the wheel hangs free with nothing to
+    /// carry, or sits on its stop with more than its bar can take.
+    fn residual(&self, reaches: &[f64], scale: f64) -> Vec<f64> {
+        let forces = self.forces(reaches);
+        reaches
+            .iter()
+            .zip(&forces.loads)
+            .map(|(&s, &load)| {
+                let excess = self.bar_load(s) - load;
+                s - (s + excess / scale).clamp(self.low, self.high)
+            })
+            .collect()
+    }
+
+    /// The arms' balance from `start`, else from every arm hanging free, else from every
+    /// arm on its stop.
+    fn solve(&self, start: &[f64]) -> Result<Vec<f64>, TrackFailure> {
+        let n = self.wheel_count();
+        let first = self.solve_from(start);
+        let solved = if first.is_ok() || start.is_empty() {
+            first
+        } else {
+            self.solve_from(&vec![self.high; n])
+                .or_else(|_| self.solve_from(&vec![self.low; n]))
+                .or(first)
+        };
+        // An arm within round-off of a bound is on it (hanging free, or on its stop).
+        solved.map(|reaches| {
+            reaches
+                .into_iter()
+                .map(|s| {
+                    if s > self.high - 1e-12 {
+                        self.high
+                    } else if s < self.low + 1e-12 {
+                        self.low
+                    } else {
+                        s
+                    }
+                })
+                .collect()
+        })
+    }
+
+    /// The arms' balance from `start`: semismooth Newton on the complementarity residual
+    /// with a central-difference Jacobian and backtracking.
+    fn solve_from(&self, start: &[f64]) -> Result<Vec<f64>, TrackFailure> {
+        let n = self.wheel_count();
+        // c: the load per unit of reach a contact's stiffness gives, so that one step
+        // of the clamp moves a wheel about as far as its contact would.
+        let scale = self.law.stiffness * self.arm_length;
+        let mut s: Vec<f64> = (0..n)
+            .map(|k| {
+                start
+                    .get(k)
+                    .copied()
+                    .unwrap_or(self.high)
+                    .clamp(self.low, self.high)
+            })
+            .collect();
+        let norm = |r: &[f64]| r.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        let mut r = self.residual(&s, scale);
+        let tolerance = 1e-13;
+        let step = 1e-9;
+        for _ in 0..60 {
+            let current = norm(&r);
+            if current <= tolerance {
+                return Ok(s);
+            }
+            let mut matrix = vec![0.0; n * n];
+            for j in 0..n {
+                let (mut plus, mut minus) = (s.clone(), s.clone());
+                plus[j] += step;
+                minus[j] -= step;
+                let (rp, rm) = (self.residual(&plus, scale), self.residual(&minus, scale));
+                for i in 0..n {
+                    matrix[i * n + j] = (rp[i] - rm[i]) / (2.0 * step);
+                }
+            }
+            let rhs: Vec<f64> = r.iter().map(|v| -v).collect();
+            let Ok(direction) = solve_dense(&matrix, &rhs) else {
+                return Err(TrackFailure::Arms { norm: current });
+            };
+            let mut alpha = 1.0;
+            let mut accepted = false;
+            for _ in 0..30 {
+                let trial: Vec<f64> = s
+                    .iter()
+                    .zip(&direction)
+                    .map(|(x, d)| (x + alpha * d).clamp(self.low, self.high))
+                    .collect();
+                let rt = self.residual(&trial, scale);
+                if norm(&rt) < (1.0 - 1e-4 * alpha) * current {
+                    s = trial;
+                    r = rt;
+                    accepted = true;
+                    break;
+                }
+                alpha *= 0.5;
+            }
+            if !accepted {
+                return if current <= 1e-10 {
+                    Ok(s)
+                } else {
+                    Err(TrackFailure::Arms { norm: current })
+                };
+            }
+        }
+        let current = norm(&r);
+        if current <= 1e-10 {
+            Ok(s)
+        } else {
+            Err(TrackFailure::Arms { norm: current })
+        }
+    }
 }
 
 impl Assembly<'_> {
-    /// The track of `unit` in `pose`, with `rigid` the unit's active rigid sites and
-    /// their reactions (N per side).
-    pub(crate) fn unit_track(
-        &self,
-        pose: &ChainPose<'_, '_>,
-        unit: usize,
-        rigid: &[(RigidSite, f64)],
-        references: Option<&[f64]>,
-        traction: f64,
-    ) -> Result<UnitTrack, TrackFailure> {
-        let radius = self.envelope_radius;
+    fn unit_frame(&self, pose: &ChainPose<'_, '_>, unit: usize) -> Result<UnitFrame, TrackFailure> {
         let bar = &self.bars[unit];
         let pitched = bar
             .pitched(pose.unit_pitch(unit))
             .ok_or(TrackFailure::OutOfModel)?;
+        let (stop_angle, free_angle) = pitched.angle_range();
+        if free_angle >= std::f64::consts::FRAC_PI_2 || stop_angle <= -std::f64::consts::FRAC_PI_2 {
+            return Err(TrackFailure::OutOfModel);
+        }
         let body = pose.body(unit);
         let (sprocket, idler) = (body.sprocket(), body.idler());
-        let reaction_of = |site: RigidSite| {
-            rigid
-                .iter()
-                .find(|(s, _)| *s == site)
-                .map(|(_, reaction)| *reaction)
-        };
-        let mut penetrations = Vec::new();
-
-        // 1. Each wheel on its own ground.
         let (first_pivot, step) = pose.pivot_line(unit);
         let count = self.wheel_count(unit);
-        let mut grounded = Vec::with_capacity(count);
-        for wheel in 0..count {
-            let pivot = first_pivot + wheel as f64 * step;
-            let reaction = reaction_of(RigidSite::Stop(wheel));
-            let eval = self.wheel_at_near(
-                pose,
-                &pitched,
-                bar.arm_length,
-                pivot,
-                reaction.is_some(),
-                references.and_then(|r| r.get(wheel).copied()),
-            );
-            let (load, rigid) = match eval.mode {
-                ArmMode::PastVertical => return Err(TrackFailure::OutOfModel),
-                ArmMode::Free => (0.0, false),
-                ArmMode::Loaded => (eval.spring_load, false),
-                ArmMode::OnStop => (eval.spring_load, true),
-                ArmMode::Penetrating => {
-                    penetrations.push((RigidSite::Stop(wheel), eval.penetration * bar.arm_length));
-                    (eval.spring_load, true)
-                }
-            };
-            let load = self
-                .vertical_load(&eval, bar.arm_length, load, traction)
-                .ok_or(TrackFailure::OutOfModel)?;
-            grounded.push(Grounded {
-                eval,
-                load,
-                rigid,
-                reaction: reaction.unwrap_or(0.0),
-            });
-        }
-
-        // 2. Spans: each span in the active set carries its force (an unknown of the pose)
-        //    at the vertex pressing hardest on it at zero force, shared between its ends
-        //    by the lever rule; a sprung end whose share exceeds what its bar carried on
-        //    the ground is lifted by it.
-        let centre_of = |shares: &[f64], wheel: usize| -> (Point, f64) {
-            let g = &grounded[wheel];
-            let share = shares[wheel];
-            if g.rigid || share <= g.load {
-                return (g.eval.centre, g.eval.arm_angle);
-            }
-            let upper = (g.eval.pivot.y - g.eval.centre.y) / bar.arm_length;
-            let reach = reach_for_load(&pitched, upper, share);
-            let arm = pitched.arm(reach);
-            let centre = Point::new(
-                g.eval.pivot.x - bar.arm_length * arm.cos,
-                g.eval.pivot.y - bar.arm_length * arm.sin,
-            );
-            (centre, arm.angle)
+        let pivots: Vec<Point> = (0..count).map(|k| first_pivot + k as f64 * step).collect();
+        let d = sprocket - idler;
+        let mut up = Vector2::new(-d.y, d.x);
+        let length = up.norm();
+        up = if length > 0.0 {
+            up / length
+        } else {
+            Vector2::new(0.0, 1.0)
         };
-        // Envelope e: 0 the sprocket, 1..=count the wheels, count + 1 the idler.
-        let envelope = |shares: &[f64], e: usize| -> Point {
-            if e == 0 {
-                sprocket
-            } else if e == count + 1 {
-                idler
-            } else {
-                centre_of(shares, e - 1).0
-            }
-        };
-        let no_shares = vec![0.0; count];
-        let mut shares = vec![0.0; count];
-        // (span, vertex, force)
-        let mut pressed: Vec<(usize, Option<Point>, f64)> = Vec::new();
-        for &(site, reaction) in rigid {
-            let RigidSite::Span(span) = site else {
-                continue;
-            };
-            let (front, rear) = (envelope(&no_shares, span), envelope(&no_shares, span + 1));
-            let vertex = deepest_vertex(self, front, rear);
-            if let Some((_, t, _, _)) = vertex {
-                if let Some(w) = span.checked_sub(1) {
-                    shares[w] += reaction * (1.0 - t);
-                }
-                if span < count {
-                    shares[span] += reaction * t;
-                }
-            }
-            pressed.push((span, vertex.map(|v| v.0), reaction));
+        if up.y < 0.0 && d.x < 0.0 {
+            up = -up;
         }
-        // Spans not in the set that a vertex presses, with the shares of those that are.
-        for span in 0..=count {
-            if reaction_of(RigidSite::Span(span)).is_some() {
-                continue;
-            }
-            let (front, rear) = (envelope(&shares, span), envelope(&shares, span + 1));
-            if let Some((_, _, depth, _)) = deepest_vertex(self, front, rear)
-                && depth > CONTACT_TOLERANCE
-            {
-                penetrations.push((RigidSite::Span(span), depth));
-            }
-        }
-
-        // 3. The wheels with their shares, and every bearing.
-        let mut bearings = Vec::new();
-        let mut wheels = Vec::with_capacity(count);
-        for (wheel, g) in grounded.iter().enumerate() {
-            let share = shares[wheel];
-            let part = ContactPart::Wheel(WheelId { unit, wheel });
-            let (centre, arm_angle) = centre_of(&shares, wheel);
-            let (state, ground_load) = if g.rigid {
-                let total = g.load + g.reaction;
-                let state = if reaction_of(RigidSite::Stop(wheel)).is_some() {
-                    TrackWheelState::OnStop {
-                        reaction: g.reaction,
-                    }
-                } else {
-                    TrackWheelState::Resting
-                };
-                (state, (total - share).max(0.0))
-            } else if g.load > 0.0 && share <= g.load {
-                (TrackWheelState::Resting, g.load - share)
-            } else if share > 0.0 {
-                (TrackWheelState::Lifted, 0.0)
-            } else {
-                (TrackWheelState::Free, 0.0)
-            };
-            if ground_load > 0.0 {
-                let near = self.ground.nearest(centre);
-                bearings.push(Bearing {
-                    part,
-                    point: near.point,
-                    normal: near.normal,
-                    force: ground_load,
-                    on_edge: self.on_edge(near.point),
-                });
-            }
-            wheels.push(TrackWheel {
-                state,
-                arm_angle,
-                pivot: g.eval.pivot,
-                centre,
-                ground_load,
-            });
-        }
-        for &(span, vertex, force) in &pressed {
-            let Some(vertex) = vertex else {
-                continue;
-            };
-            let (front, rear) = (envelope(&shares, span), envelope(&shares, span + 1));
-            let normal = span_line(front, rear, radius).map_or(Vector2::new(0.0, 1.0), |l| -l.2);
-            bearings.push(Bearing {
-                part: ContactPart::Span {
-                    unit,
-                    span,
-                    wheels: count,
-                },
-                point: vertex,
-                normal,
-                force,
-                on_edge: true,
-            });
-        }
-
-        // 4. The sprocket and idler envelopes: rigid contacts.
-        let mut gaps = Vec::new();
-        for &(site, reaction) in rigid {
-            let gap = match site {
-                RigidSite::Stop(wheel) => {
-                    let centre = wheels[wheel].centre;
-                    centre.y - self.centre_height_at(centre.x)
-                }
-                RigidSite::Span(span) => {
-                    let vertex = pressed.iter().find(|p| p.0 == span).and_then(|p| p.1);
-                    match vertex {
-                        Some(vertex) => vertex_gap(
-                            envelope(&shares, span),
-                            envelope(&shares, span + 1),
-                            radius,
-                            vertex,
-                        ),
-                        None => radius,
-                    }
-                }
-                RigidSite::Sprocket | RigidSite::Idler => {
-                    let (centre, part) = if site == RigidSite::Sprocket {
-                        (sprocket, ContactPart::Sprocket { unit })
-                    } else {
-                        (idler, ContactPart::Idler { unit })
-                    };
-                    let near = self.ground.nearest(centre);
-                    bearings.push(Bearing {
-                        part,
-                        point: near.point,
-                        normal: near.normal,
-                        force: reaction,
-                        on_edge: self.on_edge(near.point),
-                    });
-                    centre.y - self.centre_height_at(centre.x)
-                }
-            };
-            gaps.push(gap);
-        }
-        for (site, centre) in [(RigidSite::Sprocket, sprocket), (RigidSite::Idler, idler)] {
-            if reaction_of(site).is_some() {
-                continue;
-            }
-            // Over level ground the flat-ground model's rule holds: only the centre must
-            // stay above it (pitched hard down an envelope may dip in, carrying nothing).
-            let over_level = self
-                .ground
-                .level_centre_height(centre.x - radius, centre.x + radius, radius)
-                .is_some();
-            if over_level {
-                continue;
-            }
-            let depth = self.centre_height_at(centre.x) - centre.y;
-            if depth > CONTACT_TOLERANCE {
-                penetrations.push((site, depth));
-            }
-        }
-        Ok(UnitTrack {
-            wheels,
-            bearings,
-            penetrations,
-            gaps,
+        let radius = self.envelope_radius;
+        let reach = bar.arm_length + radius;
+        let xs = pivots.iter().map(|p| p.x).chain([sprocket.x, idler.x]);
+        let (low, high) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| {
+            (l.min(x), h.max(x))
+        });
+        Ok(UnitFrame {
+            unit,
+            pitched,
+            arm_length: bar.arm_length,
+            pivots,
+            sprocket,
+            idler,
+            up,
+            ground: GroundNear::new(self, low - reach, high + reach),
+            law: ContactLaw {
+                stiffness: self.weight / COMPLIANCE_DEPTH,
+            },
+            radius,
+            low: stop_angle.sin(),
+            high: free_angle.sin(),
         })
     }
 
-    /// The vertical component of a road wheel's ground force when its bar carries `load`
-    /// by the level-ground law (q = torque / (r_b cos θ)) and the ground touches it along
-    /// a normal that leans: the arm carries the normal force N through the wheel centre
-    /// (the tangential part μN goes round the belt to the sprocket), so the bar's torque
-    /// is N times the lever of the normal about the pivot, and the vertical component is
-    /// N (n_z − μ n_x), never below zero. On level ground it is `load` exactly. `None`
-    /// where the normal's lever about the pivot is not positive.
-    fn vertical_load(
+    /// The track of `unit` in `pose`, its arms balanced from `start` (reaches; empty: free).
+    pub(crate) fn unit_track(
         &self,
-        eval: &WheelEval,
-        arm_length: f64,
-        load: f64,
+        pose: &ChainPose<'_, '_>,
+        unit: usize,
+        start: &[f64],
         traction: f64,
-    ) -> Option<f64> {
-        if load <= 0.0 {
-            return Some(load);
-        }
-        let n = self.ground.nearest(eval.centre).normal;
-        if n.x.abs() <= 1e-12 {
-            return Some(load);
-        }
-        let torque = load * arm_length * eval.arm_angle.cos();
-        let lever = (eval.pivot.x - eval.centre.x) * n.y - (eval.pivot.y - eval.centre.y) * n.x;
-        if lever <= 1e-9 {
-            return None;
-        }
-        // Rolling off a corner the normal leans until its force has no vertical component
-        // left (n_z = μ n_x): from there on the corner holds nothing and the wheel drops,
-        // its load falling to zero continuously.
-        Some((torque / lever * (n.y - traction * n.x)).max(0.0))
-    }
-
-    /// Whether a ground point is at a vertex or on a vertical face.
-    fn on_edge(&self, point: Point) -> bool {
-        let tolerance = 1e-9;
-        !self
-            .ground
-            .vertices_between(point.x - tolerance, point.x + tolerance)
-            .is_empty()
+    ) -> Result<UnitTrack, TrackFailure> {
+        let frame = self.unit_frame(pose, unit)?;
+        let reaches = frame.solve(start)?;
+        let forces = frame.forces(&reaches);
+        let wheels = (0..frame.wheel_count())
+            .map(|k| {
+                let reach = reaches[k];
+                let excess = frame.bar_load(reach) - forces.loads[k];
+                let state = if reach >= frame.high && forces.loads[k] <= 0.0 {
+                    TrackWheelState::Free
+                } else if reach <= frame.low && excess < 0.0 {
+                    TrackWheelState::OnStop { reaction: -excess }
+                } else {
+                    TrackWheelState::Resting
+                };
+                let own = forces.own[k];
+                // The vertical component of N (n + μ t) summed: n_z − μ n_x per unit N.
+                let ground_load = own.y - traction * own.x;
+                TrackWheel {
+                    state,
+                    arm_angle: reach.asin(),
+                    pivot: frame.pivots[k],
+                    centre: forces.centres[k],
+                    ground_load,
+                }
+            })
+            .collect();
+        let bearings = forces
+            .bearings
+            .iter()
+            .map(|(part, touch, force)| Bearing {
+                part: *part,
+                point: touch.point,
+                normal: touch.normal,
+                normal_force: *force,
+                depth: touch.depth,
+                on_edge: touch.on_edge,
+            })
+            .collect();
+        Ok(UnitTrack {
+            wheels,
+            bearings,
+            reaches,
+        })
     }
 }
 
-/// Most contacts held as unknowns of the pose at once (pressed spans, sprocket and idler
-/// envelopes, wheels on stops); one more takes the place of the one carrying least.
-pub(crate) const MAX_RIGID: usize = 6;
-const TRACK_DIM: usize = 3 + MAX_RIGID;
-/// Converged when every scaled residual is below this (force / W, moment / (W l_p), gap / r_b).
+/// Converged when every scaled residual is below this (force / W, moment / (W l_p)).
 const TRACK_TOLERANCE: f64 = 1e-11;
-const MAX_TRACK_ROUNDS: usize = 10;
 
-/// An equilibrium of the chain on the terrain with every contact of [`Assembly::unit_track`].
+/// An equilibrium of the chain on the terrain.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct TrackSolution {
     pub link_angle: f64,
@@ -561,255 +715,288 @@ pub(crate) struct TrackSolution {
     /// The traction ratio μ: every contact's tangential force is μ times its normal
     /// force (forward positive along the tangent).
     pub traction_ratio: f64,
-    pub sites: Vec<(RigidId, f64)>,
     pub tracks: Vec<UnitTrack>,
-    /// Vertical force (N), moment (N·m), horizontal force (N) and largest gap (m) left.
-    pub residuals: [f64; 4],
+    /// Vertical force (N), moment (N·m) and horizontal force (N) left.
+    pub residuals: [f64; 3],
     pub iterations: usize,
 }
 
-/// Why [`solve_tracks`] found no equilibrium.
+/// Why [`Assembly::solve_tracks`] found no equilibrium.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) enum TrackSolveFailure {
     /// Newton did not converge; the best scaled residual.
     NoEquilibrium { norm: f64 },
-    /// More rigid contacts than the chain can take.
-    Overconstrained,
-}
-
-/// A contact's horizontal force per unit of its vertical one when its tangential force is
-/// μ times its normal force: (n_x + μ n_z) / (n_z − μ n_x); `None` where the contact
-/// cannot carry a vertical force at that μ.
-pub(crate) fn horizontal_per_vertical(normal: Vector2<f64>, traction: f64) -> Option<f64> {
-    let vertical = normal.y - traction * normal.x;
-    (vertical > 1e-9).then(|| (normal.x + traction * normal.y) / vertical)
-}
-
-struct TrackEvaluation {
-    tracks: Vec<UnitTrack>,
 }
 
 impl Assembly<'_> {
-    /// Every unit's track at x = (ψ, Z_A, μ, reactions…) with rigid sites `sites`, and the
-    /// residuals: total vertical force, total moment about the frame origin, total
-    /// horizontal force, each site's gap. Each contact's force is N (n + μ t), n its
-    /// normal and t = (n_z, −n_x) its tangent; the bar, lever and reaction laws give its
-    /// vertical component V = N (n_z + μ t_z), so its horizontal one is V times
-    /// [`horizontal_per_vertical`].
+    /// Every unit's track at x = (ψ, Z_A, μ) and the residuals: total vertical force,
+    /// moment about the frame origin, horizontal force.
     fn track_residual(
         &self,
-        rigid: &crate::assembly::Rigid<'_>,
-        sites: &[RigidId],
-        x: &[f64; TRACK_DIM],
-        references: Option<&[Vec<f64>]>,
-    ) -> Option<([f64; TRACK_DIM], TrackEvaluation)> {
+        rigid: &Rigid<'_>,
+        x: &[f64; 3],
+        starts: &[Vec<f64>],
+    ) -> Option<([f64; 3], Vec<UnitTrack>)> {
         let pose = self.pose(&rigid.shape, x[0], x[1])?;
         let gravity = self.vehicle.gravity();
-        let mut force = -self.weight;
-        let mut moment = 0.0;
-        let mut horizontal = 0.0;
         let traction = x[2];
-        let mut gaps = [0.0; MAX_RIGID];
+        let mut force = Vector2::new(0.0, -self.weight);
+        let mut moment = 0.0;
         let mut tracks = Vec::with_capacity(self.unit_count());
         for unit in 0..self.unit_count() {
-            let own: Vec<(RigidSite, f64)> = sites
-                .iter()
-                .enumerate()
-                .filter(|(_, id)| id.unit == unit)
-                .map(|(slot, id)| (id.site, x[3 + slot]))
-                .collect();
-            let track = match self.unit_track(
-                &pose,
-                unit,
-                &own,
-                references.and_then(|r| r.get(unit)).map(Vec::as_slice),
-                traction,
-            ) {
-                Ok(track) => track,
-                Err(TrackFailure::OutOfModel) => return None,
-            };
+            let start = starts.get(unit).map_or(&[][..], Vec::as_slice);
+            let track = self.unit_track(&pose, unit, start, traction).ok()?;
             for bearing in &track.bearings {
-                let ratio = horizontal_per_vertical(bearing.normal, traction)?;
-                force += 2.0 * bearing.force;
-                horizontal += 2.0 * bearing.force * ratio;
-                moment += 2.0 * bearing.force * (bearing.point.x - bearing.point.y * ratio);
+                let f = 2.0 * bearing.force(traction);
+                force += f;
+                moment += bearing.point.x * f.y - bearing.point.y * f.x;
             }
             let (com, _) = self.centre_of_mass(&pose, unit);
             moment -= self.vehicle.units()[unit].mass * gravity * com.x;
-            let mut own_slot = 0;
-            for (slot, id) in sites.iter().enumerate() {
-                if id.unit == unit {
-                    gaps[slot] = track.gaps[own_slot];
-                    own_slot += 1;
-                }
-            }
             tracks.push(track);
         }
-        let mut residual = [0.0; TRACK_DIM];
-        residual[0] = force;
-        residual[1] = moment;
-        residual[2] = horizontal;
-        residual[3..3 + sites.len()].copy_from_slice(&gaps[..sites.len()]);
-        Some((residual, TrackEvaluation { tracks }))
+        Some(([force.y, moment, force.x], tracks))
     }
 
-    /// The equilibrium on the terrain from a start (ψ, Z_A) and a first guess of the rigid
-    /// contacts: Newton on (ψ, Z_A, reactions) with a central-difference Jacobian, then
-    /// the active-set rule (add the deepest rigid site cutting into the ground, drop a
-    /// reaction that pulls) until the set is consistent.
+    /// The equilibrium on the terrain from a start (ψ, Z_A, μ) and the arms' reaches
+    /// (per unit; empty: hanging free): damped Newton on (ψ, Z_A, μ) with a
+    /// central-difference Jacobian, each evaluation balancing every arm.
     pub(crate) fn solve_tracks(
         &self,
-        rigid: &crate::assembly::Rigid<'_>,
+        rigid: &Rigid<'_>,
         start: (f64, f64, f64),
-        mut sites: Vec<(RigidId, f64)>,
-        references: Option<&[Vec<f64>]>,
+        reaches: &[Vec<f64>],
     ) -> Result<TrackSolution, TrackSolveFailure> {
-        use atv_numeric::{Evaluation, NewtonOptions, central_difference_jacobian, damped_newton};
-        sites.truncate(MAX_RIGID);
-        let mut x = [0.0; TRACK_DIM];
-        (x[0], x[1], x[2]) = start;
-        for (slot, (_, reaction)) in sites.iter().enumerate() {
-            x[3 + slot] = reaction.max(0.0);
-        }
         let span = self.vehicle.units()[0].pivot_span;
-        let arm = self.bars[0].arm_length;
-        let mut visited: Vec<Vec<RigidId>> = Vec::new();
-        let mut best_norm = f64::INFINITY;
-        for _round in 0..MAX_TRACK_ROUNDS {
-            let ids: Vec<RigidId> = sites.iter().map(|(id, _)| *id).collect();
-            if visited.contains(&ids) {
+        let mut options = NewtonOptions::new(3, [self.weight, self.weight * span, self.weight]);
+        options.tolerance = TRACK_TOLERANCE;
+        options.acceptable = 1e-9;
+        options.max_iterations = 60;
+        // A step of more than ~3° or 20 mm leaves the neighbourhood the start stands in.
+        options.max_step = [0.05, 0.02, 0.5];
+        let steps = [1e-8, 1e-8, 1e-7];
+        let outcome = damped_newton(
+            [start.0, start.1, start.2],
+            &options,
+            |x| {
+                self.track_residual(rigid, x, reaches)
+                    .map(|(residual, _)| Evaluation {
+                        residual,
+                        extra: (),
+                    })
+            },
+            |x, _| {
+                central_difference_jacobian(x, 3, &steps, |x| {
+                    self.track_residual(rigid, x, reaches).map(|(r, _)| r)
+                })
+            },
+            |_, _, _| false,
+        )
+        .map_err(|_| TrackSolveFailure::NoEquilibrium {
+            norm: f64::INFINITY,
+        })?;
+        if !outcome.accepted() {
+            return Err(TrackSolveFailure::NoEquilibrium { norm: outcome.norm });
+        }
+        let x = outcome.x;
+        let (residuals, tracks) = self
+            .track_residual(rigid, &x, reaches)
+            .ok_or(TrackSolveFailure::NoEquilibrium { norm: outcome.norm })?;
+        Ok(TrackSolution {
+            link_angle: x[0],
+            hitch_height: x[1],
+            traction_ratio: x[2],
+            tracks,
+            residuals,
+            iterations: outcome.iterations,
+        })
+    }
+
+    /// At link angle ψ and hitch height Z: the arms balanced (from `reaches`, updated),
+    /// the traction ratio that balances the horizontal forces, and the vertical force and
+    /// moment left over (N, N·m). `None` outside the model or with nothing bearing.
+    fn balance_at(
+        &self,
+        rigid: &Rigid<'_>,
+        link_angle: f64,
+        hitch_height: f64,
+        reaches: &mut Vec<Vec<f64>>,
+    ) -> Option<(f64, f64, f64)> {
+        let pose = self.pose(&rigid.shape, link_angle, hitch_height)?;
+        let mut tracks = Vec::with_capacity(self.unit_count());
+        for unit in 0..self.unit_count() {
+            let start = reaches.get(unit).map_or(&[][..], Vec::as_slice);
+            tracks.push(self.unit_track(&pose, unit, start, 0.0).ok()?);
+        }
+        // F_x = A + μ B and F_z = B − μ A with A = Σ N n_x, B = Σ N n_z.
+        let (mut a, mut b) = (0.0, 0.0);
+        for bearing in tracks.iter().flat_map(|t| &t.bearings) {
+            a += 2.0 * bearing.normal_force * bearing.normal.x;
+            b += 2.0 * bearing.normal_force * bearing.normal.y;
+        }
+        let traction = if b > 0.0 { -a / b } else { 0.0 };
+        let x = [link_angle, hitch_height, traction];
+        let (residual, tracks) = self.track_residual(rigid, &x, reaches)?;
+        *reaches = tracks.iter().map(|t| t.reaches.clone()).collect();
+        Some((traction, residual[0], residual[1]))
+    }
+
+    /// The hitch height at which the vertical forces balance at link angle ψ (raising the
+    /// chain unloads every contact): a bracket stepped out from `near`, then bisection.
+    fn height_for(
+        &self,
+        rigid: &Rigid<'_>,
+        link_angle: f64,
+        near: f64,
+        reaches: &mut Vec<Vec<f64>>,
+    ) -> Option<(f64, f64, f64)> {
+        let force_at =
+            |z: f64, reaches: &mut Vec<Vec<f64>>| self.balance_at(rigid, link_angle, z, reaches);
+        let (mut low, mut high) = (near, near);
+        let mut f = force_at(near, reaches)?.1;
+        let mut step = 1e-3;
+        let too_low = f > 0.0;
+        // Step until the vertical residual changes sign: positive is too low.
+        while f > 0.0 {
+            high += step;
+            step *= 2.0;
+            f = force_at(high, reaches)?.1;
+            if step > 2.0 {
+                return None;
+            }
+        }
+        if !too_low {
+            while f <= 0.0 {
+                low -= step;
+                step *= 2.0;
+                f = force_at(low, reaches)?.1;
+                if step > 2.0 {
+                    return None;
+                }
+            }
+        } else {
+            low = high - step / 2.0;
+        }
+        for _ in 0..60 {
+            let mid = 0.5 * (low + high);
+            let f = force_at(mid, reaches)?.1;
+            if f > 0.0 {
+                low = mid;
+            } else {
+                high = mid;
+            }
+            if high - low < 1e-10 {
                 break;
             }
-            visited.push(ids.clone());
-            let dim = 3 + ids.len();
-            let mut scales = [arm; TRACK_DIM];
-            (scales[0], scales[1], scales[2]) = (self.weight, self.weight * span, self.weight);
-            scales[dim..].fill(1.0);
-            let mut options = NewtonOptions::new(dim, scales);
-            options.tolerance = TRACK_TOLERANCE;
-            options.acceptable = 1e-9;
-            options.max_iterations = 60;
-            // A step of more than ~6° or 50 mm leaves the neighbourhood the warm start
-            // stands in.
-            options.max_step = [10.0 * self.weight; TRACK_DIM];
-            (
-                options.max_step[0],
-                options.max_step[1],
-                options.max_step[2],
-            ) = (0.1, 0.05, 0.5);
-            let mut steps = [1e-5 * self.weight; TRACK_DIM];
-            (steps[0], steps[1], steps[2]) = (1e-7, 1e-7, 1e-7);
-            let outcome = damped_newton(
-                x,
-                &options,
-                |x| {
-                    self.track_residual(rigid, &ids, x, references)
-                        .map(|(residual, _)| Evaluation {
-                            residual,
-                            extra: (),
-                        })
-                },
-                |x, _| {
-                    central_difference_jacobian(x, dim, &steps, |x| {
-                        self.track_residual(rigid, &ids, x, references)
-                            .map(|(r, _)| r)
-                    })
-                },
-                |_, _, _| false,
-            );
-            let outcome = match outcome {
-                Ok(outcome) => outcome,
-                Err(_) => {
-                    return Err(TrackSolveFailure::NoEquilibrium {
-                        norm: f64::INFINITY,
-                    });
-                }
-            };
-            best_norm = best_norm.min(outcome.norm);
-            if !outcome.accepted() {
-                return Err(TrackSolveFailure::NoEquilibrium { norm: best_norm });
-            }
-            x = outcome.x;
-            let Some((residual, evaluation)) = self.track_residual(rigid, &ids, &x, references)
-            else {
-                return Err(TrackSolveFailure::NoEquilibrium { norm: best_norm });
-            };
-            // The deepest rigid site cutting in joins the set.
-            let deepest = evaluation
-                .tracks
-                .iter()
-                .enumerate()
-                .flat_map(|(unit, t)| {
-                    t.penetrations
-                        .iter()
-                        .map(move |&(site, depth)| (RigidId { unit, site }, depth))
-                })
-                .filter(|(_, depth)| *depth > CONTACT_TOLERANCE)
-                .max_by(|a, b| a.1.total_cmp(&b.1));
-            if let Some((id, _)) = deepest {
-                for (slot, (_, reaction)) in sites.iter_mut().enumerate() {
-                    *reaction = x[3 + slot];
-                }
-                if sites.len() >= MAX_RIGID {
-                    // A third rigid contact over-determines the chain: it takes the place
-                    // of the one carrying least, unless that set was tried.
-                    let Some(weakest) =
-                        (0..sites.len()).min_by(|a, b| sites[*a].1.total_cmp(&sites[*b].1))
-                    else {
-                        return Err(TrackSolveFailure::Overconstrained);
-                    };
-                    let mut swapped: Vec<RigidId> = sites.iter().map(|(id, _)| *id).collect();
-                    swapped[weakest] = id;
-                    if visited.contains(&swapped) {
-                        return Err(TrackSolveFailure::Overconstrained);
-                    }
-                    sites.remove(weakest);
-                    let mut next = [0.0; TRACK_DIM];
-                    (next[0], next[1], next[2]) = (x[0], x[1], x[2]);
-                    for (slot, (_, reaction)) in sites.iter().enumerate() {
-                        next[3 + slot] = *reaction;
-                    }
-                    x = next;
-                }
-                sites.push((id, 0.0));
-                x[3 + sites.len() - 1] = 0.0;
-                continue;
-            }
-            // A reaction that pulls leaves it.
-            let pulling = (0..ids.len())
-                .filter(|slot| x[3 + slot] < -1e-9 * self.weight)
-                .min_by(|a, b| x[3 + a].total_cmp(&x[3 + b]));
-            if let Some(slot) = pulling {
-                let mut kept = Vec::new();
-                for (other, (id, _)) in sites.iter().enumerate() {
-                    if other != slot {
-                        kept.push((*id, x[3 + other]));
-                    }
-                }
-                sites = kept;
-                let mut next = [0.0; TRACK_DIM];
-                (next[0], next[1], next[2]) = (x[0], x[1], x[2]);
-                for (slot, (_, reaction)) in sites.iter().enumerate() {
-                    next[3 + slot] = *reaction;
-                }
-                x = next;
-                continue;
-            }
-            let largest_gap = residual[3..dim].iter().fold(0.0_f64, |m, g| m.max(g.abs()));
-            return Ok(TrackSolution {
-                link_angle: x[0],
-                hitch_height: x[1],
-                traction_ratio: x[2],
-                sites: ids
-                    .iter()
-                    .enumerate()
-                    .map(|(slot, id)| (*id, x[3 + slot]))
-                    .collect(),
-                tracks: evaluation.tracks,
-                residuals: [residual[0], residual[1], residual[2], largest_gap],
-                iterations: outcome.iterations,
-            });
         }
-        Err(TrackSolveFailure::NoEquilibrium { norm: best_norm })
+        let z = 0.5 * (low + high);
+        let (traction, _, moment) = force_at(z, reaches)?;
+        Some((z, traction, moment))
+    }
+
+    /// The equilibrium a chain settles into from (ψ, Z_A) when the one it stood in has
+    /// gone: the link angles out to ±30° either side (nearest first) with the vertical
+    /// and horizontal forces balanced, until the moment changes sign the stable way
+    /// (turning further would turn it back); Newton from there.
+    pub(crate) fn settle_tracks(
+        &self,
+        rigid: &Rigid<'_>,
+        start: (f64, f64, f64),
+        reaches: &[Vec<f64>],
+    ) -> Result<TrackSolution, TrackSolveFailure> {
+        let failure = TrackSolveFailure::NoEquilibrium {
+            norm: f64::INFINITY,
+        };
+        let step = 0.5_f64.to_radians();
+        let side = || ScanSide {
+            link_angle: start.0,
+            hitch_height: start.1,
+            reaches: reaches.to_vec(),
+            moment: None,
+            alive: true,
+        };
+        let mut sides = [side(), side()];
+        for k in 1..=60 {
+            for (side, sign) in [(0usize, 1.0), (1, -1.0)] {
+                if !sides[side].alive {
+                    continue;
+                }
+                let previous = sides[side].moment;
+                let psi = start.0 + sign * step * k as f64;
+                let mut carried = std::mem::take(&mut sides[side].reaches);
+                let found = self.height_for(rigid, psi, sides[side].hitch_height, &mut carried);
+                let Some((z, traction, moment)) = found else {
+                    sides[side].alive = false;
+                    continue;
+                };
+                // Stable: the moment falls through zero as ψ grows (nose-up turns it back
+                // down), i.e. it changes from + to − going up, from − to + going down.
+                let crossed = previous.is_some_and(|m: f64| {
+                    if sign > 0.0 {
+                        m > 0.0 && moment <= 0.0
+                    } else {
+                        m < 0.0 && moment >= 0.0
+                    }
+                });
+                if crossed {
+                    if let Ok(solution) =
+                        self.solve_tracks(rigid, (psi - sign * 0.5 * step, z, traction), &carried)
+                    {
+                        return Ok(solution);
+                    }
+                    // Newton cannot polish it (the contacts change inside the bracket):
+                    // bisection on the moment, the forces balanced at every link angle.
+                    let (mut inner, mut outer) = (sides[side].link_angle, psi);
+                    let (mut inner_z, mut outer_z) = (sides[side].hitch_height, z);
+                    let mut reaches = carried.clone();
+                    let inner_sign = previous.map_or(1.0, f64::signum);
+                    for _ in 0..40 {
+                        let mid = 0.5 * (inner + outer);
+                        let Some((z_mid, _, moment_mid)) =
+                            self.height_for(rigid, mid, 0.5 * (inner_z + outer_z), &mut reaches)
+                        else {
+                            break;
+                        };
+                        if (moment_mid > 0.0) == (inner_sign > 0.0) {
+                            (inner, inner_z) = (mid, z_mid);
+                        } else {
+                            (outer, outer_z) = (mid, z_mid);
+                        }
+                        if (outer - inner).abs() < 1e-12 {
+                            break;
+                        }
+                    }
+                    let mid = 0.5 * (inner + outer);
+                    if let Some((z_mid, traction, _)) =
+                        self.height_for(rigid, mid, 0.5 * (inner_z + outer_z), &mut reaches)
+                        && let Some((residuals, tracks)) =
+                            self.track_residual(rigid, &[mid, z_mid, traction], &reaches)
+                    {
+                        let span = self.vehicle.units()[0].pivot_span;
+                        let norm = (residuals[0].abs() / self.weight)
+                            .max(residuals[1].abs() / (self.weight * span))
+                            .max(residuals[2].abs() / self.weight);
+                        if norm <= 1e-6 {
+                            return Ok(TrackSolution {
+                                link_angle: mid,
+                                hitch_height: z_mid,
+                                traction_ratio: traction,
+                                tracks,
+                                residuals,
+                                iterations: 0,
+                            });
+                        }
+                    }
+                }
+                sides[side] = ScanSide {
+                    link_angle: psi,
+                    hitch_height: z,
+                    reaches: carried,
+                    moment: Some(moment),
+                    alive: true,
+                };
+            }
+        }
+        Err(failure)
     }
 }

@@ -108,17 +108,26 @@ fn a_trench_under_a_gap_of_the_track_changes_nothing() {
         near_edge,
         "no wheel near the trench: the test would not test the bisection"
     );
+    // Off level ground the compliant contacts hold the pose: it sinks by each contact's
+    // load over its stiffness (tens of µm, the same at every wheel to within a µm), so the
+    // pitch moves by 3e-8 rad and the loads by 1e-4 N.
     for (ua, ub) in today.units.iter().zip(&on.attitude.units) {
-        assert!((ua.pitch - ub.pitch).abs() < 1e-12);
+        assert!(
+            (ua.pitch - ub.pitch).abs() < 1e-7,
+            "{} vs {}",
+            ua.pitch,
+            ub.pitch
+        );
         for (wa, wb) in ua.wheels.iter().zip(&ub.wheels) {
             assert!(
-                (wa.load - wb.load).abs() < 1e-8,
+                (wa.load - wb.load).abs() < 1e-3,
                 "{} vs {}",
                 wa.load,
                 wb.load
             );
         }
     }
+    assert_balanced(&vehicle, &on);
 }
 
 #[test]
@@ -200,13 +209,27 @@ fn corners_and_edges_bear_with_the_forces_balanced() {
         "{:?}",
         short.clearance
     );
-    // 1 mm into the face with the front unit level: the sprocket envelope runs into it.
-    let error = solve_on_terrain(&vehicle, &wall, &[0.0, 0.0], 1.001).unwrap_err();
+    // 1 mm past the face the front unit stands nose up on the wall's corner.
+    let on = solve_on_terrain(&vehicle, &wall, &[0.0, 0.0], 1.001).unwrap();
+    assert_balanced(&vehicle, &on);
+    let sprocket = on
+        .contacts
+        .iter()
+        .find(|c| c.part.to_string() == "units[0].sprocket")
+        .expect("the sprocket bears");
+    assert!((sprocket.point.x + on.origin_x - 1.0).abs() < 1e-9);
+    assert!((sprocket.point.y - 0.4).abs() < 1e-9);
+    assert!(on.attitude.units[0].pitch > 0.05);
+    // A 1 m wall is above the sprocket: 5 mm past its face the envelope runs into it.
+    let high = profile(
+        r#"{"name": "1 m wall", "points_mm": [[0, 0], [1000, 0], [1000, 1000], [1100, 1000], [1100, 0]]}"#,
+    );
+    let error = solve_on_terrain(&vehicle, &high, &[0.0, 0.0], 1.005).unwrap_err();
     let atv_dynamics::TerrainSolveError::Blocked { part, depth, .. } = &error else {
         panic!("expected the sprocket against the face, got {error}");
     };
     assert_eq!(part, "units[0].sprocket envelope");
-    assert!((depth - 0.001).abs() < 1e-9, "{depth}");
+    assert!(*depth > 0.004, "{depth}");
     // A front wheel on a trench's near edge: a contact on the corner, tilted, with the
     // tangential force it needs, and every balance closed.
     let trench = Profile::try_from(

@@ -9,7 +9,7 @@
 
 use atv_dynamics::{
     Anchor, ContactPart, SolveError, StaticSolver, TerrainAttitude, TerrainSolveError,
-    solve_on_terrain_at,
+    settle_on_terrain_at, solve_on_terrain_at,
 };
 use atv_terrain::Profile;
 use atv_vehicle::Vehicle;
@@ -24,6 +24,9 @@ pub const MAX_STEP: f64 = 0.005;
 const RUN_OUT: f64 = 0.2;
 /// A gap this negative (m) is interference, not round-off.
 const INTERFERENCE: f64 = 1e-6;
+/// Longest travel a sliding vehicle is followed without an equilibrium before the crossing
+/// is judged to have none, m.
+const MAX_DROP: f64 = 0.5;
 
 /// The strokes along the crossing.
 #[derive(Debug, Clone, PartialEq)]
@@ -91,6 +94,10 @@ pub struct CrossSample {
     pub required_friction: f64,
     /// The available coefficient at the contact nearest to slipping.
     pub available_friction: f64,
+    /// Whether the tracks would have to brake harder than the ground allows to hold the
+    /// vehicle here: it slides (or tips) forward, the way it is going, rather than
+    /// stopping — not a failure to cross (docs/model.md, "Crossing a terrain").
+    pub slides: bool,
 }
 
 /// Why a crossing stops.
@@ -146,6 +153,10 @@ pub struct Crossing {
     pub samples: Vec<CrossSample>,
     /// `None` when the vehicle crosses.
     pub failure: Option<CrossFailure>,
+    /// Travel ranges (positions, m, from–to) where the vehicle slid forward off its last
+    /// equilibrium with none to be found until the next sample: it tips or drops the way
+    /// it is going (off an edge), faster than the quasi-static model follows.
+    pub drops: Vec<(f64, f64)>,
 }
 
 impl Crossing {
@@ -392,8 +403,23 @@ pub fn simulate_crossing(
             near,
         )
     };
+    let settle_at = |travel: f64, near: &TerrainAttitude| {
+        let strokes = schedule.strokes_at(travel, schedule.time_at(travel, request.speed));
+        let anchor_x = request.start + (pivot0 - edge0) + travel;
+        settle_on_terrain_at(
+            vehicle,
+            terrain,
+            &strokes,
+            Anchor::FrontPivot,
+            anchor_x,
+            near,
+        )
+    };
     let mut samples: Vec<CrossSample> = Vec::with_capacity(steps + 1);
     let mut failure = None;
+    let mut drops: Vec<(f64, f64)> = Vec::new();
+    // Where the vehicle slid off its last equilibrium with no next one found yet.
+    let mut dropping: Option<f64> = None;
     for k in 0..=steps {
         let travel = (k as f64 * request.step).min(distance);
         let time = schedule.time_at(travel, request.speed);
@@ -411,10 +437,39 @@ pub fn simulate_crossing(
         let solved = match (solved, near) {
             (Err(TerrainSolveError::Solve(SolveError::NoEquilibrium { .. })), Some(near)) => {
                 let previous = samples.last().map_or(0.0, |s| s.position - request.start);
-                approach(&|at, near| solve_at(at, Some(near)), near, previous, travel)
+                match approach(&|at, near| solve_at(at, Some(near)), near, previous, travel) {
+                    // The branch ends here: the vehicle settles into the next one.
+                    Err(TerrainSolveError::Solve(SolveError::NoEquilibrium { .. })) => {
+                        settle_at(travel, near)
+                    }
+                    other => other,
+                }
             }
             (solved, _) => solved,
         };
+        let solved = match solved {
+            // Off its last equilibrium (sliding, or tipping over an edge) the vehicle is
+            // found where it comes to rest, from a fresh start.
+            Err(TerrainSolveError::Solve(SolveError::NoEquilibrium { .. })) if k > 0 => {
+                solve_at(travel, None)
+            }
+            other => other,
+        };
+        if k > 0
+            && matches!(
+                solved,
+                Err(TerrainSolveError::Solve(SolveError::NoEquilibrium { .. }))
+            )
+        {
+            let from = *dropping.get_or_insert(position);
+            if position - from < MAX_DROP && k < steps {
+                continue;
+            }
+        }
+        if let (Some(from), Ok(_)) = (dropping, &solved) {
+            drops.push((from, position));
+            dropping = None;
+        }
         match solved {
             Ok(attitude) => {
                 let friction = attitude.friction_check(soil, request.edge_friction);
@@ -423,12 +478,21 @@ pub fn simulate_crossing(
                     .iter()
                     .map(|c| c.required_friction())
                     .fold(0.0, f64::max);
+                // Tangential forces pointing back: the tracks brake to hold the vehicle.
+                let braking = attitude
+                    .contacts
+                    .iter()
+                    .map(|c| c.tangential_force)
+                    .sum::<f64>()
+                    < 0.0;
+                let slides = braking && !friction.holds();
                 let sample = CrossSample {
                     time,
                     position,
                     stroke_changes: strokes,
                     required_friction: required,
                     available_friction: friction.available,
+                    slides,
                     attitude,
                 };
                 let clearance = &sample.attitude.clearance;
@@ -440,7 +504,7 @@ pub fn simulate_crossing(
                             -clearance.distance * 1e3
                         ),
                     })
-                } else if !friction.holds() {
+                } else if !friction.holds() && !slides {
                     Some(CrossFailureReason::Traction {
                         part: friction
                             .part
@@ -487,5 +551,9 @@ pub fn simulate_crossing(
             }
         }
     }
-    Ok(Crossing { samples, failure })
+    Ok(Crossing {
+        samples,
+        failure,
+        drops,
+    })
 }

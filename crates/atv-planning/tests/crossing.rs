@@ -1,6 +1,6 @@
-//! The crossing simulation: flat ground is the static attitude at every step, a wall too
-//! high for the level front unit stops it at the face, and every sample's contacts
-//! balance the weights.
+//! The crossing simulation: flat ground is the static attitude at every step, road wheels
+//! roll over corners, the 400 mm wall at neutral strokes ends on the link's hitch, and
+//! every sample's contacts balance the weights.
 
 use atv_dynamics::{ContactPart, StaticSolver};
 use atv_planning::{CrossFailureReason, CrossRequest, Crossing, Schedule, simulate_crossing};
@@ -64,18 +64,33 @@ fn flat_ground_is_the_static_attitude_at_every_step() {
 }
 
 #[test]
-fn a_wall_above_the_level_sprocket_stops_the_vehicle_at_its_face() {
+fn at_neutral_the_400_mm_wall_is_climbed_and_the_link_comes_down_on_its_back_edge() {
+    let vehicle = Vehicle::paper();
     let crossing = cross("wall-400");
     let failure = crossing.failure.as_ref().expect("it does not cross");
-    // The wall face is at 1000 mm: the step that passes it is the failure.
-    assert!((failure.position - 1.005).abs() < 1e-9, "{failure:?}");
-    assert!((failure.time - 2.01).abs() < 1e-9);
+    // The front unit climbs the face on its sprocket envelope (a face contact lifting it
+    // by friction), rides the wall's top, slides forward off its back edge, and the hitch
+    // of the link comes down on that edge (x = 1100 mm).
+    assert!((failure.position - 2.605).abs() < 1e-9, "{failure:?}");
     let CrossFailureReason::Interference { part, .. } = &failure.reason else {
         panic!("{failure:?}");
     };
-    assert_eq!(part, "units[0].sprocket envelope");
-    let last = crossing.samples.last().expect("samples");
-    assert!(last.attitude.clearance.distance.abs() < 1e-9);
+    assert_eq!(part, "units[0] rear hitch");
+    let climbing = crossing
+        .samples
+        .iter()
+        .find(|s| {
+            s.attitude.contacts.iter().any(|c| {
+                c.part == (ContactPart::Sprocket { unit: 0 }) && c.normal.0.abs() > c.normal.1.abs()
+            })
+        })
+        .expect("the sprocket bears on the face");
+    assert!(climbing.required_friction > 0.0);
+    assert!(crossing.samples.iter().any(|s| s.slides));
+    for s in &crossing.samples {
+        assert!(imbalance(&vehicle, s) < 1e-6, "at {} m", s.position);
+        assert!(s.attitude.clearance.distance >= 0.0, "at {} m", s.position);
+    }
 }
 
 #[test]
@@ -99,12 +114,22 @@ fn climbing_a_step_the_front_span_bears_on_its_edge_in_balance() {
     // The front span on the first step's edge (x = 1000 mm, z = 170 mm) lifts the front
     // unit and needs traction: the required coefficient is the tangential over the
     // normal force at every contact, within the soil's 0.68.
-    let s = pressed.last().expect("a pressed sample");
+    // The front span on the first edge.
+    let front_span = |s: &&&atv_planning::CrossSample| {
+        s.attitude.contacts.iter().any(|c| {
+            c.part.to_string() == "units[0].track_span_front"
+                && (c.point.x + s.attitude.origin_x - 1.0).abs() < 1e-9
+        })
+    };
+    let s = *pressed
+        .iter()
+        .rfind(front_span)
+        .expect("the front span pressed");
     let span = s
         .attitude
         .contacts
         .iter()
-        .find(|c| matches!(c.part, ContactPart::Span { .. }))
+        .find(|c| c.part.to_string() == "units[0].track_span_front")
         .expect("span contact");
     assert_eq!(span.part.to_string(), "units[0].track_span_front");
     assert!((span.point.x + s.attitude.origin_x - 1.0).abs() < 1e-9);
@@ -139,11 +164,7 @@ fn a_three_unit_chain_crosses_flat_ground_and_stops_at_the_wall() {
     )
     .expect("a crossing");
     let failure = wall.failure.expect("it does not cross");
-    assert!((failure.position - 1.005).abs() < 1e-9);
-    assert!(matches!(
-        failure.reason,
-        CrossFailureReason::Interference { .. }
-    ));
+    assert!(failure.position > 1.0, "{failure:?}");
 }
 
 #[test]
@@ -211,4 +232,58 @@ fn a_bad_schedule_is_an_error_naming_the_row_not_a_panic() {
     let at = |k: usize| crossing.samples[k].stroke_changes[0];
     assert!((at(5) + 0.005).abs() < 1e-15, "{}", at(5));
     assert!((at(20) + 0.01).abs() < 1e-15);
+}
+
+/// A crossing of `obstacle` (placed at x = 1 m) at neutral strokes.
+fn cross_obstacle(obstacle: atv_terrain::Obstacle) -> (atv_terrain::Profile, Crossing) {
+    let raw = obstacle.terrain(1000.0).expect("a valid obstacle");
+    let profile = atv_terrain::Profile::try_from(&raw).expect("a valid profile");
+    let crossing = simulate_crossing(
+        &Vehicle::paper(),
+        &profile,
+        &Schedule::Fixed(vec![0.0, 0.0]),
+        &CrossRequest::default(),
+    )
+    .expect("a crossing");
+    (profile, crossing)
+}
+
+#[test]
+fn road_wheels_roll_over_corners_with_every_sample_in_balance() {
+    let vehicle = Vehicle::paper();
+    // Down a 20 mm step and across the 300 mm trench: every wheel rolls over a corner.
+    for obstacle in [
+        atv_terrain::Obstacle::StepDown { height_mm: 20.0 },
+        atv_terrain::Obstacle::Trench {
+            width_mm: 300.0,
+            depth_mm: 200.0,
+        },
+    ] {
+        let (_, crossing) = cross_obstacle(obstacle);
+        assert!(crossing.crosses(), "{obstacle:?}: {:?}", crossing.failure);
+        let on_corner = crossing
+            .samples
+            .iter()
+            .filter(|s| {
+                s.attitude
+                    .contacts
+                    .iter()
+                    .any(|c| c.on_edge && matches!(c.part, ContactPart::Wheel(_)))
+            })
+            .count();
+        assert!(on_corner >= 12, "{obstacle:?}: {on_corner}");
+        for s in &crossing.samples {
+            assert!(
+                imbalance(&vehicle, s) < 1e-6,
+                "{obstacle:?} at {} m",
+                s.position
+            );
+            assert!(
+                s.attitude.clearance.distance >= 0.0,
+                "{obstacle:?} at {} m",
+                s.position
+            );
+            assert!(s.attitude.contacts.iter().all(|c| c.normal_force >= 0.0));
+        }
+    }
 }

@@ -15,6 +15,9 @@ pub struct CrossRecord {
     pub crosses: bool,
     /// The first failing instant, `null` when it crosses.
     pub failure: Option<CrossFailureRecord>,
+    /// Position ranges `[from, to]` (mm) where the vehicle tipped or slid forward off its
+    /// last equilibrium and no sample could be solved until `to`.
+    pub drops_mm: Vec<[f64; 2]>,
     /// Every sample solved, in order.
     pub samples: Vec<CrossSampleRecord>,
 }
@@ -55,6 +58,9 @@ pub struct CrossSampleRecord {
     pub required_friction: f64,
     /// The coefficient at the contact nearest to slipping.
     pub available_friction: f64,
+    /// The tracks would have to brake harder than the ground allows: the vehicle slides
+    /// or tips forward here (not a failure).
+    pub slides: bool,
     /// Every contact, per track side.
     pub contacts: Vec<CrossContactRecord>,
 }
@@ -120,6 +126,7 @@ impl CrossSampleRecord {
             min_clearance_mm: a.clearance.distance * MM,
             min_clearance_part: a.clearance.part.clone(),
             required_friction: s.required_friction,
+            slides: s.slides,
             available_friction: s.available_friction,
             contacts: a
                 .contacts
@@ -147,6 +154,11 @@ impl CrossRecord {
                 kind: kind(&f.reason),
                 reason: f.reason.to_string(),
             }),
+            drops_mm: crossing
+                .drops
+                .iter()
+                .map(|&(from, to)| [from * MM, to * MM])
+                .collect(),
             samples: crossing
                 .samples
                 .iter()

@@ -45,6 +45,12 @@ pub trait Ground: fmt::Debug + Sync {
     /// `Some(h)` when the ground is level at height h everywhere, so that callers can
     /// skip every query (the solvers' fast path); `None` otherwise.
     fn uniform_height(&self) -> Option<f64>;
+
+    /// The ground as a polyline covering `[low, high]` (`low` < `high`), left to right,
+    /// into `out` (cleared first): its first point at x ≤ `low`, its last at x ≥ `high`,
+    /// every vertex between (the flat ground beyond the profile's ends included as
+    /// points). The contact model's view of the ground near a part.
+    fn polyline_between(&self, low: f64, high: f64, out: &mut Vec<Point>);
 }
 
 /// The ground point nearest to a query point.
@@ -101,6 +107,12 @@ impl Ground for Flat {
         Some(self.height)
     }
 
+    fn polyline_between(&self, low: f64, high: f64, out: &mut Vec<Point>) {
+        out.clear();
+        out.push(Point::new(low, self.height));
+        out.push(Point::new(high, self.height));
+    }
+
     fn nearest(&self, point: Point) -> Nearest {
         Nearest {
             point: Point::new(point.x, self.height),
@@ -146,6 +158,14 @@ impl Ground for Shifted<'_> {
             *x += self.offset;
         }
         xs
+    }
+
+    fn polyline_between(&self, low: f64, high: f64, out: &mut Vec<Point>) {
+        self.ground
+            .polyline_between(low - self.offset, high - self.offset, out);
+        for point in out.iter_mut() {
+            point.x += self.offset;
+        }
     }
 
     fn nearest(&self, point: Point) -> Nearest {
@@ -334,6 +354,19 @@ impl Ground for Profile {
             .collect();
         xs.dedup_by(|a, b| a.to_bits() == b.to_bits());
         xs
+    }
+
+    fn polyline_between(&self, low: f64, high: f64, out: &mut Vec<Point>) {
+        out.clear();
+        let points = &self.points;
+        let (start, end) = (first(points), last(points));
+        if low < start.x {
+            out.push(Point::new(low, start.y));
+        }
+        out.extend_from_slice(self.window(low, high));
+        if high > end.x {
+            out.push(Point::new(high, end.y));
+        }
     }
 
     fn nearest(&self, point: Point) -> Nearest {

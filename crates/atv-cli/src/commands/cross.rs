@@ -217,6 +217,7 @@ fn render(terrain: &Profile, crossing: &Crossing, format: RowsFormat) -> Result<
                     "min_clearance_mm",
                     "required_friction",
                     "available_friction",
+                    "slides",
                     "contacts",
                 ]
                 .map(String::from),
@@ -234,6 +235,7 @@ fn render(terrain: &Profile, crossing: &Crossing, format: RowsFormat) -> Result<
                 row.push(fixed(s.attitude.clearance.distance / MM, 3));
                 row.push(fixed(s.required_friction, 4));
                 row.push(fixed(s.available_friction, 3));
+                row.push(u8::from(s.slides).to_string());
                 row.push(s.attitude.contacts.len().to_string());
                 row
             });
@@ -272,6 +274,25 @@ fn render(terrain: &Profile, crossing: &Crossing, format: RowsFormat) -> Result<
             }
             out.push_str(&table.render());
             out.push('\n');
+            let sliding: Vec<f64> = crossing
+                .samples
+                .iter()
+                .filter(|s| s.slides)
+                .map(|s| s.position / MM)
+                .collect();
+            if let (Some(first), Some(last)) = (sliding.first(), sliding.last()) {
+                out.push_str(&format!(
+                    "Slides forward at {} instants between {first:.0} and {last:.0} mm: holding the vehicle there needs more braking than the ground allows.\n",
+                    sliding.len()
+                ));
+            }
+            for (from, to) in &crossing.drops {
+                out.push_str(&format!(
+                    "Drops forward between {:.0} and {:.0} mm: off its last equilibrium (over an edge) with none to follow until there.\n",
+                    from / MM,
+                    to / MM
+                ));
+            }
             match &crossing.failure {
                 None => out.push_str("Verdict: crosses.\n"),
                 Some(f) => out.push_str(&format!(
