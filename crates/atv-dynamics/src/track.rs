@@ -552,14 +552,23 @@ impl UnitFrame {
             if current <= tolerance {
                 return Ok(s);
             }
+            // Wheel k's balance depends on wheels k − 1, k and k + 1 only (through the
+            // spans beside it): the Jacobian is tridiagonal, so every third wheel is moved
+            // at once — three pairs of evaluations whatever the wheel count.
             let mut matrix = vec![0.0; n * n];
-            for j in 0..n {
+            for colour in 0..3.min(n) {
                 let (mut plus, mut minus) = (s.clone(), s.clone());
-                plus[j] += step;
-                minus[j] -= step;
+                for j in (colour..n).step_by(3) {
+                    plus[j] += step;
+                    minus[j] -= step;
+                }
                 let (rp, rm) = (self.residual(&plus, scale), self.residual(&minus, scale));
                 for i in 0..n {
-                    matrix[i * n + j] = (rp[i] - rm[i]) / (2.0 * step);
+                    for j in [i.wrapping_sub(1), i, i + 1] {
+                        if j < n && j % 3 == colour {
+                            matrix[i * n + j] = (rp[i] - rm[i]) / (2.0 * step);
+                        }
+                    }
                 }
             }
             let rhs: Vec<f64> = r.iter().map(|v| -v).collect();
