@@ -10,6 +10,10 @@
 //!   for the stroke and the sprocket speed, and feasibility checks along them (pass, fail
 //!   or unchecked), at the reference speed, in a given total time or as fast as the
 //!   actuator limits allow.
+//! - [`obstacle_capability`]: the largest step, trench, slope, flight of stairs or wall the
+//!   crossing simulation gets the vehicle over, with and without pitch adjustment, and
+//!   what stops it just above.
+//! - [`replay`]: a wall plan replayed through the crossing simulation on its wall.
 //! - [`limits`]: the vehicle's actuator limits, each named by its vehicle-file field.
 //! - [`timing`]: speed profiles along the path and the time-optimal one under speed caps
 //!   and acceleration bounds.
@@ -31,8 +35,10 @@
 pub mod capability;
 pub mod crossing;
 pub mod limits;
+pub mod obstacle_capability;
 pub mod pchip;
 pub mod plan;
+pub mod replay;
 pub mod timing;
 
 pub use capability::{
@@ -43,10 +49,15 @@ pub use crossing::{
     CrossError, CrossFailure, CrossFailureReason, CrossRequest, CrossSample, Crossing, Schedule,
     simulate_crossing,
 };
+pub use obstacle_capability::{
+    LimitingEvent, ObstacleCapability, ObstacleCapabilityError, ObstacleKind, Reach,
+    ScheduleChoice, ScheduleReach, SearchRequest, obstacle_capability,
+};
 pub use plan::{
     Check, CheckKind, Plan, PlanError, PlanPhase, PlanRequest, RequestField, Sample, Status,
     Timing, plan_wall_crossing,
 };
+pub use replay::{ReplayError, replay_wall_plan, terrain_wall_plan, wall_terrain};
 
 #[cfg(test)]
 mod tests;

@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use atv_planning::plan::{PlanRequest, plan_wall_crossing};
+use atv_planning::replay::{ReplayError, terrain_wall_plan};
 use atv_planning::{CrossRequest, Crossing, Schedule, simulate_crossing};
 use atv_records::CrossRecord;
 use atv_terrain::Profile;
@@ -138,31 +138,16 @@ fn read_schedule(path: &std::path::Path, cylinders: usize) -> Result<Schedule, F
     Ok(Schedule::Timed { times, strokes })
 }
 
-/// The wall planner's schedule for the terrain's highest stretch.
+/// The wall planner's schedule for the terrain's highest stretch (the library's
+/// [`terrain_wall_plan`], shared with `atv capability --obstacle`).
 fn plan_schedule(vehicle: &Vehicle, terrain: &Profile, start: f64) -> Result<Schedule, Failure> {
-    let points = terrain.points();
-    let base = points.first().map_or(0.0, |p| p.y);
-    let top = points.iter().map(|p| p.y).fold(f64::NEG_INFINITY, f64::max);
-    let height = top - base;
-    if height.is_nan() || height <= 0.0 {
-        return Err(bad_input(format!(
-            "--plan needs a wall: terrain `{}` never rises above its start",
-            terrain.name()
-        )));
+    match terrain_wall_plan(vehicle, terrain, start) {
+        Ok(plan) => Ok(Schedule::Plan(Box::new(plan))),
+        Err(ReplayError::NoWall { name }) => Err(bad_input(format!(
+            "--plan needs a wall: terrain `{name}` never rises above its start"
+        ))),
+        Err(error) => Err(bad_input(format!("--plan: {error}"))),
     }
-    let on_top: Vec<f64> = points
-        .iter()
-        .filter(|p| p.y >= top - 1e-12)
-        .map(|p| p.x)
-        .collect();
-    let face = on_top.first().copied().unwrap_or(0.0);
-    let width = on_top.last().copied().unwrap_or(face) - face;
-    let mut request = PlanRequest::paper(height);
-    request.wall_width = width.max(1e-3);
-    request.start_distance = face - start;
-    let plan = plan_wall_crossing(vehicle, &request)
-        .map_err(|error| bad_input(format!("--plan: {error}")))?;
-    Ok(Schedule::Plan(Box::new(plan)))
 }
 
 /// Runs `atv cross`.
