@@ -80,6 +80,9 @@ impl Range {
 
 /// Lengths along the ground (walls, distances): up to 100 m, mm.
 pub const LENGTH_MM: Range = Range::positive_up_to(100_000.0, "mm");
+/// An obstacle's size, mm: what `atv terrain` accepts.
+pub const OBSTACLE_MM: Range =
+    Range::between(atv_terrain::MIN_SIZE_MM, atv_terrain::MAX_SIZE_MM, "mm");
 /// Obstacle heights: up to 10 m, mm.
 pub const HEIGHT_MM: Range = Range::positive_up_to(10_000.0, "mm");
 /// Search and sweep steps over strokes: up to 1 m, mm (the grids cap their point count).

@@ -12,6 +12,7 @@
 //! - [`sweep`]: [`SweepColumns`] and [`SweepRow`], one row of `atv sweep` (CSV or JSON
 //!   lines, with the `--over` values leading);
 //! - [`capability`]: [`CapabilityRecord`], `atv capability --format json`;
+//! - [`obstacle`]: [`ObstacleCapabilityRecord`], `atv capability --obstacle KIND --format json`;
 //! - [`cross`]: [`CrossRecord`], `atv cross --format json`;
 //! - [`drive`]: [`DriveRecord`], [`DriveSweepRecord`], `atv drive --format json`;
 //! - [`fit`]: [`FitRecord`], `atv fit --format json`;
@@ -43,6 +44,7 @@ pub mod cross;
 pub mod drive;
 pub mod fit;
 pub mod mechanism;
+pub mod obstacle;
 pub mod plan;
 pub mod pressure;
 pub mod sweep;
@@ -61,6 +63,7 @@ pub use cross::{
 pub use drive::{DriveRecord, DriveSweepRecord};
 pub use fit::FitRecord;
 pub use mechanism::{MechanismCurveRecord, MechanismRecord};
+pub use obstacle::{ObstacleCapabilityRecord, ObstacleReachRecord};
 pub use plan::{CheckRecord, PhaseRecord, PlanRecord, SampleRecord};
 pub use pressure::PressureRecord;
 pub use sweep::{NamedSweepRow, SweepCell, SweepColumns, SweepRow};
