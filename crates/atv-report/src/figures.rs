@@ -622,3 +622,59 @@ pub fn crossing_histories(
     out.push_str("</svg>\n");
     Ok(out)
 }
+
+/// A wall plan replayed on its wall (`atv_planning::replay_wall_plan`): the front unit's
+/// pitch against the travel of p_11, as simulated on the wall and as the plan computed it
+/// on its key states (the paper's Figure 32, model curve), in the figures' one style.
+/// The replay's curve ends where the crossing fails, if it does (said in the title).
+///
+/// # Errors
+///
+/// [`ReportError::Model`] for a replay without samples, or a plan or replay without units.
+pub fn plan_replay_pitch(
+    plan: &atv_planning::Plan,
+    replay: &atv_planning::Crossing,
+    title: &str,
+) -> Result<String, ReportError> {
+    let first = replay
+        .samples
+        .first()
+        .ok_or_else(|| ReportError::Model("the replay has no samples".to_string()))?;
+    if first.attitude.attitude.units.is_empty() || plan.trajectory.is_empty() {
+        return Err(ReportError::Model(
+            "a replay needs a plan and a crossing with units".to_string(),
+        ));
+    }
+    // The replay's positions are its leading edge's, moved by the travel of p_11: the
+    // first sample is at travel 0, as the plan's first sample is.
+    let start = first.position;
+    let replayed = replay
+        .samples
+        .iter()
+        .map(|s| {
+            (
+                (s.position - start) * MM,
+                deg(s.attitude.attitude.units[0].pitch),
+            )
+        })
+        .collect();
+    let planned = plan
+        .trajectory
+        .iter()
+        .filter_map(|s| s.unit_pitches.first().map(|&p| (s.position * MM, deg(p))))
+        .collect();
+    let verdict = match &replay.failure {
+        None => "crosses".to_string(),
+        Some(f) => format!("replay fails at {:.0} mm", (f.position - start) * MM),
+    };
+    svg(&figure(
+        "plan-replay-pitch",
+        &format!("{title}: front unit pitch ({verdict})"),
+        "travel of p11 (mm)",
+        "η1 (deg)",
+        vec![
+            series("replayed on the wall", replayed),
+            series("planned (key states)", planned),
+        ],
+    ))
+}

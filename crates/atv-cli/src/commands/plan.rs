@@ -165,6 +165,14 @@ pub struct PlanArgs {
     /// wall top beside it (written whole or not at all; the plan still goes to stdout).
     #[arg(long, value_name = "FILE")]
     animate: Option<std::path::PathBuf>,
+
+    /// Also write the plan replayed by the crossing simulation (`atv cross --plan` on the
+    /// plan's wall) to FILE as an SVG chart: the front unit's pitch against the travel of
+    /// p11, replayed and as planned (Figure 32's model curve). A replay that fails on the
+    /// way is drawn up to the failure, named in the title; the plan's output and exit
+    /// status are the same with or without it.
+    #[arg(long, value_name = "FILE")]
+    replay_svg: Option<std::path::PathBuf>,
 }
 
 /// Today's columns of a two-unit vehicle, before the chain columns.
@@ -399,6 +407,27 @@ fn failure(error: PlanError, args: &PlanArgs) -> Failure {
     }
 }
 
+/// Replays `plan` on its wall and writes the front-unit pitch chart to `path`.
+fn write_replay_svg(
+    path: &std::path::Path,
+    vehicle: &atv_vehicle::Vehicle,
+    plan: &atv_planning::Plan,
+    wall_height_mm: f64,
+) -> Result<(), Failure> {
+    let replay =
+        atv_planning::replay_wall_plan(vehicle, plan, &atv_planning::CrossRequest::default())
+            .map_err(|error| bad_input(format!("--replay-svg: {error}")))?;
+    let title = format!("{} mm wall, the plan replayed", wall_height_mm);
+    let svg = atv_report::figures::plan_replay_pitch(plan, &replay, &title)
+        .map_err(|error| bad_input(format!("--replay-svg: {error}")))?;
+    crate::files::write_atomically(path, &svg).map_err(|(path, error)| {
+        bad_input(format!(
+            "--replay-svg: cannot write {}: {error}",
+            path.display()
+        ))
+    })
+}
+
 /// Runs `atv plan`.
 pub fn run(source: &VehicleSource, args: &PlanArgs) -> Result<String, Failure> {
     // Every numeric flag was range-checked by clap (crate::flags); what is left depends
@@ -441,6 +470,9 @@ pub fn run(source: &VehicleSource, args: &PlanArgs) -> Result<String, Failure> {
     let plan = plan_wall_crossing(&loaded.vehicle, &request).map_err(|e| failure(e, args))?;
     if let Some(path) = &args.animate {
         crate::files::write_plan_animation(path, &loaded.vehicle, &plan)?;
+    }
+    if let Some(path) = &args.replay_svg {
+        write_replay_svg(path, &loaded.vehicle, &plan, args.wall_height_mm)?;
     }
     let report = PlanRecord::new(&loaded.vehicle, &plan);
     match args.format {
