@@ -438,8 +438,9 @@ const MAX_RESOLUTIONS: f64 = 1e6;
 /// The largest size of `kind` the vehicle crosses under `schedule`.
 ///
 /// Sizes are `k · resolution` for whole k from 1 to the largest not above `max`. The
-/// coarse scan takes k = 1, 1 + s, 1 + 2s, … and the top (s the least whole step giving at
-/// most `coarse_intervals` intervals), solved in parallel. Between the last crossing and
+/// smallest is tried first (if it fails, so does the search: [`Reach::NoneCrosses`]);
+/// then the coarse scan takes k = 1 + s, 1 + 2s, … and the top (s the least whole step
+/// giving at most `coarse_intervals` intervals), solved in parallel. Between the last crossing and
 /// the first failing scan size, bisection runs on whole k: the bracket is widened to a
 /// power of two above its failing end, where every k counts as failing unsimulated (the
 /// monotone assumption), so every midpoint is whole and the search ends on adjacent k.
@@ -471,10 +472,26 @@ pub fn search(
     if grid.last().is_some_and(|&last| last < top) {
         grid.push(top);
     }
-    let scanned: Vec<Option<LimitingEvent>> = grid
-        .par_iter()
-        .map(|&k| trial(k))
-        .collect::<Result<_, _>>()?;
+    // The smallest size first, alone: where even it fails (today's model, often) the
+    // scan above it would be wasted.
+    if let Some(event) = trial(grid[0])? {
+        return Ok(ScheduleReach {
+            schedule,
+            reach: Reach::NoneCrosses {
+                smallest: size(grid[0]),
+                event,
+            },
+            crosses_again: None,
+            simulations: 1,
+        });
+    }
+    let mut scanned: Vec<Option<LimitingEvent>> = vec![None];
+    scanned.extend(
+        grid[1..]
+            .par_iter()
+            .map(|&k| trial(k))
+            .collect::<Result<Vec<_>, _>>()?,
+    );
     let mut simulations = grid.len();
     let first_fail = scanned
         .iter()

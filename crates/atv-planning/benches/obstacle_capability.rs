@@ -1,0 +1,44 @@
+//! How long one obstacle capability takes (`atv capability --obstacle`): one search (the
+//! neutral schedule, the coarse scan and bisection to 1 mm) and the whole capability (every
+//! candidate schedule with and without pitch adjustment), on a step up and a trench.
+
+// criterion_group! defines undocumented functions.
+#![allow(missing_docs)]
+
+use std::hint::black_box;
+
+use atv_planning::obstacle_capability::{
+    ObstacleKind, ScheduleChoice, SearchRequest, obstacle_capability, search,
+};
+use atv_vehicle::Vehicle;
+use criterion::{Criterion, criterion_group, criterion_main};
+
+fn capabilities(c: &mut Criterion) {
+    let vehicle = Vehicle::paper();
+    let mut group = c.benchmark_group("obstacle capability");
+    group.sample_size(10);
+    for (name, kind) in [
+        ("step up", ObstacleKind::StepUp),
+        ("trench 1000 mm deep", ObstacleKind::Trench { depth: 1.0 }),
+    ] {
+        let request = SearchRequest::for_kind(&kind);
+        group.bench_function(format!("{name}, neutral search to 1 mm"), |b| {
+            b.iter(|| {
+                search(
+                    &vehicle,
+                    &kind,
+                    ScheduleChoice::Fixed(0.0),
+                    black_box(&request),
+                )
+                .ok()
+            })
+        });
+        group.bench_function(format!("{name}, with and without pitch"), |b| {
+            b.iter(|| obstacle_capability(&vehicle, &kind, black_box(&request)).ok())
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, capabilities);
+criterion_main!(benches);
