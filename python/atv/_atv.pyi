@@ -94,6 +94,13 @@ class Plan(_Record):
 class Crossing(_Record):
     """A simulated crossing of a terrain (`atv cross`): `crosses`, `failure`, `samples`."""
 
+@final
+class ObstacleCapability(_Record):
+    """The largest obstacle of a kind the crossing simulation crosses (`atv capability
+    --obstacle`): `obstacle`, `with_pitch`, `without_pitch`, `with_pitch_candidates`."""
+
+_ObstacleKind = Literal["step-up", "step-down", "trench", "slope", "stairs", "wall"]
+
 _PressureLaw = Literal["linear", "quadratic"]
 
 @final
@@ -181,6 +188,21 @@ class Vehicle:
         self, wall_height_mm: float | None = None, *, step_mm: float = 0.5
     ) -> Capability:
         """The highest climbable wall; with wall_height_mm, each phase's clearance."""
+    def obstacle_capability(
+        self,
+        kind: _ObstacleKind,
+        *,
+        width_mm: float | None = None,
+        depth_mm: float | None = None,
+        run_mm: float | None = None,
+        count: int | None = None,
+        length_mm: float | None = None,
+        max_mm: float | None = None,
+        max_deg: float | None = None,
+        resolution_mm: float | None = None,
+        resolution_deg: float | None = None,
+    ) -> ObstacleCapability:
+        """The largest obstacle of `kind` crossed, with and without pitch; GIL released."""
     def plan(
         self,
         wall_height_mm: float = 400.0,

@@ -210,3 +210,24 @@ def test_crossing_is_the_command_lines(cli):
         atv.Vehicle.paper().cross(wall, step_mm=6)
     with pytest.raises(ValueError, match="stroke_changes_mm"):
         atv.Vehicle.paper().cross(wall, stroke_changes_mm=[0.0])
+
+
+def test_obstacle_capability_is_the_command_lines(cli):
+    v = atv.Vehicle.paper()
+    found = v.obstacle_capability("trench", resolution_mm=2, max_mm=8)
+    same_as_cli(
+        found, cli, "capability", "--obstacle", "trench", "--resolution-mm", "2",
+        "--max-mm", "8",
+    )
+    assert found.obstacle == "trench"
+    assert found.depth_mm == 1000.0
+    for side in ("with_pitch", "without_pitch"):
+        assert {"width_mm", "first_failing_width_mm", "limiting_event", "schedule"} <= set(
+            found[side]
+        )
+    with pytest.raises(ValueError, match="kind"):
+        v.obstacle_capability("moat")
+    with pytest.raises(ValueError, match="width_mm"):
+        v.obstacle_capability("trench", width_mm=300)
+    with pytest.raises(ValueError, match="max_deg"):
+        v.obstacle_capability("step-up", max_deg=10)

@@ -37,6 +37,18 @@ pub const FIXED_STROKES: usize = 5;
 /// Most coarse-scan intervals a search asks for by default.
 pub const DEFAULT_COARSE_INTERVALS: usize = 8;
 
+/// A wall's thickness unless given, m: the paper's wall (Section 5.3).
+pub const DEFAULT_WALL_WIDTH: f64 = 0.1;
+/// A trench's depth unless given, m: deeper than a road wheel or span dips into a trench
+/// the vehicle bridges, so the width is what limits.
+pub const DEFAULT_TRENCH_DEPTH: f64 = 1.0;
+/// A stair tread's depth unless given, m (a common building stair).
+pub const DEFAULT_STAIR_RUN: f64 = 0.29;
+/// Steps in a flight unless given.
+pub const DEFAULT_STAIR_COUNT: u32 = 4;
+/// A slope's length along the ramp unless given, m.
+pub const DEFAULT_SLOPE_LENGTH: f64 = 2.0;
+
 /// A kind of obstacle, with every size but the one searched.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]

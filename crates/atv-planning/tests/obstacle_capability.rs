@@ -3,6 +3,9 @@
 //! first failing size it fails with the reported event. Coarse resolutions keep the
 //! searches short; the relations hold at any resolution.
 
+// Sizes are whole resolutions, as a user types them: compared exactly.
+#![allow(clippy::float_cmp)]
+
 use atv_planning::obstacle_capability::{
     LimitingEvent, ObstacleKind, Reach, ScheduleChoice, ScheduleReach, SearchRequest,
     candidate_schedules, obstacle_capability, search, try_size,

@@ -144,6 +144,12 @@ result_class!(
     "A simulated crossing of a terrain (`atv cross`): crosses, failure, samples."
 );
 
+result_class!(
+    ObstacleCapabilityResult,
+    "ObstacleCapability",
+    "The largest obstacle of a kind the crossing simulation crosses (`atv capability --obstacle`): with_pitch, without_pitch, with_pitch_candidates."
+);
+
 /// Registers the result classes.
 pub fn add_classes(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_class::<Attitude>()?;
@@ -153,5 +159,6 @@ pub fn add_classes(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_class::<CapabilityResult>()?;
     module.add_class::<PlanResult>()?;
     module.add_class::<CrossResult>()?;
+    module.add_class::<ObstacleCapabilityResult>()?;
     Ok(())
 }

@@ -25,7 +25,8 @@ use crate::errors::{
     bad_argument, capability_error, drive_error, plan_error, solve_error, vehicle_error,
 };
 use crate::records::{
-    Attitude, CapabilityResult, CrossResult, Drive, DriveSweep, PlanResult, PressureResult,
+    Attitude, CapabilityResult, CrossResult, Drive, DriveSweep, ObstacleCapabilityResult,
+    PlanResult, PressureResult,
 };
 use crate::strokes::Strokes;
 
@@ -661,6 +662,166 @@ impl Vehicle {
                 other => bad_argument("stroke_changes_mm", other),
             })?;
         CrossResult::new(py, &record)
+    }
+
+    /// The largest obstacle of `kind` (`"step-up"`, `"step-down"`, `"trench"`, `"slope"`,
+    /// `"stairs"`, `"wall"`) the crossing simulation gets the vehicle over, with and without
+    /// pitch adjustment (`atv capability --obstacle`): the same search, defaults and keys.
+    /// Each size argument applies to its kinds only (`width_mm` a wall's thickness,
+    /// `depth_mm` a trench's depth, `run_mm` and `count` the stairs', `length_mm` a
+    /// slope's; `max_deg` / `resolution_deg` for a slope, `max_mm` / `resolution_mm` for
+    /// the rest). Solved with the GIL released; it takes as long as the command.
+    #[pyo3(signature = (kind, *, width_mm=None, depth_mm=None, run_mm=None, count=None, length_mm=None, max_mm=None, max_deg=None, resolution_mm=None, resolution_deg=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn obstacle_capability(
+        &self,
+        py: Python<'_>,
+        kind: &str,
+        width_mm: Option<f64>,
+        depth_mm: Option<f64>,
+        run_mm: Option<f64>,
+        count: Option<u32>,
+        length_mm: Option<f64>,
+        max_mm: Option<f64>,
+        max_deg: Option<f64>,
+        resolution_mm: Option<f64>,
+        resolution_deg: Option<f64>,
+    ) -> PyResult<ObstacleCapabilityResult> {
+        use atv::planning::obstacle_capability::{
+            DEFAULT_SLOPE_LENGTH, DEFAULT_STAIR_COUNT, DEFAULT_STAIR_RUN, DEFAULT_TRENCH_DEPTH,
+            DEFAULT_WALL_WIDTH, ObstacleKind, SearchRequest, obstacle_capability,
+        };
+        use atv::records::ObstacleCapabilityRecord;
+        let length = |name: &str, value: Option<f64>, default: f64| -> PyResult<f64> {
+            match value {
+                None => Ok(default),
+                Some(mm)
+                    if mm.is_finite()
+                        && (atv::terrain::MIN_SIZE_MM..=atv::terrain::MAX_SIZE_MM)
+                            .contains(&mm) =>
+                {
+                    Ok(mm / crate::MM_PER_M)
+                }
+                Some(mm) => Err(bad_argument(
+                    name,
+                    format!(
+                        "{mm}: must be a number ≥ {} and ≤ {} mm",
+                        atv::terrain::MIN_SIZE_MM,
+                        atv::terrain::MAX_SIZE_MM
+                    ),
+                )),
+            }
+        };
+        let given = [
+            ("width_mm", width_mm.is_some()),
+            ("depth_mm", depth_mm.is_some()),
+            ("run_mm", run_mm.is_some()),
+            ("count", count.is_some()),
+            ("length_mm", length_mm.is_some()),
+            ("max_mm", max_mm.is_some()),
+            ("resolution_mm", resolution_mm.is_some()),
+            ("max_deg", max_deg.is_some()),
+            ("resolution_deg", resolution_deg.is_some()),
+        ];
+        let (obstacle, applies): (ObstacleKind, &[&str]) = match kind {
+            "step-up" => (ObstacleKind::StepUp, &["max_mm", "resolution_mm"]),
+            "step-down" => (ObstacleKind::StepDown, &["max_mm", "resolution_mm"]),
+            "wall" => (
+                ObstacleKind::Wall {
+                    width: length("width_mm", width_mm, DEFAULT_WALL_WIDTH)?,
+                },
+                &["width_mm", "max_mm", "resolution_mm"],
+            ),
+            "trench" => (
+                ObstacleKind::Trench {
+                    depth: length("depth_mm", depth_mm, DEFAULT_TRENCH_DEPTH)?,
+                },
+                &["depth_mm", "max_mm", "resolution_mm"],
+            ),
+            "stairs" => {
+                let count = count.unwrap_or(DEFAULT_STAIR_COUNT);
+                if !(1..=atv::terrain::MAX_STAIRS).contains(&count) {
+                    return Err(bad_argument(
+                        "count",
+                        format!(
+                            "{count}: must be between 1 and {}",
+                            atv::terrain::MAX_STAIRS
+                        ),
+                    ));
+                }
+                (
+                    ObstacleKind::Stairs {
+                        run: length("run_mm", run_mm, DEFAULT_STAIR_RUN)?,
+                        count,
+                    },
+                    &["run_mm", "count", "max_mm", "resolution_mm"],
+                )
+            }
+            "slope" => (
+                ObstacleKind::Slope {
+                    length: length("length_mm", length_mm, DEFAULT_SLOPE_LENGTH)?,
+                },
+                &["length_mm", "max_deg", "resolution_deg"],
+            ),
+            other => {
+                return Err(bad_argument(
+                    "kind",
+                    format!("{other:?}: one of step-up, step-down, trench, slope, stairs, wall"),
+                ));
+            }
+        };
+        if let Some((name, _)) = given
+            .iter()
+            .find(|(name, given)| *given && !applies.contains(name))
+        {
+            return Err(bad_argument(
+                name,
+                format!("does not apply to kind {kind:?}"),
+            ));
+        }
+        let mut request = SearchRequest::for_kind(&obstacle);
+        let in_range = |name: &str, value: f64, low: f64, high: f64| {
+            if value.is_finite() && (low..=high).contains(&value) {
+                Ok(value)
+            } else {
+                Err(bad_argument(
+                    name,
+                    format!("{value}: must be a number ≥ {low} and ≤ {high}"),
+                ))
+            }
+        };
+        if let Some(mm) = max_mm {
+            request.max = length("max_mm", Some(mm), 0.0)?;
+        }
+        if let Some(mm) = resolution_mm {
+            request.resolution = in_range("resolution_mm", mm, atv::terrain::MIN_SIZE_MM, 1_000.0)?
+                / crate::MM_PER_M;
+        }
+        if let Some(deg) = max_deg {
+            request.max = in_range("max_deg", deg, 0.01, 89.0)?.to_radians();
+        }
+        if let Some(deg) = resolution_deg {
+            request.resolution = in_range("resolution_deg", deg, 0.01, 10.0)?.to_radians();
+        }
+        let vehicle = &self.inner;
+        let record = py
+            .detach(|| {
+                obstacle_capability(vehicle, &obstacle, &request)
+                    .map(|found| ObstacleCapabilityRecord::new(&found))
+            })
+            .map_err(|error| {
+                use atv::planning::ObstacleCapabilityError as E;
+                let unit = if obstacle.size_is_angle() {
+                    "deg"
+                } else {
+                    "mm"
+                };
+                match &error {
+                    E::BadRequest { field, .. } => bad_argument(&format!("{field}_{unit}"), &error),
+                    _ => bad_argument("kind", &error),
+                }
+            })?;
+        ObstacleCapabilityResult::new(py, &record)
     }
 
     /// The static attitude at every stroke change from `from_mm` to `to_mm` (default: the

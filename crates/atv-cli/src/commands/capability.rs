@@ -5,7 +5,8 @@
 
 use atv_planning::capability::{CapabilityError, capability, clearances};
 use atv_planning::obstacle_capability::{
-    ObstacleCapabilityError, ObstacleKind, SearchRequest, obstacle_capability,
+    DEFAULT_SLOPE_LENGTH, DEFAULT_STAIR_COUNT, DEFAULT_STAIR_RUN, DEFAULT_TRENCH_DEPTH,
+    DEFAULT_WALL_WIDTH, ObstacleCapabilityError, ObstacleKind, SearchRequest, obstacle_capability,
 };
 use atv_records::capability::PhaseAttitudeRecord;
 use atv_records::{CapabilityRecord, ObstacleCapabilityRecord, ObstacleReachRecord};
@@ -341,7 +342,7 @@ fn obstacle_request(
     args: &CapabilityArgs,
     kind: ObstacleArg,
 ) -> Result<(ObstacleKind, SearchRequest), Failure> {
-    let mm = |value: Option<f64>, default: f64| value.unwrap_or(default) / MM;
+    let mm = |value: Option<f64>, default: f64| value.map_or(default, |v| v / MM);
     let kind_name = kind
         .to_possible_value()
         .map_or_else(String::new, |v| v.get_name().to_string());
@@ -400,17 +401,17 @@ fn obstacle_request(
         ObstacleArg::StepUp => ObstacleKind::StepUp,
         ObstacleArg::StepDown => ObstacleKind::StepDown,
         ObstacleArg::Wall => ObstacleKind::Wall {
-            width: mm(args.width_mm, 100.0),
+            width: mm(args.width_mm, DEFAULT_WALL_WIDTH),
         },
         ObstacleArg::Trench => ObstacleKind::Trench {
-            depth: mm(args.depth_mm, 1000.0),
+            depth: mm(args.depth_mm, DEFAULT_TRENCH_DEPTH),
         },
         ObstacleArg::Stairs => ObstacleKind::Stairs {
-            run: mm(args.run_mm, 290.0),
-            count: args.count.unwrap_or(4),
+            run: mm(args.run_mm, DEFAULT_STAIR_RUN),
+            count: args.count.unwrap_or(DEFAULT_STAIR_COUNT),
         },
         ObstacleArg::Slope => ObstacleKind::Slope {
-            length: mm(args.length_mm, 2000.0),
+            length: mm(args.length_mm, DEFAULT_SLOPE_LENGTH),
         },
     };
     let mut request = SearchRequest::for_kind(&kind);
