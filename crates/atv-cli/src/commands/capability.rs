@@ -55,8 +55,8 @@ planner's schedule for each size (`atv cross --plan`; a wall and a step up only)
 and 5 fixed common strokes across the cylinders' range (`schedule` names the one that won;
 every one is listed under with_pitch_candidates). Checks: `atv terrain KIND --SIZE X >
 t.json && atv cross --terrain t.json [--plan]` crosses at the answer and fails one
-resolution above. Each crossing takes up to a few seconds today, and a search several
-dozen of them: expect minutes at the default resolution.
+resolution above. A search simulates up to a few dozen crossings, each up to a few
+seconds: a coarser --resolution-mm or a lower --max-mm makes it quicker.
 
 Examples:
   atv capability --obstacle step-up --format json
