@@ -452,10 +452,11 @@ const MAX_RESOLUTIONS: f64 = 1e6;
 /// Sizes are `k · resolution` for whole k from 1 to the largest not above `max`. The
 /// smallest is tried first (if it fails, so does the search: [`Reach::NoneCrosses`]);
 /// then the coarse scan takes k = 1 + s, 1 + 2s, … and the top (s the least whole step
-/// giving at most `coarse_intervals` intervals), solved in parallel. Between the last crossing and
-/// the first failing scan size, bisection runs on whole k: the bracket is widened to a
-/// power of two above its failing end, where every k counts as failing unsimulated (the
-/// monotone assumption), so every midpoint is whole and the search ends on adjacent k.
+/// giving at most `coarse_intervals` intervals), solved in parallel. Between the last
+/// crossing and the first failing scan size, bisection runs on whole k: the bracket is
+/// widened to a power of two above its failing end, where every k counts as failing
+/// unsimulated (the monotone assumption), so every midpoint is whole and the search ends
+/// on adjacent k.
 ///
 /// # Errors
 ///
