@@ -90,3 +90,45 @@ fn a_named_sweep_row_serialises_as_its_columns() {
     assert_eq!(value["status"], "ok");
     assert!(matches!(row.cells[0], SweepCell::Number(v) if v == -26.0));
 }
+
+#[test]
+fn an_obstacle_reach_names_its_size_by_the_kind_and_claims_no_size_when_none_crosses() {
+    use atv_planning::obstacle_capability::{
+        LimitingEvent, ObstacleKind, Reach, ScheduleChoice, ScheduleReach,
+    };
+    let slope = ObstacleKind::Slope { length: 2.0 };
+    let found = ScheduleReach {
+        schedule: ScheduleChoice::Fixed(-0.025),
+        reach: Reach::NoneCrosses {
+            smallest: 0.1f64.to_radians(),
+            event: LimitingEvent::NoStart("cannot stand".to_string()),
+        },
+        crosses_again: None,
+        simulations: 1,
+    };
+    let record = crate::ObstacleReachRecord::new(&slope, &found);
+    let json: serde_json::Value =
+        serde_json::from_str(&crate::to_json(&record).expect("JSON")).expect("parses");
+    assert!(json["angle_deg"].is_null());
+    assert_eq!(json["first_failing_angle_deg"], 0.1);
+    assert_eq!(json["outcome"], "none_crosses");
+    assert_eq!(json["schedule"], "fixed stroke_change_mm = -25");
+    assert_eq!(
+        json["limiting_event"],
+        "no attitude at the start: cannot stand"
+    );
+    assert!(json["limiting_position_mm"].is_null());
+    let bracketed = ScheduleReach {
+        reach: Reach::Bracketed {
+            crosses: 0.123,
+            fails: 0.124,
+            event: LimitingEvent::NoStart("x".to_string()),
+        },
+        ..found
+    };
+    let trench = ObstacleKind::Trench { depth: 1.0 };
+    let json = serde_json::to_value(crate::ObstacleReachRecord::new(&trench, &bracketed))
+        .expect("a value");
+    assert_eq!(json["width_mm"], 123.0);
+    assert_eq!(json["first_failing_width_mm"], 124.0);
+}
