@@ -10,9 +10,9 @@
 //!   for the stroke and the sprocket speed, and feasibility checks along them (pass, fail
 //!   or unchecked), at the reference speed, in a given total time or as fast as the
 //!   actuator limits allow.
-//! - [`obstacle_capability`]: the largest step, trench, slope, flight of stairs or wall the
-//!   crossing simulation gets the vehicle over, with and without pitch adjustment, and
-//!   what stops it just above.
+//! - [`obstacle_capability`](mod@obstacle_capability): the largest step, trench, slope,
+//!   flight of stairs or wall the crossing simulation gets the vehicle over, with and
+//!   without pitch adjustment, and what stops it just above.
 //! - [`replay`]: a wall plan replayed through the crossing simulation on its wall.
 //! - [`limits`]: the vehicle's actuator limits, each named by its vehicle-file field.
 //! - [`timing`]: speed profiles along the path and the time-optimal one under speed caps
