@@ -96,6 +96,14 @@ fn figures() -> Result<()> {
         "fig28-key-states-400mm".to_string(),
         atv_report::drawing::key_states(&paper, &plan)?,
     ));
+    // The paper's Figure 32, the model curve: the plan replayed by the crossing
+    // simulation, the front unit's pitch against travel (up to a failure, if one).
+    let replay =
+        atv_planning::replay_wall_plan(&paper, &plan, &atv_planning::CrossRequest::default())?;
+    drawn.push((
+        "fig32-replay-pitch-400mm".to_string(),
+        atv_report::figures::plan_replay_pitch(&plan, &replay, "400 mm wall, the plan replayed")?,
+    ));
     for (name, svg) in &drawn {
         write(&directory.join(format!("{name}.svg")), svg)?;
     }

@@ -32,11 +32,11 @@ use crate::statics::{
     UnitAttitude, WheelAttitude, WheelState, joint_attitudes,
 };
 pub use crate::track::ContactPart;
-use crate::track::{Bearing, TrackSolution, TrackSolveFailure, TrackWheelState};
+use crate::track::{Bearing, PoseJacobian, TrackSolution, TrackSolveFailure, TrackWheelState};
 use crate::track::{COMPLIANCE_DEPTH, CONTACT_TOLERANCE};
 
 /// Placement converged when the leading edge is within this of the position, m.
-const PLACEMENT_TOLERANCE: f64 = 1e-9;
+const PLACEMENT_TOLERANCE: f64 = 1e-7;
 /// Most solves spent on the placement.
 const MAX_PLACEMENT_SOLVES: usize = 60;
 /// How far below the ground a rigid point may sit: round-off only, m.
@@ -130,6 +130,8 @@ struct TerrainStart {
     /// Every road wheel's reach (sin of its arm angle), per unit: where the arms'
     /// balance starts (which side of a corner a wheel is on).
     reaches: Vec<Vec<f64>>,
+    /// The track model's last Jacobian, to start the next solve with.
+    jacobian: Option<PoseJacobian>,
     /// Whether the track model (not the static solver) gave the attitude.
     track_model: bool,
 }
@@ -530,6 +532,7 @@ fn attitude_at_offset(
                     hint,
                     traction: 0.0,
                     reaches: arm_reaches(attitude),
+                    jacobian: None,
                     track_model: false,
                 },
                 attitude: attitude.clone(),
@@ -575,11 +578,12 @@ fn attitude_at_offset(
         .into_iter()
         .map(|(start, reaches)| (start, reaches, false))
         .chain(settling.map(|(start, reaches)| (start, reaches, true)));
+    let jacobian = start.and_then(|s| s.jacobian);
     for (start, reaches, settle) in attempts {
         let solution = if settle {
             asm.settle_tracks(&rigid, start, &reaches)
         } else {
-            asm.solve_tracks(&rigid, start, &reaches)
+            asm.solve_tracks(&rigid, start, &reaches, jacobian.as_ref())
         };
         match solution {
             Ok(solution) => {
@@ -623,6 +627,7 @@ fn attitude_at_offset(
                         hint: attitude.hint(),
                         traction: solution.traction_ratio,
                         reaches: solution.tracks.iter().map(|t| t.reaches.clone()).collect(),
+                        jacobian: solution.jacobian,
                         track_model: true,
                     },
                     attitude,

@@ -331,7 +331,8 @@ impl UnitFrame {
         self.pitched.arm(reach).load
     }
 
-    fn forces(&self, reaches: &[f64]) -> RunForces {
+    /// The run's forces at `reaches`; the bearings listed only when `record`.
+    fn forces(&self, reaches: &[f64], record: bool) -> RunForces {
         let n = self.wheel_count();
         let centres: Vec<Point> = (0..n).map(|k| self.centre(k, reaches[k])).collect();
         // Envelopes front to back: sprocket, wheels, idler.
@@ -383,7 +384,9 @@ impl UnitFrame {
                 if (1..=n).contains(&e) {
                     own[e - 1] += force * touch.normal;
                 }
-                found.push((part_of(e), touch, force));
+                if record {
+                    found.push((part_of(e), touch, force));
+                }
             };
         for e in 0..n + 2 {
             touches.clear();
@@ -453,15 +456,17 @@ impl UnitFrame {
                         if (1..=n).contains(&back) {
                             shares[back - 1] += t * force * normal;
                         }
-                        bearings.push((
-                            ContactPart::Span {
-                                unit: self.unit,
-                                span: front,
-                                wheels: n,
-                            },
-                            touch,
-                            force,
-                        ));
+                        if record {
+                            bearings.push((
+                                ContactPart::Span {
+                                    unit: self.unit,
+                                    span: front,
+                                    wheels: n,
+                                },
+                                touch,
+                                force,
+                            ));
+                        }
                     }
                 }
             }
@@ -487,7 +492,7 @@ impl UnitFrame {
     /// balances the ground between the bounds, or the wheel hangs free with nothing to
     /// carry, or sits on its stop with more than its bar can take.
     fn residual(&self, reaches: &[f64], scale: f64) -> Vec<f64> {
-        let forces = self.forces(reaches);
+        let forces = self.forces(reaches, false);
         reaches
             .iter()
             .zip(&forces.loads)
@@ -554,19 +559,20 @@ impl UnitFrame {
             }
             // Wheel k's balance depends on wheels k − 1, k and k + 1 only (through the
             // spans beside it): the Jacobian is tridiagonal, so every third wheel is moved
-            // at once — three pairs of evaluations whatever the wheel count.
+            // at once — three evaluations (forward differences) whatever the wheel count.
             let mut matrix = vec![0.0; n * n];
+            // Away from the upper bound, so that the clamp does not hide the slope.
+            let signed = |j: usize| if s[j] + step > self.high { -step } else { step };
             for colour in 0..3.min(n) {
-                let (mut plus, mut minus) = (s.clone(), s.clone());
+                let mut plus = s.clone();
                 for j in (colour..n).step_by(3) {
-                    plus[j] += step;
-                    minus[j] -= step;
+                    plus[j] += signed(j);
                 }
-                let (rp, rm) = (self.residual(&plus, scale), self.residual(&minus, scale));
+                let rp = self.residual(&plus, scale);
                 for i in 0..n {
                     for j in [i.wrapping_sub(1), i, i + 1] {
                         if j < n && j % 3 == colour {
-                            matrix[i * n + j] = (rp[i] - rm[i]) / (2.0 * step);
+                            matrix[i * n + j] = (rp[i] - r[i]) / signed(j);
                         }
                     }
                 }
@@ -669,7 +675,7 @@ impl Assembly<'_> {
     ) -> Result<UnitTrack, TrackFailure> {
         let frame = self.unit_frame(pose, unit)?;
         let reaches = frame.solve(start)?;
-        let forces = frame.forces(&reaches);
+        let forces = frame.forces(&reaches, true);
         let wheels = (0..frame.wheel_count())
             .map(|k| {
                 let reach = reaches[k];
@@ -728,7 +734,12 @@ pub(crate) struct TrackSolution {
     /// Vertical force (N), moment (N·m) and horizontal force (N) left.
     pub residuals: [f64; 3],
     pub iterations: usize,
+    /// The Jacobian of the residuals in (ψ, Z_A, μ) last used: the next step's start.
+    pub jacobian: Option<PoseJacobian>,
 }
+
+/// ∂(vertical force, moment, horizontal force)/∂(ψ, Z_A, μ).
+pub(crate) type PoseJacobian = [[f64; 3]; 3];
 
 /// Why [`Assembly::solve_tracks`] found no equilibrium.
 #[derive(Debug, Clone, PartialEq)]
@@ -775,6 +786,24 @@ impl Assembly<'_> {
         rigid: &Rigid<'_>,
         start: (f64, f64, f64),
         reaches: &[Vec<f64>],
+        jacobian: Option<&PoseJacobian>,
+    ) -> Result<TrackSolution, TrackSolveFailure> {
+        // A nearby pose's Jacobian first (the chord method: one evaluation a step), then
+        // central differences.
+        if let Some(jacobian) = jacobian
+            && let Ok(solution) = self.solve_tracks_with(rigid, start, reaches, Some(jacobian))
+        {
+            return Ok(solution);
+        }
+        self.solve_tracks_with(rigid, start, reaches, None)
+    }
+
+    fn solve_tracks_with(
+        &self,
+        rigid: &Rigid<'_>,
+        start: (f64, f64, f64),
+        reaches: &[Vec<f64>],
+        fixed: Option<&PoseJacobian>,
     ) -> Result<TrackSolution, TrackSolveFailure> {
         let span = self.vehicle.units()[0].pivot_span;
         let mut options = NewtonOptions::new(3, [self.weight, self.weight * span, self.weight]);
@@ -783,21 +812,37 @@ impl Assembly<'_> {
         options.max_iterations = 60;
         // A step of more than ~3° or 20 mm leaves the neighbourhood the start stands in.
         options.max_step = [0.05, 0.02, 0.5];
+        if fixed.is_some() {
+            options.max_iterations = 12;
+            options.max_backtracks = 4;
+        }
         let steps = [1e-8, 1e-8, 1e-7];
+        let last = std::cell::Cell::new(fixed.copied());
+        // Every evaluation balances the arms from the last one's: a nearby pose's arms
+        // are the best start, and most evaluations are a Jacobian's small steps.
+        let carried = std::cell::RefCell::new(reaches.to_vec());
+        let evaluate = |x: &[f64; 3]| {
+            let start = carried.borrow().clone();
+            let (residual, tracks) = self.track_residual(rigid, x, &start)?;
+            *carried.borrow_mut() = tracks.iter().map(|t| t.reaches.clone()).collect();
+            Some(residual)
+        };
         let outcome = damped_newton(
             [start.0, start.1, start.2],
             &options,
             |x| {
-                self.track_residual(rigid, x, reaches)
-                    .map(|(residual, _)| Evaluation {
-                        residual,
-                        extra: (),
-                    })
+                evaluate(x).map(|residual| Evaluation {
+                    residual,
+                    extra: (),
+                })
             },
             |x, _| {
-                central_difference_jacobian(x, 3, &steps, |x| {
-                    self.track_residual(rigid, x, reaches).map(|(r, _)| r)
-                })
+                if let Some(fixed) = fixed {
+                    return Some(*fixed);
+                }
+                let jacobian = central_difference_jacobian(x, 3, &steps, evaluate);
+                last.set(jacobian);
+                jacobian
             },
             |_, _, _| false,
         )
@@ -808,8 +853,9 @@ impl Assembly<'_> {
             return Err(TrackSolveFailure::NoEquilibrium { norm: outcome.norm });
         }
         let x = outcome.x;
+        let start = carried.borrow().clone();
         let (residuals, tracks) = self
-            .track_residual(rigid, &x, reaches)
+            .track_residual(rigid, &x, &start)
             .ok_or(TrackSolveFailure::NoEquilibrium { norm: outcome.norm })?;
         Ok(TrackSolution {
             link_angle: x[0],
@@ -818,6 +864,7 @@ impl Assembly<'_> {
             tracks,
             residuals,
             iterations: outcome.iterations,
+            jacobian: last.get(),
         })
     }
 
@@ -948,9 +995,12 @@ impl Assembly<'_> {
                     }
                 });
                 if crossed {
-                    if let Ok(solution) =
-                        self.solve_tracks(rigid, (psi - sign * 0.5 * step, z, traction), &carried)
-                    {
+                    if let Ok(solution) = self.solve_tracks(
+                        rigid,
+                        (psi - sign * 0.5 * step, z, traction),
+                        &carried,
+                        None,
+                    ) {
                         return Ok(solution);
                     }
                     // Newton cannot polish it (the contacts change inside the bracket):
@@ -993,6 +1043,7 @@ impl Assembly<'_> {
                                 tracks,
                                 residuals,
                                 iterations: 0,
+                                jacobian: None,
                             });
                         }
                     }

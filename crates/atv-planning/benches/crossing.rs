@@ -1,6 +1,7 @@
-//! How long a simulated crossing takes (`atv cross`): flat ground (every step the static
-//! solver's answer) and the stairs up to where the model's equilibrium ends (the track
-//! model with a span on the first edge), both at 1 mm steps.
+//! How long a simulated crossing takes (`atv cross`), at 1 mm steps: flat ground (every
+//! step the static solver's answer), the stairs fixture at neutral (the compliant track
+//! model over every edge), and the paper's 400 mm wall under its plan (issue 15's
+//! target: ≤ 50 ms; it ends where the replay fails).
 
 // criterion_group! defines undocumented functions.
 #![allow(missing_docs)]
@@ -35,6 +36,11 @@ fn crossings(c: &mut Criterion) {
             b.iter(|| simulate_crossing(&vehicle, &ground, black_box(&neutral), &request).ok())
         });
     }
+    let plan = atv_planning::plan_wall_crossing(&vehicle, &atv_planning::PlanRequest::paper(0.4))
+        .expect("the paper's plan");
+    group.bench_function("400 mm wall under its plan at 1 mm steps", |b| {
+        b.iter(|| atv_planning::replay_wall_plan(&vehicle, black_box(&plan), &request).ok())
+    });
     group.finish();
 }
 

@@ -227,6 +227,28 @@ pub fn vehicle_report(vehicle: &Vehicle, with_files: bool) -> Result<VehicleRepo
                 crate::drawing::key_states(vehicle, plan)
                     .map_err(|error| ReportError::Model(error.to_string()))?,
             ));
+            // The plan replayed by the crossing simulation on its wall: the front unit's
+            // pitch against travel (the model curve of the paper's Figure 32).
+            let replay = atv_planning::replay_wall_plan(
+                vehicle,
+                plan,
+                &atv_planning::CrossRequest::default(),
+            )
+            .map_err(|error| ReportError::Model(error.to_string()))?;
+            md.push_str(&match &replay.failure {
+                None => "\nReplayed by the crossing simulation (5 mm steps): it crosses.\n".to_string(),
+                Some(failure) => format!(
+                    "\nReplayed by the crossing simulation (5 mm steps): it does not cross — at {:.2} s, \
+                     position {:.0} mm: {} (docs/model.md, \"Crossing a terrain\").\n",
+                    failure.time,
+                    failure.position * 1e3,
+                    failure.reason
+                ),
+            });
+            files.push((
+                "figures/plan-replay-pitch.svg".to_string(),
+                crate::figures::plan_replay_pitch(plan, &replay, "400 mm wall, the plan replayed")?,
+            ));
         }
         if let Some(rows) = &comparison {
             files.push(("reproduction.md".to_string(), crate::markdown(rows)));

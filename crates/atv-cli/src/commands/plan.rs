@@ -173,6 +173,14 @@ pub struct PlanArgs {
     /// status are the same with or without it.
     #[arg(long, value_name = "FILE")]
     replay_svg: Option<std::path::PathBuf>,
+
+    /// Prove the plan: replay it through the crossing simulation (`atv cross --plan` on
+    /// the plan's wall, 5 mm steps) and exit 2, naming the first failing instant and why,
+    /// if the vehicle does not cross under it; print the plan only if it does. Off by
+    /// default: the paper's own 400 mm plan fails its replay in today's contact model
+    /// (docs/model.md, "Crossing a terrain").
+    #[arg(long)]
+    replay: bool,
 }
 
 /// Today's columns of a two-unit vehicle, before the chain columns.
@@ -473,6 +481,23 @@ pub fn run(source: &VehicleSource, args: &PlanArgs) -> Result<String, Failure> {
     }
     if let Some(path) = &args.replay_svg {
         write_replay_svg(path, &loaded.vehicle, &plan, args.wall_height_mm)?;
+    }
+    if args.replay {
+        let replay = atv_planning::replay_wall_plan(
+            &loaded.vehicle,
+            &plan,
+            &atv_planning::CrossRequest::default(),
+        )
+        .map_err(|error| bad_input(format!("--replay: {error}")))?;
+        if let Some(failure) = &replay.failure {
+            return Err(bad_input(format!(
+                "--replay: the {} mm wall's plan does not cross: it fails at {:.2} s, position {:.0} mm: {}",
+                args.wall_height_mm,
+                failure.time,
+                failure.position * MM,
+                failure.reason
+            )));
+        }
     }
     let report = PlanRecord::new(&loaded.vehicle, &plan);
     match args.format {
