@@ -92,7 +92,8 @@ class Plan(_Record):
 
 @final
 class Crossing(_Record):
-    """A simulated crossing of a terrain (`atv cross`): `crosses`, `failure`, `samples`."""
+    """A simulated crossing of a terrain (`atv cross`): `crosses`, `failure`, `drops_mm`,
+    `samples` (each with `slides`)."""
 
 @final
 class ObstacleCapability(_Record):

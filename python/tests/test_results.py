@@ -195,10 +195,13 @@ def test_crossing_is_the_command_lines(cli):
     wall = str(terrains / "wall-400.json")
     c = atv.Vehicle.paper().cross(wall)
     same_as_cli(c, cli, "cross", "--terrain", wall)
-    # The level front unit runs into the wall's face one step past it.
+    # At neutral the front unit climbs the wall, slides off its back edge, and the
+    # link's hitch comes down on that edge.
     assert c.crosses is False
     assert c.failure["kind"] == "interference"
-    assert c.failure["position_mm"] == pytest.approx(1005.0)
+    assert c.failure["position_mm"] == pytest.approx(2605.0)
+    assert "rear hitch" in c.failure["reason"]
+    assert any(s["slides"] for s in c.samples)
     assert c.samples[0]["units"][1]["pitch_deg"] == pytest.approx(0.0, abs=1e-2)
     flat = atv.Vehicle.from_file(THREE).cross(str(terrains / "flat.json"), distance_mm=100)
     same_as_cli(

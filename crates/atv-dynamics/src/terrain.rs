@@ -37,6 +37,8 @@ use crate::track::{COMPLIANCE_DEPTH, CONTACT_TOLERANCE};
 
 /// Placement converged when the leading edge is within this of the position, m.
 const PLACEMENT_TOLERANCE: f64 = 1e-7;
+/// A placement that stops short of the tolerance still stands within this, m.
+const PLACEMENT_ACCEPTABLE: f64 = 1e-6;
 /// Most solves spent on the placement.
 const MAX_PLACEMENT_SOLVES: usize = 60;
 /// How far below the ground a rigid point may sit: round-off only, m.
@@ -433,8 +435,11 @@ fn solve_placed(
             miss: first,
         });
     };
+    // A placement that stalls within a micrometre (the compliant contacts' round-off
+    // moving the attitude with the frame) stands.
     if let Some(root) = root
         && root.stopped != Stopped::Root
+        && root.last.value.abs() > PLACEMENT_ACCEPTABLE
     {
         return Err(TerrainSolveError::Placement {
             position,
