@@ -135,21 +135,9 @@ impl<'a> Assembly<'a> {
     /// that level; elsewhere the level where the wheel's envelope, swung on its arm from
     /// the free angle towards the stop, first rests on the ground (found by bisection on
     /// the arm angle), the free angle's level when it hangs clear, and the stop angle's
-    /// when even at the stop it would cut into the ground.
-    /// The centre height at which the wheel of a pivot at `pivot` meets the ground (see
-    /// above), choosing among the arm's resting states the one nearest to
-    /// `reference` (the arm's angle below its free angle, θ0 + η − θ, rad, in a nearby pose)
-    /// when given. On a corner one pivot position can have two: the wheel on the corner's
-    /// arc, blocked there from swinging down, or hanging free beyond it; a wheel rolling
-    /// over the corner stays on the arc until its arm reaches the free angle, so a crossing
-    /// follows the state it was in.
-    fn wheel_level_near(
-        &self,
-        pitched: &PitchedBar,
-        arm_length: f64,
-        pivot: Point,
-        reference: Option<f64>,
-    ) -> f64 {
+    /// when even at the stop it would cut into the ground. (The static solver's view of
+    /// a profile; the track model, `crate::track`, has its own contacts.)
+    fn wheel_level(&self, pitched: &PitchedBar, arm_length: f64, pivot: Point) -> f64 {
         if let Some(level) = self.uniform_centre_height {
             return level;
         }
@@ -163,59 +151,6 @@ impl<'a> Assembly<'a> {
         let level_at = |(_, cos): (f64, f64)| self.centre_height_at(pivot.x - arm_length * cos);
         let clearance = |(sin, cos): (f64, f64)| pivot.y - arm_length * sin - level_at((sin, cos));
         let free = pitched.free_sin_cos();
-        // Two resting states need a corner under the arm's swing.
-        let corner_below = || {
-            !self
-                .ground
-                .vertices_between(
-                    pivot.x - arm_length - self.envelope_radius,
-                    pivot.x + arm_length + self.envelope_radius,
-                )
-                .is_empty()
-        };
-        if let Some(reference) = reference.filter(|_| corner_below()) {
-            let (stop_angle, free_angle) = pitched.angle_range();
-            {
-                // The resting states: hanging free when clear there, each angle where the
-                // envelope, swung towards the free angle, starts to cut in, and the stop
-                // when the envelope cuts in there already.
-                let mut states: Vec<f64> = Vec::new();
-                if clearance(pitched.stop_sin_cos()) < 0.0 {
-                    states.push(stop_angle);
-                }
-                if clearance(free) >= 0.0 {
-                    states.push(free_angle);
-                }
-                let samples = 48;
-                let angle_at =
-                    |k: usize| stop_angle + (free_angle - stop_angle) * k as f64 / samples as f64;
-                let mut previous = (angle_at(0), clearance(angle_at(0).sin_cos()));
-                for k in 1..=samples {
-                    let angle = angle_at(k);
-                    let gap = clearance(angle.sin_cos());
-                    if previous.1 >= 0.0 && gap < 0.0 {
-                        let entry = bisect_sign_change(
-                            previous.0,
-                            angle,
-                            previous.1,
-                            Stop::Width(1e-14),
-                            true,
-                            |a: f64| Ok::<f64, ()>(clearance(a.sin_cos())),
-                        )
-                        .map_or(previous.0, |bracket| bracket.midpoint());
-                        states.push(entry);
-                    }
-                    previous = (angle, gap);
-                }
-                if let Some(nearest) = states.into_iter().min_by(|a, b| {
-                    ((free_angle - a) - reference)
-                        .abs()
-                        .total_cmp(&((free_angle - b) - reference).abs())
-                }) {
-                    return level_at(nearest.sin_cos());
-                }
-            }
-        }
         if clearance(free) >= 0.0 {
             return level_at(free);
         }
@@ -360,25 +295,11 @@ impl<'a> Assembly<'a> {
         pivot: Point,
         on_stop: bool,
     ) -> WheelEval {
-        self.wheel_at_near(pose, pitched, arm_length, pivot, on_stop, None)
-    }
-
-    /// [`Self::wheel_at`] with the resting state nearest to `reference` (see
-    /// [`Self::wheel_level_near`]).
-    pub(crate) fn wheel_at_near(
-        &self,
-        pose: &ChainPose<'_, '_>,
-        pitched: &PitchedBar,
-        arm_length: f64,
-        pivot: Point,
-        on_stop: bool,
-        reference: Option<f64>,
-    ) -> WheelEval {
         // Pivot motion: rotation about joint 0's front hitch for ψ, translation for Z_A.
         let turn = pose.turn_rate(pivot);
         let dpivot_x = [turn.x, 0.0];
         let dreach = [turn.y / arm_length, 1.0 / arm_length];
-        let level = self.wheel_level_near(pitched, arm_length, pivot, reference);
+        let level = self.wheel_level(pitched, arm_length, pivot);
         let reach = (pivot.y - level) / arm_length;
         let penetration = pitched.stop_reach() - reach;
         let arm: Arm = pitched.arm(reach);
