@@ -210,3 +210,28 @@ fn plan_replay_svg_is_written_and_the_plan_output_is_unchanged() {
         &["--replay-svg"],
     );
 }
+
+#[test]
+fn plan_replay_proves_the_plan_or_exits_2_naming_the_instant() {
+    // The paper's 400 mm plan, replayed: the link's hitch comes down on the wall's back
+    // edge (docs/model.md, "Crossing a terrain"), so --replay refuses it, naming where.
+    assert_bad_input(
+        &["plan", "--wall-height-mm", "400", "--replay"],
+        &[
+            "--replay",
+            "does not cross",
+            "position 2595 mm",
+            "units[0] rear hitch",
+        ],
+    );
+    // A low wall's plan crosses its replay: the plan is printed as without --replay.
+    let with = atv(&["plan", "--wall-height-mm", "150", "--replay"]);
+    let without = atv(&["plan", "--wall-height-mm", "150"]);
+    assert_eq!(
+        with.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&with.stderr)
+    );
+    assert_eq!(with.stdout, without.stdout);
+}
