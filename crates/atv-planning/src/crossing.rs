@@ -5,7 +5,11 @@
 //! The vehicle starts with its front track's leading edge at `start` and travels at a
 //! reference speed; its first pivot p_11 moves forward by the travel (the wall planner's
 //! path). At each step the attitude on the terrain is solved from the last one
-//! ([`atv_dynamics::solve_on_terrain_at`]), so the vehicle follows the branch it is on.
+//! ([`atv_dynamics::solve_on_terrain_at`]), so the vehicle follows the branch it is on;
+//! where that branch ends (it tips over an edge) it settles into the next
+//! ([`atv_dynamics::settle_on_terrain_at`]), and a drop no equilibrium follows is
+//! tracked for up to [`MAX_DROP`] of travel. Braking beyond the ground's friction is
+//! sliding forward ([`CrossSample::slides`]), not a failure.
 
 use atv_dynamics::{
     Anchor, ContactPart, SolveError, StaticSolver, TerrainAttitude, TerrainSolveError,
@@ -26,7 +30,7 @@ const RUN_OUT: f64 = 0.2;
 const INTERFERENCE: f64 = 1e-6;
 /// Longest travel a sliding vehicle is followed without an equilibrium before the crossing
 /// is judged to have none, m.
-const MAX_DROP: f64 = 0.5;
+pub const MAX_DROP: f64 = 0.5;
 
 /// The strokes along the crossing.
 #[derive(Debug, Clone, PartialEq)]
@@ -390,10 +394,14 @@ pub fn simulate_crossing(
     }
     let steps = (distance / request.step).ceil() as usize;
     let soil = vehicle.ground().friction_coefficient;
-    // The attitude at `travel` with p_11 moved by it, from a nearby one.
-    let solve_at = |travel: f64, near: Option<&TerrainAttitude>| {
+    // The strokes at `travel` and where p_11 stands then.
+    let placed = |travel: f64| {
         let strokes = schedule.strokes_at(travel, schedule.time_at(travel, request.speed));
-        let anchor_x = request.start + (pivot0 - edge0) + travel;
+        (strokes, request.start + (pivot0 - edge0) + travel)
+    };
+    // The attitude at `travel` from a nearby one.
+    let solve_at = |travel: f64, near: Option<&TerrainAttitude>| {
+        let (strokes, anchor_x) = placed(travel);
         solve_on_terrain_at(
             vehicle,
             terrain,
@@ -403,9 +411,9 @@ pub fn simulate_crossing(
             near,
         )
     };
+    // The attitude the vehicle settles into at `travel` when `near`'s branch has ended.
     let settle_at = |travel: f64, near: &TerrainAttitude| {
-        let strokes = schedule.strokes_at(travel, schedule.time_at(travel, request.speed));
-        let anchor_x = request.start + (pivot0 - edge0) + travel;
+        let (strokes, anchor_x) = placed(travel);
         settle_on_terrain_at(
             vehicle,
             terrain,
