@@ -407,8 +407,10 @@ fn solve_placed(
         None
     } else {
         // g(offset) = miss falls with slope −1 (plus the attitude's small dependence on
-        // the placement): Newton with that slope inside a bracket of ±10 m.
+        // the placement): Newton inside a bracket of ±10 m, the slope −1 at first and then
+        // the secant of the last two solves (held within [−2, −0.5]).
         let span = 10.0;
+        let mut previous = (start, first);
         let root = safeguarded_newton_1d(
             start - span,
             start + span,
@@ -422,7 +424,17 @@ fn solve_placed(
                 width: 1e-15,
                 max_iterations: MAX_PLACEMENT_SOLVES,
             },
-            |offset| solve(offset).map(|miss| (miss, -1.0)),
+            |offset| {
+                let miss = solve(offset)?;
+                let run = offset - previous.0;
+                let slope = if run.abs() > 1e-12 {
+                    ((miss - previous.1) / run).clamp(-2.0, -0.5)
+                } else {
+                    -1.0
+                };
+                previous = (offset, miss);
+                Ok((miss, slope))
+            },
         );
         match root {
             Ok(root) => Some(root),

@@ -35,9 +35,15 @@ height and top width (its face --start-mm + the gap ahead); --strokes-csv FILE, 
 time_s and one stroke_change_mm column per cylinder (chain order), linear between rows;
 neither: every cylinder at neutral.
 
+Contacts are compliant (each sinks by its force over k = weight / 1 mm), so wheels roll
+over corners without a jump. Where the pose the vehicle is in stops existing (it tips over
+an edge) it settles into the nearest stable one; where none is found it is dropping
+forward, followed for up to 500 mm (`drops_mm`, a 'Drops forward' line).
+
 The verdict: crosses, or the first instant it fails and why — interference (a rigid part
-or an envelope into the terrain), not enough traction, tips over, a stroke limit, or no
-equilibrium the model can continue from.
+or an envelope into the terrain), not enough traction to pull, tips over, a stroke limit,
+or no equilibrium the model can continue from. Needing more braking than the ground
+offers is not a failure: the vehicle slides forward, the way it is going (`slides`).
 
 Examples:
   atv cross --terrain fixtures/terrain/raised-flat.json
