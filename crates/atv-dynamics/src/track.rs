@@ -133,8 +133,9 @@ pub(crate) struct TrackWheel {
     pub arm_angle: f64,
     pub pivot: Point,
     pub centre: Point,
-    /// The vertical force of the ground on its own envelope, N per side (span shares not
-    /// included), at the solution's traction ratio.
+    /// The vertical force the wheel carries from the ground, N per side: its own contacts
+    /// and its shares of the spans beside it (continuous as a corner passes from its
+    /// envelope to a span), at the solution's traction ratio.
     pub ground_load: f64,
 }
 
@@ -308,8 +309,9 @@ struct RunForces {
     /// (envelope, touch, force): envelope 0 the sprocket, k + 1 wheel k, n + 1 the idler;
     /// span touches carry the span's front envelope, its rear one and t.
     bearings: Vec<(ContactPart, Touch, f64)>,
-    /// Normal forces on each wheel envelope from its own contacts, as vectors.
-    own: Vec<Vector2<f64>>,
+    /// The normal forces each wheel carries (its own contacts and its shares of the
+    /// spans beside it), as vectors.
+    carried: Vec<Vector2<f64>>,
 }
 
 impl UnitFrame {
@@ -471,9 +473,10 @@ impl UnitFrame {
                 }
             }
         }
+        let carried: Vec<Vector2<f64>> = (0..n).map(|k| own[k] + shares[k]).collect();
         let loads = (0..n)
             .map(|k| {
-                let f = own[k] + shares[k];
+                let f = carried[k];
                 let reach = reaches[k];
                 let cos = (1.0 - reach * reach).max(f64::MIN_POSITIVE).sqrt();
                 f.y - f.x * reach / cos
@@ -483,7 +486,7 @@ impl UnitFrame {
             loads,
             centres,
             bearings,
-            own,
+            carried,
         }
     }
 
@@ -687,9 +690,9 @@ impl Assembly<'_> {
                 } else {
                     TrackWheelState::Resting
                 };
-                let own = forces.own[k];
+                let carried = forces.carried[k];
                 // The vertical component of N (n + μ t) summed: n_z − μ n_x per unit N.
-                let ground_load = own.y - traction * own.x;
+                let ground_load = carried.y - traction * carried.x;
                 TrackWheel {
                     state,
                     arm_angle: reach.asin(),

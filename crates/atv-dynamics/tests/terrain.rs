@@ -89,7 +89,7 @@ fn raised_terrain_raises_the_pose() {
 }
 
 #[test]
-fn a_trench_under_a_gap_of_the_track_changes_nothing() {
+fn a_trench_under_a_gap_of_the_track_moves_the_pose_only_by_the_contacts_sinking() {
     // With the leading edge 3 m on, the 300 mm trench at 1.0–1.3 m passes under the rear
     // unit's front span: the wheels near its edges take the bisected contact level
     // (their arms' swing reaches over an edge) and still rest on level ground.
@@ -282,4 +282,46 @@ proptest::proptest! {
             proptest::prop_assert!((ua.idler.y + height_mm * 1e-3 - ub.idler.y).abs() < 1e-9);
         }
     }
+}
+
+#[test]
+fn a_wheel_rolls_over_a_corner_without_a_jump() {
+    // The front unit's first wheels roll off a 20 mm step's corner, 1 mm at a time: the
+    // top's edge passes from wheel 0's envelope (on the top) to the span behind it at
+    // 1.273 m, and the pose and every wheel's load (span shares included) change by
+    // little per mm (the rigid model lost the equilibrium here).
+    let vehicle = Vehicle::paper();
+    let step = Profile::try_from(
+        &Obstacle::StepDown { height_mm: 20.0 }
+            .terrain(1000.0)
+            .unwrap(),
+    )
+    .unwrap();
+    let mut last: Option<atv_dynamics::TerrainAttitude> = None;
+    let mut on_corner = 0;
+    for k in 0..=300 {
+        let x = 1.1 + 1e-3 * f64::from(k);
+        let on =
+            atv_dynamics::solve_on_terrain_from(&vehicle, &step, &[0.0, 0.0], x, last.as_ref())
+                .unwrap_or_else(|e| panic!("at {x} m: {e}"));
+        assert_balanced(&vehicle, &on);
+        if on.contacts.iter().any(|c| c.on_edge) {
+            on_corner += 1;
+        }
+        if let Some(before) = &last {
+            for (a, b) in before.attitude.units.iter().zip(&on.attitude.units) {
+                assert!((a.pitch - b.pitch).abs() < 2e-4, "pitch jumps at {x} m");
+                for (wa, wb) in a.wheels.iter().zip(&b.wheels) {
+                    assert!(
+                        (wa.load - wb.load).abs() < 60.0,
+                        "a load jumps at {x} m: {} → {}",
+                        wa.load,
+                        wb.load
+                    );
+                }
+            }
+        }
+        last = Some(on);
+    }
+    assert!(on_corner > 20, "{on_corner}");
 }

@@ -139,7 +139,7 @@ fn climbing_a_step_the_front_span_bears_on_its_edge_in_balance() {
 }
 
 #[test]
-fn a_three_unit_chain_crosses_flat_ground_and_stops_at_the_wall() {
+fn a_three_unit_chain_crosses_flat_ground_and_the_stairs_and_stops_at_the_wall() {
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../fixtures/vehicles/three-unit.json"
@@ -165,6 +165,19 @@ fn a_three_unit_chain_crosses_flat_ground_and_stops_at_the_wall() {
     .expect("a crossing");
     let failure = wall.failure.expect("it does not cross");
     assert!(failure.position > 1.0, "{failure:?}");
+    // Its shorter units climb the stairs, every sample in balance.
+    let stairs = simulate_crossing(
+        &vehicle,
+        &terrain("stairs"),
+        &neutral,
+        &CrossRequest::default(),
+    )
+    .expect("a crossing");
+    assert!(stairs.crosses(), "{:?}", stairs.failure);
+    for s in &stairs.samples {
+        assert!(imbalance(&vehicle, s) < 1e-6, "at {} m", s.position);
+        assert!(s.attitude.clearance.distance >= 0.0, "at {} m", s.position);
+    }
 }
 
 #[test]
