@@ -1,16 +1,21 @@
 //! Each unit's track on a terrain profile: which of its parts bear on the ground in a
 //! pose, and with what force (docs/model.md, "Contact on a profile").
 //!
-//! A unit's lower run is the lower convex hull of its sprocket envelope (front), its
-//! road-wheel envelopes and its idler envelope (rear), all of radius R = r + h_t: the
-//! belt wraps each envelope on the hull along an arc and runs straight (a span) from one
-//! to the next. The ground bears on that run wherever it cuts into it:
+//! A unit's lower run is its sprocket envelope (front), its road-wheel envelopes and its
+//! idler envelope (rear), all of radius R = r + h_t, in chain order: the belt wraps each
+//! envelope and runs straight (a span) from one to the next, tangent to both. The ground
+//! bears on that run wherever it cuts into it:
 //!
-//! - on an envelope's arc, at the nearest point of a straight stretch of ground or at a
-//!   terrain corner (a convex vertex), along the line through the envelope's centre;
+//! - on an envelope: at the foot of its centre on each straight stretch of ground (when
+//!   the foot lies inside the stretch), and at each terrain corner (a convex vertex)
+//!   whose normal cone holds the centre and that lies where the belt wraps the envelope
+//!   (past the span before it, short of the span after it), along the line through the
+//!   centre — the local minima of the distance to the ground, so a contact moves
+//!   continuously from a stretch to a corner and on;
 //! - on a span, at a terrain corner between its tangent points; the lever rule shares
 //!   that force between the span's two ends, N(1 − t) to the front one and N t to the
-//!   rear one, t the corner's fraction of the way along the span.
+//!   rear one, t the corner's fraction of the way along the span. At a tangent point the
+//!   envelope and the span give the same depth and normal.
 //!
 //! Contact is compliant: a contact cut δ into the ground carries N = k (δ − ε/2) (k δ² /
 //! 2ε below ε), with k the vehicle's weight over [`COMPLIANCE_DEPTH`]. That makes every

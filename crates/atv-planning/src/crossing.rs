@@ -548,7 +548,7 @@ pub fn simulate_crossing(
                     } => CrossFailureReason::Interference {
                         part: part.clone(),
                         detail: format!(
-                            "runs into a face of the terrain ({:.2} mm into it)",
+                            "runs into a face of the terrain (it would cut {:.2} mm into it)",
                             depth * 1e3
                         ),
                     },
