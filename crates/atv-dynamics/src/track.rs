@@ -33,6 +33,7 @@ use atv_kinematics::geometry::Point;
 use atv_kinematics::{ChainPose, PitchedBar};
 use atv_numeric::{
     Evaluation, NewtonOptions, central_difference_jacobian, damped_newton, solve_dense,
+    solve_tridiagonal,
 };
 use nalgebra::Vector2;
 
@@ -568,7 +569,7 @@ impl UnitFrame {
             // Wheel k's balance depends on wheels k − 1, k and k + 1 only (through the
             // spans beside it): the Jacobian is tridiagonal, so every third wheel is moved
             // at once — three evaluations (forward differences) whatever the wheel count.
-            let mut matrix = vec![0.0; n * n];
+            let (mut lower, mut diagonal, mut upper) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
             // Away from the upper bound, so that the clamp does not hide the slope.
             let signed = |j: usize| if s[j] + step > self.high { -step } else { step };
             for colour in 0..3.min(n) {
@@ -578,16 +579,34 @@ impl UnitFrame {
                 }
                 let rp = self.residual(&plus, scale);
                 for i in 0..n {
-                    for j in [i.wrapping_sub(1), i, i + 1] {
+                    for (j, band) in [
+                        (i.wrapping_sub(1), &mut lower),
+                        (i, &mut diagonal),
+                        (i + 1, &mut upper),
+                    ] {
                         if j < n && j % 3 == colour {
-                            matrix[i * n + j] = (rp[i] - r[i]) / signed(j);
+                            band[i] = (rp[i] - r[i]) / signed(j);
                         }
                     }
                 }
             }
             let rhs: Vec<f64> = r.iter().map(|v| -v).collect();
-            let Ok(direction) = solve_dense(&matrix, &rhs) else {
-                return Err(TrackFailure::Arms { norm: current });
+            // Thomas's O(n) solve; the dense LU where the band needs pivoting.
+            let direction = match solve_tridiagonal(&lower, &diagonal, &upper, &rhs) {
+                Ok(direction) => direction,
+                Err(_) => {
+                    let mut matrix = vec![0.0; n * n];
+                    for i in 0..n {
+                        matrix[i * n + i] = diagonal[i];
+                        if i > 0 {
+                            matrix[i * n + i - 1] = lower[i];
+                        }
+                        if i + 1 < n {
+                            matrix[i * n + i + 1] = upper[i];
+                        }
+                    }
+                    solve_dense(&matrix, &rhs).map_err(|_| TrackFailure::Arms { norm: current })?
+                }
             };
             let mut alpha = 1.0;
             let mut accepted = false;

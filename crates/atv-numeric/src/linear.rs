@@ -185,3 +185,64 @@ pub fn solve_small<const M: usize>(
     check_residual(residual, scale)?;
     Ok(dx)
 }
+
+/// Solves the tridiagonal system with sub-diagonal `lower` (`lower[i]` multiplies
+/// x[i − 1] in row i; `lower[0]` unused), diagonal `diagonal` and super-diagonal `upper`
+/// (`upper[i]` multiplies x[i + 1]; the last unused), by the Thomas algorithm: O(n), no
+/// allocation beyond the answer, no pivoting — so, like the dense solves, the answer is
+/// checked to solve the system to a relative 1e-8; a system that needs pivoting is
+/// [`LinearError::Singular`] here (the caller may then use [`solve_dense`]).
+///
+/// # Errors
+///
+/// [`LinearError::Shape`] when the four slices differ in length; [`LinearError::Singular`]
+/// for a zero pivot, a non-finite answer or one that does not solve the system.
+pub fn solve_tridiagonal(
+    lower: &[f64],
+    diagonal: &[f64],
+    upper: &[f64],
+    rhs: &[f64],
+) -> Result<Vec<f64>, LinearError> {
+    let n = rhs.len();
+    if lower.len() != n || diagonal.len() != n || upper.len() != n {
+        return Err(LinearError::Shape {
+            entries: lower.len().max(diagonal.len()).max(upper.len()),
+            n,
+        });
+    }
+    let mut c = vec![0.0; n];
+    let mut x = vec![0.0; n];
+    let mut previous_c = 0.0;
+    let mut previous_x = 0.0;
+    for i in 0..n {
+        let sub = if i > 0 { lower[i] } else { 0.0 };
+        let pivot = diagonal[i] - sub * previous_c;
+        if pivot.abs() <= f64::MIN_POSITIVE || !pivot.is_finite() {
+            return Err(LinearError::Singular { residual: f64::NAN });
+        }
+        c[i] = if i + 1 < n { upper[i] / pivot } else { 0.0 };
+        x[i] = (rhs[i] - sub * previous_x) / pivot;
+        previous_c = c[i];
+        previous_x = x[i];
+    }
+    for i in (0..n.saturating_sub(1)).rev() {
+        x[i] -= c[i] * x[i + 1];
+    }
+    let mut residual: f64 = 0.0;
+    for i in 0..n {
+        let mut row = diagonal[i] * x[i] - rhs[i];
+        if i > 0 {
+            row += lower[i] * x[i - 1];
+        }
+        if i + 1 < n {
+            row += upper[i] * x[i + 1];
+        }
+        residual = residual.max(row.abs());
+    }
+    if !residual.is_finite() || x.iter().any(|v| !v.is_finite()) {
+        return Err(LinearError::Singular { residual: f64::NAN });
+    }
+    let scale = rhs.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    check_residual(residual, scale)?;
+    Ok(x)
+}

@@ -1049,3 +1049,36 @@ proptest! {
         prop_assert!(found.width() <= tolerance);
     }
 }
+
+#[test]
+fn a_tridiagonal_system_is_the_dense_solve_and_a_zero_pivot_is_singular() {
+    use crate::linear::{solve_dense, solve_tridiagonal};
+    let lower = [0.0, -1.0, 0.5, -2.0];
+    let diagonal = [4.0, 3.0, 5.0, 6.0];
+    let upper = [1.0, -0.5, 2.0, 0.0];
+    let rhs = [1.0, 2.0, -3.0, 4.0];
+    let mut dense = vec![0.0; 16];
+    for i in 0..4 {
+        dense[i * 4 + i] = diagonal[i];
+        if i > 0 {
+            dense[i * 4 + i - 1] = lower[i];
+        }
+        if i < 3 {
+            dense[i * 4 + i + 1] = upper[i];
+        }
+    }
+    let x = solve_tridiagonal(&lower, &diagonal, &upper, &rhs).unwrap();
+    let y = solve_dense(&dense, &rhs).unwrap();
+    for (a, b) in x.iter().zip(&y) {
+        assert!((a - b).abs() < 1e-14, "{a} vs {b}");
+    }
+    // The first pivot zero: Thomas needs pivoting here, and says so.
+    assert!(matches!(
+        solve_tridiagonal(&[0.0, 1.0], &[0.0, 1.0], &[1.0, 0.0], &[1.0, 1.0]),
+        Err(LinearError::Singular { .. })
+    ));
+    assert!(matches!(
+        solve_tridiagonal(&[0.0], &[1.0, 1.0], &[0.0, 0.0], &[1.0, 1.0]),
+        Err(LinearError::Shape { .. })
+    ));
+}
