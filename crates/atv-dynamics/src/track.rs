@@ -417,6 +417,10 @@ impl UnitFrame {
             // (two at once only beside a wheel the belt does not wrap, at a concave kink).
             let mut pieces: Vec<(f64, Vector2<f64>, Piece)> = Vec::new();
             for e in 0..n + 2 {
+                let centre = envelope(e);
+                if (v.x - centre.x).abs() >= self.radius || (v.y - centre.y).abs() >= self.radius {
+                    continue;
+                }
                 // The belt wraps the envelope from the end of the span before it to the
                 // start of the one after it.
                 let wrapped = |offset: Vector2<f64>| {
@@ -432,7 +436,12 @@ impl UnitFrame {
                 }
             }
             for (front, &(along, normal)) in spans.iter().enumerate() {
-                let p = envelope(front) + self.radius * normal;
+                let (a, b) = (envelope(front), envelope(front + 1));
+                // The strip lies within R of the segment between the two centres.
+                if v.x < a.x.min(b.x) - self.radius || v.x > a.x.max(b.x) + self.radius {
+                    continue;
+                }
+                let p = a + self.radius * normal;
                 let length = (envelope(front + 1) - envelope(front)).dot(&along);
                 if length <= 0.0 {
                     continue;
