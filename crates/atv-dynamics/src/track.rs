@@ -436,12 +436,7 @@ impl UnitFrame {
                 }
             }
             for (front, &(along, normal)) in spans.iter().enumerate() {
-                let (a, b) = (envelope(front), envelope(front + 1));
-                // The strip lies within R of the segment between the two centres.
-                if v.x < a.x.min(b.x) - self.radius || v.x > a.x.max(b.x) + self.radius {
-                    continue;
-                }
-                let p = a + self.radius * normal;
+                let p = envelope(front) + self.radius * normal;
                 let length = (envelope(front + 1) - envelope(front)).dot(&along);
                 if length <= 0.0 {
                     continue;
