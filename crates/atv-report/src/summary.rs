@@ -138,6 +138,32 @@ pub fn vehicle_report(vehicle: &Vehicle, with_files: bool) -> Result<VehicleRepo
         limiting.phase.symbol()
     );
     let _ = writeln!(summary, "{}", plan_summary(vehicle, &plan));
+    // The plan replayed by the crossing simulation on its wall: the key states above are
+    // solved on level ground, the replay drives the vehicle over the wall itself.
+    let replay = plan.as_ref().ok().map(|plan| {
+        atv_planning::replay_wall_plan(vehicle, plan, &atv_planning::CrossRequest::default())
+    });
+    match &replay {
+        Some(Ok(crossing)) => {
+            let _ = writeln!(
+                summary,
+                "400 mm wall replayed by the crossing simulation (5 mm steps): {}",
+                match &crossing.failure {
+                    None => "crosses".to_string(),
+                    Some(failure) => format!(
+                        "does not cross — at {:.2} s, position {:.0} mm: {} (docs/model.md, \"Crossing a terrain\")",
+                        failure.time,
+                        failure.position * MM,
+                        failure.reason
+                    ),
+                }
+            );
+        }
+        Some(Err(error)) => {
+            let _ = writeln!(summary, "400 mm wall replayed: cannot simulate: {error}");
+        }
+        None => {}
+    }
     if let Some(rows) = &comparison {
         let (reproduced, close, off) = crate::rows::tally(rows);
         let _ = writeln!(
@@ -227,28 +253,18 @@ pub fn vehicle_report(vehicle: &Vehicle, with_files: bool) -> Result<VehicleRepo
                 crate::drawing::key_states(vehicle, plan)
                     .map_err(|error| ReportError::Model(error.to_string()))?,
             ));
-            // The plan replayed by the crossing simulation on its wall: the front unit's
-            // pitch against travel (the model curve of the paper's Figure 32).
-            let replay = atv_planning::replay_wall_plan(
-                vehicle,
-                plan,
-                &atv_planning::CrossRequest::default(),
-            )
-            .map_err(|error| ReportError::Model(error.to_string()))?;
-            md.push_str(&match &replay.failure {
-                None => "\nReplayed by the crossing simulation (5 mm steps): it crosses.\n".to_string(),
-                Some(failure) => format!(
-                    "\nReplayed by the crossing simulation (5 mm steps): it does not cross — at {:.2} s, \
-                     position {:.0} mm: {} (docs/model.md, \"Crossing a terrain\").\n",
-                    failure.time,
-                    failure.position * 1e3,
-                    failure.reason
-                ),
-            });
-            files.push((
-                "figures/plan-replay-pitch.svg".to_string(),
-                crate::figures::plan_replay_pitch(plan, &replay, "400 mm wall, the plan replayed")?,
-            ));
+            // The replay's front-unit pitch against travel (the model curve of the paper's
+            // Figure 32); its verdict is in the summary above.
+            if let Some(Ok(replay)) = &replay {
+                files.push((
+                    "figures/plan-replay-pitch.svg".to_string(),
+                    crate::figures::plan_replay_pitch(
+                        plan,
+                        replay,
+                        "400 mm wall, the plan replayed",
+                    )?,
+                ));
+            }
         }
         if let Some(rows) = &comparison {
             files.push(("reproduction.md".to_string(), crate::markdown(rows)));
