@@ -32,8 +32,8 @@
 use atv_kinematics::geometry::Point;
 use atv_kinematics::{ChainPose, PitchedBar};
 use atv_numeric::{
-    Evaluation, NewtonOptions, central_difference_jacobian, damped_newton, solve_dense,
-    solve_tridiagonal,
+    Evaluation, NewtonOptions, Stop, bisect_sign_change, central_difference_jacobian,
+    damped_newton, solve_dense, solve_tridiagonal,
 };
 use nalgebra::Vector2;
 
@@ -964,19 +964,12 @@ impl Assembly<'_> {
         } else {
             low = high - step / 2.0;
         }
-        for _ in 0..60 {
-            let mid = 0.5 * (low + high);
-            let f = force_at(mid, reaches)?.1;
-            if f > 0.0 {
-                low = mid;
-            } else {
-                high = mid;
-            }
-            if high - low < 1e-10 {
-                break;
-            }
-        }
-        let z = 0.5 * (low + high);
+        // The vertical residual is positive at `low` (only its sign matters to the search).
+        let bracket = bisect_sign_change(low, high, 1.0, Stop::Width(1e-10), false, |z| {
+            force_at(z, reaches).map(|(_, force, _)| force).ok_or(())
+        })
+        .ok()?;
+        let z = bracket.midpoint();
         let (traction, _, moment) = force_at(z, reaches)?;
         Some((z, traction, moment))
     }
@@ -1036,29 +1029,26 @@ impl Assembly<'_> {
                     }
                     // Newton cannot polish it (the contacts change inside the bracket):
                     // bisection on the moment, the forces balanced at every link angle.
-                    let (mut inner, mut outer) = (sides[side].link_angle, psi);
-                    let (mut inner_z, mut outer_z) = (sides[side].hitch_height, z);
                     let mut reaches = carried.clone();
-                    let inner_sign = previous.map_or(1.0, f64::signum);
-                    for _ in 0..40 {
-                        let mid = 0.5 * (inner + outer);
-                        let Some((z_mid, _, moment_mid)) =
-                            self.height_for(rigid, mid, 0.5 * (inner_z + outer_z), &mut reaches)
-                        else {
-                            break;
-                        };
-                        if (moment_mid > 0.0) == (inner_sign > 0.0) {
-                            (inner, inner_z) = (mid, z_mid);
-                        } else {
-                            (outer, outer_z) = (mid, z_mid);
-                        }
-                        if (outer - inner).abs() < 1e-12 {
-                            break;
-                        }
-                    }
-                    let mid = 0.5 * (inner + outer);
+                    let mut near_z = 0.5 * (sides[side].hitch_height + z);
+                    let bracket = bisect_sign_change(
+                        sides[side].link_angle,
+                        psi,
+                        previous.unwrap_or(1.0),
+                        Stop::Width(1e-12),
+                        true,
+                        |mid| {
+                            let (z_mid, _, moment) = self
+                                .height_for(rigid, mid, near_z, &mut reaches)
+                                .ok_or(())?;
+                            near_z = z_mid;
+                            Ok::<f64, ()>(moment)
+                        },
+                    );
+                    let mid =
+                        bracket.map_or(0.5 * (sides[side].link_angle + psi), |b| b.midpoint());
                     if let Some((z_mid, traction, _)) =
-                        self.height_for(rigid, mid, 0.5 * (inner_z + outer_z), &mut reaches)
+                        self.height_for(rigid, mid, near_z, &mut reaches)
                         && let Some((residuals, tracks)) =
                             self.track_residual(rigid, &[mid, z_mid, traction], &reaches)
                     {
