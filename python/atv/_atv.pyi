@@ -230,7 +230,7 @@ class Vehicle:
         speed_m_s: float = 0.5,
         step_mm: float = 5.0,
         distance_mm: float | None = None,
-        edge_friction: float = 0.8,
+        edge_friction: float | None = None,
     ) -> Crossing:
         """A simulated crossing of a terrain file, strokes held fixed; GIL released."""
     def sweep(

@@ -139,10 +139,13 @@ struct TerrainStart {
 }
 
 impl TerrainAttitude {
-    /// The contact nearest to slipping, with `soil` the friction coefficient on straight
-    /// stretches of ground (the vehicle's `ground.friction_coefficient`) and `edge` the
-    /// Coulomb coefficient on terrain vertices and vertical faces.
-    pub fn friction_check(&self, soil: f64, edge: f64) -> FrictionCheck {
+    /// The contact nearest to slipping against what `ground` offers there: its
+    /// `friction_coefficient` on straight stretches, its `edge_friction_coefficient` on
+    /// terrain vertices and vertical faces. Every contact uses the same fraction of its
+    /// own (the traction model), so where several are as near, the one needing the most.
+    pub fn friction_check(&self, ground: &atv_vehicle::Ground) -> FrictionCheck {
+        let soil = ground.friction_coefficient;
+        let edge = ground.edge_friction_coefficient;
         let mut worst = FrictionCheck {
             part: None,
             required: 0.0,
@@ -159,8 +162,11 @@ impl TerrainAttitude {
             } else {
                 0.0
             };
-            if ratio > worst_ratio {
-                worst_ratio = ratio;
+            // Equal within round-off: the same utilisation.
+            let nearer = ratio > worst_ratio + 1e-12
+                || (ratio >= worst_ratio - 1e-12 && required > worst.required);
+            if nearer {
+                worst_ratio = worst_ratio.max(ratio);
                 worst = FrictionCheck {
                     part: Some(contact.part),
                     required,
@@ -482,22 +488,22 @@ struct Solved {
     start: TerrainStart,
 }
 
-/// A bearing's force (x, z), N per side, at traction ratio μ.
-fn force_of(bearing: &Bearing, traction: f64) -> (f64, f64) {
-    let force = bearing.force(traction);
+/// A bearing's force (x, z), N per side, at traction utilisation λ.
+fn force_of(bearing: &Bearing, utilisation: f64) -> (f64, f64) {
+    let force = bearing.force(utilisation);
     (force.x, force.y)
 }
 
-/// The contact as reported: its normal force and its tangential one, μ times it along
-/// the tangent t = (n_z, −n_x) (forward along level ground).
-fn contact_of(bearing: &Bearing, traction: f64) -> Contact {
+/// The contact as reported: its normal force and its tangential one, λ μ_i times it
+/// along the tangent t = (n_z, −n_x) (forward along level ground).
+fn contact_of(bearing: &Bearing, utilisation: f64) -> Contact {
     let n = bearing.normal;
     Contact {
         part: bearing.part,
         point: bearing.point,
         normal: (n.x, n.y),
         normal_force: bearing.normal_force,
-        tangential_force: traction * bearing.normal_force,
+        tangential_force: bearing.tangential_force(utilisation),
         on_edge: bearing.on_edge,
     }
 }
@@ -540,6 +546,7 @@ fn attitude_at_offset(
                             normal_force: w.load,
                             depth: 0.0,
                             on_edge: false,
+                            friction: vehicle.ground().friction_coefficient,
                         });
                     }
                 }
@@ -642,7 +649,7 @@ fn attitude_at_offset(
                 return Ok(Solved {
                     start: TerrainStart {
                         hint: attitude.hint(),
-                        traction: solution.traction_ratio,
+                        traction: solution.traction_utilisation,
                         reaches: solution.tracks.iter().map(|t| t.reaches.clone()).collect(),
                         jacobian: solution.jacobian,
                         track_model: true,
@@ -787,7 +794,7 @@ fn track_attitude(
             let ground_forces: Vec<(Point, (f64, f64))> = track
                 .bearings
                 .iter()
-                .map(|b| (b.point, force_of(b, solution.traction_ratio)))
+                .map(|b| (b.point, force_of(b, solution.traction_utilisation)))
                 .collect();
             let contact = atv_kinematics::contact_length(
                 wheels.iter().filter(|w| w.load > 0.0).map(|w| w.centre.x),

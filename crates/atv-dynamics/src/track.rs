@@ -26,8 +26,12 @@
 //! angle: one small bound-constrained system per unit (spans couple neighbours). The
 //! sprocket and idler are rigid on the body.
 //!
-//! Traction: every contact's tangential force is μ times its normal force, one ratio μ
-//! for the whole vehicle, found with the pose by the horizontal balance.
+//! Traction: every contact uses the same fraction λ of the friction it offers — its
+//! tangential force is λ μ_i times its normal force, μ_i the ground's Janosi–Wong
+//! coefficient on a straight stretch and the Coulomb edge coefficient on a corner or a
+//! vertical face — one utilisation λ for the whole vehicle, found with the pose by the
+//! horizontal balance. Under one slip of the track, Janosi–Wong's shear is the same
+//! fraction 1 − e^(−j/K) of μ_i N at every contact; λ > 1 is more than the ground gives.
 
 use atv_kinematics::geometry::Point;
 use atv_kinematics::{ChainPose, PitchedBar};
@@ -110,14 +114,22 @@ pub(crate) struct Bearing {
     /// Whether the contact is on a terrain vertex or a vertical face (an obstacle's edge)
     /// rather than inside a straight stretch of ground.
     pub on_edge: bool,
+    /// The friction coefficient the contact offers, μ_i (the ground's or the edge's).
+    pub friction: f64,
 }
 
 impl Bearing {
-    /// The force on the track, (x, z), N per side, at traction ratio μ: N (n + μ t) with
-    /// the tangent t = (n_z, −n_x), forward along level ground.
-    pub fn force(&self, traction: f64) -> Vector2<f64> {
+    /// The force on the track, (x, z), N per side, at traction utilisation λ:
+    /// N (n + λ μ_i t) with the tangent t = (n_z, −n_x), forward along level ground.
+    pub fn force(&self, utilisation: f64) -> Vector2<f64> {
         let n = self.normal;
+        let traction = utilisation * self.friction;
         self.normal_force * Vector2::new(n.x + traction * n.y, n.y - traction * n.x)
+    }
+
+    /// The tangential force, N per side, forward positive, at traction utilisation λ.
+    pub fn tangential_force(&self, utilisation: f64) -> f64 {
+        utilisation * self.friction * self.normal_force
     }
 }
 
@@ -141,7 +153,7 @@ pub(crate) struct TrackWheel {
     pub centre: Point,
     /// The vertical force the wheel carries from the ground, N per side: its own contacts
     /// and its shares of the spans beside it (continuous as a corner passes from its
-    /// envelope to a span), at the solution's traction ratio.
+    /// envelope to a span), at the solution's traction utilisation.
     pub ground_load: f64,
 }
 
@@ -301,6 +313,9 @@ struct UnitFrame {
     ground: GroundNear,
     law: ContactLaw,
     radius: f64,
+    /// The friction coefficients offered on straight ground and on edges.
+    soil_friction: f64,
+    edge_friction: f64,
     /// Reach bounds (sin of the stop and free arm angles).
     low: f64,
     high: f64,
@@ -318,11 +333,23 @@ struct RunForces {
     /// The normal forces each wheel carries (its own contacts and its shares of the
     /// spans beside it), as vectors.
     carried: Vec<Vector2<f64>>,
+    /// The same, each force times the friction coefficient of its contact (the
+    /// tangential forces per unit utilisation, turned by the normal).
+    carried_friction: Vec<Vector2<f64>>,
 }
 
 impl UnitFrame {
     fn wheel_count(&self) -> usize {
         self.pivots.len()
+    }
+
+    /// The friction coefficient a contact offers.
+    fn friction(&self, on_edge: bool) -> f64 {
+        if on_edge {
+            self.edge_friction
+        } else {
+            self.soil_friction
+        }
     }
 
     fn centre(&self, wheel: usize, reach: f64) -> Point {
@@ -384,25 +411,38 @@ impl UnitFrame {
         };
         let mut own = vec![Vector2::zeros(); n];
         let mut shares = vec![Vector2::zeros(); n];
+        let mut carried_friction = vec![Vector2::zeros(); n];
         let mut bearings = Vec::new();
         let mut touches = Vec::new();
         type Found = Vec<(ContactPart, Touch, f64)>;
-        let push =
-            |e: usize, touch: Touch, force: f64, own: &mut [Vector2<f64>], found: &mut Found| {
-                if (1..=n).contains(&e) {
-                    own[e - 1] += force * touch.normal;
-                }
-                if record {
-                    found.push((part_of(e), touch, force));
-                }
-            };
+        let push = |e: usize,
+                    touch: Touch,
+                    force: f64,
+                    own: &mut [Vector2<f64>],
+                    own_friction: &mut [Vector2<f64>],
+                    found: &mut Found| {
+            if (1..=n).contains(&e) {
+                own[e - 1] += force * touch.normal;
+                own_friction[e - 1] += self.friction(touch.on_edge) * force * touch.normal;
+            }
+            if record {
+                found.push((part_of(e), touch, force));
+            }
+        };
         for e in 0..n + 2 {
             touches.clear();
             self.ground.circle(envelope(e), self.radius, &mut touches);
             for touch in &touches {
                 let force = self.law.force(touch.depth);
                 if force > 0.0 {
-                    push(e, *touch, force, &mut own, &mut bearings);
+                    push(
+                        e,
+                        *touch,
+                        force,
+                        &mut own,
+                        &mut carried_friction,
+                        &mut bearings,
+                    );
                 }
             }
         }
@@ -459,14 +499,24 @@ impl UnitFrame {
                     on_edge: true,
                 };
                 match piece {
-                    Piece::Envelope(e) => push(e, touch, force, &mut own, &mut bearings),
+                    Piece::Envelope(e) => push(
+                        e,
+                        touch,
+                        force,
+                        &mut own,
+                        &mut carried_friction,
+                        &mut bearings,
+                    ),
                     Piece::Span { front, t } => {
                         let back = front + 1;
+                        let friction = self.edge_friction;
                         if (1..=n).contains(&front) {
                             shares[front - 1] += (1.0 - t) * force * normal;
+                            carried_friction[front - 1] += friction * (1.0 - t) * force * normal;
                         }
                         if (1..=n).contains(&back) {
                             shares[back - 1] += t * force * normal;
+                            carried_friction[back - 1] += friction * t * force * normal;
                         }
                         if record {
                             bearings.push((
@@ -497,6 +547,7 @@ impl UnitFrame {
             centres,
             bearings,
             carried,
+            carried_friction,
         }
     }
 
@@ -691,6 +742,8 @@ impl Assembly<'_> {
                 stiffness: self.weight / COMPLIANCE_DEPTH,
             },
             radius,
+            soil_friction: self.vehicle.ground().friction_coefficient,
+            edge_friction: self.vehicle.ground().edge_friction_coefficient,
             low: stop_angle.sin(),
             high: free_angle.sin(),
         })
@@ -702,7 +755,7 @@ impl Assembly<'_> {
         pose: &ChainPose<'_, '_>,
         unit: usize,
         start: &[f64],
-        traction: f64,
+        utilisation: f64,
     ) -> Result<UnitTrack, TrackFailure> {
         let frame = self.unit_frame(pose, unit)?;
         let reaches = frame.solve(start)?;
@@ -718,9 +771,10 @@ impl Assembly<'_> {
                 } else {
                     TrackWheelState::Resting
                 };
-                let carried = forces.carried[k];
-                // The vertical component of N (n + μ t) summed: n_z − μ n_x per unit N.
-                let ground_load = carried.y - traction * carried.x;
+                // The vertical component of N (n + λ μ_i t) summed: n_z − λ μ_i n_x per
+                // unit N.
+                let ground_load =
+                    forces.carried[k].y - utilisation * forces.carried_friction[k].x;
                 TrackWheel {
                     state,
                     arm_angle: reach.asin(),
@@ -740,6 +794,7 @@ impl Assembly<'_> {
                 normal_force: *force,
                 depth: touch.depth,
                 on_edge: touch.on_edge,
+                friction: frame.friction(touch.on_edge),
             })
             .collect();
         Ok(UnitTrack {
@@ -758,9 +813,9 @@ const TRACK_TOLERANCE: f64 = 1e-11;
 pub(crate) struct TrackSolution {
     pub link_angle: f64,
     pub hitch_height: f64,
-    /// The traction ratio μ: every contact's tangential force is μ times its normal
-    /// force (forward positive along the tangent).
-    pub traction_ratio: f64,
+    /// The traction utilisation λ: every contact's tangential force is λ times the
+    /// friction it offers, μ_i times its normal force (forward positive along the tangent).
+    pub traction_utilisation: f64,
     pub tracks: Vec<UnitTrack>,
     /// Vertical force (N), moment (N·m) and horizontal force (N) left.
     pub residuals: [f64; 3],
@@ -891,7 +946,7 @@ impl Assembly<'_> {
         Ok(TrackSolution {
             link_angle: x[0],
             hitch_height: x[1],
-            traction_ratio: x[2],
+            traction_utilisation: x[2],
             tracks,
             residuals,
             iterations: outcome.iterations,
@@ -915,11 +970,11 @@ impl Assembly<'_> {
             let start = reaches.get(unit).map_or(&[][..], Vec::as_slice);
             tracks.push(self.unit_track(&pose, unit, start, 0.0).ok()?);
         }
-        // F_x = A + μ B and F_z = B − μ A with A = Σ N n_x, B = Σ N n_z.
+        // F_x = A + λ B with A = Σ N n_x, B = Σ μ_i N n_z.
         let (mut a, mut b) = (0.0, 0.0);
         for bearing in tracks.iter().flat_map(|t| &t.bearings) {
             a += 2.0 * bearing.normal_force * bearing.normal.x;
-            b += 2.0 * bearing.normal_force * bearing.normal.y;
+            b += 2.0 * bearing.friction * bearing.normal_force * bearing.normal.y;
         }
         let traction = if b > 0.0 { -a / b } else { 0.0 };
         let x = [link_angle, hitch_height, traction];
@@ -1060,7 +1115,7 @@ impl Assembly<'_> {
                             return Ok(TrackSolution {
                                 link_angle: mid,
                                 hitch_height: z_mid,
-                                traction_ratio: traction,
+                                traction_utilisation: traction,
                                 tracks,
                                 residuals,
                                 iterations: 0,

@@ -62,8 +62,10 @@ pub struct CrossRequest {
     /// Travel to simulate, m; `None`: until the rear of the vehicle is past the terrain's
     /// last vertex (or the plan's end).
     pub distance: Option<f64>,
-    /// Coulomb friction coefficient on terrain vertices and vertical faces.
-    pub edge_friction: f64,
+    /// Coulomb friction coefficient on terrain vertices and vertical faces, in place of
+    /// the vehicle's `ground.edge_friction_coefficient` (a what-if); `None`: the
+    /// vehicle's.
+    pub edge_friction: Option<f64>,
 }
 
 impl Default for CrossRequest {
@@ -73,13 +75,10 @@ impl Default for CrossRequest {
             speed: 0.5,
             step: MAX_STEP,
             distance: None,
-            edge_friction: DEFAULT_EDGE_FRICTION,
+            edge_friction: None,
         }
     }
 }
-
-/// Coulomb coefficient of a rubber track on a concrete edge (assumed; docs/model.md).
-pub const DEFAULT_EDGE_FRICTION: f64 = 0.8;
 
 /// One instant of the crossing.
 #[derive(Debug, Clone, PartialEq)]
@@ -364,9 +363,17 @@ pub fn simulate_crossing(
     if !(request.speed > 0.0 && request.speed.is_finite()) {
         return bad("speed", request.speed, "a positive speed");
     }
-    if !(request.edge_friction >= 0.0 && request.edge_friction.is_finite()) {
-        return bad("edge_friction", request.edge_friction, "a coefficient ≥ 0");
-    }
+    let with_edge;
+    let vehicle = match request.edge_friction {
+        Some(mu) if !(mu >= 0.0 && mu <= 10.0) => {
+            return bad("edge_friction", mu, "a coefficient in [0, 10]");
+        }
+        Some(mu) => {
+            with_edge = vehicle.clone().with_edge_friction(mu);
+            &with_edge
+        }
+        None => vehicle,
+    };
     if !request.start.is_finite() {
         return bad("start", request.start, "a finite position");
     }
@@ -393,7 +400,6 @@ pub fn simulate_crossing(
         return bad("distance", distance, "a travel ≥ 0");
     }
     let steps = (distance / request.step).ceil() as usize;
-    let soil = vehicle.ground().friction_coefficient;
     // The strokes at `travel` and where p_11 stands then.
     let placed = |travel: f64| {
         let strokes = schedule.strokes_at(travel, schedule.time_at(travel, request.speed));
@@ -480,7 +486,7 @@ pub fn simulate_crossing(
         }
         match solved {
             Ok(attitude) => {
-                let friction = attitude.friction_check(soil, request.edge_friction);
+                let friction = attitude.friction_check(vehicle.ground());
                 let required = attitude
                     .contacts
                     .iter()

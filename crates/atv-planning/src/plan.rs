@@ -899,6 +899,7 @@ fn path(vehicle: &Vehicle, request: &PlanRequest) -> Result<Path, PlanError> {
             .map(|k| k.phase.stroke_changes(cylinders, k.whole_mm_stroke_change)),
     );
     key_stroke_changes.push(neutral);
+    hold_hitch_strokes(&key, &mut key_stroke_changes);
 
     // Sprocket speeds from the traction balance at each key attitude.
     let mut key_sprocket_speeds = Vec::with_capacity(key_stroke_changes.len());
@@ -937,6 +938,30 @@ fn path(vehicle: &Vehicle, request: &PlanRequest) -> Result<Path, PlanError> {
         key,
         level,
     })
+}
+
+/// A joint phase's constraint (its lowest hitch above the wall top) holds for the whole
+/// phase, which starts when the idler ahead of the joint leaves the wall's far edge: the
+/// hitch, just behind that idler, is over the far edge right then. So the joint's stroke
+/// is already the joint phase's at the end of the idler phase before it (`knots[k]` holds
+/// the strokes at the end of phase k, 1-based; `knots[0]` the start): the larger of the two
+/// phases' strokes where both drive the joint the same way, else the joint phase's.
+/// Without it the paper's plan (+22 mm at t2, +26 mm at t3) takes the hitch 4 mm into the
+/// 400 mm wall's far edge just after t2 in the crossing simulation.
+fn hold_hitch_strokes(key: &[crate::capability::PhaseClearance], knots: &mut [Vec<f64>]) {
+    for (index, clearance) in key.iter().enumerate().skip(1) {
+        let Governing::Hitch { joint } = clearance.phase.governing else {
+            continue;
+        };
+        let hitch = clearance.whole_mm_stroke_change;
+        for cylinder in [2 * joint, 2 * joint + 1] {
+            let held = &mut knots[index][cylinder];
+            let same_way = *held * hitch > 0.0;
+            if !same_way || hitch.abs() > held.abs() {
+                *held = hitch;
+            }
+        }
+    }
 }
 
 /// Every cylinder's stroke change at a path position, clamped to the common range

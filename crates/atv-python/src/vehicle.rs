@@ -601,10 +601,11 @@ impl Vehicle {
     /// A simulated crossing (`atv cross`) of the terrain file `terrain` (JSON, see `atv
     /// terrain`): the vehicle starts with its front track's leading edge at `start_mm` and
     /// travels at `speed_m_s`, the attitude solved every `step_mm` (≤ 5) with every
-    /// cylinder held at `stroke_changes_mm` (chain order; default neutral). The result's
+    /// cylinder held at `stroke_changes_mm` (chain order; default neutral), `edge_friction`
+    /// in place of the vehicle's `ground.edge_friction_coefficient` if given. The result's
     /// keys are the command line's JSON keys (`crosses`, `failure`, `samples`). Solved
     /// with the GIL released.
-    #[pyo3(signature = (terrain, *, stroke_changes_mm=None, start_mm=0.0, speed_m_s=0.5, step_mm=5.0, distance_mm=None, edge_friction=atv::planning::crossing::DEFAULT_EDGE_FRICTION))]
+    #[pyo3(signature = (terrain, *, stroke_changes_mm=None, start_mm=0.0, speed_m_s=0.5, step_mm=5.0, distance_mm=None, edge_friction=None))]
     #[allow(clippy::too_many_arguments)]
     fn cross(
         &self,
@@ -615,7 +616,7 @@ impl Vehicle {
         speed_m_s: f64,
         step_mm: f64,
         distance_mm: Option<f64>,
-        edge_friction: f64,
+        edge_friction: Option<f64>,
     ) -> PyResult<CrossResult> {
         use atv::planning::{CrossError, CrossRequest, Schedule, simulate_crossing};
         let text = std::fs::read_to_string(&terrain)

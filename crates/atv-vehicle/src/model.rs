@@ -167,6 +167,9 @@ pub struct Ground {
     pub friction_coefficient: f64,
     /// Shear deformation modulus, m (K).
     pub shear_displacement: f64,
+    /// Coulomb friction coefficient of the track on a rigid obstacle's corners and
+    /// vertical faces (a terrain profile's edges), dimensionless.
+    pub edge_friction_coefficient: f64,
 }
 
 /// A validated articulated tracked vehicle: a chain of N ≥ 2 units, front to back, joined
@@ -217,6 +220,12 @@ impl Vehicle {
     /// Ground parameters.
     pub fn ground(&self) -> &Ground {
         &self.ground
+    }
+    /// The vehicle with another Coulomb coefficient on obstacle edges (a what-if, as
+    /// `atv cross --edge-friction`); the caller checks it is finite and ≥ 0.
+    pub fn with_edge_friction(mut self, coefficient: f64) -> Vehicle {
+        self.ground.edge_friction_coefficient = coefficient;
+        self
     }
     /// Total mass, kg.
     pub fn mass(&self) -> f64 {

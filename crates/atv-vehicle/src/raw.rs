@@ -168,4 +168,17 @@ pub struct RawGround {
     pub friction_coefficient: f64,
     /// Shear deformation modulus, m (K).
     pub shear_displacement_m: f64,
+    /// Coulomb friction coefficient of the track on a rigid obstacle's corners and
+    /// vertical faces, dimensionless (absent: [`DEFAULT_EDGE_FRICTION`], rubber on
+    /// concrete).
+    #[serde(default = "default_edge_friction")]
+    pub edge_friction_coefficient: f64,
+}
+
+/// The Coulomb coefficient on obstacle edges when a vehicle file gives none: rubber track
+/// pads on dry concrete are commonly taken at 0.8.
+pub const DEFAULT_EDGE_FRICTION: f64 = 0.8;
+
+fn default_edge_friction() -> f64 {
+    DEFAULT_EDGE_FRICTION
 }

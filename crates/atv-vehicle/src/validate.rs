@@ -627,6 +627,11 @@ impl TryFrom<&RawVehicle> for Vehicle {
                 "m",
                 1.0,
             ),
+            edge_friction_coefficient: check.non_negative(
+                "ground.edge_friction_coefficient",
+                raw.ground.edge_friction_coefficient,
+                10.0,
+            ),
         };
 
         let built = check.problems.is_empty().then(|| Vehicle {

@@ -26,9 +26,11 @@ the wall planner. Every --step-mm (at most 5) the quasi-static attitude on the t
 solved from the last one: road wheels on their torsion-bar arms on any ground, terrain
 corners pressing on the straight spans of the track's lower run (shared between the span's
 ends by the lever rule), sprocket and idler envelopes resting on the terrain; every
-contact's tangential force is the same fraction of its normal force (the required friction
-coefficient), checked against the vehicle's ground.friction_coefficient on straight ground
-and --edge-friction on terrain corners and faces (docs/model.md, \"Contact on a profile\").
+contact uses the same fraction of the friction it offers (its tangential force over its
+normal force, the required friction coefficient, against the vehicle's
+ground.friction_coefficient on straight ground and its ground.edge_friction_coefficient,
+or --edge-friction, on terrain corners and faces): the traction fails where that fraction
+passes 1 (docs/model.md, \"Contact on a profile\").
 
 The strokes: --plan, the wall planner's schedule for a wall of the terrain's greatest
 height and top width (its face --start-mm + the gap ahead); --strokes-csv FILE, a table of
@@ -84,10 +86,11 @@ pub struct CrossArgs {
           value_parser = crate::flags::Range::between(0.0, atv_terrain::MAX_COORDINATE_MM, "mm").parser())]
     distance_mm: Option<f64>,
 
-    /// Coulomb friction coefficient on terrain corners and vertical faces.
-    #[arg(long, value_name = "MU", default_value_t = atv_planning::crossing::DEFAULT_EDGE_FRICTION,
+    /// Coulomb friction coefficient on terrain corners and vertical faces, in place of the
+    /// vehicle file's ground.edge_friction_coefficient (0.8 for the paper's vehicle)
+    #[arg(long, value_name = "MU",
           value_parser = crate::flags::Range::between(0.0, 10.0, "").parser())]
-    edge_friction: f64,
+    edge_friction: Option<f64>,
 
     /// Also write an animated crossing here: a self-contained HTML page with the vehicle
     /// drawn at every sample on the terrain, a time slider, play/pause and the histories.
