@@ -92,8 +92,8 @@ pub struct CrossSample {
     pub stroke_changes: Vec<f64>,
     /// The attitude there.
     pub attitude: TerrainAttitude,
-    /// The friction coefficient the contacts need (the traction ratio) and the least any
-    /// loaded contact offers.
+    /// The friction coefficient the contact nearest to slipping uses (its tangential over
+    /// its normal force; every contact uses the same fraction of the friction it offers).
     pub required_friction: f64,
     /// The available coefficient at the contact nearest to slipping.
     pub available_friction: f64,
@@ -487,11 +487,6 @@ pub fn simulate_crossing(
         match solved {
             Ok(attitude) => {
                 let friction = attitude.friction_check(vehicle.ground());
-                let required = attitude
-                    .contacts
-                    .iter()
-                    .map(|c| c.required_friction())
-                    .fold(0.0, f64::max);
                 // Tangential forces pointing back: the tracks brake to hold the vehicle.
                 let braking = attitude
                     .contacts
@@ -504,7 +499,7 @@ pub fn simulate_crossing(
                     time,
                     position,
                     stroke_changes: strokes,
-                    required_friction: required,
+                    required_friction: friction.required,
                     available_friction: friction.available,
                     slides,
                     attitude,

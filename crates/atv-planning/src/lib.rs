@@ -54,7 +54,7 @@ pub use obstacle_capability::{
     ScheduleChoice, ScheduleReach, SearchRequest, obstacle_capability,
 };
 pub use plan::{
-    Check, CheckKind, Plan, PlanError, PlanPhase, PlanRequest, RequestField, Sample, Status,
+    Check, CheckKind, Knots, Plan, PlanError, PlanPhase, PlanRequest, RequestField, Sample, Status,
     Timing, plan_wall_crossing,
 };
 pub use replay::{ReplayError, replay_wall_plan, terrain_wall_plan, wall_terrain};

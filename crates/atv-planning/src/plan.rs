@@ -232,6 +232,25 @@ pub struct PlanRequest {
     pub search_step: f64,
     /// How the time along the path is chosen.
     pub timing: Timing,
+    /// Which strokes the trajectories pass through at the phase ends.
+    pub knots: Knots,
+}
+
+/// The strokes the plan's trajectories pass through at each phase's end.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
+pub enum Knots {
+    /// Each phase's key stroke at its end, except that a joint phase's stroke is already
+    /// reached at the end of the idler phase before it: the joint phase's constraint (the
+    /// lowest hitch above the wall) holds from its start, when the hitch, just behind the
+    /// idler, is over the wall's far edge. The plan `atv plan` gives, proven by the
+    /// crossing simulation.
+    #[default]
+    HitchHeld,
+    /// The paper's: every phase's key stroke (Table 7) at its own end, as Figures 29-30 and
+    /// Table 8 show them. For the 400 mm wall the crossing simulation takes the hitch
+    /// 4.2 mm into the wall's far edge just after t2, the stroke still short of phase 3's.
+    Paper,
 }
 
 impl PlanRequest {
@@ -251,7 +270,14 @@ impl PlanRequest {
             pressure: PressureModel::Quadratic,
             search_step: 0.5e-3,
             timing: Timing::Reference,
+            knots: Knots::HitchHeld,
         }
+    }
+
+    /// The request with other phase-end strokes ([`Knots`]).
+    pub fn with_knots(mut self, knots: Knots) -> Self {
+        self.knots = knots;
+        self
     }
 }
 
@@ -494,11 +520,14 @@ pub struct PlanPhase {
     pub name: String,
     /// The point that must clear the wall (None for the recovery).
     pub governing: Option<Phase>,
-    /// The driving joint's stroke change held at the phase's end, m (0 for the recovery).
+    /// The phase's key stroke change (Table 7), m: the smallest whole-millimetre change of
+    /// the driving joint at which its point clears the wall (0 for the recovery).
     pub stroke_change: f64,
-    /// Every cylinder's stroke change at the phase's end, m, chain order.
+    /// Every cylinder's stroke change the trajectory passes through at the phase's end, m,
+    /// chain order: the key stroke, or under [`Knots::HitchHeld`] the next joint phase's
+    /// where that comes next.
     pub stroke_changes: Vec<f64>,
-    /// The attitude at the phase's end.
+    /// The key state: the attitude at the key stroke change.
     pub attitude: StaticAttitude,
     /// The governing point's height at the phase's end, m (None for the recovery).
     pub governing_height: Option<f64>,
@@ -899,7 +928,9 @@ fn path(vehicle: &Vehicle, request: &PlanRequest) -> Result<Path, PlanError> {
             .map(|k| k.phase.stroke_changes(cylinders, k.whole_mm_stroke_change)),
     );
     key_stroke_changes.push(neutral);
-    hold_hitch_strokes(&key, &mut key_stroke_changes);
+    if request.knots == Knots::HitchHeld {
+        hold_hitch_strokes(&key, &mut key_stroke_changes);
+    }
 
     // Sprocket speeds from the traction balance at each key attitude.
     let mut key_sprocket_speeds = Vec::with_capacity(key_stroke_changes.len());
@@ -940,14 +971,12 @@ fn path(vehicle: &Vehicle, request: &PlanRequest) -> Result<Path, PlanError> {
     })
 }
 
-/// A joint phase's constraint (its lowest hitch above the wall top) holds for the whole
-/// phase, which starts when the idler ahead of the joint leaves the wall's far edge: the
-/// hitch, just behind that idler, is over the far edge right then. So the joint's stroke
-/// is already the joint phase's at the end of the idler phase before it (`knots[k]` holds
-/// the strokes at the end of phase k, 1-based; `knots[0]` the start): the larger of the two
-/// phases' strokes where both drive the joint the same way, else the joint phase's.
-/// Without it the paper's plan (+22 mm at t2, +26 mm at t3) takes the hitch 4 mm into the
-/// 400 mm wall's far edge just after t2 in the crossing simulation.
+/// [`Knots::HitchHeld`]: a joint phase's constraint (its lowest hitch above the wall top)
+/// holds for the whole phase, which starts when the idler ahead of the joint leaves the
+/// wall's far edge, the hitch just behind it. So the joint's stroke is already the joint
+/// phase's at the end of the idler phase before it (`knots[k]` holds the strokes at the end
+/// of phase k, 1-based; `knots[0]` the start): the larger of the two phases' strokes where
+/// both drive the joint the same way, else the joint phase's.
 fn hold_hitch_strokes(key: &[crate::capability::PhaseClearance], knots: &mut [Vec<f64>]) {
     for (index, clearance) in key.iter().enumerate().skip(1) {
         let Governing::Hitch { joint } = clearance.phase.governing else {

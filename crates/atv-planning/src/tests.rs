@@ -167,12 +167,39 @@ mod wall_crossing {
                 (s[0] / MM).round()
             })
             .collect();
-        assert_eq!(strokes, [0.0, -19.0, 22.0, 26.0, -26.0, 0.0]);
+        // Phase 3's +26 mm already at t2: the hitch passes the wall's far edge just after
+        // the front idler (Knots::HitchHeld); the key states stay Table 7's.
+        assert_eq!(strokes, [0.0, -19.0, 26.0, 26.0, -26.0, 0.0]);
+        let key: Vec<f64> = plan
+            .phases
+            .iter()
+            .map(|p| (p.stroke_change / MM).round())
+            .collect();
+        assert_eq!(key, [-19.0, 22.0, 26.0, -26.0, 0.0]);
         let durations: Vec<f64> = plan.phases.iter().map(|p| p.end - p.start).collect();
         for (got, want) in durations.iter().zip([2.000, 3.175, 0.731, 3.170, 1.0]) {
             assert!((got - want).abs() < 5e-4, "duration {got:.4} vs {want}");
         }
         for (got, want) in plan
+            .key_sprocket_speeds
+            .iter()
+            .zip([7.470, 7.532, 7.553, 7.553, 7.630, 7.470])
+        {
+            assert!((got - want).abs() < 0.002, "ω {got:.4} vs {want}");
+        }
+        // The paper's knots: Table 7's strokes at every phase end, Table 8's speeds.
+        let paper = plan_wall_crossing(
+            &vehicle,
+            &PlanRequest::paper(400.0 * MM).with_knots(crate::plan::Knots::Paper),
+        )
+        .unwrap();
+        let strokes: Vec<f64> = paper
+            .key_stroke_changes
+            .iter()
+            .map(|s| (s[0] / MM).round())
+            .collect();
+        assert_eq!(strokes, [0.0, -19.0, 22.0, 26.0, -26.0, 0.0]);
+        for (got, want) in paper
             .key_sprocket_speeds
             .iter()
             .zip([7.470, 7.532, 7.567, 7.553, 7.630, 7.470])
@@ -247,8 +274,11 @@ mod wall_crossing {
                 .zip(&plan.key_stroke_changes[1..5])
             {
                 assert!(phase.governing_height.unwrap() >= wall * MM);
-                assert_relative_eq!(phase.stroke_change, key[0]);
                 assert_eq!(&phase.stroke_changes, key);
+                // The key stroke at the phase end, or the next (joint) phase's held from it.
+                let held = plan.phases[phase.number].stroke_change;
+                let is = |v: f64| (key[0] - v).abs() < 1e-12;
+                assert!(is(phase.stroke_change) || is(held), "{key:?}");
             }
         }
     }

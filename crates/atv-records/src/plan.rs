@@ -22,12 +22,15 @@ pub struct PhaseRecord {
     pub governing_point: Option<String>,
     /// The driving joint, 1-based (None for the recovery).
     pub joint: Option<usize>,
-    /// The driving joint's common stroke change, mm.
+    /// The key state's stroke change of the driving joint (both cylinders), mm: the
+    /// smallest whole millimetre that clears the phase's point (the paper's Table 7).
     pub stroke_change_mm: f64,
-    /// A two-unit vehicle's pitches.
+    /// A two-unit vehicle's pitches in the key state.
     #[serde(flatten)]
     pub two_unit: Option<TwoUnitPitches>,
-    /// Every cylinder, chain order, mm.
+    /// Every cylinder's stroke change the plan passes through at the phase's end, chain
+    /// order, mm: the key state's, or the next phase's where that is a joint phase (held
+    /// from here: its hitch is over the wall's far edge as soon as this idler has left it).
     pub stroke_changes_mm: Vec<f64>,
     /// The governing point's height, mm.
     pub governing_height_mm: Option<f64>,

@@ -512,8 +512,13 @@ pub fn vehicle_figures(vehicle: &Vehicle) -> Result<Vec<Figure>, ReportError> {
         over_a(&|s| Some(s.joints[0].loads.force_x)),
     ));
 
-    // Figures 29-30: the 400 mm wall plan (skipped for a vehicle that cannot climb it).
-    if let Ok(plan) = plan_wall_crossing(vehicle, &PlanRequest::paper(0.4)) {
+    // Figures 29-30: the 400 mm wall plan as the paper plans it, every phase's key stroke
+    // at its end (skipped for a vehicle that cannot climb it); `atv plan` holds phase 3's
+    // stroke from t2 (docs/model.md).
+    if let Ok(plan) = plan_wall_crossing(
+        vehicle,
+        &PlanRequest::paper(0.4).with_knots(atv_planning::Knots::Paper),
+    ) {
         let t = |f: &dyn Fn(&atv_planning::plan::Sample) -> f64| {
             plan.trajectory
                 .iter()

@@ -411,8 +411,12 @@ fn values(
         },
     );
 
-    // Section 5.3 and Tables 7-8.
-    let plan = plan_wall_crossing(vehicle, &PlanRequest::paper(0.4))?;
+    // Section 5.3 and Tables 7-8, with the paper's knots (every phase's key stroke at its
+    // own end): Table 8's sprocket speeds are the key states'.
+    let plan = plan_wall_crossing(
+        vehicle,
+        &PlanRequest::paper(0.4).with_knots(atv_planning::Knots::Paper),
+    )?;
     for (i, phase) in plan.phases.iter().enumerate() {
         out.insert(
             format!("s53.t{}", i + 1),

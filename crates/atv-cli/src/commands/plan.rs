@@ -174,13 +174,13 @@ pub struct PlanArgs {
     #[arg(long, value_name = "FILE")]
     replay_svg: Option<std::path::PathBuf>,
 
-    /// Prove the plan: replay it through the crossing simulation (`atv cross --plan` on
-    /// the plan's wall, 5 mm steps) and exit 2, naming the first failing instant and why,
-    /// if the vehicle does not cross under it; print the plan only if it does. Off by
-    /// default: the paper's own 400 mm plan fails its replay in today's contact model
-    /// (docs/model.md, "Crossing a terrain").
+    /// Skip the proof. By default every plan is replayed through the crossing simulation
+    /// (`atv cross --plan` on the plan's wall, 5 mm steps: the tracks on the wall's edges,
+    /// every rigid part's clearance, the traction) and `atv plan` exits 2, naming the
+    /// first failing instant and why, if the vehicle does not cross under it; the plan is
+    /// printed only if it does
     #[arg(long)]
-    replay: bool,
+    no_replay: bool,
 }
 
 /// Today's columns of a two-unit vehicle, before the chain columns.
@@ -249,6 +249,46 @@ fn csv_rows(vehicle: &Vehicle, report: &PlanRecord) -> String {
     )
 }
 
+/// A line for each phase whose end the plan passes at other strokes than its key state's
+/// (the next joint phase's, held from there).
+fn held_strokes(report: &PlanRecord) -> Vec<String> {
+    report
+        .phases
+        .iter()
+        .zip(report.phases.iter().skip(1))
+        .filter_map(|(phase, next)| {
+            let joint = phase.joint?.checked_sub(1)?;
+            let key = |c: usize| {
+                if c / 2 == joint {
+                    phase.stroke_change_mm
+                } else {
+                    0.0
+                }
+            };
+            let differs = phase
+                .stroke_changes_mm
+                .iter()
+                .enumerate()
+                .any(|(c, &s)| (s - key(c)).abs() > 1e-9);
+            differs.then(|| {
+                let strokes: Vec<String> = phase
+                    .stroke_changes_mm
+                    .iter()
+                    .map(|s| format!("{s:+.0}"))
+                    .collect();
+                format!(
+                    "phase {} ends at stroke changes {} mm, phase {}'s ({}): held from there, as its hitch is over \
+                     the wall's far edge as soon as the idler ahead of it has left it\n",
+                    phase.phase,
+                    strokes.join(", "),
+                    next.phase,
+                    next.name
+                )
+            })
+        })
+        .collect()
+}
+
 fn table(report: &PlanRecord) -> String {
     let mut out = format!(
         "Plan for a {:.1} mm wall, {:.1} mm wide, starting {:.1} mm away at {:.3} m/s: {:.3} s in all, {}\n\n",
@@ -278,6 +318,9 @@ fn table(report: &PlanRecord) -> String {
         _ => {}
     }
     out.push_str(&phase_table(report).render());
+    for held in held_strokes(report) {
+        out.push_str(&held);
+    }
     if report.timing != "reference" {
         let mut speeds = Table::new(["phase", "mean speed m/s", "limited by"]);
         for p in &report.phases {
@@ -415,18 +458,69 @@ fn failure(error: PlanError, args: &PlanArgs) -> Failure {
     }
 }
 
-/// Replays `plan` on its wall and writes the front-unit pitch chart to `path`.
+/// The proof's line under the table: the replay crossed, how close it came.
+fn replay_line(replay: &atv_planning::Crossing) -> String {
+    let closest = replay
+        .samples
+        .iter()
+        .min_by(|a, b| {
+            a.attitude
+                .clearance
+                .distance
+                .total_cmp(&b.attitude.clearance.distance)
+        })
+        .map(|s| (s.position, &s.attitude.clearance));
+    let utilisation = replay
+        .samples
+        .iter()
+        .filter(|s| !s.slides && s.available_friction > 0.0)
+        .map(|s| (s.required_friction / s.available_friction, s.position))
+        .max_by(|a, b| a.0.total_cmp(&b.0));
+    let mut line = format!(
+        "\nproved: the vehicle crosses the wall under this plan in the crossing simulation ({} instants, 5 mm apart)",
+        replay.samples.len()
+    );
+    if let Some((position, clearance)) = closest {
+        line.push_str(&format!(
+            "; least clearance {:.2} mm ({}) at {:.0} mm",
+            clearance.distance * MM,
+            clearance.part,
+            position * MM
+        ));
+    }
+    if let Some((fraction, position)) = utilisation {
+        line.push_str(&format!(
+            "; most friction used {:.0} % of what the ground offers, at {:.0} mm",
+            fraction * 100.0,
+            position * MM
+        ));
+    }
+    let slides: Vec<f64> = replay
+        .samples
+        .iter()
+        .filter(|s| s.slides)
+        .map(|s| s.position * MM)
+        .collect();
+    if let (Some(first), Some(last)) = (slides.first(), slides.last()) {
+        line.push_str(&format!(
+            "; it slides forward (holding it would need more braking than the ground gives) at {} instants \
+             between {first:.0} and {last:.0} mm",
+            slides.len()
+        ));
+    }
+    line.push('\n');
+    line
+}
+
+/// Writes the replay's front-unit pitch chart to `path`.
 fn write_replay_svg(
     path: &std::path::Path,
-    vehicle: &atv_vehicle::Vehicle,
     plan: &atv_planning::Plan,
+    replay: &atv_planning::Crossing,
     wall_height_mm: f64,
 ) -> Result<(), Failure> {
-    let replay =
-        atv_planning::replay_wall_plan(vehicle, plan, &atv_planning::CrossRequest::default())
-            .map_err(|error| bad_input(format!("--replay-svg: {error}")))?;
     let title = format!("{} mm wall, the plan replayed", wall_height_mm);
-    let svg = atv_report::figures::plan_replay_pitch(plan, &replay, &title)
+    let svg = atv_report::figures::plan_replay_pitch(plan, replay, &title)
         .map_err(|error| bad_input(format!("--replay-svg: {error}")))?;
     crate::files::write_atomically(path, &svg).map_err(|(path, error)| {
         bad_input(format!(
@@ -479,30 +573,43 @@ pub fn run(source: &VehicleSource, args: &PlanArgs) -> Result<String, Failure> {
     if let Some(path) = &args.animate {
         crate::files::write_plan_animation(path, &loaded.vehicle, &plan)?;
     }
-    if let Some(path) = &args.replay_svg {
-        write_replay_svg(path, &loaded.vehicle, &plan, args.wall_height_mm)?;
-    }
-    if args.replay {
-        let replay = atv_planning::replay_wall_plan(
-            &loaded.vehicle,
-            &plan,
-            &atv_planning::CrossRequest::default(),
+    // One replay for the proof and the chart.
+    let replay = if args.no_replay && args.replay_svg.is_none() {
+        None
+    } else {
+        Some(
+            atv_planning::replay_wall_plan(
+                &loaded.vehicle,
+                &plan,
+                &atv_planning::CrossRequest::default(),
+            )
+            .map_err(|error| bad_input(format!("the plan's replay: {error}")))?,
         )
-        .map_err(|error| bad_input(format!("--replay: {error}")))?;
-        if let Some(failure) = &replay.failure {
-            return Err(bad_input(format!(
-                "--replay: the {} mm wall's plan does not cross: it fails at {:.2} s, position {:.0} mm: {}",
-                args.wall_height_mm,
-                failure.time,
-                failure.position * MM,
-                failure.reason
-            )));
-        }
+    };
+    if let (Some(path), Some(replay)) = (&args.replay_svg, &replay) {
+        write_replay_svg(path, &plan, replay, args.wall_height_mm)?;
+    }
+    let proof = if args.no_replay { None } else { replay.as_ref() };
+    if let Some(failure) = proof.and_then(|replay| replay.failure.as_ref()) {
+        return Err(bad_input(format!(
+            "the {} mm wall's plan does not cross in its replay (the crossing simulation, \
+             `atv cross --plan`; --no-replay skips it): it fails at {:.2} s, position {:.0} mm: {}",
+            args.wall_height_mm,
+            failure.time,
+            failure.position * MM,
+            failure.reason
+        )));
     }
     let report = PlanRecord::new(&loaded.vehicle, &plan);
     match args.format {
         RowsFormat::Json => json(&report),
         RowsFormat::Csv => Ok(csv_rows(&loaded.vehicle, &report)),
-        RowsFormat::Table => Ok(table(&report)),
+        RowsFormat::Table => {
+            let mut text = table(&report);
+            if let Some(replay) = proof {
+                text.push_str(&replay_line(replay));
+            }
+            Ok(text)
+        }
     }
 }
