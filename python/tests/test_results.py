@@ -138,7 +138,7 @@ def test_plan_is_the_command_lines(cli):
     assert len(p.phases) == 5  # 2N + 1 for two units
     fastest = v.plan(wall_height_mm=400, fastest=True)
     same_as_cli(fastest, cli, "plan", "--wall-height-mm", "400", "--fastest")
-    assert fastest.total_duration_s == pytest.approx(2.639, abs=5e-4)
+    assert fastest.total_duration_s == pytest.approx(2.638, abs=5e-4)
     timed = v.plan(wall_height_mm=400, total_time_s=12)
     assert timed.total_duration_s == pytest.approx(12.0, abs=1e-6)
 

@@ -204,7 +204,7 @@ fn a_missing_field_is_named_with_its_path() {
     let path = scratch.file(
         "no-ground.json",
         &paper_with(
-            ",\n  \"ground\": {\n    \"friction_coefficient\": 0.68,\n    \"shear_displacement_m\": 0.12\n  }",
+            ",\n  \"ground\": {\n    \"friction_coefficient\": 0.68,\n    \"shear_displacement_m\": 0.12,\n    \"edge_friction_coefficient\": 0.8\n  }",
             "",
         ),
     );

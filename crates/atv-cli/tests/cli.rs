@@ -934,7 +934,7 @@ fn plan_fastest_is_quicker_and_passes_every_check() {
     // 12 mm/s is a third of the reference plan's peak: even the fastest crossing is slower.
     assert!(
         text.contains(
-            "fastest crossing under every limit: 12.395 s, 2.319 s slower than at the reference speed (10.076 s)"
+            "fastest crossing under every limit: 12.760 s, 2.684 s slower than at the reference speed (10.076 s)"
         ),
         "{text}"
     );
@@ -958,7 +958,7 @@ fn plan_total_time_takes_that_long_or_says_why_not() {
     assert!((keys.last().unwrap().as_f64().unwrap() - 6.0).abs() < 1e-6);
     assert_bad_input(
         &["plan", "--wall-height-mm", "400", "--total-time-s", "2"],
-        "--total-time-s 2: a crossing in 2 s is impossible: units[0].max_sprocket_speed_rad_s binds, and the shortest crossing under every limit takes 2.639 s",
+        "--total-time-s 2: a crossing in 2 s is impossible: units[0].max_sprocket_speed_rad_s binds, and the shortest crossing under every limit takes 2.638 s",
     );
     assert_bad_input(
         &[

@@ -212,26 +212,33 @@ fn plan_replay_svg_is_written_and_the_plan_output_is_unchanged() {
 }
 
 #[test]
-fn plan_replay_proves_the_plan_or_exits_2_naming_the_instant() {
-    // The paper's 400 mm plan, replayed: the link's hitch comes down on the wall's back
-    // edge (docs/model.md, "Crossing a terrain"), so --replay refuses it, naming where.
+fn plan_proves_the_plan_or_exits_2_naming_the_instant() {
+    // The paper's 400 mm wall: the plan crosses its replay, and the table says so.
+    let text = stdout(&atv(&["plan", "--wall-height-mm", "400"]));
+    assert!(
+        text.contains("proved: the vehicle crosses the wall under this plan"),
+        "{text}"
+    );
+    assert!(text.contains("phase 2 ends at stroke changes +26, +26 mm"), "{text}");
+    // A 450 mm wall's plan passes every key-state check, but the rear unit's track cannot
+    // pull itself up the wall's face: exit 2, naming the instant and why.
     assert_bad_input(
-        &["plan", "--wall-height-mm", "400", "--replay"],
+        &["plan", "--wall-height-mm", "450"],
         &[
-            "--replay",
-            "does not cross",
-            "position 2595 mm",
-            "units[0] rear hitch",
+            "does not cross in its replay",
+            "position 2970 mm",
+            "not enough traction",
+            "units[1].track_span_front",
         ],
     );
-    // A low wall's plan crosses its replay: the plan is printed as without --replay.
-    let with = atv(&["plan", "--wall-height-mm", "150", "--replay"]);
-    let without = atv(&["plan", "--wall-height-mm", "150"]);
+    // --no-replay prints the plan unproved, as before the proof.
+    let skipped = atv(&["plan", "--wall-height-mm", "450", "--no-replay"]);
     assert_eq!(
-        with.status.code(),
+        skipped.status.code(),
         Some(0),
         "{}",
-        String::from_utf8_lossy(&with.stderr)
+        String::from_utf8_lossy(&skipped.stderr)
     );
-    assert_eq!(with.stdout, without.stdout);
+    let skipped = String::from_utf8_lossy(&skipped.stdout).to_string();
+    assert!(skipped.contains("every check passes") && !skipped.contains("proved"));
 }
