@@ -219,8 +219,10 @@ class Vehicle:
         pressure: _PressureLaw = "quadratic",
         total_time_s: float | None = None,
         fastest: bool = False,
+        prove: bool = True,
     ) -> Plan:
-        """A wall-crossing plan (the paper's case by default); GIL released."""
+        """A wall-crossing plan (the paper's case by default), proved by its replay unless
+        `prove=False` (ValueError naming the failing instant); GIL released."""
     def cross(
         self,
         terrain: str | os.PathLike[str],

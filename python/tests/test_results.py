@@ -150,6 +150,16 @@ def test_plan_for_three_units(cli):
     assert len(p.phases) == 7
 
 
+def test_plan_is_proved_by_its_replay():
+    v = atv.Vehicle.paper()
+    # As `atv plan`: a 450 mm wall's plan passes its key-state checks, but the rear unit
+    # cannot pull itself up the face in the crossing simulation.
+    with pytest.raises(ValueError, match="does not cross in its replay.*position 2970 mm.*traction"):
+        v.plan(wall_height_mm=450)
+    unproved = v.plan(wall_height_mm=450, prove=False)
+    assert unproved.status == "pass"
+
+
 def test_plan_errors():
     v = atv.Vehicle.paper()
     with pytest.raises(ValueError, match="total_time_s"):

@@ -115,6 +115,11 @@ fn every_command_answers_or_refuses_on_random_accepted_vehicles() {
         for command in commands {
             let mut args = command.to_vec();
             args.extend(["--vehicle", file]);
+            // Every tenth plan is proved by its replay (the crossing simulation, seconds
+            // per vehicle in a debug build); the others skip the proof.
+            if command[0] == "plan" && accepted % 10 != 0 {
+                args.push("--no-replay");
+            }
             let Some(out) = answer(&args) else {
                 refusals += 1;
                 continue;

@@ -219,7 +219,10 @@ fn plan_proves_the_plan_or_exits_2_naming_the_instant() {
         text.contains("proved: the vehicle crosses the wall under this plan"),
         "{text}"
     );
-    assert!(text.contains("phase 2 ends at stroke changes +26, +26 mm"), "{text}");
+    assert!(
+        text.contains("phase 2 ends at stroke changes +26, +26 mm"),
+        "{text}"
+    );
     // A 450 mm wall's plan passes every key-state check, but the rear unit's track cannot
     // pull itself up the wall's face: exit 2, naming the instant and why.
     assert_bad_input(

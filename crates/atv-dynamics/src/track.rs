@@ -773,8 +773,7 @@ impl Assembly<'_> {
                 };
                 // The vertical component of N (n + λ μ_i t) summed: n_z − λ μ_i n_x per
                 // unit N.
-                let ground_load =
-                    forces.carried[k].y - utilisation * forces.carried_friction[k].x;
+                let ground_load = forces.carried[k].y - utilisation * forces.carried_friction[k].x;
                 TrackWheel {
                     state,
                     arm_angle: reach.asin(),

@@ -365,7 +365,7 @@ pub fn simulate_crossing(
     }
     let with_edge;
     let vehicle = match request.edge_friction {
-        Some(mu) if !(mu >= 0.0 && mu <= 10.0) => {
+        Some(mu) if !(0.0..=10.0).contains(&mu) => {
             return bad("edge_friction", mu, "a coefficient in [0, 10]");
         }
         Some(mu) => {

@@ -57,7 +57,9 @@ pub use plan::{
     Check, CheckKind, Knots, Plan, PlanError, PlanPhase, PlanRequest, RequestField, Sample, Status,
     Timing, plan_wall_crossing,
 };
-pub use replay::{ReplayError, replay_wall_plan, terrain_wall_plan, wall_terrain};
+pub use replay::{
+    NotProved, ReplayError, proof_of, replay_wall_plan, terrain_wall_plan, wall_terrain,
+};
 
 #[cfg(test)]
 mod tests;

@@ -8,7 +8,9 @@ use atv_terrain::{Obstacle, Profile};
 use atv_vehicle::{ValidationErrors, Vehicle};
 use thiserror::Error;
 
-use crate::crossing::{CrossError, CrossRequest, Crossing, Schedule, simulate_crossing};
+use crate::crossing::{
+    CrossError, CrossFailure, CrossRequest, Crossing, Schedule, simulate_crossing,
+};
 use crate::plan::{Plan, PlanError, PlanRequest, plan_wall_crossing};
 
 const MM: f64 = 1e3;
@@ -32,6 +34,35 @@ pub enum ReplayError {
     /// The simulation cannot run (a bad request, or no attitude at the start).
     #[error(transparent)]
     Cross(#[from] CrossError),
+}
+
+/// A plan its replay does not prove: the vehicle does not cross its wall under it.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[error(
+    "the {} mm wall's plan does not cross in its replay (the crossing simulation, as `atv cross --plan`): \
+     it fails at {:.2} s, position {:.0} mm: {}",
+    file_units(wall_height * MM), failure.time, failure.position * MM, failure.reason
+)]
+pub struct NotProved {
+    /// The plan's wall height, m.
+    pub wall_height: f64,
+    /// The replay's first failing instant.
+    pub failure: CrossFailure,
+}
+
+/// Whether `replay` (of `plan`, by [`replay_wall_plan`]) proves it: the vehicle crosses.
+///
+/// # Errors
+///
+/// [`NotProved`] naming the replay's first failing instant and why.
+pub fn proof_of(plan: &Plan, replay: &Crossing) -> Result<(), NotProved> {
+    match &replay.failure {
+        None => Ok(()),
+        Some(failure) => Err(NotProved {
+            wall_height: plan.request.wall_height,
+            failure: failure.clone(),
+        }),
+    }
 }
 
 /// Rounds a file-unit value (mm, degrees) to 1e-9, so a size computed in SI is the one a

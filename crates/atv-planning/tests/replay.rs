@@ -84,5 +84,9 @@ fn the_paper_vehicle_crosses_the_400_mm_wall_under_its_plan() {
         "{}",
         failure.position
     );
-    assert!(failure.reason.to_string().contains("hitch"), "{}", failure.reason);
+    assert!(
+        failure.reason.to_string().contains("hitch"),
+        "{}",
+        failure.reason
+    );
 }

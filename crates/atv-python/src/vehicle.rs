@@ -500,9 +500,11 @@ impl Vehicle {
     /// A wall-crossing plan (`atv plan`) for a wall `wall_height_mm` high and
     /// `wall_width_mm` wide, `start_distance_mm` ahead: the paper's case by default (0.5 m/s,
     /// 1 s recovery, 10 ms samples). Timing: the reference speed, `total_time_s` for a
-    /// crossing of that duration, or `fastest=True` under every actuator limit. Solved with
-    /// the GIL released.
-    #[pyo3(signature = (wall_height_mm=400.0, *, wall_width_mm=100.0, start_distance_mm=1000.0, speed_m_s=0.5, recovery_s=1.0, sample_s=0.01, end_slopes="pchip", max_stroke_rate_mm_s=None, max_sprocket_accel_rad_s2=None, pressure="quadratic", total_time_s=None, fastest=false))]
+    /// crossing of that duration, or `fastest=True` under every actuator limit. `prove`
+    /// (default, as `atv plan`): the plan is replayed through the crossing simulation on its
+    /// wall and a `ValueError` names the first failing instant if the vehicle does not
+    /// cross under it. Solved with the GIL released.
+    #[pyo3(signature = (wall_height_mm=400.0, *, wall_width_mm=100.0, start_distance_mm=1000.0, speed_m_s=0.5, recovery_s=1.0, sample_s=0.01, end_slopes="pchip", max_stroke_rate_mm_s=None, max_sprocket_accel_rad_s2=None, pressure="quadratic", total_time_s=None, fastest=false, prove=true))]
     #[allow(clippy::too_many_arguments)]
     fn plan(
         &self,
@@ -519,6 +521,7 @@ impl Vehicle {
         pressure: &str,
         total_time_s: Option<f64>,
         fastest: bool,
+        prove: bool,
     ) -> PyResult<PlanResult> {
         let mm = |value: f64| value / crate::MM_PER_M;
         let timing = match (total_time_s, fastest) {
@@ -590,12 +593,22 @@ impl Vehicle {
             ));
         }
         let vehicle = &self.inner;
-        let record = py
-            .detach(|| {
-                plan_wall_crossing(vehicle, &request).map(|plan| PlanRecord::new(vehicle, &plan))
-            })
+        let plan = py
+            .detach(|| plan_wall_crossing(vehicle, &request))
             .map_err(|error| plan_error(py, &error))?;
-        PlanResult::new(py, &record)
+        if prove {
+            py.detach(|| {
+                let replay = atv::planning::replay_wall_plan(
+                    vehicle,
+                    &plan,
+                    &atv::planning::CrossRequest::default(),
+                )
+                .map_err(|error| error.to_string())?;
+                atv::planning::proof_of(&plan, &replay).map_err(|error| error.to_string())
+            })
+            .map_err(pyo3::exceptions::PyValueError::new_err)?;
+        }
+        PlanResult::new(py, &PlanRecord::new(vehicle, &plan))
     }
 
     /// A simulated crossing (`atv cross`) of the terrain file `terrain` (JSON, see `atv

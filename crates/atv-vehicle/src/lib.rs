@@ -34,7 +34,8 @@ pub use model::{
 };
 pub use overrides::{Override, OverrideError, field_values};
 pub use raw::{
-    DEFAULT_EDGE_FRICTION, RawCylinder, RawGround, RawJoint, RawOffset, RawSuspension, RawTrack, RawUnit, RawVehicle,
+    DEFAULT_EDGE_FRICTION, RawCylinder, RawGround, RawJoint, RawOffset, RawSuspension, RawTrack,
+    RawUnit, RawVehicle,
 };
 pub use validate::{
     MAX_CYLINDER_SPEED_MM_S, MAX_LENGTH_MM, MAX_MASS_KG, MAX_ROAD_WHEELS,

@@ -589,16 +589,14 @@ pub fn run(source: &VehicleSource, args: &PlanArgs) -> Result<String, Failure> {
     if let (Some(path), Some(replay)) = (&args.replay_svg, &replay) {
         write_replay_svg(path, &plan, replay, args.wall_height_mm)?;
     }
-    let proof = if args.no_replay { None } else { replay.as_ref() };
-    if let Some(failure) = proof.and_then(|replay| replay.failure.as_ref()) {
-        return Err(bad_input(format!(
-            "the {} mm wall's plan does not cross in its replay (the crossing simulation, \
-             `atv cross --plan`; --no-replay skips it): it fails at {:.2} s, position {:.0} mm: {}",
-            args.wall_height_mm,
-            failure.time,
-            failure.position * MM,
-            failure.reason
-        )));
+    let proof = if args.no_replay {
+        None
+    } else {
+        replay.as_ref()
+    };
+    if let Some(replay) = proof {
+        atv_planning::proof_of(&plan, replay)
+            .map_err(|error| bad_input(format!("{error} (--no-replay skips the proof)")))?;
     }
     let report = PlanRecord::new(&loaded.vehicle, &plan);
     match args.format {
