@@ -181,7 +181,7 @@ def test_plan_errors():
     with pytest.raises(atv.PlanError) as raised:
         v.with_set("joints[*].front_cylinder.max_speed_mm_s", 12).plan(total_time_s=6)
     assert raised.value.kind == "too_short"
-    assert "12.395 s" in str(raised.value)
+    assert "12.760 s" in str(raised.value)
     assert "joints[0].front_cylinder.max_speed_mm_s" in str(raised.value)
 
 

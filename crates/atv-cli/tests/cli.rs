@@ -886,7 +886,7 @@ fn plan_fastest_is_quicker_and_passes_every_check() {
     assert_eq!(out["status"], "pass");
     assert_eq!(out["feasible"], true);
     let total = number(&out, "total_duration_s");
-    assert!((total - 2.639).abs() < 0.01, "{total}");
+    assert!((total - 2.638).abs() < 0.01, "{total}");
     assert!((number(&out, "reference_duration_s") - 10.076).abs() < 1e-3);
     assert!((number(&out, "time_saved_s") - (10.076 - total)).abs() < 1e-3);
     for phase in out["phases"].as_array().unwrap() {

@@ -439,7 +439,7 @@ mod timing {
         // 2.64 s against 10.08 s: the sprocket speed limit (30 rad/s, about 2 m/s) holds
         // the crossing phases, the acceleration limit the recovery.
         assert!(
-            (fast.total_duration() - 2.639).abs() < 0.01,
+            (fast.total_duration() - 2.638).abs() < 0.01,
             "{}",
             fast.total_duration()
         );
