@@ -233,8 +233,10 @@ class Vehicle:
         step_mm: float = 5.0,
         distance_mm: float | None = None,
         edge_friction: float | None = None,
+        plan: bool = False,
     ) -> Crossing:
-        """A simulated crossing of a terrain file, strokes held fixed; GIL released."""
+        """A simulated crossing of a terrain file, strokes held fixed or (`plan=True`) the
+        wall planner's for its highest stretch; GIL released."""
     def sweep(
         self,
         step_mm: float = 0.5,

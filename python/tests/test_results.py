@@ -223,6 +223,13 @@ def test_crossing_is_the_command_lines(cli):
         atv.Vehicle.paper().cross(wall, step_mm=6)
     with pytest.raises(ValueError, match="stroke_changes_mm"):
         atv.Vehicle.paper().cross(wall, stroke_changes_mm=[0.0])
+    # Under the wall planner's schedule the paper vehicle crosses its 400 mm wall.
+    planned = atv.Vehicle.paper().cross(wall, plan=True)
+    same_as_cli(planned, cli, "cross", "--terrain", wall, "--plan")
+    assert planned.crosses and planned.failure is None
+    assert min(s["min_clearance_mm"] for s in planned.samples) >= 0.0
+    with pytest.raises(ValueError, match="plan"):
+        atv.Vehicle.paper().cross(str(terrains / "flat.json"), plan=True)
 
 
 def test_obstacle_capability_is_the_command_lines(cli):

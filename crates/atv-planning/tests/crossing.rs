@@ -1,9 +1,12 @@
 //! The crossing simulation: flat ground is the static attitude at every step, road wheels
-//! roll over corners, the 400 mm wall at neutral strokes ends on the link's hitch, and
-//! every sample's contacts balance the weights.
+//! roll over corners, the 400 mm wall at neutral strokes ends on the link's hitch and is
+//! crossed under its plan, and every sample's contacts balance the weights.
 
 use atv_dynamics::{ContactPart, StaticSolver};
-use atv_planning::{CrossFailureReason, CrossRequest, Crossing, Schedule, simulate_crossing};
+use atv_planning::{
+    CrossFailureReason, CrossRequest, Crossing, PlanRequest, Schedule, plan_wall_crossing,
+    replay_wall_plan, simulate_crossing,
+};
 use atv_vehicle::Vehicle;
 
 fn terrain(name: &str) -> atv_terrain::Profile {
@@ -299,4 +302,60 @@ fn road_wheels_roll_over_corners_with_every_sample_in_balance() {
             assert!(s.attitude.contacts.iter().all(|c| c.normal_force >= 0.0));
         }
     }
+}
+
+/// Issue 15's proof: the paper's vehicle crosses the paper's 400 mm wall under its plan,
+/// every sample clear of the terrain and its printed contacts in balance; the paper's own
+/// knots (phase 3's stroke reached only at t3) fail on the joint's hitch over the wall's
+/// far edge just after t2.
+#[test]
+fn the_paper_vehicle_crosses_the_400_mm_wall_under_its_plan() {
+    let vehicle = Vehicle::paper();
+    let request = CrossRequest::default();
+    let plan = plan_wall_crossing(&vehicle, &PlanRequest::paper(0.4)).expect("the 400 mm plan");
+    let replay = replay_wall_plan(&vehicle, &plan, &request).expect("a replay");
+    assert!(replay.crosses(), "{:?}", replay.failure);
+    for sample in &replay.samples {
+        assert!(
+            imbalance(&vehicle, sample) < 1e-6,
+            "at {} m",
+            sample.position
+        );
+        let clearance = &sample.attitude.clearance;
+        assert!(
+            clearance.distance >= 0.0,
+            "{} mm: {} {}",
+            sample.position * 1e3,
+            clearance.part,
+            clearance.distance
+        );
+    }
+    // Over the wall the front unit pitches down past its phase-3 key state (−12.75°) and
+    // the rear one up, then back: Figure 32's model curve.
+    let pitches = replay
+        .samples
+        .iter()
+        .map(|s| s.attitude.attitude.units[0].pitch.to_degrees());
+    let lowest = pitches.clone().fold(f64::INFINITY, f64::min);
+    let highest = pitches.fold(f64::NEG_INFINITY, f64::max);
+    assert!((-18.0..-12.0).contains(&lowest), "{lowest}");
+    assert!((12.0..16.0).contains(&highest), "{highest}");
+
+    let paper = plan_wall_crossing(
+        &vehicle,
+        &PlanRequest::paper(0.4).with_knots(atv_planning::Knots::Paper),
+    )
+    .expect("the paper's knots");
+    let replay = replay_wall_plan(&vehicle, &paper, &request).expect("a replay");
+    let failure = replay.failure.expect("the paper's knots fail");
+    assert!(
+        (2.58..2.61).contains(&failure.position),
+        "{}",
+        failure.position
+    );
+    assert!(
+        failure.reason.to_string().contains("hitch"),
+        "{}",
+        failure.reason
+    );
 }

@@ -614,11 +614,13 @@ impl Vehicle {
     /// A simulated crossing (`atv cross`) of the terrain file `terrain` (JSON, see `atv
     /// terrain`): the vehicle starts with its front track's leading edge at `start_mm` and
     /// travels at `speed_m_s`, the attitude solved every `step_mm` (≤ 5) with every
-    /// cylinder held at `stroke_changes_mm` (chain order; default neutral), `edge_friction`
-    /// in place of the vehicle's `ground.edge_friction_coefficient` if given. The result's
+    /// cylinder held at `stroke_changes_mm` (chain order; default neutral) or, with
+    /// `plan=True`, under the wall planner's schedule for the terrain's highest stretch (as
+    /// `atv cross --plan`), `edge_friction` in place of the vehicle's
+    /// `ground.edge_friction_coefficient` if given. The result's
     /// keys are the command line's JSON keys (`crosses`, `failure`, `samples`). Solved
     /// with the GIL released.
-    #[pyo3(signature = (terrain, *, stroke_changes_mm=None, start_mm=0.0, speed_m_s=0.5, step_mm=5.0, distance_mm=None, edge_friction=None))]
+    #[pyo3(signature = (terrain, *, stroke_changes_mm=None, start_mm=0.0, speed_m_s=0.5, step_mm=5.0, distance_mm=None, edge_friction=None, plan=false))]
     #[allow(clippy::too_many_arguments)]
     fn cross(
         &self,
@@ -630,6 +632,7 @@ impl Vehicle {
         step_mm: f64,
         distance_mm: Option<f64>,
         edge_friction: Option<f64>,
+        plan: bool,
     ) -> PyResult<CrossResult> {
         use atv::planning::{CrossError, CrossRequest, Schedule, simulate_crossing};
         let text = std::fs::read_to_string(&terrain)
@@ -638,6 +641,7 @@ impl Vehicle {
             .map_err(|error| bad_argument("terrain", format!("{}: {error}", terrain.display())))?;
         let vehicle = &self.inner;
         let cylinders = vehicle.cylinder_count();
+        let fixed_given = stroke_changes_mm.is_some();
         let strokes = match stroke_changes_mm {
             Some(mm) if mm.len() != cylinders => {
                 return Err(bad_argument(
@@ -655,7 +659,20 @@ impl Vehicle {
             distance: distance_mm.map(|d| d / crate::MM_PER_M),
             edge_friction,
         };
-        let schedule = Schedule::Fixed(strokes);
+        let schedule = if plan {
+            if fixed_given {
+                return Err(bad_argument(
+                    "plan",
+                    "give stroke_changes_mm or plan=True, not both",
+                ));
+            }
+            let plan = py
+                .detach(|| atv::planning::terrain_wall_plan(vehicle, &profile, request.start))
+                .map_err(|error| bad_argument("plan", error))?;
+            Schedule::Plan(Box::new(plan))
+        } else {
+            Schedule::Fixed(strokes)
+        };
         let record = py
             .detach(|| {
                 simulate_crossing(vehicle, &profile, &schedule, &request)
