@@ -36,7 +36,7 @@ use crate::track::{Bearing, PoseJacobian, TrackSolution, TrackSolveFailure, Trac
 use crate::track::{COMPLIANCE_DEPTH, CONTACT_TOLERANCE};
 
 /// Placement converged when the leading edge is within this of the position, m.
-const PLACEMENT_TOLERANCE: f64 = 1e-7;
+const PLACEMENT_TOLERANCE: f64 = 1e-6;
 /// A placement that stops short of the tolerance still stands within this, m.
 const PLACEMENT_ACCEPTABLE: f64 = 1e-6;
 /// Most solves spent on the placement.
@@ -136,6 +136,10 @@ struct TerrainStart {
     jacobian: Option<PoseJacobian>,
     /// Whether the track model (not the static solver) gave the attitude.
     track_model: bool,
+    /// Where the attitude was placed: the anchor, its terrain x (m) and how fast its
+    /// frame x moved with the position there (m/m, from the solve before), so that the
+    /// next placement starts where the anchor will be.
+    placed: Option<(Anchor, f64, f64)>,
 }
 
 impl TerrainAttitude {
@@ -396,10 +400,17 @@ fn solve_placed(
         last = Some((offset, solved));
         Ok(miss)
     };
-    let start = match near {
-        Some(near) => {
-            -near.origin_x + (anchor.x(vehicle, &near.attitude) + near.origin_x - position)
+    // Frame x of the anchor: where it was, moved on by its last drift when the last
+    // placement was of the same anchor.
+    let near_anchor = near.map(|n| {
+        let x = anchor.x(vehicle, &n.attitude);
+        match n.start.placed {
+            Some((placed, at, drift)) if placed == anchor => (x, at, drift),
+            _ => (x, position, 0.0),
         }
+    });
+    let start = match near_anchor {
+        Some((x, at, drift)) => x + drift * (position - at) - position,
         None => {
             let level = StaticSolver::new(vehicle).solve(stroke_changes)?;
             anchor.x(vehicle, &level) - position
@@ -471,13 +482,21 @@ fn solve_placed(
         .map(|b| contact_of(b, solved.start.traction))
         .collect::<Vec<_>>();
     let clearance = clearance(vehicle, &shifted, &solved.attitude, &solved.bearings);
+    let mut start = solved.start;
+    let drift = match near_anchor {
+        Some((x, at, _)) if (position - at).abs() > 1e-9 => {
+            ((anchor.x(vehicle, &solved.attitude) - x) / (position - at)).clamp(-0.5, 0.5)
+        }
+        _ => 0.0,
+    };
+    start.placed = Some((anchor, position, drift));
     Ok(TerrainAttitude {
         attitude: solved.attitude,
         origin_x: -offset,
         contacts,
         clearance,
         placement_solves: solves,
-        start: solved.start,
+        start,
     })
 }
 
@@ -558,6 +577,7 @@ fn attitude_at_offset(
                     reaches: arm_reaches(attitude),
                     jacobian: None,
                     track_model: false,
+                    placed: None,
                 },
                 attitude: attitude.clone(),
                 bearings,
@@ -653,6 +673,7 @@ fn attitude_at_offset(
                         reaches: solution.tracks.iter().map(|t| t.reaches.clone()).collect(),
                         jacobian: solution.jacobian,
                         track_model: true,
+                        placed: None,
                     },
                     attitude,
                     bearings,

@@ -446,6 +446,8 @@ impl UnitFrame {
                 }
             }
         }
+        // One buffer for every corner's pieces (this runs for every evaluation of every arm).
+        let mut pieces: Vec<(f64, Vector2<f64>, Piece)> = Vec::new();
         // A corner bears on the part of the run it cuts deepest into: an envelope, or a
         // span's strip (between its tangent points, within R of it). Where two meet (a
         // span's tangent point) both depths agree, so the force does not jump.
@@ -455,7 +457,7 @@ impl UnitFrame {
             }
             // Every envelope that wraps the corner, and every span whose strip holds it
             // (two at once only beside a wheel the belt does not wrap, at a concave kink).
-            let mut pieces: Vec<(f64, Vector2<f64>, Piece)> = Vec::new();
+            pieces.clear();
             for e in 0..n + 2 {
                 let centre = envelope(e);
                 if (v.x - centre.x).abs() >= self.radius || (v.y - centre.y).abs() >= self.radius {
@@ -487,7 +489,7 @@ impl UnitFrame {
                     pieces.push((depth, -normal, Piece::Span { front, t }));
                 }
             }
-            for (depth, normal, piece) in pieces {
+            for &(depth, normal, piece) in &pieces {
                 let force = self.law.force(depth);
                 if force <= 0.0 {
                     continue;
