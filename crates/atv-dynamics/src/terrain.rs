@@ -36,7 +36,7 @@ use crate::track::{Bearing, PoseJacobian, TrackSolution, TrackSolveFailure, Trac
 use crate::track::{COMPLIANCE_DEPTH, CONTACT_TOLERANCE};
 
 /// Placement converged when the leading edge is within this of the position, m.
-const PLACEMENT_TOLERANCE: f64 = 1e-6;
+const PLACEMENT_TOLERANCE: f64 = 1e-7;
 /// A placement that stops short of the tolerance still stands within this, m.
 const PLACEMENT_ACCEPTABLE: f64 = 1e-6;
 /// Most solves spent on the placement.

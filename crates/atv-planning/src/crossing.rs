@@ -313,6 +313,17 @@ fn mix(a: &[f64], b: &[f64], f: f64) -> Vec<f64> {
     a.iter().zip(b).map(|(p, q)| p + f * (q - p)).collect()
 }
 
+/// Whether a solve lost the branch it followed: no equilibrium near the last one, or none
+/// placed where asked (the attitude jumps as the vehicle moves). Either way the crossing
+/// approaches in smaller steps, settles, starts afresh, or follows a drop.
+fn lost(result: &Result<TerrainAttitude, TerrainSolveError>) -> bool {
+    matches!(
+        result,
+        Err(TerrainSolveError::Solve(SolveError::NoEquilibrium { .. })
+            | TerrainSolveError::Placement { .. })
+    )
+}
+
 /// Solves at `travel` by smaller steps from the attitude `near` at travel `from`: 4, 16
 /// then 64 sub-steps, each warm-started from the last, with `solve_at(travel, near)`.
 fn approach(
@@ -323,10 +334,7 @@ fn approach(
 ) -> Result<TerrainAttitude, TerrainSolveError> {
     let mut last = solve_at(travel, near);
     for pieces in [4usize, 16, 64] {
-        if !matches!(
-            last,
-            Err(TerrainSolveError::Solve(SolveError::NoEquilibrium { .. }))
-        ) {
+        if !lost(&last) {
             break;
         }
         let mut current = near.clone();
@@ -448,33 +456,33 @@ pub fn simulate_crossing(
         let solved = solve_at(travel, near);
         // Where Newton loses the branch (a contact appearing or leaving), approach the
         // position in smaller steps from the last attitude: continuation, not a new start.
-        let solved = match (solved, near) {
-            (Err(TerrainSolveError::Solve(SolveError::NoEquilibrium { .. })), Some(near)) => {
+        let solved = match near {
+            Some(near) if lost(&solved) => {
                 let previous = samples.last().map_or(0.0, |s| s.position - request.start);
-                match approach(&|at, near| solve_at(at, Some(near)), near, previous, travel) {
+                let approached =
+                    approach(&|at, near| solve_at(at, Some(near)), near, previous, travel);
+                if lost(&approached) {
                     // The branch ends here: the vehicle settles into the next one.
-                    Err(TerrainSolveError::Solve(SolveError::NoEquilibrium { .. })) => {
-                        settle_at(travel, near)
-                    }
-                    other => other,
+                    settle_at(travel, near)
+                } else {
+                    approached
                 }
             }
-            (solved, _) => solved,
+            _ => solved,
         };
-        let solved = match solved {
-            // Off its last equilibrium (sliding, or tipping over an edge) the vehicle is
-            // found where it comes to rest, from a fresh start.
-            Err(TerrainSolveError::Solve(SolveError::NoEquilibrium { .. })) if k > 0 => {
-                solve_at(travel, None)
+        // Off its last equilibrium (sliding, or tipping over an edge) the vehicle is found
+        // where it comes to rest, from a fresh start. A fresh start that finds a sprocket or
+        // idler in a face has only the level pose to say so (not where the vehicle is): no
+        // equilibrium yet, and the drop below goes on looking.
+        let solved = if k > 0 && lost(&solved) {
+            match solve_at(travel, None) {
+                Err(TerrainSolveError::Blocked { .. }) => solved,
+                other => other,
             }
-            other => other,
+        } else {
+            solved
         };
-        if k > 0
-            && matches!(
-                solved,
-                Err(TerrainSolveError::Solve(SolveError::NoEquilibrium { .. }))
-            )
-        {
+        if k > 0 && lost(&solved) {
             let from = *dropping.get_or_insert(position);
             if position - from < MAX_DROP && k < steps {
                 continue;
