@@ -64,12 +64,24 @@ plan). The path and the key states stay the same with
 Both print the speed along the path (trajectory speed_m_s, acceleration_m_s2) and, per phase,
 mean_speed_m_s and limiting. The recovery covers what --speed-m-s covers in --recovery-s.
 
-Every phase carries its end attitude's units and joints (front to back) and every
+Every phase carries its key state's units and joints (front to back) and every
 cylinder's stroke change (stroke_changes_mm, chain order: joint 1 front, joint 1 rear, …);
 key_cylinder_stroke_changes_mm lists every cylinder at each key moment, and every
 trajectory row has stroke_changes_mm and unit_pitches_deg (CSV: cylinder{c}_stroke_change_mm,
 unit{u}_pitch_deg, 1-based). A two-unit vehicle also gets its one joint's keys:
 key_stroke_changes_mm, and per phase and row eta1_deg, eta2_deg, stroke_change_mm, …
+
+Key states and knots. Each phase's row is its key state: the smallest whole-mm stroke
+change of its driving joint at which its point clears the wall (the paper's Table 7). The
+trajectory passes through those strokes at the phase ends, except that a joint phase's
+stroke is reached already at the end of the idler phase before it: the joint's hitch is
+over the wall's far edge as soon as that idler has left it (a line under the table says
+where; stroke_changes_mm per phase in JSON).
+
+Proof. Every plan is then replayed through the crossing simulation on its wall (atv cross
+--plan): the tracks on the wall's edges, every rigid part's clearance, the traction. A
+plan the vehicle does not cross under is refused (exit 2) naming the first failing instant
+and why; --no-replay prints it unproved.
 
 A wall the vehicle cannot climb is refused (exit 2) naming the phase that limits and the
 best height it reaches. A plan that fails a check is still printed, with the check marked
