@@ -511,7 +511,7 @@ impl UnitFrame {
                     ),
                     Piece::Span { front, t } => {
                         let back = front + 1;
-                        let friction = self.edge_friction;
+                        let friction = self.friction(touch.on_edge);
                         if (1..=n).contains(&front) {
                             shares[front - 1] += (1.0 - t) * force * normal;
                             carried_friction[front - 1] += friction * (1.0 - t) * force * normal;

@@ -976,13 +976,17 @@ fn path(vehicle: &Vehicle, request: &PlanRequest) -> Result<Path, PlanError> {
 /// wall's far edge, the hitch just behind it. So the joint's stroke is already the joint
 /// phase's at the end of the idler phase before it (`knots[k]` holds the strokes at the end
 /// of phase k, 1-based; `knots[0]` the start): the larger of the two phases' strokes where
-/// both drive the joint the same way, else the joint phase's.
+/// both drive the joint the same way, else the joint phase's. A hitch that clears at
+/// neutral holds nothing.
 fn hold_hitch_strokes(key: &[crate::capability::PhaseClearance], knots: &mut [Vec<f64>]) {
     for (index, clearance) in key.iter().enumerate().skip(1) {
         let Governing::Hitch { joint } = clearance.phase.governing else {
             continue;
         };
         let hitch = clearance.whole_mm_stroke_change;
+        if hitch.abs() < 1e-12 {
+            continue;
+        }
         for cylinder in [2 * joint, 2 * joint + 1] {
             let held = &mut knots[index][cylinder];
             let same_way = *held * hitch > 0.0;

@@ -338,8 +338,9 @@ fn the_paper_vehicle_crosses_the_400_mm_wall_under_its_plan() {
         .map(|s| s.attitude.attitude.units[0].pitch.to_degrees());
     let lowest = pitches.clone().fold(f64::INFINITY, f64::min);
     let highest = pitches.fold(f64::NEG_INFINITY, f64::max);
-    assert!((-18.0..-12.0).contains(&lowest), "{lowest}");
-    assert!((12.0..16.0).contains(&highest), "{highest}");
+    // Measured: −16.97° at 3220 mm, +14.00° at 1270 mm.
+    assert!((-17.1..-16.8).contains(&lowest), "{lowest}");
+    assert!((13.9..14.1).contains(&highest), "{highest}");
 
     let paper = plan_wall_crossing(
         &vehicle,

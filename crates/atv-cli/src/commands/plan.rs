@@ -489,8 +489,9 @@ fn replay_line(replay: &atv_planning::Crossing) -> String {
         .map(|s| (s.required_friction / s.available_friction, s.position))
         .max_by(|a, b| a.0.total_cmp(&b.0));
     let mut line = format!(
-        "\nproved: the vehicle crosses the wall under this plan in the crossing simulation ({} instants, 5 mm apart)",
-        replay.samples.len()
+        "\nproved: the vehicle crosses the wall under this plan in the crossing simulation ({} instants, {} mm apart)",
+        replay.samples.len(),
+        atv_planning::CrossRequest::default().step * MM
     );
     if let Some((position, clearance)) = closest {
         line.push_str(&format!(
