@@ -4,12 +4,16 @@
 //! terrain so that the first unit's track leading edge — the foremost point of its
 //! sprocket envelope, radius r + h_t — lies at the terrain's x = `position`. The ground
 //! under the frame is the terrain shifted ([`Shifted`]); the static solver stands each
-//! road wheel where its envelope meets that ground. Where the attitude depends on the
-//! placement (a wheel near a change of level), the placement and the attitude are solved
-//! together by `atv-numeric`'s safeguarded 1-D Newton on the placement, with the slope −1
-//! of the leading edge's offset (the fixed point of "solve, measure the leading edge,
-//! move the frame"); on level ground the first solve is the answer, today's attitude bit
-//! for bit.
+//! road wheel where its envelope meets that ground. On level ground the static solver's
+//! attitude is the answer, today's bit for bit, moved along the level to its position.
+//! Elsewhere the track model places every pose it evaluates: the anchor is rigid on the
+//! first unit, so the frame's offset along the terrain is a function of the pose, and the
+//! placement holds at every Newton iterate (no placement loop around the solve). From no
+//! nearby attitude, where that Newton fails (it must climb a corner with an envelope held
+//! against its face), the frame is held still through each solve and moved by
+//! `atv-numeric`'s safeguarded 1-D Newton on its offset, slope −1 (the fixed point of
+//! "solve, measure the leading edge, move the frame"). A crossing's steps are started
+//! from the secant through the last two solutions.
 //!
 //! Contacts (`docs/model.md`, "Contact on a profile", and [`crate::track`]): road wheels
 //! on any ground (level, sloped, on a corner), terrain corners pressing on the straight
@@ -32,10 +36,13 @@ use crate::statics::{
     UnitAttitude, WheelAttitude, WheelState, joint_attitudes,
 };
 pub use crate::track::ContactPart;
-use crate::track::{Bearing, PoseJacobian, TrackSolution, TrackSolveFailure, TrackWheelState};
+use crate::track::{
+    Bearing, PlacedAt, Placement, PoseJacobian, TrackSolution, TrackSolveFailure, TrackWheelState,
+};
 use crate::track::{COMPLIANCE_DEPTH, CONTACT_TOLERANCE};
 
-/// Placement converged when the leading edge is within this of the position, m.
+/// A placement by a frame held still ([`placed_by_frame`]) converges when the anchor is
+/// within this of the position, m.
 const PLACEMENT_TOLERANCE: f64 = 1e-7;
 /// A placement that stops short of the tolerance still stands within this, m.
 const PLACEMENT_ACCEPTABLE: f64 = 1e-6;
@@ -136,10 +143,40 @@ struct TerrainStart {
     jacobian: Option<PoseJacobian>,
     /// Whether the track model (not the static solver) gave the attitude.
     track_model: bool,
-    /// Where the attitude was placed: the anchor, its terrain x (m) and how fast its
-    /// frame x moved with the position there (m/m, from the solve before), so that the
-    /// next placement starts where the anchor will be.
-    placed: Option<(Anchor, f64, f64)>,
+    /// Where it was placed: the anchor and its terrain x, m.
+    placed: Option<(Anchor, f64)>,
+    /// The track model's solution the step before, at the same anchor: its position (m)
+    /// and (ψ, Z_A, λ). With this one, the secant predictor of the next.
+    before: Option<(f64, TrackStart)>,
+}
+
+impl TerrainStart {
+    /// (ψ, Z_A, λ) where it ended.
+    fn pose(&self) -> TrackStart {
+        (self.hint.link_angle, self.hint.hitch_height, self.traction)
+    }
+
+    /// The secant predictor at `anchor`'s terrain x = `position`: (ψ, Z_A, λ) carried on
+    /// along the line through the last two solutions, when both are the track model's and
+    /// the new position is no further from the last than twice their distance.
+    fn predicted(&self, anchor: Anchor, position: f64) -> Option<TrackStart> {
+        let (placed, at) = self.placed?;
+        let (before_at, before) = self.before?;
+        let run = at - before_at;
+        if placed != anchor || !self.track_model || run.abs() < 1e-12 {
+            return None;
+        }
+        let f = (position - at) / run;
+        if !(0.0..=2.0).contains(&f) {
+            return None;
+        }
+        let now = self.pose();
+        Some((
+            now.0 + f * (now.0 - before.0),
+            now.1 + f * (now.1 - before.1),
+            now.2 + f * (now.2 - before.2),
+        ))
+    }
 }
 
 impl TerrainAttitude {
@@ -272,6 +309,15 @@ pub enum Anchor {
 }
 
 impl Anchor {
+    /// The anchor's x in the frame of `pose` (as [`Anchor::x`] of its attitude), with the
+    /// envelope radius `radius`.
+    pub(crate) fn pose_x(self, pose: &atv_kinematics::ChainPose<'_, '_>, radius: f64) -> f64 {
+        match self {
+            Anchor::LeadingEdge => pose.body(0).sprocket().x + radius,
+            Anchor::FrontPivot => pose.pivot_line(0).0.x,
+        }
+    }
+
     /// The anchor's x in the frame of `attitude`.
     fn x(self, vehicle: &Vehicle, attitude: &StaticAttitude) -> f64 {
         match self {
@@ -365,22 +411,100 @@ fn solve_placed(
     near: Option<&TerrainAttitude>,
     settle: bool,
 ) -> Result<TerrainAttitude, TerrainSolveError> {
-    // Frame x = terrain x + offset: Shifted's offset is where the terrain's x = 0 lies in
-    // the frame, so the leading edge e (frame) sits at terrain e − offset.
-    let mut solves = 0;
-    let mut last: Option<(f64, Solved)> = None;
-    let mut carried: Option<TerrainStart> = near.map(|n| n.start.clone());
-    let mut failure: Option<TerrainSolveError> = None;
-    let mut solve = |offset: f64| -> Result<f64, SolveError> {
-        let start = last.as_ref().map(|(_, s)| &s.start).or(carried.as_ref());
-        let solved = match attitude_at_offset(
+    // Frame x = terrain x + offset (Shifted's offset is where the terrain's x = 0 lies in
+    // the frame): the anchor at frame x a stands at terrain a − offset. The static
+    // solver's answer is placed after it is solved (it stands on level ground, where the
+    // placement does not change it); the track model places every pose it evaluates.
+    let offset = match near {
+        Some(near) => anchor.x(vehicle, &near.attitude) - position,
+        None => {
+            let level = StaticSolver::new(vehicle).solve(stroke_changes)?;
+            anchor.x(vehicle, &level) - position
+        }
+    };
+    let anchored = Placement {
+        terrain: ground,
+        at: PlacedAt::Anchor(anchor, position),
+    };
+    let solved = solve_placed_at(
+        vehicle,
+        &anchored,
+        offset,
+        stroke_changes,
+        near.map(|n| &n.start),
+        position,
+        settle,
+    );
+    let mut solved = match solved {
+        Ok(solved) => solved,
+        // From no nearby attitude of the track model (a fresh start, or the static
+        // solver's on level ground as the vehicle meets an obstacle) the anchored Newton
+        // may have to climb a corner with an envelope held against its face; a frame held
+        // still lets the pose leave the face first, then the frame is moved on.
+        Err(error) if !near.is_some_and(|n| n.start.track_model) => placed_by_frame(
             vehicle,
             ground,
+            stroke_changes,
+            (anchor, position),
+            offset,
+            near.map(|n| &n.start),
+        )
+        .map_err(|_| error)?,
+        Err(error) => return Err(error),
+    };
+    solved.start.placed = Some((anchor, position));
+    solved.start.before = near
+        .map(|n| &n.start)
+        .filter(|s| s.track_model && solved.start.track_model)
+        .and_then(|s| {
+            let (placed, at) = s.placed?;
+            (placed == anchor).then_some((at, s.pose()))
+        });
+    let shifted = anchored.ground(solved.offset);
+    let contacts = solved
+        .bearings
+        .iter()
+        .map(|b| contact_of(b, solved.start.traction))
+        .collect::<Vec<_>>();
+    let clearance = clearance(vehicle, &shifted, &solved.attitude, &solved.bearings);
+    Ok(TerrainAttitude {
+        attitude: solved.attitude,
+        origin_x: -solved.offset,
+        contacts,
+        clearance,
+        placement_solves: solved.solves,
+        start: solved.start,
+    })
+}
+
+/// The attitude with `anchor` at terrain x = `position`, found by moving a frame held
+/// still through each solve: safeguarded Newton on the frame's offset (from `start`),
+/// each solve started from the last (the first from `near`).
+fn placed_by_frame(
+    vehicle: &Vehicle,
+    ground: &dyn Ground,
+    stroke_changes: &[f64],
+    (anchor, position): (Anchor, f64),
+    start: f64,
+    near: Option<&TerrainStart>,
+) -> Result<Solved, TerrainSolveError> {
+    let mut solves = 0;
+    let mut last: Option<Solved> = None;
+    let mut failure: Option<TerrainSolveError> = None;
+    let mut solve = |offset: f64| -> Result<f64, SolveError> {
+        let placement = Placement {
+            terrain: ground,
+            at: PlacedAt::Offset(offset),
+        };
+        let from = last.as_ref().map(|s| &s.start).or(near);
+        let solved = match solve_placed_at(
+            vehicle,
+            &placement,
             offset,
             stroke_changes,
-            start,
+            from,
             position,
-            settle,
+            false,
         ) {
             Ok(solved) => solved,
             Err(TerrainSolveError::Solve(error)) => return Err(error),
@@ -394,35 +518,16 @@ fn solve_placed(
                 });
             }
         };
-        solves += 1;
+        solves += solved.solves;
         let miss = anchor.x(vehicle, &solved.attitude) - offset - position;
-        carried = None;
-        last = Some((offset, solved));
+        last = Some(solved);
         Ok(miss)
-    };
-    // Frame x of the anchor: where it was, moved on by its last drift when the last
-    // placement was of the same anchor.
-    let near_anchor = near.map(|n| {
-        let x = anchor.x(vehicle, &n.attitude);
-        match n.start.placed {
-            Some((placed, at, drift)) if placed == anchor => (x, at, drift),
-            _ => (x, position, 0.0),
-        }
-    });
-    let start = match near_anchor {
-        Some((x, at, drift)) => x + drift * (position - at) - position,
-        None => {
-            let level = StaticSolver::new(vehicle).solve(stroke_changes)?;
-            anchor.x(vehicle, &level) - position
-        }
     };
     let first = match solve(start) {
         Ok(first) => first,
         Err(error) => return Err(failure.take().unwrap_or(TerrainSolveError::Solve(error))),
     };
-    let root = if first.abs() <= PLACEMENT_TOLERANCE {
-        None
-    } else {
+    if first.abs() > PLACEMENT_TOLERANCE {
         // g(offset) = miss falls with slope −1 (plus the attitude's small dependence on
         // the placement): Newton inside a bracket of ±10 m, the slope −1 at first and then
         // the secant of the last two solves (held within [−2, −0.5]).
@@ -453,58 +558,36 @@ fn solve_placed(
                 Ok((miss, slope))
             },
         );
-        match root {
-            Ok(root) => Some(root),
+        let root = match root {
+            Ok(root) => root,
             Err(error) => return Err(failure.take().unwrap_or(TerrainSolveError::Solve(error))),
+        };
+        // A placement that stalls within a micrometre (the compliant contacts' round-off
+        // moving the attitude with the frame) stands.
+        if root.stopped != Stopped::Root && root.last.value.abs() > PLACEMENT_ACCEPTABLE {
+            return Err(TerrainSolveError::Placement {
+                position,
+                miss: root.last.value,
+            });
         }
-    };
-    let Some((offset, solved)) = last else {
-        return Err(TerrainSolveError::Placement {
-            position,
-            miss: first,
-        });
-    };
-    // A placement that stalls within a micrometre (the compliant contacts' round-off
-    // moving the attitude with the frame) stands.
-    if let Some(root) = root
-        && root.stopped != Stopped::Root
-        && root.last.value.abs() > PLACEMENT_ACCEPTABLE
-    {
-        return Err(TerrainSolveError::Placement {
-            position,
-            miss: root.last.value,
-        });
     }
-    let shifted = Shifted { ground, offset };
-    let contacts = solved
-        .bearings
-        .iter()
-        .map(|b| contact_of(b, solved.start.traction))
-        .collect::<Vec<_>>();
-    let clearance = clearance(vehicle, &shifted, &solved.attitude, &solved.bearings);
-    let mut start = solved.start;
-    let drift = match near_anchor {
-        Some((x, at, _)) if (position - at).abs() > 1e-9 => {
-            ((anchor.x(vehicle, &solved.attitude) - x) / (position - at)).clamp(-0.5, 0.5)
-        }
-        _ => 0.0,
-    };
-    start.placed = Some((anchor, position, drift));
-    Ok(TerrainAttitude {
-        attitude: solved.attitude,
-        origin_x: -offset,
-        contacts,
-        clearance,
-        placement_solves: solves,
-        start,
-    })
+    let mut solved = last.ok_or(TerrainSolveError::Placement {
+        position,
+        miss: first,
+    })?;
+    solved.solves = solves;
+    Ok(solved)
 }
 
-/// One solve at a fixed placement.
+/// One placed solve.
 struct Solved {
     attitude: StaticAttitude,
     bearings: Vec<Bearing>,
     start: TerrainStart,
+    /// Where the terrain's x = 0 lies in the frame, m.
+    offset: f64,
+    /// Static solves and track-model solves spent.
+    solves: usize,
 }
 
 /// A bearing's force (x, z), N per side, at traction utilisation λ.
@@ -527,79 +610,103 @@ fn contact_of(bearing: &Bearing, utilisation: f64) -> Contact {
     }
 }
 
-/// The attitude with the terrain's x = 0 at frame x = `offset`.
-fn attitude_at_offset(
+/// The static solver's attitude placed on level ground: solved with the terrain's x = 0
+/// at frame x = `offset`, then moved so that the anchor is at the position. It stands
+/// when the ground is level under the whole vehicle, at the same height, both where it
+/// was solved and where it is placed (only road wheels bear there, each on a vertical
+/// normal, and the attitude does not depend on where along the level it stands).
+fn level_placed(
     vehicle: &Vehicle,
-    ground: &dyn Ground,
+    placement: &Placement<'_>,
+    offset: f64,
+    attitude: &StaticAttitude,
+) -> Option<f64> {
+    let height = |offset: f64| level_height_under(vehicle, &placement.ground(offset), attitude);
+    let solved_on = height(offset)?;
+    let placed = placed_offset(vehicle, placement, attitude);
+    let placed_on = height(placed)?;
+    (placed_on.to_bits() == solved_on.to_bits()).then_some(placed)
+}
+
+/// Where `placement` puts the terrain's x = 0 in the frame of `attitude`.
+fn placed_offset(vehicle: &Vehicle, placement: &Placement<'_>, attitude: &StaticAttitude) -> f64 {
+    match placement.at {
+        PlacedAt::Anchor(anchor, position) => anchor.x(vehicle, attitude) - position,
+        PlacedAt::Offset(offset) => offset,
+    }
+}
+
+/// The attitude placed by `placement`, the static solver tried first with the terrain's
+/// x = 0 at frame x = `offset`; `position` is the position asked for (to report).
+fn solve_placed_at(
+    vehicle: &Vehicle,
+    placement: &Placement<'_>,
     offset: f64,
     stroke_changes: &[f64],
     start: Option<&TerrainStart>,
     position: f64,
     settle: bool,
 ) -> Result<Solved, TerrainSolveError> {
-    let shifted = Shifted { ground, offset };
+    let mut solves = 0;
+    // The static solver where the start was not the track model's, placed where the
+    // ground under it is level (moved there when it was solved on another level).
+    let mut offset = offset;
+    let mut standard = None;
+    if !start.is_some_and(|s| s.track_model) {
+        for _ in 0..2 {
+            let shifted = placement.ground(offset);
+            let solver = StaticSolver::on_ground(vehicle, &shifted);
+            let solved = solver.solve_from(stroke_changes, start.map(|s| &s.hint));
+            solves += 1;
+            let placed = match &solved {
+                Ok(attitude) => level_placed(vehicle, placement, offset, attitude),
+                Err(_) => None,
+            };
+            if let (Some(placed), Ok(attitude)) = (placed, &solved) {
+                return Ok(level_solved(vehicle, placement, placed, attitude, solves));
+            }
+            // Level where it would be placed but not where it was solved: once more there.
+            let retry = solved.as_ref().ok().and_then(|attitude| {
+                let placed = placed_offset(vehicle, placement, attitude);
+                level_height_under(vehicle, &placement.ground(placed), attitude).map(|_| placed)
+            });
+            standard = Some(solved);
+            match retry {
+                Some(placed) if (placed - offset).abs() > 0.0 => offset = placed,
+                _ => break,
+            }
+        }
+    }
+    let shifted = placement.ground(offset);
     let solver = StaticSolver::on_ground(vehicle, &shifted);
     let asm = &solver.assembly;
     let rigid = solver.rigid(stroke_changes)?;
-    let standard = if start.is_some_and(|s| s.track_model) {
-        None
-    } else {
-        Some(solver.solve_from(stroke_changes, start.map(|s| &s.hint)))
-    };
-    // The static solver's answer stands when the ground is level under the whole vehicle
-    // (only road wheels can bear there, each on a vertical normal).
-    let mut starts: Vec<(TrackStart, ArmReaches)> = Vec::new();
+    // (start, arms, thorough): a prediction is tried once, with the carried Jacobian only.
+    let mut starts: Vec<(TrackStart, ArmReaches, bool)> = Vec::new();
+    if let Some(start) = start
+        && let PlacedAt::Anchor(anchor, at) = placement.at
+        && let Some(predicted) = start.predicted(anchor, at)
+    {
+        starts.push((predicted, start.reaches.clone(), false));
+    }
+    if let Some(start) = start {
+        starts.push((
+            (
+                start.hint.link_angle,
+                start.hint.hitch_height,
+                start.traction,
+            ),
+            start.reaches.clone(),
+            true,
+        ));
+    }
     if let Some(Ok(attitude)) = &standard {
         let hint = attitude.hint();
-        if level_under(vehicle, &shifted, attitude) {
-            let mut bearings = Vec::new();
-            for (unit, body) in attitude.units.iter().enumerate() {
-                // The contacts are the static solver's own wheel loads.
-                for (wheel, w) in body.wheels.iter().enumerate() {
-                    if w.load > 0.0 {
-                        let near = shifted.nearest(w.centre);
-                        bearings.push(Bearing {
-                            part: ContactPart::Wheel(crate::WheelId { unit, wheel }),
-                            point: near.point,
-                            normal: near.normal,
-                            normal_force: w.load,
-                            depth: 0.0,
-                            on_edge: false,
-                            friction: vehicle.ground().friction_coefficient,
-                        });
-                    }
-                }
-            }
-            return Ok(Solved {
-                start: TerrainStart {
-                    hint,
-                    traction: 0.0,
-                    reaches: arm_reaches(attitude),
-                    jacobian: None,
-                    track_model: false,
-                    placed: None,
-                },
-                attitude: attitude.clone(),
-                bearings,
-            });
-        }
         starts.push((
             (hint.link_angle, hint.hitch_height, 0.0),
             arm_reaches(attitude),
+            true,
         ));
-    }
-    if let Some(start) = start {
-        starts.insert(
-            0,
-            (
-                (
-                    start.hint.link_angle,
-                    start.hint.hitch_height,
-                    start.traction,
-                ),
-                start.reaches.clone(),
-            ),
-        );
     }
     if starts.is_empty() {
         // A start on the level attitude, raised to the ground under the leading edge.
@@ -609,6 +716,7 @@ fn attitude_at_offset(
         starts.push((
             (hint.link_angle, hint.hitch_height + raise, 0.0),
             arm_reaches(&level),
+            true,
         ));
     }
     let mut failure = None;
@@ -620,17 +728,30 @@ fn attitude_at_offset(
     });
     let attempts = starts
         .into_iter()
-        .map(|(start, reaches)| (start, reaches, false))
-        .chain(settling.map(|(start, reaches)| (start, reaches, true)));
+        .map(|(start, reaches, thorough)| (start, reaches, thorough, false))
+        .chain(settling.map(|(start, reaches)| (start, reaches, true, true)));
     let jacobian = start.and_then(|s| s.jacobian);
-    for (start, reaches, settle) in attempts {
+    for (start, reaches, thorough, settle) in attempts {
+        if !thorough && jacobian.is_none() {
+            continue;
+        }
+        solves += 1;
         let solution = if settle {
-            asm.settle_tracks(&rigid, start, &reaches)
+            asm.settle_tracks(&rigid, placement, start, &reaches)
         } else {
-            asm.solve_tracks(&rigid, start, &reaches, jacobian.as_ref())
+            asm.solve_tracks(
+                &rigid,
+                placement,
+                start,
+                &reaches,
+                jacobian.as_ref(),
+                thorough,
+            )
         };
         match solution {
             Ok(solution) => {
+                let offset = solution.offset;
+                let shifted = placement.ground(offset);
                 let attitude = track_attitude(&solver, &rigid, &solution);
                 if let Some((point, height)) = attitude.lowest_rigid_clearance(&shifted)
                     && height < -GROUND_CLEARANCE
@@ -674,9 +795,12 @@ fn attitude_at_offset(
                         jacobian: solution.jacobian,
                         track_model: true,
                         placed: None,
+                        before: None,
                     },
                     attitude,
                     bearings,
+                    offset,
+                    solves,
                 });
             }
             Err(TrackSolveFailure::NoEquilibrium { norm }) => {
@@ -731,6 +855,50 @@ fn attitude_at_offset(
     )
 }
 
+/// The static solver's attitude on level ground, placed at `offset`: its contacts are
+/// its own wheel loads.
+fn level_solved(
+    vehicle: &Vehicle,
+    placement: &Placement<'_>,
+    offset: f64,
+    attitude: &StaticAttitude,
+    solves: usize,
+) -> Solved {
+    let shifted = placement.ground(offset);
+    let mut bearings = Vec::new();
+    for (unit, body) in attitude.units.iter().enumerate() {
+        for (wheel, w) in body.wheels.iter().enumerate() {
+            if w.load > 0.0 {
+                let near = shifted.nearest(w.centre);
+                bearings.push(Bearing {
+                    part: ContactPart::Wheel(crate::WheelId { unit, wheel }),
+                    point: near.point,
+                    normal: near.normal,
+                    normal_force: w.load,
+                    depth: 0.0,
+                    on_edge: false,
+                    friction: vehicle.ground().friction_coefficient,
+                });
+            }
+        }
+    }
+    Solved {
+        start: TerrainStart {
+            hint: attitude.hint(),
+            traction: 0.0,
+            reaches: arm_reaches(attitude),
+            jacobian: None,
+            track_model: false,
+            placed: None,
+            before: None,
+        },
+        attitude: attitude.clone(),
+        bearings,
+        offset,
+        solves,
+    }
+}
+
 /// Every road wheel's reach (sin of its arm angle), unit by unit.
 fn arm_reaches(attitude: &StaticAttitude) -> Vec<Vec<f64>> {
     attitude
@@ -746,9 +914,13 @@ type ArmReaches = Vec<Vec<f64>>;
 /// (ψ, Z_A, μ) to start the track model from.
 type TrackStart = (f64, f64, f64);
 
-/// Whether the ground is level under the whole vehicle of `attitude`: from behind the
-/// rearmost envelope and arm to ahead of the foremost.
-fn level_under(vehicle: &Vehicle, ground: &dyn Ground, attitude: &StaticAttitude) -> bool {
+/// The wheel-centre height of the ground under the whole vehicle of `attitude` where it
+/// is level there, from behind the rearmost envelope and arm to ahead of the foremost.
+fn level_height_under(
+    vehicle: &Vehicle,
+    ground: &dyn Ground,
+    attitude: &StaticAttitude,
+) -> Option<f64> {
     let radius = vehicle.track().wheel_centre_height();
     let (mut low, mut high) = (f64::INFINITY, f64::NEG_INFINITY);
     for body in &attitude.units {
@@ -760,7 +932,10 @@ fn level_under(vehicle: &Vehicle, ground: &dyn Ground, attitude: &StaticAttitude
             high = high.max(p.x);
         }
     }
-    low.is_finite() && ground.level_centre_height(low, high, radius).is_some()
+    if !low.is_finite() {
+        return None;
+    }
+    ground.level_centre_height(low, high, radius)
 }
 
 /// The static attitude of a track-model solution.

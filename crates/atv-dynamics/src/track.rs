@@ -36,12 +36,15 @@
 use atv_kinematics::geometry::Point;
 use atv_kinematics::{ChainPose, PitchedBar};
 use atv_numeric::{
-    Evaluation, NewtonOptions, Stop, bisect_sign_change, central_difference_jacobian,
-    damped_newton, solve_dense, solve_tridiagonal,
+    Evaluation, NewtonOptions, Stop, bisect_sign_change, broyden_update,
+    central_difference_jacobian, damped_newton, solve_dense, solve_tridiagonal,
 };
 use nalgebra::Vector2;
 
+use atv_terrain::{Ground, Shifted};
+
 use crate::assembly::{Assembly, Rigid, WheelId};
+use crate::terrain::Anchor;
 
 /// How far a contact carrying the whole vehicle's weight (per track side: half of it)
 /// sinks into the ground, m: sets the contact stiffness k = W / this. Small beside every
@@ -165,6 +168,8 @@ pub(crate) struct UnitTrack {
     pub bearings: Vec<Bearing>,
     /// Each road wheel's reach (sin of its arm angle): where the next solve starts.
     pub reaches: Vec<f64>,
+    /// The arms' Jacobian last used: the next nearby balance's first.
+    pub bands: ArmBands,
 }
 
 /// Why a pose has no track evaluation.
@@ -212,9 +217,9 @@ struct GroundNear {
 }
 
 impl GroundNear {
-    fn new(asm: &Assembly<'_>, low: f64, high: f64) -> Self {
+    fn new(ground: &dyn Ground, low: f64, high: f64) -> Self {
         let mut points = Vec::new();
-        asm.ground.polyline_between(low, high, &mut points);
+        ground.polyline_between(low, high, &mut points);
         let corner = (0..points.len())
             .map(|i| {
                 if i == 0 || i + 1 == points.len() {
@@ -569,21 +574,26 @@ impl UnitFrame {
             .collect()
     }
 
-    /// The arms' balance from `start`, else from every arm hanging free, else from every
-    /// arm on its stop.
-    fn solve(&self, start: &[f64]) -> Result<Vec<f64>, TrackFailure> {
+    /// The arms' balance from `start` (with a nearby balance's Jacobian `bands`, if any),
+    /// else from every arm hanging free, else from every arm on its stop; with the
+    /// Jacobian last used.
+    fn solve(
+        &self,
+        start: &[f64],
+        bands: Option<&ArmBands>,
+    ) -> Result<(Vec<f64>, ArmBands), TrackFailure> {
         let n = self.wheel_count();
-        let first = self.solve_from(start);
+        let first = self.solve_from(start, bands);
         let solved = if first.is_ok() || start.is_empty() {
             first
         } else {
-            self.solve_from(&vec![self.high; n])
-                .or_else(|_| self.solve_from(&vec![self.low; n]))
+            self.solve_from(&vec![self.high; n], None)
+                .or_else(|_| self.solve_from(&vec![self.low; n], None))
                 .or(first)
         };
         // An arm within round-off of a bound is on it (hanging free, or on its stop).
-        solved.map(|reaches| {
-            reaches
+        solved.map(|(reaches, bands)| {
+            let reaches = reaches
                 .into_iter()
                 .map(|s| {
                     if s > self.high - 1e-12 {
@@ -594,13 +604,55 @@ impl UnitFrame {
                         s
                     }
                 })
-                .collect()
+                .collect();
+            (reaches, bands)
         })
     }
 
+    /// The residual's tridiagonal Jacobian at `s` (residual `r` there) by forward
+    /// differences. Wheel k's balance depends on wheels k − 1, k and k + 1 only (through
+    /// the spans beside it), so every third wheel is moved at once: three evaluations
+    /// whatever the wheel count.
+    fn bands_at(&self, s: &[f64], r: &[f64], scale: f64) -> ArmBands {
+        let n = self.wheel_count();
+        let step = 1e-9;
+        let mut bands = ArmBands {
+            lower: vec![0.0; n],
+            diagonal: vec![0.0; n],
+            upper: vec![0.0; n],
+        };
+        // Away from the upper bound, so that the clamp does not hide the slope.
+        let signed = |j: usize| if s[j] + step > self.high { -step } else { step };
+        for colour in 0..3.min(n) {
+            let mut plus = s.to_vec();
+            for j in (colour..n).step_by(3) {
+                plus[j] += signed(j);
+            }
+            let rp = self.residual(&plus, scale);
+            for i in 0..n {
+                for (j, band) in [
+                    (i.wrapping_sub(1), &mut bands.lower),
+                    (i, &mut bands.diagonal),
+                    (i + 1, &mut bands.upper),
+                ] {
+                    if j < n && j % 3 == colour {
+                        band[i] = (rp[i] - r[i]) / signed(j);
+                    }
+                }
+            }
+        }
+        bands
+    }
+
     /// The arms' balance from `start`: semismooth Newton on the complementarity residual
-    /// with a central-difference Jacobian and backtracking.
-    fn solve_from(&self, start: &[f64]) -> Result<Vec<f64>, TrackFailure> {
+    /// with a forward-difference Jacobian and backtracking. A nearby balance's Jacobian
+    /// (`carried`) is used first, as long as it contracts the residual tenfold a step
+    /// (the chord method: one evaluation a step), then differenced afresh.
+    fn solve_from(
+        &self,
+        start: &[f64],
+        carried: Option<&ArmBands>,
+    ) -> Result<(Vec<f64>, ArmBands), TrackFailure> {
         let n = self.wheel_count();
         // c: the load per unit of reach a contact's stiffness gives, so that one step
         // of the clamp moves a wheel about as far as its contact would.
@@ -617,64 +669,70 @@ impl UnitFrame {
         let norm = |r: &[f64]| r.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         let mut r = self.residual(&s, scale);
         let tolerance = 1e-13;
-        let step = 1e-9;
-        for _ in 0..60 {
+        // The Jacobian, and whether it was differenced at the current iterate's
+        // neighbourhood (not carried from elsewhere).
+        let mut bands: Option<(ArmBands, bool)> = carried
+            .filter(|b| b.diagonal.len() == n)
+            .map(|b| (b.clone(), false));
+        let mut previous = f64::INFINITY;
+        let mut iterations = 0;
+        while iterations < 60 {
             let current = norm(&r);
             if current <= tolerance {
-                return Ok(s);
+                return Ok((s, bands.map(|(b, _)| b).unwrap_or_default()));
             }
-            // Wheel k's balance depends on wheels k − 1, k and k + 1 only (through the
-            // spans beside it): the Jacobian is tridiagonal, so every third wheel is moved
-            // at once — three evaluations (forward differences) whatever the wheel count.
-            let (mut lower, mut diagonal, mut upper) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-            // Away from the upper bound, so that the clamp does not hide the slope.
-            let signed = |j: usize| if s[j] + step > self.high { -step } else { step };
-            for colour in 0..3.min(n) {
-                let mut plus = s.clone();
-                for j in (colour..n).step_by(3) {
-                    plus[j] += signed(j);
-                }
-                let rp = self.residual(&plus, scale);
-                for i in 0..n {
-                    for (j, band) in [
-                        (i.wrapping_sub(1), &mut lower),
-                        (i, &mut diagonal),
-                        (i + 1, &mut upper),
-                    ] {
-                        if j < n && j % 3 == colour {
-                            band[i] = (rp[i] - r[i]) / signed(j);
-                        }
-                    }
-                }
-            }
+            let slow = current > 0.1 * previous;
+            let (jacobian, fresh) = match bands.take() {
+                Some((b, fresh)) if !slow || fresh => (b, fresh),
+                _ => (self.bands_at(&s, &r, scale), true),
+            };
             let rhs: Vec<f64> = r.iter().map(|v| -v).collect();
             // Thomas's O(n) solve; the dense LU where the band needs pivoting.
-            let direction = match solve_tridiagonal(&lower, &diagonal, &upper, &rhs) {
-                Ok(direction) => direction,
-                Err(_) => {
-                    let mut matrix = vec![0.0; n * n];
-                    for i in 0..n {
-                        matrix[i * n + i] = diagonal[i];
-                        if i > 0 {
-                            matrix[i * n + i - 1] = lower[i];
+            let direction =
+                match solve_tridiagonal(&jacobian.lower, &jacobian.diagonal, &jacobian.upper, &rhs)
+                {
+                    Ok(direction) => direction,
+                    Err(_) => {
+                        let mut matrix = vec![0.0; n * n];
+                        for i in 0..n {
+                            matrix[i * n + i] = jacobian.diagonal[i];
+                            if i > 0 {
+                                matrix[i * n + i - 1] = jacobian.lower[i];
+                            }
+                            if i + 1 < n {
+                                matrix[i * n + i + 1] = jacobian.upper[i];
+                            }
                         }
-                        if i + 1 < n {
-                            matrix[i * n + i + 1] = upper[i];
+                        match solve_dense(&matrix, &rhs) {
+                            Ok(direction) => direction,
+                            Err(_) if !fresh => {
+                                // A carried Jacobian that does not solve: difference afresh.
+                                previous = f64::INFINITY;
+                                bands = None;
+                                continue;
+                            }
+                            Err(_) => return Err(TrackFailure::Arms { norm: current }),
                         }
                     }
-                    solve_dense(&matrix, &rhs).map_err(|_| TrackFailure::Arms { norm: current })?
-                }
+                };
+            let longest = norm(&direction);
+            let mut alpha: f64 = if longest > MAX_REACH_STEP {
+                MAX_REACH_STEP / longest
+            } else {
+                1.0
             };
-            let mut alpha = 1.0;
             let mut accepted = false;
-            for _ in 0..30 {
+            // A carried Jacobian gets two halvings before it is differenced afresh.
+            let tries = if fresh { 30 } else { 2 };
+            for _ in 0..tries {
                 let trial: Vec<f64> = s
                     .iter()
                     .zip(&direction)
                     .map(|(x, d)| (x + alpha * d).clamp(self.low, self.high))
                     .collect();
                 let rt = self.residual(&trial, scale);
-                if norm(&rt) < (1.0 - 1e-4 * alpha) * current {
+                let trial_norm = norm(&rt);
+                if trial_norm < (1.0 - 1e-4 * alpha) * current {
                     s = trial;
                     r = rt;
                     accepted = true;
@@ -682,25 +740,51 @@ impl UnitFrame {
                 }
                 alpha *= 0.5;
             }
+            if !accepted && !fresh {
+                previous = f64::INFINITY;
+                bands = None;
+                continue;
+            }
+            bands = Some((jacobian, fresh));
             if !accepted {
                 return if current <= 1e-10 {
-                    Ok(s)
+                    Ok((s, bands.map(|(b, _)| b).unwrap_or_default()))
                 } else {
                     Err(TrackFailure::Arms { norm: current })
                 };
             }
+            // The next iterate's neighbourhood is this one's: a fresh Jacobian stays fresh
+            // for the slowness test only through the step it was made for.
+            if let Some((_, fresh)) = bands.as_mut() {
+                *fresh = false;
+            }
+            previous = current;
+            iterations += 1;
         }
         let current = norm(&r);
         if current <= 1e-10 {
-            Ok(s)
+            Ok((s, bands.map(|(b, _)| b).unwrap_or_default()))
         } else {
             Err(TrackFailure::Arms { norm: current })
         }
     }
 }
 
+/// The tridiagonal Jacobian of a unit's arms' balance (empty: none yet).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub(crate) struct ArmBands {
+    lower: Vec<f64>,
+    diagonal: Vec<f64>,
+    upper: Vec<f64>,
+}
+
 impl Assembly<'_> {
-    fn unit_frame(&self, pose: &ChainPose<'_, '_>, unit: usize) -> Result<UnitFrame, TrackFailure> {
+    fn unit_frame(
+        &self,
+        pose: &ChainPose<'_, '_>,
+        ground: &dyn Ground,
+        unit: usize,
+    ) -> Result<UnitFrame, TrackFailure> {
         let bar = &self.bars[unit];
         let pitched = bar
             .pitched(pose.unit_pitch(unit))
@@ -739,7 +823,7 @@ impl Assembly<'_> {
             sprocket,
             idler,
             up,
-            ground: GroundNear::new(self, low - reach, high + reach),
+            ground: GroundNear::new(ground, low - reach, high + reach),
             law: ContactLaw {
                 stiffness: self.weight / COMPLIANCE_DEPTH,
             },
@@ -755,12 +839,14 @@ impl Assembly<'_> {
     pub(crate) fn unit_track(
         &self,
         pose: &ChainPose<'_, '_>,
+        ground: &dyn Ground,
         unit: usize,
         start: &[f64],
+        bands: Option<&ArmBands>,
         utilisation: f64,
     ) -> Result<UnitTrack, TrackFailure> {
-        let frame = self.unit_frame(pose, unit)?;
-        let reaches = frame.solve(start)?;
+        let frame = self.unit_frame(pose, ground, unit)?;
+        let (reaches, bands) = frame.solve(start, bands)?;
         let forces = frame.forces(&reaches, true);
         let wheels = (0..frame.wheel_count())
             .map(|k| {
@@ -802,9 +888,16 @@ impl Assembly<'_> {
             wheels,
             bearings,
             reaches,
+            bands,
         })
     }
 }
+
+/// The longest move of a reach (sin of an arm angle) a Newton step of the arms' balance
+/// tries first: a wheel off the ground has only its bar's slope on its diagonal, and
+/// Newton would send it far past the ground (about 1 mm of wheel travel on the paper
+/// vehicle's arms).
+const MAX_REACH_STEP: f64 = 0.003;
 
 /// Converged when every scaled residual is below this (force / W, moment / (W l_p)).
 const TRACK_TOLERANCE: f64 = 1e-11;
@@ -817,6 +910,8 @@ pub(crate) struct TrackSolution {
     /// The traction utilisation λ: every contact's tangential force is λ times the
     /// friction it offers, μ_i times its normal force (forward positive along the tangent).
     pub traction_utilisation: f64,
+    /// Where the terrain's x = 0 lies in the vehicle frame (m): the placement of the pose.
+    pub offset: f64,
     pub tracks: Vec<UnitTrack>,
     /// Vertical force (N), moment (N·m) and horizontal force (N) left.
     pub residuals: [f64; 3],
@@ -825,8 +920,75 @@ pub(crate) struct TrackSolution {
     pub jacobian: Option<PoseJacobian>,
 }
 
+/// Where on the terrain a pose stands.
+#[derive(Clone, Copy)]
+pub(crate) struct Placement<'g> {
+    /// The terrain, in its own x.
+    pub terrain: &'g dyn Ground,
+    /// How the frame is placed on it.
+    pub at: PlacedAt,
+}
+
+/// How the vehicle frame is placed on the terrain.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum PlacedAt {
+    /// The anchor, a point rigid on the first unit, at this terrain x (m): the frame
+    /// moves with the pose, its offset a function of (ψ, Z_A), so every evaluation of the
+    /// track model is placed exactly (no placement loop around the pose's Newton).
+    Anchor(Anchor, f64),
+    /// The terrain's x = 0 at this frame x (m), whatever the pose.
+    Offset(f64),
+}
+
+impl<'g> Placement<'g> {
+    /// Where the terrain's x = 0 lies in the frame of `pose` (frame x = terrain x + this).
+    fn offset(&self, pose: &ChainPose<'_, '_>, radius: f64) -> f64 {
+        match self.at {
+            PlacedAt::Anchor(anchor, position) => anchor.pose_x(pose, radius) - position,
+            PlacedAt::Offset(offset) => offset,
+        }
+    }
+
+    /// The terrain seen from the frame.
+    pub(crate) fn ground(&self, offset: f64) -> Shifted<'g> {
+        Shifted {
+            ground: self.terrain,
+            offset,
+        }
+    }
+}
+
+/// One evaluation of the track model: the residuals, every unit's track, the placement.
+struct TrackState {
+    /// Vertical force (N), moment about the frame origin (N·m), horizontal force (N).
+    residual: [f64; 3],
+    tracks: Vec<UnitTrack>,
+    /// The frame's offset along the terrain ([`Placement::offset`]), m.
+    offset: f64,
+}
+
+impl TrackState {
+    /// Every unit's arm reaches, to start the next evaluation from.
+    fn reaches(&self) -> Vec<Vec<f64>> {
+        self.tracks.iter().map(|t| t.reaches.clone()).collect()
+    }
+}
+
 /// ∂(vertical force, moment, horizontal force)/∂(ψ, Z_A, μ).
 pub(crate) type PoseJacobian = [[f64; 3]; 3];
+
+/// A pose Jacobian with the iterate and the residual it was last handed out at.
+type JacobianAt = (PoseJacobian, [f64; 3], [f64; 3]);
+
+/// Where the pose Newton's Jacobian comes from.
+#[derive(Debug, Clone, Copy)]
+enum PoseJacobianStart {
+    /// A nearby pose's, then Broyden's update at every step, differenced afresh where
+    /// it no longer cuts the residual fivefold a step.
+    Carried(PoseJacobian),
+    /// Central differences at every iterate.
+    EveryIterate,
+}
 
 /// Why [`Assembly::solve_tracks`] found no equilibrium.
 #[derive(Debug, Clone, PartialEq)]
@@ -841,10 +1003,14 @@ impl Assembly<'_> {
     fn track_residual(
         &self,
         rigid: &Rigid<'_>,
+        placement: &Placement<'_>,
         x: &[f64; 3],
         starts: &[Vec<f64>],
-    ) -> Option<([f64; 3], Vec<UnitTrack>)> {
+        bands: &[ArmBands],
+    ) -> Option<TrackState> {
         let pose = self.pose(&rigid.shape, x[0], x[1])?;
+        let offset = placement.offset(&pose, self.envelope_radius);
+        let ground = placement.ground(offset);
         let gravity = self.vehicle.gravity();
         let traction = x[2];
         let mut force = Vector2::new(0.0, -self.weight);
@@ -852,7 +1018,9 @@ impl Assembly<'_> {
         let mut tracks = Vec::with_capacity(self.unit_count());
         for unit in 0..self.unit_count() {
             let start = starts.get(unit).map_or(&[][..], Vec::as_slice);
-            let track = self.unit_track(&pose, unit, start, traction).ok()?;
+            let track = self
+                .unit_track(&pose, &ground, unit, start, bands.get(unit), traction)
+                .ok()?;
             for bearing in &track.bearings {
                 let f = 2.0 * bearing.force(traction);
                 force += f;
@@ -862,35 +1030,61 @@ impl Assembly<'_> {
             moment -= self.vehicle.units()[unit].mass * gravity * com.x;
             tracks.push(track);
         }
-        Some(([force.y, moment, force.x], tracks))
+        Some(TrackState {
+            residual: [force.y, moment, force.x],
+            tracks,
+            offset,
+        })
     }
 
     /// The equilibrium on the terrain from a start (ψ, Z_A, μ) and the arms' reaches
-    /// (per unit; empty: hanging free): damped Newton on (ψ, Z_A, μ) with a
-    /// central-difference Jacobian, each evaluation balancing every arm.
+    /// (per unit; empty: hanging free): damped Newton on (ψ, Z_A, μ), each evaluation
+    /// placed on the terrain and balancing every arm. The Jacobian is first a nearby
+    /// pose's (`jacobian`), carried from iterate to iterate by Broyden's update (one
+    /// evaluation a step) and differenced afresh where it stops contracting; where that
+    /// fails, or without one, central differences at every iterate — unless `thorough`
+    /// is false (a predicted start: one quick try, or none).
     pub(crate) fn solve_tracks(
         &self,
         rigid: &Rigid<'_>,
+        placement: &Placement<'_>,
         start: (f64, f64, f64),
         reaches: &[Vec<f64>],
         jacobian: Option<&PoseJacobian>,
+        thorough: bool,
     ) -> Result<TrackSolution, TrackSolveFailure> {
-        // A nearby pose's Jacobian first (the chord method: one evaluation a step), then
-        // central differences.
-        if let Some(jacobian) = jacobian
-            && let Ok(solution) = self.solve_tracks_with(rigid, start, reaches, Some(jacobian))
-        {
-            return Ok(solution);
+        if let Some(jacobian) = jacobian {
+            let quick = self.solve_tracks_with(
+                rigid,
+                placement,
+                start,
+                reaches,
+                PoseJacobianStart::Carried(*jacobian),
+            );
+            if quick.is_ok() || !thorough {
+                return quick;
+            }
+        } else if !thorough {
+            return Err(TrackSolveFailure::NoEquilibrium {
+                norm: f64::INFINITY,
+            });
         }
-        self.solve_tracks_with(rigid, start, reaches, None)
+        self.solve_tracks_with(
+            rigid,
+            placement,
+            start,
+            reaches,
+            PoseJacobianStart::EveryIterate,
+        )
     }
 
     fn solve_tracks_with(
         &self,
         rigid: &Rigid<'_>,
+        placement: &Placement<'_>,
         start: (f64, f64, f64),
         reaches: &[Vec<f64>],
-        fixed: Option<&PoseJacobian>,
+        mode: PoseJacobianStart,
     ) -> Result<TrackSolution, TrackSolveFailure> {
         let span = self.vehicle.units()[0].pivot_span;
         let mut options = NewtonOptions::new(3, [self.weight, self.weight * span, self.weight]);
@@ -899,20 +1093,46 @@ impl Assembly<'_> {
         options.max_iterations = 60;
         // A step of more than ~3° or 20 mm leaves the neighbourhood the start stands in.
         options.max_step = [0.05, 0.02, 0.5];
-        if fixed.is_some() {
-            options.max_iterations = 12;
-            options.max_backtracks = 4;
+        match mode {
+            PoseJacobianStart::Carried(_) => {
+                options.max_iterations = 30;
+                options.max_backtracks = 4;
+            }
+            PoseJacobianStart::EveryIterate => {}
         }
         let steps = [1e-8, 1e-8, 1e-7];
-        let last = std::cell::Cell::new(fixed.copied());
+        // The Jacobian with the iterate and residual it was last handed out at.
+        let last: std::cell::Cell<Option<JacobianAt>> = std::cell::Cell::new(match mode {
+            PoseJacobianStart::Carried(jacobian) => Some((jacobian, [f64::NAN; 3], [0.0; 3])),
+            _ => None,
+        });
         // Every evaluation balances the arms from the last one's: a nearby pose's arms
         // are the best start, and most evaluations are a Jacobian's small steps.
-        let carried = std::cell::RefCell::new(reaches.to_vec());
+        // The last evaluation is kept whole: Newton stops at the point it evaluated last.
+        let carried = std::cell::RefCell::new((reaches.to_vec(), Vec::<ArmBands>::new()));
+        let latest: std::cell::RefCell<Option<([f64; 3], TrackState)>> =
+            std::cell::RefCell::new(None);
         let evaluate = |x: &[f64; 3]| {
-            let start = carried.borrow().clone();
-            let (residual, tracks) = self.track_residual(rigid, x, &start)?;
-            *carried.borrow_mut() = tracks.iter().map(|t| t.reaches.clone()).collect();
+            let (start, bands) = carried.borrow().clone();
+            let state = self.track_residual(rigid, placement, x, &start, &bands)?;
+            *carried.borrow_mut() = (
+                state.reaches(),
+                state.tracks.iter().map(|t| t.bands.clone()).collect(),
+            );
+            let residual = state.residual;
+            *latest.borrow_mut() = Some((*x, state));
             Some(residual)
+        };
+        let broyden = |jacobian: &mut PoseJacobian,
+                       from: &[f64; 3],
+                       was: &[f64; 3],
+                       x: &[f64; 3],
+                       r: &[f64; 3]| {
+            if from.iter().all(|v| v.is_finite()) {
+                let step: [f64; 3] = std::array::from_fn(|i| x[i] - from[i]);
+                let change: [f64; 3] = std::array::from_fn(|i| r[i] - was[i]);
+                broyden_update(jacobian, 3, &step, &change, &[1.0; 3]);
+            }
         };
         let outcome = damped_newton(
             [start.0, start.1, start.2],
@@ -923,13 +1143,26 @@ impl Assembly<'_> {
                     extra: (),
                 })
             },
-            |x, _| {
-                if let Some(fixed) = fixed {
-                    return Some(*fixed);
-                }
-                let jacobian = central_difference_jacobian(x, 3, &steps, evaluate);
-                last.set(jacobian);
-                jacobian
+            |x, current| {
+                let jacobian = match (mode, last.get()) {
+                    (PoseJacobianStart::EveryIterate, _) | (_, None) => {
+                        central_difference_jacobian(x, 3, &steps, evaluate)?
+                    }
+                    (_, Some((mut jacobian, from, was))) => {
+                        // A Jacobian that no longer cuts the residual fivefold a step is
+                        // differenced afresh.
+                        let slow = from.iter().all(|v| v.is_finite())
+                            && options.norm(&current.residual) > 0.2 * options.norm(&was);
+                        if slow {
+                            central_difference_jacobian(x, 3, &steps, evaluate)?
+                        } else {
+                            broyden(&mut jacobian, &from, &was, x, &current.residual);
+                            jacobian
+                        }
+                    }
+                };
+                last.set(Some((jacobian, *x, current.residual)));
+                Some(jacobian)
             },
             |_, _, _| false,
         )
@@ -940,18 +1173,35 @@ impl Assembly<'_> {
             return Err(TrackSolveFailure::NoEquilibrium { norm: outcome.norm });
         }
         let x = outcome.x;
-        let start = carried.borrow().clone();
-        let (residuals, tracks) = self
-            .track_residual(rigid, &x, &start)
-            .ok_or(TrackSolveFailure::NoEquilibrium { norm: outcome.norm })?;
+        let state = match latest.take() {
+            // The same point bit for bit: its evaluation stands.
+            Some((at, state)) if at.iter().zip(&x).all(|(a, b)| a.to_bits() == b.to_bits()) => {
+                Some(state)
+            }
+            _ => {
+                let (start, bands) = carried.borrow().clone();
+                self.track_residual(rigid, placement, &x, &start, &bands)
+            }
+        };
+        let TrackState {
+            residual: residuals,
+            tracks,
+            offset,
+        } = state.ok_or(TrackSolveFailure::NoEquilibrium { norm: outcome.norm })?;
+        // The Jacobian handed on has seen the last step too.
+        let jacobian = last.get().map(|(mut jacobian, from, was)| {
+            broyden(&mut jacobian, &from, &was, &x, &residuals);
+            jacobian
+        });
         Ok(TrackSolution {
             link_angle: x[0],
             hitch_height: x[1],
             traction_utilisation: x[2],
+            offset,
             tracks,
             residuals,
             iterations: outcome.iterations,
-            jacobian: last.get(),
+            jacobian,
         })
     }
 
@@ -961,15 +1211,20 @@ impl Assembly<'_> {
     fn balance_at(
         &self,
         rigid: &Rigid<'_>,
+        placement: &Placement<'_>,
         link_angle: f64,
         hitch_height: f64,
         reaches: &mut Vec<Vec<f64>>,
     ) -> Option<(f64, f64, f64)> {
         let pose = self.pose(&rigid.shape, link_angle, hitch_height)?;
+        let ground = placement.ground(placement.offset(&pose, self.envelope_radius));
         let mut tracks = Vec::with_capacity(self.unit_count());
         for unit in 0..self.unit_count() {
             let start = reaches.get(unit).map_or(&[][..], Vec::as_slice);
-            tracks.push(self.unit_track(&pose, unit, start, 0.0).ok()?);
+            tracks.push(
+                self.unit_track(&pose, &ground, unit, start, None, 0.0)
+                    .ok()?,
+            );
         }
         // F_x = A + λ B with A = Σ N n_x, B = Σ μ_i N n_z.
         let (mut a, mut b) = (0.0, 0.0);
@@ -979,9 +1234,10 @@ impl Assembly<'_> {
         }
         let traction = if b > 0.0 { -a / b } else { 0.0 };
         let x = [link_angle, hitch_height, traction];
-        let (residual, tracks) = self.track_residual(rigid, &x, reaches)?;
-        *reaches = tracks.iter().map(|t| t.reaches.clone()).collect();
-        Some((traction, residual[0], residual[1]))
+        let bands: Vec<ArmBands> = tracks.into_iter().map(|t| t.bands).collect();
+        let state = self.track_residual(rigid, placement, &x, reaches, &bands)?;
+        *reaches = state.reaches();
+        Some((traction, state.residual[0], state.residual[1]))
     }
 
     /// The hitch height at which the vertical forces balance at link angle ψ (raising the
@@ -989,12 +1245,14 @@ impl Assembly<'_> {
     fn height_for(
         &self,
         rigid: &Rigid<'_>,
+        placement: &Placement<'_>,
         link_angle: f64,
         near: f64,
         reaches: &mut Vec<Vec<f64>>,
     ) -> Option<(f64, f64, f64)> {
-        let force_at =
-            |z: f64, reaches: &mut Vec<Vec<f64>>| self.balance_at(rigid, link_angle, z, reaches);
+        let force_at = |z: f64, reaches: &mut Vec<Vec<f64>>| {
+            self.balance_at(rigid, placement, link_angle, z, reaches)
+        };
         let (mut low, mut high) = (near, near);
         let mut f = force_at(near, reaches)?.1;
         let mut step = 1e-3;
@@ -1037,6 +1295,7 @@ impl Assembly<'_> {
     pub(crate) fn settle_tracks(
         &self,
         rigid: &Rigid<'_>,
+        placement: &Placement<'_>,
         start: (f64, f64, f64),
         reaches: &[Vec<f64>],
     ) -> Result<TrackSolution, TrackSolveFailure> {
@@ -1060,7 +1319,13 @@ impl Assembly<'_> {
                 let previous = sides[side].moment;
                 let psi = start.0 + sign * step * k as f64;
                 let mut carried = std::mem::take(&mut sides[side].reaches);
-                let found = self.height_for(rigid, psi, sides[side].hitch_height, &mut carried);
+                let found = self.height_for(
+                    rigid,
+                    placement,
+                    psi,
+                    sides[side].hitch_height,
+                    &mut carried,
+                );
                 let Some((z, traction, moment)) = found else {
                     sides[side].alive = false;
                     continue;
@@ -1077,9 +1342,11 @@ impl Assembly<'_> {
                 if crossed {
                     if let Ok(solution) = self.solve_tracks(
                         rigid,
+                        placement,
                         (psi - sign * 0.5 * step, z, traction),
                         &carried,
                         None,
+                        true,
                     ) {
                         return Ok(solution);
                     }
@@ -1095,7 +1362,7 @@ impl Assembly<'_> {
                         true,
                         |mid| {
                             let (z_mid, _, moment) = self
-                                .height_for(rigid, mid, near_z, &mut reaches)
+                                .height_for(rigid, placement, mid, near_z, &mut reaches)
                                 .ok_or(())?;
                             near_z = z_mid;
                             Ok::<f64, ()>(moment)
@@ -1104,9 +1371,18 @@ impl Assembly<'_> {
                     let mid =
                         bracket.map_or(0.5 * (sides[side].link_angle + psi), |b| b.midpoint());
                     if let Some((z_mid, traction, _)) =
-                        self.height_for(rigid, mid, near_z, &mut reaches)
-                        && let Some((residuals, tracks)) =
-                            self.track_residual(rigid, &[mid, z_mid, traction], &reaches)
+                        self.height_for(rigid, placement, mid, near_z, &mut reaches)
+                        && let Some(TrackState {
+                            residual: residuals,
+                            tracks,
+                            offset,
+                        }) = self.track_residual(
+                            rigid,
+                            placement,
+                            &[mid, z_mid, traction],
+                            &reaches,
+                            &[],
+                        )
                     {
                         let span = self.vehicle.units()[0].pivot_span;
                         let norm = (residuals[0].abs() / self.weight)
@@ -1117,6 +1393,7 @@ impl Assembly<'_> {
                                 link_angle: mid,
                                 hitch_height: z_mid,
                                 traction_utilisation: traction,
+                                offset,
                                 tracks,
                                 residuals,
                                 iterations: 0,

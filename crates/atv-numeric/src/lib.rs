@@ -52,7 +52,7 @@ pub use golden::{GoldenSection, maximise_golden, minimise_golden};
 pub use grid::{Grid, GridError, by_count, by_step, count_for_step};
 pub use linear::{LinearError, MAX_DIM, solve_dense, solve_small, solve_tridiagonal};
 pub use newton::{
-    Evaluation, NewtonError, NewtonOptions, NewtonOutcome, Termination,
+    Evaluation, NewtonError, NewtonOptions, NewtonOutcome, Termination, broyden_update,
     central_difference_jacobian, damped_newton, jacobian_mismatch,
 };
 

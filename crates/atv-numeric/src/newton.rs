@@ -98,7 +98,7 @@ impl<const M: usize> NewtonOptions<M> {
     }
 
     /// ‖r / scale‖∞ over the first `dim` entries.
-    fn norm(&self, residual: &[f64; M]) -> f64 {
+    pub fn norm(&self, residual: &[f64; M]) -> f64 {
         (0..self.dim)
             .map(|i| (residual[i] / self.scales[i]).abs())
             .fold(0.0, f64::max)
@@ -309,6 +309,39 @@ pub fn central_difference_jacobian<const M: usize>(
         }
     }
     Some(jacobian)
+}
+
+/// Broyden's ("good") rank-one update of a Jacobian after a step: J ← J + (Δr − J Δx)
+/// Δxᵀ D² / (Δxᵀ D² Δx), with D = diag(1 / `scales`) so that unknowns of different units
+/// weigh alike, over the first `dim` unknowns. The updated matrix maps the last step
+/// exactly (J Δx = Δr), so a Newton that carries it from step to step (instead of
+/// differencing afresh) converges superlinearly. Nothing changes for a zero step.
+pub fn broyden_update<const M: usize>(
+    jacobian: &mut [[f64; M]; M],
+    dim: usize,
+    step: &[f64; M],
+    change: &[f64; M],
+    scales: &[f64; M],
+) {
+    let dim = dim.min(M);
+    let weighted: [f64; M] = std::array::from_fn(|j| {
+        if j < dim && scales[j] > 0.0 {
+            step[j] / (scales[j] * scales[j])
+        } else {
+            0.0
+        }
+    });
+    let denominator: f64 = (0..dim).map(|j| weighted[j] * step[j]).sum();
+    if !(denominator > 0.0 && denominator.is_finite()) {
+        return;
+    }
+    for (i, row) in jacobian.iter_mut().enumerate().take(dim) {
+        let predicted: f64 = (0..dim).map(|j| row[j] * step[j]).sum();
+        let miss = (change[i] - predicted) / denominator;
+        for j in 0..dim {
+            row[j] += miss * weighted[j];
+        }
+    }
 }
 
 /// For tests of an analytic Jacobian: the largest difference between `analytic` and the

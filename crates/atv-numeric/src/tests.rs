@@ -239,6 +239,29 @@ fn an_inconsistent_linear_system_is_singular() {
 }
 
 #[test]
+fn broydens_update_maps_the_last_step_exactly() {
+    // r(x) = A x: every update makes J Δx = A Δx for its step exactly.
+    let a = [[2.0, 1.0, 0.0], [0.5, 3.0, -1.0], [0.0, 1.0, 4.0]];
+    let apply = |m: &[[f64; 3]; 3], v: &[f64; 3]| -> [f64; 3] {
+        std::array::from_fn(|i| (0..3).map(|j| m[i][j] * v[j]).sum())
+    };
+    let mut jacobian = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    let steps = [[1.0, 0.0, 0.0], [0.3, 1.0, 0.0], [0.1, -0.2, 1.0]];
+    for step in &steps {
+        let change = apply(&a, step);
+        broyden_update(&mut jacobian, 3, step, &change, &[1.0, 2.0, 0.5]);
+        let mapped = apply(&jacobian, step);
+        for i in 0..3 {
+            assert_relative_eq!(mapped[i], change[i], epsilon = 1e-12);
+        }
+    }
+    // A zero step changes nothing.
+    let before = jacobian;
+    broyden_update(&mut jacobian, 3, &[0.0; 3], &[1.0; 3], &[1.0; 3]);
+    assert_eq!(before, jacobian);
+}
+
+#[test]
 fn equations_that_cannot_be_evaluated_past_the_start_diverge() {
     let options = NewtonOptions::new(2, [1.0, 1.0]);
     let mut calls = 0;
