@@ -681,71 +681,58 @@ fn solve_placed_at(
     let solver = StaticSolver::on_ground(vehicle, &shifted);
     let asm = &solver.assembly;
     let rigid = solver.rigid(stroke_changes)?;
-    // (start, arms, thorough): a prediction is tried once, with the carried Jacobian only.
-    let mut starts: Vec<(TrackStart, ArmReaches, bool)> = Vec::new();
+    // A prediction is tried once, with the carried Jacobian only.
+    let mut attempts: Vec<Attempt> = Vec::new();
     if let Some(start) = start
         && let PlacedAt::Anchor(anchor, at) = placement.at
         && let Some(predicted) = start.predicted(anchor, at)
     {
-        starts.push((predicted, start.reaches.clone(), false));
+        attempts.push(Attempt::new(predicted, start.reaches.clone()).quick());
     }
     if let Some(start) = start {
-        starts.push((
-            (
-                start.hint.link_angle,
-                start.hint.hitch_height,
-                start.traction,
-            ),
-            start.reaches.clone(),
-            true,
-        ));
+        attempts.push(Attempt::new(start.pose(), start.reaches.clone()));
     }
     if let Some(Ok(attitude)) = &standard {
         let hint = attitude.hint();
-        starts.push((
+        attempts.push(Attempt::new(
             (hint.link_angle, hint.hitch_height, 0.0),
             arm_reaches(attitude),
-            true,
         ));
     }
-    if starts.is_empty() {
+    if attempts.is_empty() {
         // A start on the level attitude, raised to the ground under the leading edge.
         let level = StaticSolver::new(vehicle).solve(stroke_changes)?;
         let hint = level.hint();
         let raise = shifted.height_at(leading_edge(vehicle, &level));
-        starts.push((
+        attempts.push(Attempt::new(
             (hint.link_angle, hint.hitch_height + raise, 0.0),
             arm_reaches(&level),
-            true,
         ));
     }
+    if let Some(start) = start.filter(|_| settle) {
+        attempts.push(Attempt {
+            settle: true,
+            ..Attempt::new(start.pose(), start.reaches.clone())
+        });
+    }
     let mut failure = None;
-    let settling = start.filter(|_| settle).map(|s| {
-        (
-            (s.hint.link_angle, s.hint.hitch_height, s.traction),
-            s.reaches.clone(),
-        )
-    });
-    let attempts = starts
-        .into_iter()
-        .map(|(start, reaches, thorough)| (start, reaches, thorough, false))
-        .chain(settling.map(|(start, reaches)| (start, reaches, true, true)));
+    let mut blocked_at = None;
     let jacobian = start.and_then(|s| s.jacobian);
-    for (start, reaches, thorough, settle) in attempts {
-        if !thorough && jacobian.is_none() {
+    for attempt in attempts {
+        if !attempt.thorough && jacobian.is_none() {
             continue;
         }
         solves += 1;
-        let solution = if settle {
-            asm.settle_tracks(&rigid, placement, start, &reaches)
+        let solution = if attempt.settle {
+            asm.settle_tracks(&rigid, placement, attempt.start, &attempt.reaches)
         } else {
             asm.solve_tracks(
                 &rigid,
                 placement,
-                start,
-                &reaches,
+                attempt.start,
+                &attempt.reaches,
                 jacobian.as_ref(),
-                thorough,
+                attempt.thorough,
             )
         };
         match solution {
@@ -778,14 +765,17 @@ fn solve_placed_at(
                     ) && b.normal.x.abs() > b.normal.y.abs()
                         && b.depth > COMPLIANCE_DEPTH
                 });
+                // Another start may find the vehicle climbing instead: the blocked
+                // answer stands only when none does.
                 if let Some(b) = blocked {
-                    return Err(TerrainSolveError::Blocked {
+                    blocked_at.get_or_insert(TerrainSolveError::Blocked {
                         position,
                         part: format!("{} envelope", b.part),
                         depth: b.depth,
                         point_x: b.point.x - offset,
                         point_z: b.point.y,
                     });
+                    continue;
                 }
                 return Ok(Solved {
                     start: TerrainStart {
@@ -811,6 +801,9 @@ fn solve_placed_at(
                 }));
             }
         }
+    }
+    if let Some(blocked) = blocked_at {
+        return Err(blocked);
     }
     // A sprocket or idler pushed into a face says why better than the Newton's failure.
     if let Some(Ok(attitude)) = &standard {
@@ -896,6 +889,36 @@ fn level_solved(
         bearings,
         offset,
         solves,
+    }
+}
+
+/// One start of the track model.
+struct Attempt {
+    /// (ψ, Z_A, λ).
+    start: TrackStart,
+    reaches: ArmReaches,
+    /// Whether every fallback is tried (not only the carried Jacobian).
+    thorough: bool,
+    /// Whether it is a settling scan rather than a Newton from the start.
+    settle: bool,
+}
+
+impl Attempt {
+    fn new(start: TrackStart, reaches: ArmReaches) -> Self {
+        Attempt {
+            start,
+            reaches,
+            thorough: true,
+            settle: false,
+        }
+    }
+
+    /// Tried once, with the carried Jacobian only (a prediction).
+    fn quick(self) -> Self {
+        Attempt {
+            thorough: false,
+            ..self
+        }
     }
 }
 

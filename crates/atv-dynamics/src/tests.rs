@@ -683,3 +683,57 @@ mod driving {
         assert!(stroke_change_for_unit_pitch(&vehicle, 0, 40_f64.to_radians()).is_err());
     }
 }
+
+/// The arms' analytic Jacobian (wheel envelopes on stretches and corners, corners on the
+/// spans between wheels, the lever rule's shares) agrees with forward differences at
+/// every pose of the paper vehicle climbing the 400 mm wall at neutral, with every arm
+/// moved from its balance by 0.1 mm of wheel travel down, and by 0.5 mm either way (not
+/// at the balance itself: there the static solver's wheels on level ground touch it at
+/// depth 0, where a difference of 1e-9 sees the contact start and the derivative does
+/// not; see `arm_jacobian_mismatch` for the rows left out).
+#[test]
+fn the_arms_analytic_jacobian_is_the_differenced_one() {
+    let vehicle = Vehicle::paper();
+    let wall = atv_terrain::load(
+        r#"{"name": "400 mm wall", "points_mm": [[0, 0], [1000, 0], [1000, 400], [1600, 400], [1600, 0]]}"#,
+    )
+    .unwrap();
+    let strokes = [0.0, 0.0];
+    let mut near: Option<TerrainAttitude> = None;
+    let (mut checked, mut worst) = (0, 0.0_f64);
+    for step in 0..=240 {
+        let position = 0.9 + 0.005 * f64::from(step);
+        let Ok(on) = solve_on_terrain_from(&vehicle, &wall, &strokes, position, near.as_ref())
+        else {
+            break;
+        };
+        let ground = atv_terrain::Shifted {
+            ground: &wall,
+            offset: -on.origin_x,
+        };
+        let solver = StaticSolver::on_ground(&vehicle, &ground);
+        let rigid = solver.rigid(&strokes).unwrap();
+        let hint = on.attitude.hint();
+        for (unit, body) in on.attitude.units.iter().enumerate() {
+            let reaches: Vec<f64> = body.wheels.iter().map(|w| w.arm_angle.sin()).collect();
+            for shift in [0.0003, -0.0017, 0.0017] {
+                let moved: Vec<f64> = reaches.iter().map(|s| s + shift).collect();
+                let (mismatch, rows) = solver
+                    .assembly
+                    .arm_jacobian_mismatch(
+                        &rigid,
+                        (hint.link_angle, hint.hitch_height),
+                        &ground,
+                        unit,
+                        &moved,
+                    )
+                    .unwrap();
+                worst = worst.max(mismatch);
+                checked += rows;
+            }
+        }
+        near = Some(on);
+    }
+    assert!(checked > 3000, "{checked} rows checked");
+    assert!(worst < 1e-3, "worst relative difference {worst:e}");
+}

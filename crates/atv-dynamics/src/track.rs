@@ -37,7 +37,8 @@ use atv_kinematics::geometry::Point;
 use atv_kinematics::{ChainPose, PitchedBar};
 use atv_numeric::{
     Evaluation, NewtonOptions, Stop, bisect_sign_change, broyden_update,
-    central_difference_jacobian, damped_newton, solve_dense, solve_tridiagonal,
+    central_difference_jacobian, damped_newton, forward_difference_jacobian, solve_dense,
+    solve_tridiagonal,
 };
 use nalgebra::Vector2;
 
@@ -168,8 +169,6 @@ pub(crate) struct UnitTrack {
     pub bearings: Vec<Bearing>,
     /// Each road wheel's reach (sin of its arm angle): where the next solve starts.
     pub reaches: Vec<f64>,
-    /// The arms' Jacobian last used: the next nearby balance's first.
-    pub bands: ArmBands,
 }
 
 /// Why a pose has no track evaluation.
@@ -196,6 +195,17 @@ impl ContactLaw {
             self.stiffness * depth * depth / (2.0 * SMOOTHING_DEPTH)
         } else {
             self.stiffness * (depth - 0.5 * SMOOTHING_DEPTH)
+        }
+    }
+
+    /// dN/dδ at depth δ, N/m.
+    fn slope(self, depth: f64) -> f64 {
+        if depth <= 0.0 {
+            0.0
+        } else if depth < SMOOTHING_DEPTH {
+            self.stiffness * depth / SMOOTHING_DEPTH
+        } else {
+            self.stiffness
         }
     }
 }
@@ -341,6 +351,9 @@ struct RunForces {
     /// The same, each force times the friction coefficient of its contact (the
     /// tangential forces per unit utilisation, turned by the normal).
     carried_friction: Vec<Vector2<f64>>,
+    /// ∂loads_k/∂reach_j, tridiagonal (wheel k's load depends on its own reach and, through
+    /// the spans beside it, on its neighbours').
+    load_bands: ArmBands,
 }
 
 impl UnitFrame {
@@ -414,6 +427,19 @@ impl UnitFrame {
                 })
             }
         };
+        // How each envelope's centre moves with its wheel's reach (the sprocket and idler
+        // are rigid): (L s / cos θ, −L).
+        let moves = |e: usize| -> Vector2<f64> {
+            if (1..=n).contains(&e) {
+                let reach = reaches[e - 1];
+                let cos = (1.0 - reach * reach).max(f64::MIN_POSITIVE).sqrt();
+                Vector2::new(self.arm_length * reach / cos, -self.arm_length)
+            } else {
+                Vector2::zeros()
+            }
+        };
+        // ∂carried_k/∂reach_j for j = k − 1, k, k + 1 (entries 0, 1, 2).
+        let mut dcarried = vec![[Vector2::<f64>::zeros(); 3]; n];
         let mut own = vec![Vector2::zeros(); n];
         let mut shares = vec![Vector2::zeros(); n];
         let mut carried_friction = vec![Vector2::zeros(); n];
@@ -440,6 +466,13 @@ impl UnitFrame {
             for touch in &touches {
                 let force = self.law.force(touch.depth);
                 if force > 0.0 {
+                    // On a straight stretch the normal is fixed; the depth falls as the
+                    // centre moves along it.
+                    if (1..=n).contains(&e) {
+                        let depth_rate = -touch.normal.dot(&moves(e));
+                        dcarried[e - 1][1] +=
+                            self.law.slope(touch.depth) * depth_rate * touch.normal;
+                    }
                     push(
                         e,
                         *touch,
@@ -506,16 +539,76 @@ impl UnitFrame {
                     on_edge: true,
                 };
                 match piece {
-                    Piece::Envelope(e) => push(
-                        e,
-                        touch,
-                        force,
-                        &mut own,
-                        &mut carried_friction,
-                        &mut bearings,
-                    ),
+                    Piece::Envelope(e) => {
+                        if (1..=n).contains(&e) {
+                            // Along the line from the corner to the centre: the depth falls
+                            // with the centre's move along it, the normal turns with the
+                            // move across it.
+                            let centre_move = moves(e);
+                            let distance = (envelope(e) - v).norm();
+                            let along = normal.dot(&centre_move);
+                            let turn = (centre_move - along * normal) / distance;
+                            dcarried[e - 1][1] +=
+                                -self.law.slope(depth) * along * normal + force * turn;
+                        }
+                        push(
+                            e,
+                            touch,
+                            force,
+                            &mut own,
+                            &mut carried_friction,
+                            &mut bearings,
+                        )
+                    }
                     Piece::Span { front, t } => {
                         let back = front + 1;
+                        // The span's ends move with their wheels: its direction, its down
+                        // normal n_s (the touch's normal is −n_s), the corner's depth
+                        // δ = R − (v − e_f)·n_s and fraction t = (v − e_f)·along / |d| all
+                        // change; d(share) for a move of either end.
+                        let (along_dir, span_normal) = spans[front];
+                        let ends = envelope(back) - envelope(front);
+                        let length = ends.norm();
+                        let from_front = v - envelope(front);
+                        let slope = self.law.slope(depth);
+                        let share_change = |d_front: Vector2<f64>, d_back: Vector2<f64>| {
+                            let d_ends = d_back - d_front;
+                            let d_along = (d_ends - along_dir * along_dir.dot(&d_ends)) / length;
+                            // n_s is ±(−along_y, along_x): the same sign for its change.
+                            let perp = Vector2::new(-along_dir.y, along_dir.x);
+                            let sign = if perp.dot(&span_normal) >= 0.0 {
+                                1.0
+                            } else {
+                                -1.0
+                            };
+                            let d_normal = sign * Vector2::new(-d_along.y, d_along.x);
+                            let d_depth = d_front.dot(&span_normal) - from_front.dot(&d_normal);
+                            let d_t = (-d_front.dot(&along_dir) + from_front.dot(&d_along))
+                                / length
+                                - t * along_dir.dot(&d_ends) / length;
+                            let d_force = slope * d_depth;
+                            // share_front = (1 − t) F N, share_back = t F N, N = −n_s.
+                            let d_front_share = -d_t * force * normal
+                                + (1.0 - t) * d_force * normal
+                                - (1.0 - t) * force * d_normal;
+                            let d_back_share =
+                                d_t * force * normal + t * d_force * normal - t * force * d_normal;
+                            (d_front_share, d_back_share)
+                        };
+                        if (1..=n).contains(&front) {
+                            let (on_front, on_back) = share_change(moves(front), Vector2::zeros());
+                            dcarried[front - 1][1] += on_front;
+                            if (1..=n).contains(&back) {
+                                dcarried[back - 1][0] += on_back;
+                            }
+                        }
+                        if (1..=n).contains(&back) {
+                            let (on_front, on_back) = share_change(Vector2::zeros(), moves(back));
+                            dcarried[back - 1][1] += on_back;
+                            if (1..=n).contains(&front) {
+                                dcarried[front - 1][2] += on_front;
+                            }
+                        }
                         let friction = self.friction(touch.on_edge);
                         if (1..=n).contains(&front) {
                             shares[front - 1] += (1.0 - t) * force * normal;
@@ -541,12 +634,19 @@ impl UnitFrame {
             }
         }
         let carried: Vec<Vector2<f64>> = (0..n).map(|k| own[k] + shares[k]).collect();
+        let mut load_bands = ArmBands::zeros(n);
         let loads = (0..n)
             .map(|k| {
                 let f = carried[k];
                 let reach = reaches[k];
                 let cos = (1.0 - reach * reach).max(f64::MIN_POSITIVE).sqrt();
-                f.y - f.x * reach / cos
+                let tan = reach / cos;
+                // d(F_z − F_x tan θ)/ds: tan θ = s / cos θ turns at 1 / cos³ θ.
+                let [before, own, after] = dcarried[k];
+                load_bands.lower[k] = before.y - before.x * tan;
+                load_bands.diagonal[k] = own.y - own.x * tan - f.x / (cos * cos * cos);
+                load_bands.upper[k] = after.y - after.x * tan;
+                f.y - f.x * tan
             })
             .collect();
         RunForces {
@@ -555,6 +655,7 @@ impl UnitFrame {
             bearings,
             carried,
             carried_friction,
+            load_bands,
         }
     }
 
@@ -562,40 +663,63 @@ impl UnitFrame {
     /// reach + (bar load − ground load) / c, stop, free), zero exactly where the bar
     /// balances the ground between the bounds, or the wheel hangs free with nothing to
     /// carry, or sits on its stop with more than its bar can take.
-    fn residual(&self, reaches: &[f64], scale: f64) -> Vec<f64> {
-        let forces = self.forces(reaches, false);
-        reaches
+    /// With the run's forces there (bearings listed when `record`).
+    fn residual(&self, reaches: &[f64], scale: f64, record: bool) -> (Vec<f64>, RunForces) {
+        let forces = self.forces(reaches, record);
+        let residual = reaches
             .iter()
             .zip(&forces.loads)
             .map(|(&s, &load)| {
                 let excess = self.bar_load(s) - load;
                 s - (s + excess / scale).clamp(self.low, self.high)
             })
-            .collect()
+            .collect();
+        (residual, forces)
     }
 
-    /// The arms' balance from `start` (with a nearby balance's Jacobian `bands`, if any),
-    /// else from every arm hanging free, else from every arm on its stop; with the
-    /// Jacobian last used.
-    fn solve(
-        &self,
-        start: &[f64],
-        bands: Option<&ArmBands>,
-    ) -> Result<(Vec<f64>, ArmBands), TrackFailure> {
+    /// The residual's tridiagonal Jacobian at `reaches` from the run's forces there:
+    /// where the clamp holds a wheel at a bound, 1 on the diagonal; elsewhere
+    /// −(∂bar/∂s − ∂load/∂s) / c, the bar's slope taken inside its range (as a
+    /// difference into the range would see it at the free bound).
+    fn residual_bands(&self, reaches: &[f64], forces: &RunForces, scale: f64) -> ArmBands {
         let n = self.wheel_count();
-        let first = self.solve_from(start, bands);
+        let mut bands = ArmBands::zeros(n);
+        for (k, &s) in reaches.iter().enumerate() {
+            let arm = self.pitched.arm(s);
+            let free = s + (arm.load - forces.loads[k]) / scale;
+            if free <= self.low || free >= self.high {
+                bands.diagonal[k] = 1.0;
+                continue;
+            }
+            let bar_slope = if s >= self.high {
+                self.pitched.arm(self.high - 1e-12).dload.1
+            } else {
+                arm.dload.1
+            };
+            bands.diagonal[k] = -(bar_slope - forces.load_bands.diagonal[k]) / scale;
+            bands.lower[k] = forces.load_bands.lower[k] / scale;
+            bands.upper[k] = forces.load_bands.upper[k] / scale;
+        }
+        bands
+    }
+
+    /// The arms' balance from `start`, else from every arm hanging free, else from every
+    /// arm on its stop; with the run's forces there (bearings listed).
+    fn solve(&self, start: &[f64]) -> Result<(Vec<f64>, RunForces), TrackFailure> {
+        let n = self.wheel_count();
+        let first = self.solve_from(start);
         let solved = if first.is_ok() || start.is_empty() {
             first
         } else {
-            self.solve_from(&vec![self.high; n], None)
-                .or_else(|_| self.solve_from(&vec![self.low; n], None))
+            self.solve_from(&vec![self.high; n])
+                .or_else(|_| self.solve_from(&vec![self.low; n]))
                 .or(first)
         };
         // An arm within round-off of a bound is on it (hanging free, or on its stop).
-        solved.map(|(reaches, bands)| {
-            let reaches = reaches
-                .into_iter()
-                .map(|s| {
+        solved.map(|(reaches, forces)| {
+            let snapped: Vec<f64> = reaches
+                .iter()
+                .map(|&s| {
                     if s > self.high - 1e-12 {
                         self.high
                     } else if s < self.low + 1e-12 {
@@ -605,22 +729,27 @@ impl UnitFrame {
                     }
                 })
                 .collect();
-            (reaches, bands)
+            let moved = snapped
+                .iter()
+                .zip(&reaches)
+                .any(|(a, b)| a.to_bits() != b.to_bits());
+            let forces = if moved {
+                self.forces(&snapped, true)
+            } else {
+                forces
+            };
+            (snapped, forces)
         })
     }
 
     /// The residual's tridiagonal Jacobian at `s` (residual `r` there) by forward
-    /// differences. Wheel k's balance depends on wheels k − 1, k and k + 1 only (through
-    /// the spans beside it), so every third wheel is moved at once: three evaluations
-    /// whatever the wheel count.
-    fn bands_at(&self, s: &[f64], r: &[f64], scale: f64) -> ArmBands {
+    /// differences, every third wheel moved at once: the check of
+    /// [`Self::residual_bands`].
+    #[cfg(test)]
+    fn differenced_bands(&self, s: &[f64], r: &[f64], scale: f64) -> ArmBands {
         let n = self.wheel_count();
         let step = 1e-9;
-        let mut bands = ArmBands {
-            lower: vec![0.0; n],
-            diagonal: vec![0.0; n],
-            upper: vec![0.0; n],
-        };
+        let mut bands = ArmBands::zeros(n);
         // Away from the upper bound, so that the clamp does not hide the slope.
         let signed = |j: usize| if s[j] + step > self.high { -step } else { step };
         for colour in 0..3.min(n) {
@@ -628,7 +757,7 @@ impl UnitFrame {
             for j in (colour..n).step_by(3) {
                 plus[j] += signed(j);
             }
-            let rp = self.residual(&plus, scale);
+            let (rp, _) = self.residual(&plus, scale, false);
             for i in 0..n {
                 for (j, band) in [
                     (i.wrapping_sub(1), &mut bands.lower),
@@ -645,14 +774,9 @@ impl UnitFrame {
     }
 
     /// The arms' balance from `start`: semismooth Newton on the complementarity residual
-    /// with a forward-difference Jacobian and backtracking. A nearby balance's Jacobian
-    /// (`carried`) is used first, as long as it contracts the residual tenfold a step
-    /// (the chord method: one evaluation a step), then differenced afresh.
-    fn solve_from(
-        &self,
-        start: &[f64],
-        carried: Option<&ArmBands>,
-    ) -> Result<(Vec<f64>, ArmBands), TrackFailure> {
+    /// with its analytic tridiagonal Jacobian ([`Self::residual_bands`]) and
+    /// backtracking.
+    fn solve_from(&self, start: &[f64]) -> Result<(Vec<f64>, RunForces), TrackFailure> {
         let n = self.wheel_count();
         // c: the load per unit of reach a contact's stiffness gives, so that one step
         // of the clamp moves a wheel about as far as its contact would.
@@ -667,53 +791,22 @@ impl UnitFrame {
             })
             .collect();
         let norm = |r: &[f64]| r.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-        let mut r = self.residual(&s, scale);
+        let (mut r, mut forces) = self.residual(&s, scale, true);
         let tolerance = 1e-13;
-        // The Jacobian, and whether it was differenced at the current iterate's
-        // neighbourhood (not carried from elsewhere).
-        let mut bands: Option<(ArmBands, bool)> = carried
-            .filter(|b| b.diagonal.len() == n)
-            .map(|b| (b.clone(), false));
-        let mut previous = f64::INFINITY;
-        let mut iterations = 0;
-        while iterations < 60 {
+        for _ in 0..60 {
             let current = norm(&r);
             if current <= tolerance {
-                return Ok((s, bands.map(|(b, _)| b).unwrap_or_default()));
+                return Ok((s, forces));
             }
-            let slow = current > 0.1 * previous;
-            let (jacobian, fresh) = match bands.take() {
-                Some((b, fresh)) if !slow || fresh => (b, fresh),
-                _ => (self.bands_at(&s, &r, scale), true),
-            };
+            let jacobian = self.residual_bands(&s, &forces, scale);
             let rhs: Vec<f64> = r.iter().map(|v| -v).collect();
             // Thomas's O(n) solve; the dense LU where the band needs pivoting.
             let direction =
                 match solve_tridiagonal(&jacobian.lower, &jacobian.diagonal, &jacobian.upper, &rhs)
                 {
                     Ok(direction) => direction,
-                    Err(_) => {
-                        let mut matrix = vec![0.0; n * n];
-                        for i in 0..n {
-                            matrix[i * n + i] = jacobian.diagonal[i];
-                            if i > 0 {
-                                matrix[i * n + i - 1] = jacobian.lower[i];
-                            }
-                            if i + 1 < n {
-                                matrix[i * n + i + 1] = jacobian.upper[i];
-                            }
-                        }
-                        match solve_dense(&matrix, &rhs) {
-                            Ok(direction) => direction,
-                            Err(_) if !fresh => {
-                                // A carried Jacobian that does not solve: difference afresh.
-                                previous = f64::INFINITY;
-                                bands = None;
-                                continue;
-                            }
-                            Err(_) => return Err(TrackFailure::Arms { norm: current }),
-                        }
-                    }
+                    Err(_) => solve_dense(&jacobian.dense(), &rhs)
+                        .map_err(|_| TrackFailure::Arms { norm: current })?,
                 };
             let longest = norm(&direction);
             let mut alpha: f64 = if longest > MAX_REACH_STEP {
@@ -722,60 +815,71 @@ impl UnitFrame {
                 1.0
             };
             let mut accepted = false;
-            // A carried Jacobian gets two halvings before it is differenced afresh.
-            let tries = if fresh { 30 } else { 2 };
-            for _ in 0..tries {
+            for _ in 0..30 {
                 let trial: Vec<f64> = s
                     .iter()
                     .zip(&direction)
                     .map(|(x, d)| (x + alpha * d).clamp(self.low, self.high))
                     .collect();
-                let rt = self.residual(&trial, scale);
-                let trial_norm = norm(&rt);
-                if trial_norm < (1.0 - 1e-4 * alpha) * current {
+                let (rt, trial_forces) = self.residual(&trial, scale, true);
+                if norm(&rt) < (1.0 - 1e-4 * alpha) * current {
                     s = trial;
                     r = rt;
+                    forces = trial_forces;
                     accepted = true;
                     break;
                 }
                 alpha *= 0.5;
             }
-            if !accepted && !fresh {
-                previous = f64::INFINITY;
-                bands = None;
-                continue;
-            }
-            bands = Some((jacobian, fresh));
             if !accepted {
                 return if current <= 1e-10 {
-                    Ok((s, bands.map(|(b, _)| b).unwrap_or_default()))
+                    Ok((s, forces))
                 } else {
                     Err(TrackFailure::Arms { norm: current })
                 };
             }
-            // The next iterate's neighbourhood is this one's: a fresh Jacobian stays fresh
-            // for the slowness test only through the step it was made for.
-            if let Some((_, fresh)) = bands.as_mut() {
-                *fresh = false;
-            }
-            previous = current;
-            iterations += 1;
         }
         let current = norm(&r);
         if current <= 1e-10 {
-            Ok((s, bands.map(|(b, _)| b).unwrap_or_default()))
+            Ok((s, forces))
         } else {
             Err(TrackFailure::Arms { norm: current })
         }
     }
 }
 
-/// The tridiagonal Jacobian of a unit's arms' balance (empty: none yet).
+/// A tridiagonal matrix over a unit's wheels (row k: ∂/∂reach of wheels k − 1, k, k + 1).
 #[derive(Debug, Clone, PartialEq, Default)]
-pub(crate) struct ArmBands {
+struct ArmBands {
     lower: Vec<f64>,
     diagonal: Vec<f64>,
     upper: Vec<f64>,
+}
+
+impl ArmBands {
+    fn zeros(n: usize) -> Self {
+        ArmBands {
+            lower: vec![0.0; n],
+            diagonal: vec![0.0; n],
+            upper: vec![0.0; n],
+        }
+    }
+
+    /// The matrix, row-major.
+    fn dense(&self) -> Vec<f64> {
+        let n = self.diagonal.len();
+        let mut matrix = vec![0.0; n * n];
+        for i in 0..n {
+            matrix[i * n + i] = self.diagonal[i];
+            if i > 0 {
+                matrix[i * n + i - 1] = self.lower[i];
+            }
+            if i + 1 < n {
+                matrix[i * n + i + 1] = self.upper[i];
+            }
+        }
+        matrix
+    }
 }
 
 impl Assembly<'_> {
@@ -842,12 +946,10 @@ impl Assembly<'_> {
         ground: &dyn Ground,
         unit: usize,
         start: &[f64],
-        bands: Option<&ArmBands>,
         utilisation: f64,
     ) -> Result<UnitTrack, TrackFailure> {
         let frame = self.unit_frame(pose, ground, unit)?;
-        let (reaches, bands) = frame.solve(start, bands)?;
-        let forces = frame.forces(&reaches, true);
+        let (reaches, forces) = frame.solve(start)?;
         let wheels = (0..frame.wheel_count())
             .map(|k| {
                 let reach = reaches[k];
@@ -888,8 +990,67 @@ impl Assembly<'_> {
             wheels,
             bearings,
             reaches,
-            bands,
         })
+    }
+}
+
+#[cfg(test)]
+impl Assembly<'_> {
+    /// How far the arms' analytic residual Jacobian of `unit` at `reaches`, in the pose
+    /// (ψ, Z_A) over `ground` (frame x; the reaches held to the arms' range), is from
+    /// forward differences: the largest
+    /// difference relative to its row's largest entry, with the number of rows compared.
+    /// Left out, where a difference of 1e-9 in reach straddles a kink the derivative does
+    /// not see: rows whose clamp is within 1e-6 of a bound (and wheels hanging free with
+    /// nothing to carry, whose residual is zero either way), and every row while a
+    /// contact is starting (cut less than 10 nm in). `None` outside the model.
+    pub(crate) fn arm_jacobian_mismatch(
+        &self,
+        rigid: &Rigid<'_>,
+        (link_angle, hitch_height): (f64, f64),
+        ground: &dyn Ground,
+        unit: usize,
+        reaches: &[f64],
+    ) -> Option<(f64, usize)> {
+        let pose = self.pose(&rigid.shape, link_angle, hitch_height)?;
+        let frame = self.unit_frame(&pose, ground, unit).ok()?;
+        let scale = frame.law.stiffness * frame.arm_length;
+        let reaches: Vec<f64> = reaches
+            .iter()
+            .map(|s| s.clamp(frame.low, frame.high))
+            .collect();
+        let (r, forces) = frame.residual(&reaches, scale, true);
+        if forces
+            .bearings
+            .iter()
+            .any(|(_, touch, _)| touch.depth < 1e-8)
+        {
+            return Some((0.0, 0));
+        }
+        let analytic = frame.residual_bands(&reaches, &forces, scale);
+        let differenced = frame.differenced_bands(&reaches, &r, scale);
+        let (mut worst, mut rows) = (0.0_f64, 0);
+        for (i, &s) in reaches.iter().enumerate() {
+            let clamped = s + (frame.bar_load(s) - forces.loads[i]) / scale;
+            let near_kink =
+                (clamped - frame.low).abs() < 1e-6 || (clamped - frame.high).abs() < 1e-6;
+            if near_kink || (s >= frame.high && r[i].abs() <= 0.0) {
+                continue;
+            }
+            let entries = [
+                (analytic.lower[i], differenced.lower[i]),
+                (analytic.diagonal[i], differenced.diagonal[i]),
+                (analytic.upper[i], differenced.upper[i]),
+            ];
+            let row = entries
+                .iter()
+                .fold(f64::MIN_POSITIVE, |m, (a, d)| m.max(a.abs()).max(d.abs()));
+            for (a, d) in entries {
+                worst = worst.max((a - d).abs() / row);
+            }
+            rows += 1;
+        }
+        Some((worst, rows))
     }
 }
 
@@ -1006,7 +1167,6 @@ impl Assembly<'_> {
         placement: &Placement<'_>,
         x: &[f64; 3],
         starts: &[Vec<f64>],
-        bands: &[ArmBands],
     ) -> Option<TrackState> {
         let pose = self.pose(&rigid.shape, x[0], x[1])?;
         let offset = placement.offset(&pose, self.envelope_radius);
@@ -1019,7 +1179,7 @@ impl Assembly<'_> {
         for unit in 0..self.unit_count() {
             let start = starts.get(unit).map_or(&[][..], Vec::as_slice);
             let track = self
-                .unit_track(&pose, &ground, unit, start, bands.get(unit), traction)
+                .unit_track(&pose, &ground, unit, start, traction)
                 .ok()?;
             for bearing in &track.bearings {
                 let f = 2.0 * bearing.force(traction);
@@ -1109,16 +1269,13 @@ impl Assembly<'_> {
         // Every evaluation balances the arms from the last one's: a nearby pose's arms
         // are the best start, and most evaluations are a Jacobian's small steps.
         // The last evaluation is kept whole: Newton stops at the point it evaluated last.
-        let carried = std::cell::RefCell::new((reaches.to_vec(), Vec::<ArmBands>::new()));
+        let carried = std::cell::RefCell::new(reaches.to_vec());
         let latest: std::cell::RefCell<Option<([f64; 3], TrackState)>> =
             std::cell::RefCell::new(None);
         let evaluate = |x: &[f64; 3]| {
-            let (start, bands) = carried.borrow().clone();
-            let state = self.track_residual(rigid, placement, x, &start, &bands)?;
-            *carried.borrow_mut() = (
-                state.reaches(),
-                state.tracks.iter().map(|t| t.bands.clone()).collect(),
-            );
+            let start = carried.borrow().clone();
+            let state = self.track_residual(rigid, placement, x, &start)?;
+            *carried.borrow_mut() = state.reaches();
             let residual = state.residual;
             *latest.borrow_mut() = Some((*x, state));
             Some(residual)
@@ -1154,7 +1311,7 @@ impl Assembly<'_> {
                         let slow = from.iter().all(|v| v.is_finite())
                             && options.norm(&current.residual) > 0.2 * options.norm(&was);
                         if slow {
-                            central_difference_jacobian(x, 3, &steps, evaluate)?
+                            forward_difference_jacobian(x, &current.residual, 3, &steps, evaluate)?
                         } else {
                             broyden(&mut jacobian, &from, &was, x, &current.residual);
                             jacobian
@@ -1179,8 +1336,8 @@ impl Assembly<'_> {
                 Some(state)
             }
             _ => {
-                let (start, bands) = carried.borrow().clone();
-                self.track_residual(rigid, placement, &x, &start, &bands)
+                let start = carried.borrow().clone();
+                self.track_residual(rigid, placement, &x, &start)
             }
         };
         let TrackState {
@@ -1221,10 +1378,7 @@ impl Assembly<'_> {
         let mut tracks = Vec::with_capacity(self.unit_count());
         for unit in 0..self.unit_count() {
             let start = reaches.get(unit).map_or(&[][..], Vec::as_slice);
-            tracks.push(
-                self.unit_track(&pose, &ground, unit, start, None, 0.0)
-                    .ok()?,
-            );
+            tracks.push(self.unit_track(&pose, &ground, unit, start, 0.0).ok()?);
         }
         // F_x = A + λ B with A = Σ N n_x, B = Σ μ_i N n_z.
         let (mut a, mut b) = (0.0, 0.0);
@@ -1234,8 +1388,7 @@ impl Assembly<'_> {
         }
         let traction = if b > 0.0 { -a / b } else { 0.0 };
         let x = [link_angle, hitch_height, traction];
-        let bands: Vec<ArmBands> = tracks.into_iter().map(|t| t.bands).collect();
-        let state = self.track_residual(rigid, placement, &x, reaches, &bands)?;
+        let state = self.track_residual(rigid, placement, &x, reaches)?;
         *reaches = state.reaches();
         Some((traction, state.residual[0], state.residual[1]))
     }
@@ -1376,13 +1529,8 @@ impl Assembly<'_> {
                             residual: residuals,
                             tracks,
                             offset,
-                        }) = self.track_residual(
-                            rigid,
-                            placement,
-                            &[mid, z_mid, traction],
-                            &reaches,
-                            &[],
-                        )
+                        }) =
+                            self.track_residual(rigid, placement, &[mid, z_mid, traction], &reaches)
                     {
                         let span = self.vehicle.units()[0].pivot_span;
                         let norm = (residuals[0].abs() / self.weight)

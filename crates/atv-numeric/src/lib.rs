@@ -53,7 +53,7 @@ pub use grid::{Grid, GridError, by_count, by_step, count_for_step};
 pub use linear::{LinearError, MAX_DIM, solve_dense, solve_small, solve_tridiagonal};
 pub use newton::{
     Evaluation, NewtonError, NewtonOptions, NewtonOutcome, Termination, broyden_update,
-    central_difference_jacobian, damped_newton, jacobian_mismatch,
+    central_difference_jacobian, damped_newton, forward_difference_jacobian, jacobian_mismatch,
 };
 
 #[cfg(test)]

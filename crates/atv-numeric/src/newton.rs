@@ -344,6 +344,31 @@ pub fn broyden_update<const M: usize>(
     }
 }
 
+/// The Jacobian J_ij = ∂r_i/∂x_j at `x` by forward differences from the residual `r`
+/// there, (r_i(x + h_j e_j) − r_i) / h_j with h_j = `steps[j]`: half the evaluations of
+/// [`central_difference_jacobian`], first-order accurate. `None` as for it.
+pub fn forward_difference_jacobian<const M: usize>(
+    x: &[f64; M],
+    r: &[f64; M],
+    dim: usize,
+    steps: &[f64; M],
+    mut residual: impl FnMut(&[f64; M]) -> Option<[f64; M]>,
+) -> Option<[[f64; M]; M]> {
+    if dim > M {
+        return None;
+    }
+    let mut jacobian = [[0.0; M]; M];
+    for j in 0..dim {
+        let mut plus = *x;
+        plus[j] += steps[j];
+        let forward = residual(&plus)?;
+        for (i, row) in jacobian.iter_mut().enumerate().take(dim) {
+            row[j] = (forward[i] - r[i]) / steps[j];
+        }
+    }
+    Some(jacobian)
+}
+
 /// For tests of an analytic Jacobian: the largest difference between `analytic` and the
 /// central-difference Jacobian at `x` (steps `steps`, first `dim` unknowns), each entry
 /// relative to the largest magnitude in its row of either matrix (so a tiny entry beside

@@ -324,8 +324,16 @@ fn lost(result: &Result<TerrainAttitude, TerrainSolveError>) -> bool {
     )
 }
 
+/// Whether a solve found an envelope running into a face: from a step too long to
+/// follow the contact starting (the envelope jumps several millimetres into the face),
+/// smaller steps may find the vehicle climbing instead.
+fn blocked(result: &Result<TerrainAttitude, TerrainSolveError>) -> bool {
+    matches!(result, Err(TerrainSolveError::Blocked { .. }))
+}
+
 /// Solves at `travel` by smaller steps from the attitude `near` at travel `from`: 4, 16
-/// then 64 sub-steps, each warm-started from the last, with `solve_at(travel, near)`.
+/// then 64 sub-steps, each warm-started from the last, with `solve_at(travel, near)`,
+/// while the branch is lost or an envelope runs into a face.
 fn approach(
     solve_at: &dyn Fn(f64, &TerrainAttitude) -> Result<TerrainAttitude, TerrainSolveError>,
     near: &TerrainAttitude,
@@ -334,7 +342,7 @@ fn approach(
 ) -> Result<TerrainAttitude, TerrainSolveError> {
     let mut last = solve_at(travel, near);
     for pieces in [4usize, 16, 64] {
-        if !lost(&last) {
+        if !lost(&last) && !blocked(&last) {
             break;
         }
         let mut current = near.clone();
@@ -457,7 +465,7 @@ pub fn simulate_crossing(
         // Where Newton loses the branch (a contact appearing or leaving), approach the
         // position in smaller steps from the last attitude: continuation, not a new start.
         let solved = match near {
-            Some(near) if lost(&solved) => {
+            Some(near) if lost(&solved) || blocked(&solved) => {
                 let previous = samples.last().map_or(0.0, |s| s.position - request.start);
                 let approached =
                     approach(&|at, near| solve_at(at, Some(near)), near, previous, travel);
