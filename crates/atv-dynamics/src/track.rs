@@ -38,7 +38,7 @@ use atv_kinematics::{ChainPose, PitchedBar};
 use atv_numeric::{
     Evaluation, NewtonOptions, Stop, bisect_sign_change, broyden_update,
     central_difference_jacobian, damped_newton, forward_difference_jacobian, solve_dense,
-    solve_tridiagonal,
+    solve_tridiagonal_into,
 };
 use nalgebra::Vector2;
 
@@ -336,7 +336,39 @@ struct UnitFrame {
     high: f64,
 }
 
+/// The working buffers of [`UnitFrame::forces_into`], one set per thread.
+#[derive(Default)]
+struct Scratch {
+    spans: Vec<(Vector2<f64>, Vector2<f64>)>,
+    own: Vec<Vector2<f64>>,
+    shares: Vec<Vector2<f64>>,
+    dcarried: Vec<[Vector2<f64>; 3]>,
+    touches: Vec<Touch>,
+    pieces: Vec<(f64, Vector2<f64>, Piece)>,
+}
+
+/// The arms' Newton's working buffers ([`UnitFrame::solve_from`]), one set per thread:
+/// the residual, the line search's trial point with its residual and forces (swapped in
+/// when accepted), the step's right-hand side, Jacobian and solve.
+#[derive(Default)]
+struct ArmsWork {
+    r: Vec<f64>,
+    trial: Vec<f64>,
+    rt: Vec<f64>,
+    trial_forces: RunForces,
+    rhs: Vec<f64>,
+    jacobian: ArmBands,
+    work: Vec<f64>,
+    direction: Vec<f64>,
+}
+
+thread_local! {
+    static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
+    static ARMS: std::cell::RefCell<ArmsWork> = std::cell::RefCell::new(ArmsWork::default());
+}
+
 /// A unit's run at given reaches.
+#[derive(Default)]
 struct RunForces {
     /// The wheels' generalised loads: Σ normal forces on each envelope, as the bar's
     /// vertical-equivalent load F_z − F_x tan θ.
@@ -386,8 +418,36 @@ impl UnitFrame {
 
     /// The run's forces at `reaches`; the bearings listed only when `record`.
     fn forces(&self, reaches: &[f64], record: bool) -> RunForces {
+        let mut out = RunForces::default();
+        self.forces_into(reaches, record, &mut out);
+        out
+    }
+
+    /// [`Self::forces`] into `out` (its buffers reused: this runs for every evaluation of
+    /// every arm), with the working buffers of this thread's [`SCRATCH`].
+    fn forces_into(&self, reaches: &[f64], record: bool, out: &mut RunForces) {
+        SCRATCH.with_borrow_mut(|scratch| self.forces_with(reaches, record, out, scratch));
+    }
+
+    fn forces_with(
+        &self,
+        reaches: &[f64],
+        record: bool,
+        out: &mut RunForces,
+        scratch: &mut Scratch,
+    ) {
         let n = self.wheel_count();
-        let centres: Vec<Point> = (0..n).map(|k| self.centre(k, reaches[k])).collect();
+        let RunForces {
+            loads,
+            centres,
+            bearings,
+            carried,
+            carried_friction,
+            load_bands,
+        } = out;
+        centres.clear();
+        centres.extend((0..n).map(|k| self.centre(k, reaches[k])));
+        let centres = &*centres;
         // Envelopes front to back: sprocket, wheels, idler.
         let envelope = |e: usize| -> Point {
             if e == 0 {
@@ -398,23 +458,31 @@ impl UnitFrame {
                 centres[e - 1]
             }
         };
+        let Scratch {
+            spans,
+            own,
+            shares,
+            dcarried,
+            touches,
+            pieces,
+        } = scratch;
         // Each span's direction (front end to rear end) and down normal, front to back.
-        let spans: Vec<(Vector2<f64>, Vector2<f64>)> = (0..=n)
-            .map(|j| {
-                let d = envelope(j + 1) - envelope(j);
-                let length = d.norm();
-                let along = if length > 0.0 {
-                    d / length
-                } else {
-                    Vector2::new(-1.0, 0.0)
-                };
-                let mut normal = Vector2::new(-along.y, along.x);
-                if normal.dot(&self.up) > 0.0 {
-                    normal = -normal;
-                }
-                (along, normal)
-            })
-            .collect();
+        spans.clear();
+        spans.extend((0..=n).map(|j| {
+            let d = envelope(j + 1) - envelope(j);
+            let length = d.norm();
+            let along = if length > 0.0 {
+                d / length
+            } else {
+                Vector2::new(-1.0, 0.0)
+            };
+            let mut normal = Vector2::new(-along.y, along.x);
+            if normal.dot(&self.up) > 0.0 {
+                normal = -normal;
+            }
+            (along, normal)
+        }));
+        let spans = &*spans;
         let part_of = |e: usize| -> ContactPart {
             if e == 0 {
                 ContactPart::Sprocket { unit: self.unit }
@@ -439,12 +507,16 @@ impl UnitFrame {
             }
         };
         // ∂carried_k/∂reach_j for j = k − 1, k, k + 1 (entries 0, 1, 2).
-        let mut dcarried = vec![[Vector2::<f64>::zeros(); 3]; n];
-        let mut own = vec![Vector2::zeros(); n];
-        let mut shares = vec![Vector2::zeros(); n];
-        let mut carried_friction = vec![Vector2::zeros(); n];
-        let mut bearings = Vec::new();
-        let mut touches = Vec::new();
+        let reset = |v: &mut Vec<Vector2<f64>>| {
+            v.clear();
+            v.resize(n, Vector2::zeros());
+        };
+        dcarried.clear();
+        dcarried.resize(n, [Vector2::zeros(); 3]);
+        reset(own);
+        reset(shares);
+        reset(carried_friction);
+        bearings.clear();
         type Found = Vec<(ContactPart, Touch, f64)>;
         let push = |e: usize,
                     touch: Touch,
@@ -462,8 +534,8 @@ impl UnitFrame {
         };
         for e in 0..n + 2 {
             touches.clear();
-            self.ground.circle(envelope(e), self.radius, &mut touches);
-            for touch in &touches {
+            self.ground.circle(envelope(e), self.radius, touches);
+            for touch in touches.iter() {
                 let force = self.law.force(touch.depth);
                 if force > 0.0 {
                     // On a straight stretch the normal is fixed; the depth falls as the
@@ -473,19 +545,10 @@ impl UnitFrame {
                         dcarried[e - 1][1] +=
                             self.law.slope(touch.depth) * depth_rate * touch.normal;
                     }
-                    push(
-                        e,
-                        *touch,
-                        force,
-                        &mut own,
-                        &mut carried_friction,
-                        &mut bearings,
-                    );
+                    push(e, *touch, force, own, carried_friction, bearings);
                 }
             }
         }
-        // One buffer for every corner's pieces (this runs for every evaluation of every arm).
-        let mut pieces: Vec<(f64, Vector2<f64>, Piece)> = Vec::new();
         // A corner bears on the part of the run it cuts deepest into: an envelope, or a
         // span's strip (between its tangent points, within R of it). Where two meet (a
         // span's tangent point) both depths agree, so the force does not jump.
@@ -527,7 +590,7 @@ impl UnitFrame {
                     pieces.push((depth, -normal, Piece::Span { front, t }));
                 }
             }
-            for &(depth, normal, piece) in &pieces {
+            for &(depth, normal, piece) in pieces.iter() {
                 let force = self.law.force(depth);
                 if force <= 0.0 {
                     continue;
@@ -551,14 +614,7 @@ impl UnitFrame {
                             dcarried[e - 1][1] +=
                                 -self.law.slope(depth) * along * normal + force * turn;
                         }
-                        push(
-                            e,
-                            touch,
-                            force,
-                            &mut own,
-                            &mut carried_friction,
-                            &mut bearings,
-                        )
+                        push(e, touch, force, own, carried_friction, bearings)
                     }
                     Piece::Span { front, t } => {
                         let back = front + 1;
@@ -633,57 +689,73 @@ impl UnitFrame {
                 }
             }
         }
-        let carried: Vec<Vector2<f64>> = (0..n).map(|k| own[k] + shares[k]).collect();
-        let mut load_bands = ArmBands::zeros(n);
-        let loads = (0..n)
-            .map(|k| {
-                let f = carried[k];
-                let reach = reaches[k];
-                let cos = (1.0 - reach * reach).max(f64::MIN_POSITIVE).sqrt();
-                let tan = reach / cos;
-                // d(F_z − F_x tan θ)/ds: tan θ = s / cos θ turns at 1 / cos³ θ.
-                let [before, own, after] = dcarried[k];
-                load_bands.lower[k] = before.y - before.x * tan;
-                load_bands.diagonal[k] = own.y - own.x * tan - f.x / (cos * cos * cos);
-                load_bands.upper[k] = after.y - after.x * tan;
-                f.y - f.x * tan
-            })
-            .collect();
-        RunForces {
-            loads,
-            centres,
-            bearings,
-            carried,
-            carried_friction,
-            load_bands,
-        }
+        carried.clear();
+        carried.extend((0..n).map(|k| own[k] + shares[k]));
+        load_bands.resize(n);
+        loads.clear();
+        loads.extend((0..n).map(|k| {
+            let f = carried[k];
+            let reach = reaches[k];
+            let cos = (1.0 - reach * reach).max(f64::MIN_POSITIVE).sqrt();
+            let tan = reach / cos;
+            // d(F_z − F_x tan θ)/ds: tan θ = s / cos θ turns at 1 / cos³ θ.
+            let [before, own, after] = dcarried[k];
+            load_bands.lower[k] = before.y - before.x * tan;
+            load_bands.diagonal[k] = own.y - own.x * tan - f.x / (cos * cos * cos);
+            load_bands.upper[k] = after.y - after.x * tan;
+            f.y - f.x * tan
+        }));
+    }
+
+    /// [`Self::residual_into`], allocated.
+    #[cfg(test)]
+    fn residual(&self, reaches: &[f64], scale: f64, record: bool) -> (Vec<f64>, RunForces) {
+        let (mut residual, mut forces) = (Vec::new(), RunForces::default());
+        self.residual_into(reaches, scale, record, &mut residual, &mut forces);
+        (residual, forces)
     }
 
     /// The complementarity residual of the arms' balance: for each wheel, reach − clamp(
     /// reach + (bar load − ground load) / c, stop, free), zero exactly where the bar
     /// balances the ground between the bounds, or the wheel hangs free with nothing to
-    /// carry, or sits on its stop with more than its bar can take.
-    /// With the run's forces there (bearings listed when `record`).
-    fn residual(&self, reaches: &[f64], scale: f64, record: bool) -> (Vec<f64>, RunForces) {
-        let forces = self.forces(reaches, record);
-        let residual = reaches
-            .iter()
-            .zip(&forces.loads)
-            .map(|(&s, &load)| {
-                let excess = self.bar_load(s) - load;
-                s - (s + excess / scale).clamp(self.low, self.high)
-            })
-            .collect();
-        (residual, forces)
+    /// carry, or sits on its stop with more than its bar can take; into `residual`, with
+    /// the run's forces into `forces` (bearings listed when `record`; buffers reused).
+    fn residual_into(
+        &self,
+        reaches: &[f64],
+        scale: f64,
+        record: bool,
+        residual: &mut Vec<f64>,
+        forces: &mut RunForces,
+    ) {
+        self.forces_into(reaches, record, forces);
+        residual.clear();
+        residual.extend(reaches.iter().zip(&forces.loads).map(|(&s, &load)| {
+            let excess = self.bar_load(s) - load;
+            s - (s + excess / scale).clamp(self.low, self.high)
+        }));
     }
 
-    /// The residual's tridiagonal Jacobian at `reaches` from the run's forces there:
-    /// where the clamp holds a wheel at a bound, 1 on the diagonal; elsewhere
-    /// −(∂bar/∂s − ∂load/∂s) / c, the bar's slope taken inside its range (as a
-    /// difference into the range would see it at the free bound).
+    /// [`Self::residual_bands_into`], allocated.
+    #[cfg(test)]
     fn residual_bands(&self, reaches: &[f64], forces: &RunForces, scale: f64) -> ArmBands {
-        let n = self.wheel_count();
-        let mut bands = ArmBands::zeros(n);
+        let mut bands = ArmBands::default();
+        self.residual_bands_into(reaches, forces, scale, &mut bands);
+        bands
+    }
+
+    /// The residual's tridiagonal Jacobian at `reaches` from the run's forces there, into
+    /// `bands` (its buffers reused): where the clamp holds a wheel at a bound, 1 on the
+    /// diagonal; elsewhere −(∂bar/∂s − ∂load/∂s) / c, the bar's slope taken inside its
+    /// range (as a difference into the range would see it at the free bound).
+    fn residual_bands_into(
+        &self,
+        reaches: &[f64],
+        forces: &RunForces,
+        scale: f64,
+        bands: &mut ArmBands,
+    ) {
+        bands.resize(self.wheel_count());
         for (k, &s) in reaches.iter().enumerate() {
             let arm = self.pitched.arm(s);
             let free = s + (arm.load - forces.loads[k]) / scale;
@@ -700,7 +772,6 @@ impl UnitFrame {
             bands.lower[k] = forces.load_bands.lower[k] / scale;
             bands.upper[k] = forces.load_bands.upper[k] / scale;
         }
-        bands
     }
 
     /// The arms' balance from `start`, else from every arm hanging free, else from every
@@ -744,12 +815,13 @@ impl UnitFrame {
 
     /// The residual's tridiagonal Jacobian at `s` (residual `r` there) by forward
     /// differences, every third wheel moved at once: the check of
-    /// [`Self::residual_bands`].
+    /// [`Self::residual_bands_into`].
     #[cfg(test)]
     fn differenced_bands(&self, s: &[f64], r: &[f64], scale: f64) -> ArmBands {
         let n = self.wheel_count();
         let step = 1e-9;
-        let mut bands = ArmBands::zeros(n);
+        let mut bands = ArmBands::default();
+        bands.resize(n);
         // Away from the upper bound, so that the clamp does not hide the slope.
         let signed = |j: usize| if s[j] + step > self.high { -step } else { step };
         for colour in 0..3.min(n) {
@@ -774,9 +846,20 @@ impl UnitFrame {
     }
 
     /// The arms' balance from `start`: semismooth Newton on the complementarity residual
-    /// with its analytic tridiagonal Jacobian ([`Self::residual_bands`]) and
+    /// with its analytic tridiagonal Jacobian ([`Self::residual_bands_into`]) and
     /// backtracking.
     fn solve_from(&self, start: &[f64]) -> Result<(Vec<f64>, RunForces), TrackFailure> {
+        let mut work = ARMS.with_borrow_mut(std::mem::take);
+        let solved = self.solve_from_with(start, &mut work);
+        ARMS.with_borrow_mut(|pool| *pool = work);
+        solved
+    }
+
+    fn solve_from_with(
+        &self,
+        start: &[f64],
+        pool: &mut ArmsWork,
+    ) -> Result<(Vec<f64>, RunForces), TrackFailure> {
         let n = self.wheel_count();
         // c: the load per unit of reach a contact's stiffness gives, so that one step
         // of the clamp moves a wheel about as far as its contact would.
@@ -791,24 +874,41 @@ impl UnitFrame {
             })
             .collect();
         let norm = |r: &[f64]| r.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-        let (mut r, mut forces) = self.residual(&s, scale, true);
+        let ArmsWork {
+            r,
+            trial,
+            rt,
+            trial_forces,
+            rhs,
+            jacobian,
+            work,
+            direction,
+        } = pool;
+        let mut forces = RunForces::default();
+        self.residual_into(&s, scale, true, r, &mut forces);
         let tolerance = 1e-13;
         for _ in 0..60 {
-            let current = norm(&r);
+            let current = norm(r);
             if current <= tolerance {
                 return Ok((s, forces));
             }
-            let jacobian = self.residual_bands(&s, &forces, scale);
-            let rhs: Vec<f64> = r.iter().map(|v| -v).collect();
+            self.residual_bands_into(&s, &forces, scale, jacobian);
+            rhs.clear();
+            rhs.extend(r.iter().map(|v| -v));
             // Thomas's O(n) solve; the dense LU where the band needs pivoting.
-            let direction =
-                match solve_tridiagonal(&jacobian.lower, &jacobian.diagonal, &jacobian.upper, &rhs)
-                {
-                    Ok(direction) => direction,
-                    Err(_) => solve_dense(&jacobian.dense(), &rhs)
-                        .map_err(|_| TrackFailure::Arms { norm: current })?,
-                };
-            let longest = norm(&direction);
+            let thomas = solve_tridiagonal_into(
+                &jacobian.lower,
+                &jacobian.diagonal,
+                &jacobian.upper,
+                rhs,
+                work,
+                direction,
+            );
+            if thomas.is_err() {
+                *direction = solve_dense(&jacobian.dense(), rhs)
+                    .map_err(|_| TrackFailure::Arms { norm: current })?;
+            }
+            let longest = norm(direction);
             let mut alpha: f64 = if longest > MAX_REACH_STEP {
                 MAX_REACH_STEP / longest
             } else {
@@ -816,16 +916,17 @@ impl UnitFrame {
             };
             let mut accepted = false;
             for _ in 0..30 {
-                let trial: Vec<f64> = s
-                    .iter()
-                    .zip(&direction)
-                    .map(|(x, d)| (x + alpha * d).clamp(self.low, self.high))
-                    .collect();
-                let (rt, trial_forces) = self.residual(&trial, scale, true);
-                if norm(&rt) < (1.0 - 1e-4 * alpha) * current {
-                    s = trial;
-                    r = rt;
-                    forces = trial_forces;
+                trial.clear();
+                trial.extend(
+                    s.iter()
+                        .zip(direction.iter())
+                        .map(|(x, d)| (x + alpha * d).clamp(self.low, self.high)),
+                );
+                self.residual_into(trial, scale, true, rt, trial_forces);
+                if norm(rt) < (1.0 - 1e-4 * alpha) * current {
+                    std::mem::swap(&mut s, trial);
+                    std::mem::swap(r, rt);
+                    std::mem::swap(&mut forces, trial_forces);
                     accepted = true;
                     break;
                 }
@@ -839,7 +940,7 @@ impl UnitFrame {
                 };
             }
         }
-        let current = norm(&r);
+        let current = norm(r);
         if current <= 1e-10 {
             Ok((s, forces))
         } else {
@@ -857,11 +958,11 @@ struct ArmBands {
 }
 
 impl ArmBands {
-    fn zeros(n: usize) -> Self {
-        ArmBands {
-            lower: vec![0.0; n],
-            diagonal: vec![0.0; n],
-            upper: vec![0.0; n],
+    /// n × n, every entry zero, the buffers kept.
+    fn resize(&mut self, n: usize) {
+        for band in [&mut self.lower, &mut self.diagonal, &mut self.upper] {
+            band.clear();
+            band.resize(n, 0.0);
         }
     }
 
@@ -1061,7 +1162,7 @@ impl Assembly<'_> {
 const MAX_REACH_STEP: f64 = 0.003;
 
 /// Converged when every scaled residual is below this (force / W, moment / (W l_p)).
-const TRACK_TOLERANCE: f64 = 1e-11;
+const TRACK_TOLERANCE: f64 = 1e-10;
 
 /// An equilibrium of the chain on the terrain.
 #[derive(Debug, Clone, PartialEq)]

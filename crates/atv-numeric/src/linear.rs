@@ -203,6 +203,25 @@ pub fn solve_tridiagonal(
     upper: &[f64],
     rhs: &[f64],
 ) -> Result<Vec<f64>, LinearError> {
+    let (mut work, mut x) = (Vec::new(), Vec::new());
+    solve_tridiagonal_into(lower, diagonal, upper, rhs, &mut work, &mut x)?;
+    Ok(x)
+}
+
+/// [`solve_tridiagonal`] into `x`, with `work` for the eliminated super-diagonal: both
+/// buffers reused (a solver in a hot loop allocates nothing).
+///
+/// # Errors
+///
+/// As [`solve_tridiagonal`].
+pub fn solve_tridiagonal_into(
+    lower: &[f64],
+    diagonal: &[f64],
+    upper: &[f64],
+    rhs: &[f64],
+    work: &mut Vec<f64>,
+    x: &mut Vec<f64>,
+) -> Result<(), LinearError> {
     let n = rhs.len();
     if lower.len() != n || diagonal.len() != n || upper.len() != n {
         return Err(LinearError::Shape {
@@ -210,8 +229,11 @@ pub fn solve_tridiagonal(
             n,
         });
     }
-    let mut c = vec![0.0; n];
-    let mut x = vec![0.0; n];
+    let c = work;
+    c.clear();
+    c.resize(n, 0.0);
+    x.clear();
+    x.resize(n, 0.0);
     let mut previous_c = 0.0;
     let mut previous_x = 0.0;
     for i in 0..n {
@@ -243,6 +265,5 @@ pub fn solve_tridiagonal(
         return Err(LinearError::Singular { residual: f64::NAN });
     }
     let scale = rhs.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-    check_residual(residual, scale)?;
-    Ok(x)
+    check_residual(residual, scale)
 }
