@@ -333,14 +333,19 @@ fn blocked(result: &Result<TerrainAttitude, TerrainSolveError>) -> bool {
 
 /// Solves at `travel` by smaller steps from the attitude `near` at travel `from`: 4, 16
 /// then 64 sub-steps, each warm-started from the last, with `solve_at(travel, near)`,
-/// while the branch is lost or an envelope runs into a face.
+/// while the branch is lost or an envelope runs into a face; with the furthest attitude
+/// the sub-steps reached (where the branch was last followed).
 fn approach(
     solve_at: &dyn Fn(f64, &TerrainAttitude) -> Result<TerrainAttitude, TerrainSolveError>,
     near: &TerrainAttitude,
     from: f64,
     travel: f64,
-) -> Result<TerrainAttitude, TerrainSolveError> {
+) -> (
+    Result<TerrainAttitude, TerrainSolveError>,
+    Option<TerrainAttitude>,
+) {
     let mut last = solve_at(travel, near);
+    let mut furthest: Option<(f64, TerrainAttitude)> = None;
     for pieces in [4usize, 16, 64] {
         if !lost(&last) && !blocked(&last) {
             break;
@@ -351,13 +356,18 @@ fn approach(
             let at = from + (travel - from) * k as f64 / pieces as f64;
             result = solve_at(at, &current);
             match &result {
-                Ok(attitude) => current = attitude.clone(),
+                Ok(attitude) => {
+                    current = attitude.clone();
+                    if furthest.as_ref().is_none_or(|(f, _)| at > *f) {
+                        furthest = Some((at, attitude.clone()));
+                    }
+                }
                 Err(_) => break,
             }
         }
         last = result;
     }
-    last
+    (last, furthest.map(|(_, attitude)| attitude))
 }
 
 /// Simulates the crossing of `terrain` under `schedule`.
@@ -467,11 +477,16 @@ pub fn simulate_crossing(
         let solved = match near {
             Some(near) if lost(&solved) || blocked(&solved) => {
                 let previous = samples.last().map_or(0.0, |s| s.position - request.start);
-                let approached =
+                let (approached, furthest) =
                     approach(&|at, near| solve_at(at, Some(near)), near, previous, travel);
                 if lost(&approached) {
-                    // The branch ends here: the vehicle settles into the next one.
-                    settle_at(travel, near)
+                    // The branch ends here: the vehicle settles into the next one, turning
+                    // from where the branch was last followed, else from the last sample.
+                    let settled = furthest.map(|f| settle_at(travel, &f));
+                    match settled {
+                        Some(settled) if !lost(&settled) => settled,
+                        _ => settle_at(travel, near),
+                    }
                 } else {
                     approached
                 }
