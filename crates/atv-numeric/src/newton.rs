@@ -295,17 +295,31 @@ pub fn central_difference_jacobian<const M: usize>(
     steps: &[f64; M],
     mut residual: impl FnMut(&[f64; M]) -> Option<[f64; M]>,
 ) -> Option<[[f64; M]; M]> {
+    jacobian_by_columns(dim, |j| {
+        let (mut plus, mut minus) = (*x, *x);
+        plus[j] += steps[j];
+        minus[j] -= steps[j];
+        let (forward, backward) = (residual(&plus)?, residual(&minus)?);
+        Some(std::array::from_fn(|i| {
+            (forward[i] - backward[i]) / (2.0 * steps[j])
+        }))
+    })
+}
+
+/// The matrix whose column j is `column(j)` (∂r/∂x_j), over the first `dim` unknowns and
+/// equations (the rest zero); `None` when `dim > M` or a column cannot be had.
+fn jacobian_by_columns<const M: usize>(
+    dim: usize,
+    mut column: impl FnMut(usize) -> Option<[f64; M]>,
+) -> Option<[[f64; M]; M]> {
     if dim > M {
         return None;
     }
     let mut jacobian = [[0.0; M]; M];
     for j in 0..dim {
-        let (mut plus, mut minus) = (*x, *x);
-        plus[j] += steps[j];
-        minus[j] -= steps[j];
-        let (forward, backward) = (residual(&plus)?, residual(&minus)?);
+        let derivative = column(j)?;
         for (i, row) in jacobian.iter_mut().enumerate().take(dim) {
-            row[j] = (forward[i] - backward[i]) / (2.0 * steps[j]);
+            row[j] = derivative[i];
         }
     }
     Some(jacobian)
@@ -354,19 +368,12 @@ pub fn forward_difference_jacobian<const M: usize>(
     steps: &[f64; M],
     mut residual: impl FnMut(&[f64; M]) -> Option<[f64; M]>,
 ) -> Option<[[f64; M]; M]> {
-    if dim > M {
-        return None;
-    }
-    let mut jacobian = [[0.0; M]; M];
-    for j in 0..dim {
+    jacobian_by_columns(dim, |j| {
         let mut plus = *x;
         plus[j] += steps[j];
         let forward = residual(&plus)?;
-        for (i, row) in jacobian.iter_mut().enumerate().take(dim) {
-            row[j] = (forward[i] - r[i]) / steps[j];
-        }
-    }
-    Some(jacobian)
+        Some(std::array::from_fn(|i| (forward[i] - r[i]) / steps[j]))
+    })
 }
 
 /// For tests of an analytic Jacobian: the largest difference between `analytic` and the

@@ -239,6 +239,24 @@ fn an_inconsistent_linear_system_is_singular() {
 }
 
 #[test]
+fn forward_and_central_differences_agree_with_the_analytic_jacobian() {
+    let x = [0.7, -0.4, 1.3];
+    let exact = cubic_jacobian(&x);
+    let steps = [1e-7; 3];
+    let forward =
+        forward_difference_jacobian(&x, &cubic(&x), 3, &steps, |p| Some(cubic(p))).unwrap();
+    let central = central_difference_jacobian(&x, 3, &steps, |p| Some(cubic(p))).unwrap();
+    for i in 0..3 {
+        for j in 0..3 {
+            assert_relative_eq!(forward[i][j], exact[i][j], epsilon = 1e-5);
+            assert_relative_eq!(central[i][j], exact[i][j], epsilon = 1e-7);
+        }
+    }
+    // More unknowns than the array holds: no Jacobian.
+    assert!(forward_difference_jacobian(&x, &cubic(&x), 4, &steps, |p| Some(cubic(p))).is_none());
+}
+
+#[test]
 fn broydens_update_maps_the_last_step_exactly() {
     // r(x) = A x: every update makes J Δx = A Δx for its step exactly.
     let a = [[2.0, 1.0, 0.0], [0.5, 3.0, -1.0], [0.0, 1.0, 4.0]];
