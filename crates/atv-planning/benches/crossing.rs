@@ -1,7 +1,7 @@
 //! How long a simulated crossing takes (`atv cross`), at 1 mm steps: flat ground (every
 //! step the static solver's answer), the stairs fixture at neutral (the compliant track
 //! model over every edge), and the paper's 400 mm wall under its plan (issue 15's
-//! target: ≤ 50 ms; it ends where the replay fails).
+//! target: ≤ 50 ms; the replay crosses, 5,039 steps).
 
 // criterion_group! defines undocumented functions.
 #![allow(missing_docs)]
