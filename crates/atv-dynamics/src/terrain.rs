@@ -124,7 +124,8 @@ pub struct TerrainAttitude {
     /// The smallest gap between a sprocket or idler envelope, a hanging wheel's envelope
     /// or a rigid point of a unit (pivots, hitches, centre of mass) and the terrain.
     pub clearance: Clearance,
-    /// Static solves spent placing the vehicle.
+    /// Solves spent placing the vehicle: static solves and track-model starts (one on level
+    /// ground; a frame-held placement's every solve counted).
     pub placement_solves: usize,
     /// The rigid contacts (sprocket, idler, wheels on stops) held, to warm-start a
     /// neighbouring solve.
