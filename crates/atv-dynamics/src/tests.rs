@@ -685,7 +685,9 @@ mod driving {
 }
 
 /// The arms' analytic Jacobian (wheel envelopes on stretches and corners, corners on the
-/// spans between wheels, the lever rule's shares) agrees with forward differences at
+/// spans between wheels, the lever rule's shares), and the runs' reach rates (their total
+/// ground force and moment against each reach: the coupled Newton's rows of the pose in
+/// the reaches), agree with forward differences at
 /// every pose of the paper vehicle climbing the 400 mm wall at neutral, with every arm
 /// moved from its balance by 0.1 mm of wheel travel down, and by 0.5 mm either way (not
 /// at the balance itself: there the static solver's wheels on level ground touch it at
@@ -701,6 +703,7 @@ fn the_arms_analytic_jacobian_is_the_differenced_one() {
     let strokes = [0.0, 0.0];
     let mut near: Option<TerrainAttitude> = None;
     let (mut checked, mut worst) = (0, 0.0_f64);
+    let (mut rated, mut worst_rates) = (0, 0.0_f64);
     for step in 0..=240 {
         let position = 0.9 + 0.005 * f64::from(step);
         let Ok(on) = solve_on_terrain_from(&vehicle, &wall, &strokes, position, near.as_ref())
@@ -730,10 +733,27 @@ fn the_arms_analytic_jacobian_is_the_differenced_one() {
                     .unwrap();
                 worst = worst.max(mismatch);
                 checked += rows;
+                let (mismatch, wheels) = solver
+                    .assembly
+                    .reach_rate_mismatch(
+                        &rigid,
+                        (hint.link_angle, hint.hitch_height),
+                        &ground,
+                        unit,
+                        &moved,
+                    )
+                    .unwrap();
+                worst_rates = worst_rates.max(mismatch);
+                rated += wheels;
             }
         }
         near = Some(on);
     }
     assert!(checked > 3000, "{checked} rows checked");
     assert!(worst < 1e-3, "worst relative difference {worst:e}");
+    assert!(rated > 3000, "{rated} wheels' reach rates checked");
+    assert!(
+        worst_rates < 1e-3,
+        "reach rates: worst relative difference {worst_rates:e}"
+    );
 }

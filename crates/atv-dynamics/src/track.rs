@@ -47,6 +47,8 @@ use atv_terrain::{Ground, Shifted};
 use crate::assembly::{Assembly, Rigid, WheelId};
 use crate::terrain::Anchor;
 
+mod coupled;
+
 /// How far a contact carrying the whole vehicle's weight (per track side: half of it)
 /// sinks into the ground, m: sets the contact stiffness k = W / this. Small beside every
 /// length of the model (a wheel carrying its static share sinks about 40 µm on the paper
@@ -221,56 +223,91 @@ struct Touch {
 
 /// The ground near one unit: its polyline and which vertices are corners (convex: the
 /// ground turns clockwise there, left to right).
+#[derive(Default)]
 struct GroundNear {
     points: Vec<Point>,
     corner: Vec<bool>,
+    /// The straight stretches between the points, those of zero length left out.
+    stretches: Vec<Stretch>,
+}
+
+/// One straight stretch of [`GroundNear`], with what every circle test needs of it.
+struct Stretch {
+    start: Point,
+    /// Unit vector along it, left to right.
+    along: Vector2<f64>,
+    length: f64,
+    /// Unit normal out of the ground.
+    normal: Vector2<f64>,
+    x_low: f64,
+    x_high: f64,
+    /// A vertical face (an obstacle's edge for friction).
+    vertical: bool,
 }
 
 impl GroundNear {
-    fn new(ground: &dyn Ground, low: f64, high: f64) -> Self {
-        let mut points = Vec::new();
+    /// The ground over [low, high], into the buffers of `reused` (emptied first).
+    fn new(ground: &dyn Ground, low: f64, high: f64, reused: GroundNear) -> Self {
+        let GroundNear {
+            mut points,
+            mut corner,
+            mut stretches,
+        } = reused;
         ground.polyline_between(low, high, &mut points);
-        let corner = (0..points.len())
-            .map(|i| {
-                if i == 0 || i + 1 == points.len() {
-                    return false;
-                }
-                let (a, v, b) = (points[i - 1], points[i], points[i + 1]);
-                let (u, w) = (v - a, b - v);
-                u.x * w.y - u.y * w.x < 0.0
+        corner.clear();
+        corner.extend((0..points.len()).map(|i| {
+            if i == 0 || i + 1 == points.len() {
+                return false;
+            }
+            let (a, v, b) = (points[i - 1], points[i], points[i + 1]);
+            let (u, w) = (v - a, b - v);
+            u.x * w.y - u.y * w.x < 0.0
+        }));
+        stretches.clear();
+        stretches.extend(points.windows(2).filter_map(|pair| {
+            let (a, b) = (pair[0], pair[1]);
+            let along = b - a;
+            let length = along.norm();
+            if length <= 0.0 {
+                return None;
+            }
+            let u = along / length;
+            Some(Stretch {
+                start: a,
+                along: u,
+                length,
+                normal: Vector2::new(-u.y, u.x),
+                x_low: a.x.min(b.x),
+                x_high: a.x.max(b.x),
+                vertical: u.x.abs() < 1e-12,
             })
-            .collect();
-        GroundNear { points, corner }
+        }));
+        GroundNear {
+            points,
+            corner,
+            stretches,
+        }
     }
 
     /// Where a circle at `centre` of `radius` cuts into a straight stretch of ground
     /// (corners: [`Self::corner_in_circle`]).
     fn circle(&self, centre: Point, radius: f64, out: &mut Vec<Touch>) {
-        let points = &self.points;
-        for i in 0..points.len().saturating_sub(1) {
-            let (a, b) = (points[i], points[i + 1]);
-            if a.x.max(b.x) < centre.x - radius || a.x.min(b.x) > centre.x + radius {
+        for stretch in &self.stretches {
+            if stretch.x_high < centre.x - radius || stretch.x_low > centre.x + radius {
                 continue;
             }
-            let along = b - a;
-            let length = along.norm();
-            if length <= 0.0 {
+            let from = centre - stretch.start;
+            let t = from.dot(&stretch.along);
+            if t <= 0.0 || t >= stretch.length {
                 continue;
             }
-            let u = along / length;
-            let t = (centre - a).dot(&u);
-            if t <= 0.0 || t >= length {
-                continue;
-            }
-            let normal = Vector2::new(-u.y, u.x);
-            let distance = (centre - a).dot(&normal);
-            let depth = radius - distance;
+            let depth = radius - from.dot(&stretch.normal);
             if depth > 0.0 {
                 out.push(Touch {
-                    point: a + u * t,
-                    normal,
+                    point: stretch.start + stretch.along * t,
+                    normal: stretch.normal,
                     depth,
-                    on_edge: u.x.abs() < 1e-12,
+                    on_edge: stretch.vertical,
                 });
             }
         }
@@ -326,6 +363,10 @@ struct UnitFrame {
     /// The unit's up direction (normal to the sprocket–idler line).
     up: Vector2<f64>,
     ground: GroundNear,
+    /// Where the sprocket's and the idler's envelopes cut into straight stretches
+    /// (rigid on the body: the same at every reach).
+    sprocket_touches: Vec<Touch>,
+    idler_touches: Vec<Touch>,
     law: ContactLaw,
     radius: f64,
     /// The friction coefficients offered on straight ground and on edges.
@@ -334,6 +375,35 @@ struct UnitFrame {
     /// Reach bounds (sin of the stop and free arm angles).
     low: f64,
     high: f64,
+}
+
+/// The buffers of a [`UnitFrame`], handed back to this thread's [`FRAMES`] when it is
+/// dropped (a frame is built for every unit at every evaluation of the track model).
+#[derive(Default)]
+struct FrameBuffers {
+    pivots: Vec<Point>,
+    ground: GroundNear,
+    sprocket_touches: Vec<Touch>,
+    idler_touches: Vec<Touch>,
+}
+
+impl Drop for UnitFrame {
+    fn drop(&mut self) {
+        let buffers = FrameBuffers {
+            pivots: std::mem::take(&mut self.pivots),
+            ground: std::mem::take(&mut self.ground),
+            sprocket_touches: std::mem::take(&mut self.sprocket_touches),
+            idler_touches: std::mem::take(&mut self.idler_touches),
+        };
+        // At most a few frames live at once; at a thread's exit the pool may be gone.
+        let _ = FRAMES.try_with(|pool| {
+            if let Ok(mut pool) = pool.try_borrow_mut()
+                && pool.len() < 8
+            {
+                pool.push(buffers);
+            }
+        });
+    }
 }
 
 /// The working buffers of [`UnitFrame::forces_into`], one set per thread.
@@ -353,8 +423,12 @@ struct Scratch {
 #[derive(Default)]
 struct ArmsWork {
     r: Vec<f64>,
+    /// The bar law at each wheel of the current point (and of the trial), from the
+    /// residual's evaluation: the Jacobian's, not evaluated again.
+    bars: Vec<BarAt>,
     trial: Vec<f64>,
     rt: Vec<f64>,
+    trial_bars: Vec<BarAt>,
     trial_forces: RunForces,
     rhs: Vec<f64>,
     jacobian: ArmBands,
@@ -363,6 +437,9 @@ struct ArmsWork {
 }
 
 thread_local! {
+    static FRAMES: std::cell::RefCell<Vec<FrameBuffers>> = const { std::cell::RefCell::new(Vec::new()) };
+    /// The run's forces of [`Assembly::track_residual`]'s unit after unit.
+    static RUN: std::cell::RefCell<RunForces> = std::cell::RefCell::new(RunForces::default());
     static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
     static ARMS: std::cell::RefCell<ArmsWork> = std::cell::RefCell::new(ArmsWork::default());
 }
@@ -386,6 +463,60 @@ struct RunForces {
     /// ∂loads_k/∂reach_j, tridiagonal (wheel k's load depends on its own reach and, through
     /// the spans beside it, on its neighbours').
     load_bands: ArmBands,
+    /// How the run's total ground force and moment change with each wheel's reach.
+    reach_rates: Vec<ReachRate>,
+}
+
+/// How the ground's total force and moment (about the frame origin) on one track side of
+/// a run change with one wheel's reach: the normal forces' part, and the friction's part
+/// per unit of traction utilisation (the force at λ is normal + λ friction).
+#[derive(Debug, Clone, Copy, Default)]
+struct ReachRate {
+    normal: Vector2<f64>,
+    normal_moment: f64,
+    friction: Vector2<f64>,
+    friction_moment: f64,
+}
+
+impl ReachRate {
+    /// The rows of the pose's residual (vertical force, moment, horizontal force) in the
+    /// reach, both track sides, at traction utilisation λ.
+    fn pose_rows(&self, lambda: f64) -> [f64; 3] {
+        [
+            2.0 * (self.normal.y + lambda * self.friction.y),
+            2.0 * (self.normal_moment + lambda * self.friction_moment),
+            2.0 * (self.normal.x + lambda * self.friction.x),
+        ]
+    }
+
+    /// A contact's share: at `point` with unit `normal`, normal force `force` and
+    /// friction `mu`, whose force, normal and point change at `d_force`, `d_normal` and
+    /// `d_point` with the reach.
+    #[allow(clippy::too_many_arguments)]
+    fn add(
+        &mut self,
+        point: Point,
+        normal: Vector2<f64>,
+        force: f64,
+        mu: f64,
+        d_force: f64,
+        d_normal: Vector2<f64>,
+        d_point: Vector2<f64>,
+    ) {
+        let cross = |p: Vector2<f64>, f: Vector2<f64>| p.x * f.y - p.y * f.x;
+        // The tangent t = (n_z, −n_x) of Bearing::force.
+        let tangent = Vector2::new(normal.y, -normal.x);
+        let d_tangent = Vector2::new(d_normal.y, -d_normal.x);
+        let normal_force = force * normal;
+        let d_normal_force = d_force * normal + force * d_normal;
+        let friction_force = mu * force * tangent;
+        let d_friction_force = mu * (d_force * tangent + force * d_tangent);
+        self.normal += d_normal_force;
+        self.normal_moment += cross(d_point, normal_force) + cross(point.coords, d_normal_force);
+        self.friction += d_friction_force;
+        self.friction_moment +=
+            cross(d_point, friction_force) + cross(point.coords, d_friction_force);
+    }
 }
 
 impl UnitFrame {
@@ -417,6 +548,7 @@ impl UnitFrame {
     }
 
     /// The run's forces at `reaches`; the bearings listed only when `record`.
+    #[cfg(test)]
     fn forces(&self, reaches: &[f64], record: bool) -> RunForces {
         let mut out = RunForces::default();
         self.forces_into(reaches, record, &mut out);
@@ -444,6 +576,7 @@ impl UnitFrame {
             carried,
             carried_friction,
             load_bands,
+            reach_rates,
         } = out;
         centres.clear();
         centres.extend((0..n).map(|k| self.centre(k, reaches[k])));
@@ -516,6 +649,8 @@ impl UnitFrame {
         reset(own);
         reset(shares);
         reset(carried_friction);
+        reach_rates.clear();
+        reach_rates.resize(n, ReachRate::default());
         bearings.clear();
         type Found = Vec<(ContactPart, Touch, f64)>;
         let push = |e: usize,
@@ -533,17 +668,36 @@ impl UnitFrame {
             }
         };
         for e in 0..n + 2 {
-            touches.clear();
-            self.ground.circle(envelope(e), self.radius, touches);
+            let touches: &[Touch] = if e == 0 {
+                &self.sprocket_touches
+            } else if e == n + 1 {
+                &self.idler_touches
+            } else {
+                touches.clear();
+                self.ground.circle(envelope(e), self.radius, touches);
+                touches
+            };
             for touch in touches.iter() {
                 let force = self.law.force(touch.depth);
                 if force > 0.0 {
                     // On a straight stretch the normal is fixed; the depth falls as the
                     // centre moves along it.
                     if (1..=n).contains(&e) {
-                        let depth_rate = -touch.normal.dot(&moves(e));
-                        dcarried[e - 1][1] +=
-                            self.law.slope(touch.depth) * depth_rate * touch.normal;
+                        let centre_move = moves(e);
+                        let depth_rate = -touch.normal.dot(&centre_move);
+                        let d_force = self.law.slope(touch.depth) * depth_rate;
+                        dcarried[e - 1][1] += d_force * touch.normal;
+                        // The foot of the centre slides along the stretch with it.
+                        let along = Vector2::new(touch.normal.y, -touch.normal.x);
+                        reach_rates[e - 1].add(
+                            touch.point,
+                            touch.normal,
+                            force,
+                            self.friction(touch.on_edge),
+                            d_force,
+                            Vector2::zeros(),
+                            along * along.dot(&centre_move),
+                        );
                     }
                     push(e, *touch, force, own, carried_friction, bearings);
                 }
@@ -613,6 +767,15 @@ impl UnitFrame {
                             let turn = (centre_move - along * normal) / distance;
                             dcarried[e - 1][1] +=
                                 -self.law.slope(depth) * along * normal + force * turn;
+                            reach_rates[e - 1].add(
+                                *v,
+                                normal,
+                                force,
+                                self.friction(true),
+                                -self.law.slope(depth) * along,
+                                turn,
+                                Vector2::zeros(),
+                            );
                         }
                         push(e, touch, force, own, carried_friction, bearings)
                     }
@@ -649,23 +812,45 @@ impl UnitFrame {
                                 - (1.0 - t) * force * d_normal;
                             let d_back_share =
                                 d_t * force * normal + t * d_force * normal - t * force * d_normal;
-                            (d_front_share, d_back_share)
+                            (d_front_share, d_back_share, d_force, d_normal)
                         };
+                        // The whole contact's force (both shares) for the run's total: the
+                        // touch's normal is −n_s.
+                        let friction = self.friction(true);
                         if (1..=n).contains(&front) {
-                            let (on_front, on_back) = share_change(moves(front), Vector2::zeros());
+                            let (on_front, on_back, d_force, d_normal) =
+                                share_change(moves(front), Vector2::zeros());
                             dcarried[front - 1][1] += on_front;
                             if (1..=n).contains(&back) {
                                 dcarried[back - 1][0] += on_back;
                             }
+                            reach_rates[front - 1].add(
+                                *v,
+                                normal,
+                                force,
+                                friction,
+                                d_force,
+                                -d_normal,
+                                Vector2::zeros(),
+                            );
                         }
                         if (1..=n).contains(&back) {
-                            let (on_front, on_back) = share_change(Vector2::zeros(), moves(back));
+                            let (on_front, on_back, d_force, d_normal) =
+                                share_change(Vector2::zeros(), moves(back));
                             dcarried[back - 1][1] += on_back;
                             if (1..=n).contains(&front) {
                                 dcarried[front - 1][2] += on_front;
                             }
+                            reach_rates[back - 1].add(
+                                *v,
+                                normal,
+                                force,
+                                friction,
+                                d_force,
+                                -d_normal,
+                                Vector2::zeros(),
+                            );
                         }
-                        let friction = self.friction(touch.on_edge);
                         if (1..=n).contains(&front) {
                             shares[front - 1] += (1.0 - t) * force * normal;
                             carried_friction[front - 1] += friction * (1.0 - t) * force * normal;
@@ -720,6 +905,7 @@ impl UnitFrame {
     /// balances the ground between the bounds, or the wheel hangs free with nothing to
     /// carry, or sits on its stop with more than its bar can take; into `residual`, with
     /// the run's forces into `forces` (bearings listed when `record`; buffers reused).
+    #[cfg(test)]
     fn residual_into(
         &self,
         reaches: &[f64],
@@ -728,47 +914,67 @@ impl UnitFrame {
         residual: &mut Vec<f64>,
         forces: &mut RunForces,
     ) {
+        let mut bars = Vec::new();
+        self.residual_with_bars(reaches, scale, record, residual, &mut bars, forces);
+    }
+
+    /// [`Self::residual_into`], with the bar law at each wheel into `bars` (for
+    /// [`Self::residual_bands_into`]: the bar law evaluated once per wheel and point).
+    fn residual_with_bars(
+        &self,
+        reaches: &[f64],
+        scale: f64,
+        record: bool,
+        residual: &mut Vec<f64>,
+        bars: &mut Vec<BarAt>,
+        forces: &mut RunForces,
+    ) {
         self.forces_into(reaches, record, forces);
         residual.clear();
-        residual.extend(reaches.iter().zip(&forces.loads).map(|(&s, &load)| {
-            let excess = self.bar_load(s) - load;
-            s - (s + excess / scale).clamp(self.low, self.high)
-        }));
+        bars.clear();
+        for (&s, &load) in reaches.iter().zip(&forces.loads) {
+            let arm = self.pitched.arm(s);
+            let free = s + (arm.load - load) / scale;
+            residual.push(s - free.clamp(self.low, self.high));
+            // The slope is taken inside the range at the free bound (as a difference into
+            // the range would see it).
+            let slope = if s >= self.high {
+                self.pitched.arm(self.high - 1e-12).dload.1
+            } else {
+                arm.dload.1
+            };
+            bars.push(BarAt { free, slope });
+        }
     }
 
     /// [`Self::residual_bands_into`], allocated.
     #[cfg(test)]
     fn residual_bands(&self, reaches: &[f64], forces: &RunForces, scale: f64) -> ArmBands {
-        let mut bands = ArmBands::default();
-        self.residual_bands_into(reaches, forces, scale, &mut bands);
+        let (mut bands, mut residual, mut bars) = (ArmBands::default(), Vec::new(), Vec::new());
+        let mut again = RunForces::default();
+        self.residual_with_bars(reaches, scale, false, &mut residual, &mut bars, &mut again);
+        self.residual_bands_into(&bars, forces, scale, &mut bands);
         bands
     }
 
-    /// The residual's tridiagonal Jacobian at `reaches` from the run's forces there, into
-    /// `bands` (its buffers reused): where the clamp holds a wheel at a bound, 1 on the
-    /// diagonal; elsewhere −(∂bar/∂s − ∂load/∂s) / c, the bar's slope taken inside its
-    /// range (as a difference into the range would see it at the free bound).
+    /// The residual's tridiagonal Jacobian at a point from the bar law and the run's
+    /// forces there ([`Self::residual_with_bars`]), into `bands` (its buffers reused):
+    /// where the clamp holds a wheel at a bound, 1 on the diagonal; elsewhere
+    /// −(∂bar/∂s − ∂load/∂s) / c.
     fn residual_bands_into(
         &self,
-        reaches: &[f64],
+        bars: &[BarAt],
         forces: &RunForces,
         scale: f64,
         bands: &mut ArmBands,
     ) {
         bands.resize(self.wheel_count());
-        for (k, &s) in reaches.iter().enumerate() {
-            let arm = self.pitched.arm(s);
-            let free = s + (arm.load - forces.loads[k]) / scale;
-            if free <= self.low || free >= self.high {
+        for (k, bar) in bars.iter().enumerate() {
+            if bar.free <= self.low || bar.free >= self.high {
                 bands.diagonal[k] = 1.0;
                 continue;
             }
-            let bar_slope = if s >= self.high {
-                self.pitched.arm(self.high - 1e-12).dload.1
-            } else {
-                arm.dload.1
-            };
-            bands.diagonal[k] = -(bar_slope - forces.load_bands.diagonal[k]) / scale;
+            bands.diagonal[k] = -(bar.slope - forces.load_bands.diagonal[k]) / scale;
             bands.lower[k] = forces.load_bands.lower[k] / scale;
             bands.upper[k] = forces.load_bands.upper[k] / scale;
         }
@@ -777,40 +983,45 @@ impl UnitFrame {
     /// The arms' balance from `start`, else from every arm hanging free, else from every
     /// arm on its stop; with the run's forces there (bearings listed).
     fn solve(&self, start: &[f64]) -> Result<(Vec<f64>, RunForces), TrackFailure> {
+        let (mut reaches, mut forces) = (Vec::new(), RunForces::default());
+        self.solve_into(start, &mut reaches, &mut forces)?;
+        Ok((reaches, forces))
+    }
+
+    /// [`Self::solve`] into `reaches` and `forces` (their buffers reused).
+    fn solve_into(
+        &self,
+        start: &[f64],
+        reaches: &mut Vec<f64>,
+        forces: &mut RunForces,
+    ) -> Result<(), TrackFailure> {
         let n = self.wheel_count();
-        let first = self.solve_from(start);
+        let first = self.solve_from(start, reaches, forces);
         let solved = if first.is_ok() || start.is_empty() {
             first
         } else {
-            self.solve_from(&vec![self.high; n])
-                .or_else(|_| self.solve_from(&vec![self.low; n]))
+            self.solve_from(&vec![self.high; n], reaches, forces)
+                .or_else(|_| self.solve_from(&vec![self.low; n], reaches, forces))
                 .or(first)
         };
+        solved?;
         // An arm within round-off of a bound is on it (hanging free, or on its stop).
-        solved.map(|(reaches, forces)| {
-            let snapped: Vec<f64> = reaches
-                .iter()
-                .map(|&s| {
-                    if s > self.high - 1e-12 {
-                        self.high
-                    } else if s < self.low + 1e-12 {
-                        self.low
-                    } else {
-                        s
-                    }
-                })
-                .collect();
-            let moved = snapped
-                .iter()
-                .zip(&reaches)
-                .any(|(a, b)| a.to_bits() != b.to_bits());
-            let forces = if moved {
-                self.forces(&snapped, true)
+        let mut moved = false;
+        for s in reaches.iter_mut() {
+            let snapped = if *s > self.high - 1e-12 {
+                self.high
+            } else if *s < self.low + 1e-12 {
+                self.low
             } else {
-                forces
+                *s
             };
-            (snapped, forces)
-        })
+            moved |= snapped.to_bits() != s.to_bits();
+            *s = snapped;
+        }
+        if moved {
+            self.forces_into(reaches, true, forces);
+        }
+        Ok(())
     }
 
     /// The residual's tridiagonal Jacobian at `s` (residual `r` there) by forward
@@ -845,12 +1056,17 @@ impl UnitFrame {
         bands
     }
 
-    /// The arms' balance from `start`: semismooth Newton on the complementarity residual
-    /// with its analytic tridiagonal Jacobian ([`Self::residual_bands_into`]) and
-    /// backtracking.
-    fn solve_from(&self, start: &[f64]) -> Result<(Vec<f64>, RunForces), TrackFailure> {
+    /// The arms' balance from `start` into `s` and `forces`: semismooth Newton on the
+    /// complementarity residual with its analytic tridiagonal Jacobian
+    /// ([`Self::residual_bands_into`]) and backtracking.
+    fn solve_from(
+        &self,
+        start: &[f64],
+        s: &mut Vec<f64>,
+        forces: &mut RunForces,
+    ) -> Result<(), TrackFailure> {
         let mut work = ARMS.with_borrow_mut(std::mem::take);
-        let solved = self.solve_from_with(start, &mut work);
+        let solved = self.solve_from_with(start, &mut work, s, forces);
         ARMS.with_borrow_mut(|pool| *pool = work);
         solved
     }
@@ -859,40 +1075,42 @@ impl UnitFrame {
         &self,
         start: &[f64],
         pool: &mut ArmsWork,
-    ) -> Result<(Vec<f64>, RunForces), TrackFailure> {
+        s: &mut Vec<f64>,
+        forces: &mut RunForces,
+    ) -> Result<(), TrackFailure> {
         let n = self.wheel_count();
         // c: the load per unit of reach a contact's stiffness gives, so that one step
         // of the clamp moves a wheel about as far as its contact would.
         let scale = self.law.stiffness * self.arm_length;
-        let mut s: Vec<f64> = (0..n)
-            .map(|k| {
-                start
-                    .get(k)
-                    .copied()
-                    .unwrap_or(self.high)
-                    .clamp(self.low, self.high)
-            })
-            .collect();
+        s.clear();
+        s.extend((0..n).map(|k| {
+            start
+                .get(k)
+                .copied()
+                .unwrap_or(self.high)
+                .clamp(self.low, self.high)
+        }));
         let norm = |r: &[f64]| r.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         let ArmsWork {
             r,
+            bars,
             trial,
             rt,
+            trial_bars,
             trial_forces,
             rhs,
             jacobian,
             work,
             direction,
         } = pool;
-        let mut forces = RunForces::default();
-        self.residual_into(&s, scale, true, r, &mut forces);
+        self.residual_with_bars(s, scale, true, r, bars, forces);
         let tolerance = 1e-13;
         for _ in 0..60 {
             let current = norm(r);
             if current <= tolerance {
-                return Ok((s, forces));
+                return Ok(());
             }
-            self.residual_bands_into(&s, &forces, scale, jacobian);
+            self.residual_bands_into(bars, forces, scale, jacobian);
             rhs.clear();
             rhs.extend(r.iter().map(|v| -v));
             // Thomas's O(n) solve; the dense LU where the band needs pivoting.
@@ -922,11 +1140,12 @@ impl UnitFrame {
                         .zip(direction.iter())
                         .map(|(x, d)| (x + alpha * d).clamp(self.low, self.high)),
                 );
-                self.residual_into(trial, scale, true, rt, trial_forces);
+                self.residual_with_bars(trial, scale, true, rt, trial_bars, trial_forces);
                 if norm(rt) < (1.0 - 1e-4 * alpha) * current {
-                    std::mem::swap(&mut s, trial);
+                    std::mem::swap(s, trial);
                     std::mem::swap(r, rt);
-                    std::mem::swap(&mut forces, trial_forces);
+                    std::mem::swap(bars, trial_bars);
+                    std::mem::swap(forces, trial_forces);
                     accepted = true;
                     break;
                 }
@@ -934,7 +1153,7 @@ impl UnitFrame {
             }
             if !accepted {
                 return if current <= 1e-10 {
-                    Ok((s, forces))
+                    Ok(())
                 } else {
                     Err(TrackFailure::Arms { norm: current })
                 };
@@ -942,11 +1161,20 @@ impl UnitFrame {
         }
         let current = norm(r);
         if current <= 1e-10 {
-            Ok((s, forces))
+            Ok(())
         } else {
             Err(TrackFailure::Arms { norm: current })
         }
     }
+}
+
+/// The bar law at one wheel of a point of the arms' Newton.
+#[derive(Debug, Clone, Copy)]
+struct BarAt {
+    /// Where the residual's clamp sees the wheel: s + (bar load − ground load) / c.
+    free: f64,
+    /// ∂(bar load)/∂reach.
+    slope: f64,
 }
 
 /// A tridiagonal matrix over a unit's wheels (row k: ∂/∂reach of wheels k − 1, k, k + 1).
@@ -1002,7 +1230,14 @@ impl Assembly<'_> {
         let (sprocket, idler) = (body.sprocket(), body.idler());
         let (first_pivot, step) = pose.pivot_line(unit);
         let count = self.wheel_count(unit);
-        let pivots: Vec<Point> = (0..count).map(|k| first_pivot + k as f64 * step).collect();
+        let reused = FRAMES
+            .try_with(|pool| pool.borrow_mut().pop())
+            .ok()
+            .flatten()
+            .unwrap_or_default();
+        let mut pivots = reused.pivots;
+        pivots.clear();
+        pivots.extend((0..count).map(|k| first_pivot + k as f64 * step));
         let d = sprocket - idler;
         let mut up = Vector2::new(-d.y, d.x);
         let length = up.norm();
@@ -1020,6 +1255,12 @@ impl Assembly<'_> {
         let (low, high) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| {
             (l.min(x), h.max(x))
         });
+        let ground = GroundNear::new(ground, low - reach, high + reach, reused.ground);
+        let touches_of = |centre: Point, mut touches: Vec<Touch>| {
+            touches.clear();
+            ground.circle(centre, radius, &mut touches);
+            touches
+        };
         Ok(UnitFrame {
             unit,
             pitched,
@@ -1028,7 +1269,9 @@ impl Assembly<'_> {
             sprocket,
             idler,
             up,
-            ground: GroundNear::new(ground, low - reach, high + reach),
+            sprocket_touches: touches_of(sprocket, reused.sprocket_touches),
+            idler_touches: touches_of(idler, reused.idler_touches),
+            ground,
             law: ContactLaw {
                 stiffness: self.weight / COMPLIANCE_DEPTH,
             },
@@ -1051,13 +1294,34 @@ impl Assembly<'_> {
     ) -> Result<UnitTrack, TrackFailure> {
         let frame = self.unit_frame(pose, ground, unit)?;
         let (reaches, forces) = frame.solve(start)?;
-        let wheels = (0..frame.wheel_count())
+        Ok(frame.track(reaches, &forces, utilisation))
+    }
+}
+
+impl UnitFrame {
+    /// A contact of the run as a bearing, with the friction it offers.
+    fn bearing(&self, part: ContactPart, touch: &Touch, normal_force: f64) -> Bearing {
+        Bearing {
+            part,
+            point: touch.point,
+            normal: touch.normal,
+            normal_force,
+            depth: touch.depth,
+            on_edge: touch.on_edge,
+            friction: self.friction(touch.on_edge),
+        }
+    }
+
+    /// The track at balanced `reaches` with the run's `forces` there (bearings listed),
+    /// the wheels' ground loads at traction utilisation `utilisation`.
+    fn track(&self, reaches: Vec<f64>, forces: &RunForces, utilisation: f64) -> UnitTrack {
+        let wheels = (0..self.wheel_count())
             .map(|k| {
                 let reach = reaches[k];
-                let excess = frame.bar_load(reach) - forces.loads[k];
-                let state = if reach >= frame.high && forces.loads[k] <= 0.0 {
+                let excess = self.bar_load(reach) - forces.loads[k];
+                let state = if reach >= self.high && forces.loads[k] <= 0.0 {
                     TrackWheelState::Free
-                } else if reach <= frame.low && excess < 0.0 {
+                } else if reach <= self.low && excess < 0.0 {
                     TrackWheelState::OnStop { reaction: -excess }
                 } else {
                     TrackWheelState::Resting
@@ -1068,7 +1332,7 @@ impl Assembly<'_> {
                 TrackWheel {
                     state,
                     arm_angle: reach.asin(),
-                    pivot: frame.pivots[k],
+                    pivot: self.pivots[k],
                     centre: forces.centres[k],
                     ground_load,
                 }
@@ -1077,21 +1341,13 @@ impl Assembly<'_> {
         let bearings = forces
             .bearings
             .iter()
-            .map(|(part, touch, force)| Bearing {
-                part: *part,
-                point: touch.point,
-                normal: touch.normal,
-                normal_force: *force,
-                depth: touch.depth,
-                on_edge: touch.on_edge,
-                friction: frame.friction(touch.on_edge),
-            })
+            .map(|(part, touch, force)| self.bearing(*part, touch, *force))
             .collect();
-        Ok(UnitTrack {
+        UnitTrack {
             wheels,
             bearings,
             reaches,
-        })
+        }
     }
 }
 
@@ -1152,6 +1408,93 @@ impl Assembly<'_> {
             rows += 1;
         }
         Some((worst, rows))
+    }
+
+    /// How far the run's reach rates ([`ReachRate`]: the total ground force and moment
+    /// of `unit` against each wheel's reach) are from forward differences of the totals
+    /// at `reaches` in the pose (ψ, Z_A) over `ground`: the largest difference relative to
+    /// the largest rate of its kind (force or moment, normal or friction part), with the
+    /// number of wheels compared. Left out as [`Self::arm_jacobian_mismatch`] leaves them.
+    pub(crate) fn reach_rate_mismatch(
+        &self,
+        rigid: &Rigid<'_>,
+        (link_angle, hitch_height): (f64, f64),
+        ground: &dyn Ground,
+        unit: usize,
+        reaches: &[f64],
+    ) -> Option<(f64, usize)> {
+        let pose = self.pose(&rigid.shape, link_angle, hitch_height)?;
+        let frame = self.unit_frame(&pose, ground, unit).ok()?;
+        let reaches: Vec<f64> = reaches
+            .iter()
+            .map(|s| s.clamp(frame.low, frame.high - 1e-6))
+            .collect();
+        let forces = frame.forces(&reaches, true);
+        if forces
+            .bearings
+            .iter()
+            .any(|(_, touch, _)| touch.depth < 1e-8)
+        {
+            return Some((0.0, 0));
+        }
+        // (normal force, normal moment, friction force, friction moment) summed.
+        let totals = |forces: &RunForces| {
+            let mut sum = [0.0; 6];
+            for (part, touch, normal_force) in &forces.bearings {
+                let b = frame.bearing(*part, touch, *normal_force);
+                let (normal, friction) = (b.force(0.0), b.force(1.0) - b.force(0.0));
+                let moment = |f: Vector2<f64>| b.point.x * f.y - b.point.y * f.x;
+                sum[0] += normal.x;
+                sum[1] += normal.y;
+                sum[2] += moment(normal);
+                sum[3] += friction.x;
+                sum[4] += friction.y;
+                sum[5] += moment(friction);
+            }
+            sum
+        };
+        let at = totals(&forces);
+        let step = 1e-9;
+        let mut differenced = Vec::new();
+        for j in 0..reaches.len() {
+            let mut moved = reaches.clone();
+            moved[j] += step;
+            let there = totals(&frame.forces(&moved, true));
+            if forces.bearings.len() != frame.forces(&moved, true).bearings.len() {
+                return Some((0.0, 0));
+            }
+            differenced.push(std::array::from_fn::<f64, 6, _>(|i| {
+                (there[i] - at[i]) / step
+            }));
+        }
+        let analytic: Vec<[f64; 6]> = forces
+            .reach_rates
+            .iter()
+            .map(|r| {
+                [
+                    r.normal.x,
+                    r.normal.y,
+                    r.normal_moment,
+                    r.friction.x,
+                    r.friction.y,
+                    r.friction_moment,
+                ]
+            })
+            .collect();
+        let mut worst = 0.0_f64;
+        for kind in [[0, 1], [2, 2], [3, 4], [5, 5]] {
+            let largest = analytic
+                .iter()
+                .chain(&differenced)
+                .flat_map(|r| kind.map(|i| r[i].abs()))
+                .fold(f64::MIN_POSITIVE, f64::max);
+            for (a, d) in analytic.iter().zip(&differenced) {
+                for i in kind {
+                    worst = worst.max((a[i] - d[i]).abs() / largest);
+                }
+            }
+        }
+        Some((worst, reaches.len()))
     }
 }
 
@@ -1229,10 +1572,55 @@ struct TrackState {
     offset: f64,
 }
 
-impl TrackState {
-    /// Every unit's arm reaches, to start the next evaluation from.
-    fn reaches(&self) -> Vec<Vec<f64>> {
-        self.tracks.iter().map(|t| t.reaches.clone()).collect()
+/// The pose's balance summed: the ground's forces on both track sides and the weight.
+struct Balance {
+    force: Vector2<f64>,
+    /// About the frame origin, N·m.
+    moment: f64,
+}
+
+impl Balance {
+    fn new(weight: f64) -> Self {
+        Balance {
+            force: Vector2::new(0.0, -weight),
+            moment: 0.0,
+        }
+    }
+
+    /// One bearing's force on both track sides at traction utilisation `traction`.
+    fn bear(&mut self, bearing: &Bearing, traction: f64) {
+        let f = 2.0 * bearing.force(traction);
+        self.force += f;
+        self.moment += bearing.point.x * f.y - bearing.point.y * f.x;
+    }
+
+    /// Vertical force, moment, horizontal force.
+    fn residual(&self) -> [f64; 3] {
+        [self.force.y, self.moment, self.force.x]
+    }
+}
+
+/// The arms' reaches of the last evaluation: every evaluation balances the arms from the
+/// last one's (a nearby pose's are the best start, and most evaluations are a Jacobian's
+/// small steps). A first-order prediction along the pose's step was tried: it moved the
+/// 400 mm wall at neutral onto another branch where the link's hitch comes down.
+struct CarriedReaches {
+    reaches: Vec<Vec<f64>>,
+    /// The next evaluation's balanced reaches (a buffer, swapped in when it succeeds).
+    solved: Vec<Vec<f64>>,
+}
+
+impl CarriedReaches {
+    fn new(reaches: &[Vec<f64>]) -> Self {
+        CarriedReaches {
+            reaches: reaches.to_vec(),
+            solved: Vec::new(),
+        }
+    }
+
+    /// The evaluation into `solved` succeeded: its reaches are carried on.
+    fn update(&mut self) {
+        std::mem::swap(&mut self.reaches, &mut self.solved);
     }
 }
 
@@ -1260,42 +1648,92 @@ pub(crate) enum TrackSolveFailure {
 }
 
 impl Assembly<'_> {
-    /// Every unit's track at x = (ψ, Z_A, μ) and the residuals: total vertical force,
-    /// moment about the frame origin, horizontal force.
+    /// The residuals at x = (ψ, Z_A, μ) — total vertical force, moment about the frame
+    /// origin, horizontal force — with every unit's arms balanced from `starts` into
+    /// `reaches`, and the frame's offset: the pose's Newton's evaluation, which builds no
+    /// tracks ([`Self::track_state`] does, at the reaches it found).
     fn track_residual(
         &self,
         rigid: &Rigid<'_>,
         placement: &Placement<'_>,
         x: &[f64; 3],
         starts: &[Vec<f64>],
+        reaches: &mut Vec<Vec<f64>>,
+    ) -> Option<([f64; 3], f64)> {
+        let pose = self.pose(&rigid.shape, x[0], x[1])?;
+        let offset = placement.offset(&pose, self.envelope_radius);
+        let ground = placement.ground(offset);
+        let traction = x[2];
+        let mut balance = Balance::new(self.weight);
+        reaches.resize_with(self.unit_count(), Vec::new);
+        RUN.with_borrow_mut(|forces| {
+            for (unit, reaches) in reaches.iter_mut().enumerate() {
+                let start = starts.get(unit).map_or(&[][..], Vec::as_slice);
+                let frame = self.unit_frame(&pose, &ground, unit).ok()?;
+                frame.solve_into(start, reaches, forces).ok()?;
+                for (part, touch, normal_force) in &forces.bearings {
+                    balance.bear(&frame.bearing(*part, touch, *normal_force), traction);
+                }
+                self.bear_weight(&mut balance, &pose, unit);
+            }
+            Some(())
+        })?;
+        Some((balance.residual(), offset))
+    }
+
+    /// The unit's weight in `balance`: its moment about the frame origin (its force is
+    /// in [`Balance::new`]).
+    fn bear_weight(&self, balance: &mut Balance, pose: &ChainPose<'_, '_>, unit: usize) {
+        let (com, _) = self.centre_of_mass(pose, unit);
+        balance.moment -= self.vehicle.units()[unit].mass * self.vehicle.gravity() * com.x;
+    }
+
+    /// Every unit's track at x = (ψ, Z_A, μ) with its arms at balanced `reaches` (from
+    /// [`Self::track_residual`], which this one's residuals repeat), and the residuals.
+    fn track_state(
+        &self,
+        rigid: &Rigid<'_>,
+        placement: &Placement<'_>,
+        x: &[f64; 3],
+        reaches: &[Vec<f64>],
     ) -> Option<TrackState> {
         let pose = self.pose(&rigid.shape, x[0], x[1])?;
         let offset = placement.offset(&pose, self.envelope_radius);
         let ground = placement.ground(offset);
-        let gravity = self.vehicle.gravity();
         let traction = x[2];
-        let mut force = Vector2::new(0.0, -self.weight);
-        let mut moment = 0.0;
-        let mut tracks = Vec::with_capacity(self.unit_count());
-        for unit in 0..self.unit_count() {
-            let start = starts.get(unit).map_or(&[][..], Vec::as_slice);
-            let track = self
-                .unit_track(&pose, &ground, unit, start, traction)
-                .ok()?;
-            for bearing in &track.bearings {
-                let f = 2.0 * bearing.force(traction);
-                force += f;
-                moment += bearing.point.x * f.y - bearing.point.y * f.x;
-            }
-            let (com, _) = self.centre_of_mass(&pose, unit);
-            moment -= self.vehicle.units()[unit].mass * gravity * com.x;
-            tracks.push(track);
-        }
+        let mut forces = RunForces::default();
+        let tracks = (0..self.unit_count())
+            .map(|unit| {
+                let frame = self.unit_frame(&pose, &ground, unit).ok()?;
+                let reaches = reaches.get(unit)?;
+                (reaches.len() == frame.wheel_count()).then_some(())?;
+                frame.forces_into(reaches, true, &mut forces);
+                Some(frame.track(reaches.clone(), &forces, traction))
+            })
+            .collect::<Option<Vec<_>>>()?;
+        let residual = self.residual_of(&pose, &tracks, traction);
         Some(TrackState {
-            residual: [force.y, moment, force.x],
+            residual,
             tracks,
             offset,
         })
+    }
+
+    /// The residuals of `tracks` in `pose` at traction utilisation `traction`.
+    fn residual_of(
+        &self,
+        pose: &ChainPose<'_, '_>,
+        tracks: &[UnitTrack],
+        traction: f64,
+    ) -> [f64; 3] {
+        let mut balance = Balance::new(self.weight);
+        for (unit, track) in tracks.iter().enumerate() {
+            for bearing in &track.bearings {
+                balance.bear(bearing, traction);
+            }
+            self.bear_weight(&mut balance, pose, unit);
+        }
+        balance.residual()
     }
 
     /// The equilibrium on the terrain from a start (ψ, Z_A, μ) and the arms' reaches
@@ -1314,6 +1752,13 @@ impl Assembly<'_> {
         jacobian: Option<&PoseJacobian>,
         thorough: bool,
     ) -> Result<TrackSolution, TrackSolveFailure> {
+        // Pose and arms solved together first (an evaluation is one run of each unit's
+        // forces); the nested solve, balancing every arm at each pose it tries, where that
+        // Newton fails.
+        if let Some(mut solution) = self.solve_coupled(rigid, placement, start, reaches) {
+            solution.jacobian = solution.jacobian.or(jacobian.copied());
+            return Ok(solution);
+        }
         if let Some(jacobian) = jacobian {
             let quick = self.solve_tracks_with(
                 rigid,
@@ -1367,18 +1812,18 @@ impl Assembly<'_> {
             PoseJacobianStart::Carried(jacobian) => Some((jacobian, [f64::NAN; 3], [0.0; 3])),
             _ => None,
         });
-        // Every evaluation balances the arms from the last one's: a nearby pose's arms
-        // are the best start, and most evaluations are a Jacobian's small steps.
-        // The last evaluation is kept whole: Newton stops at the point it evaluated last.
-        let carried = std::cell::RefCell::new(reaches.to_vec());
-        let latest: std::cell::RefCell<Option<([f64; 3], TrackState)>> =
-            std::cell::RefCell::new(None);
+        // Every evaluation balances the arms from the last one's ([`CarriedReaches`]);
+        // the tracks are built once, at the point Newton stops (usually the last one
+        // evaluated).
+        let carried = std::cell::RefCell::new(CarriedReaches::new(reaches));
+        // Where the last evaluation was: the carried reaches are its.
+        let latest: std::cell::Cell<Option<[f64; 3]>> = std::cell::Cell::new(None);
         let evaluate = |x: &[f64; 3]| {
-            let start = carried.borrow().clone();
-            let state = self.track_residual(rigid, placement, x, &start)?;
-            *carried.borrow_mut() = state.reaches();
-            let residual = state.residual;
-            *latest.borrow_mut() = Some((*x, state));
+            let mut carried = carried.borrow_mut();
+            let CarriedReaches { reaches, solved } = &mut *carried;
+            let (residual, _) = self.track_residual(rigid, placement, x, reaches, solved)?;
+            carried.update();
+            latest.set(Some(*x));
             Some(residual)
         };
         let broyden = |jacobian: &mut PoseJacobian,
@@ -1431,14 +1876,16 @@ impl Assembly<'_> {
             return Err(TrackSolveFailure::NoEquilibrium { norm: outcome.norm });
         }
         let x = outcome.x;
-        let state = match latest.take() {
-            // The same point bit for bit: its evaluation stands.
-            Some((at, state)) if at.iter().zip(&x).all(|(a, b)| a.to_bits() == b.to_bits()) => {
-                Some(state)
+        let mut carried = carried.into_inner();
+        let state = match latest.get() {
+            // The same point bit for bit: its evaluation's reaches stand.
+            Some(at) if at.iter().zip(&x).all(|(a, b)| a.to_bits() == b.to_bits()) => {
+                self.track_state(rigid, placement, &x, &carried.reaches)
             }
             _ => {
-                let start = carried.borrow().clone();
-                self.track_residual(rigid, placement, &x, &start)
+                let CarriedReaches { reaches, solved } = &mut carried;
+                self.track_residual(rigid, placement, &x, reaches, solved)
+                    .and_then(|_| self.track_state(rigid, placement, &x, solved))
             }
         };
         let TrackState {
@@ -1488,10 +1935,9 @@ impl Assembly<'_> {
             b += 2.0 * bearing.friction * bearing.normal_force * bearing.normal.y;
         }
         let traction = if b > 0.0 { -a / b } else { 0.0 };
-        let x = [link_angle, hitch_height, traction];
-        let state = self.track_residual(rigid, placement, &x, reaches)?;
-        *reaches = state.reaches();
-        Some((traction, state.residual[0], state.residual[1]))
+        let residual = self.residual_of(&pose, &tracks, traction);
+        *reaches = tracks.into_iter().map(|t| t.reaches).collect();
+        Some((traction, residual[0], residual[1]))
     }
 
     /// The hitch height at which the vertical forces balance at link angle ψ (raising the
@@ -1626,12 +2072,16 @@ impl Assembly<'_> {
                         bracket.map_or(0.5 * (sides[side].link_angle + psi), |b| b.midpoint());
                     if let Some((z_mid, traction, _)) =
                         self.height_for(rigid, placement, mid, near_z, &mut reaches)
+                        && let x = [mid, z_mid, traction]
+                        && let mut solved = Vec::new()
+                        && self
+                            .track_residual(rigid, placement, &x, &reaches, &mut solved)
+                            .is_some()
                         && let Some(TrackState {
                             residual: residuals,
                             tracks,
                             offset,
-                        }) =
-                            self.track_residual(rigid, placement, &[mid, z_mid, traction], &reaches)
+                        }) = self.track_state(rigid, placement, &x, &solved)
                     {
                         let span = self.vehicle.units()[0].pivot_span;
                         let norm = (residuals[0].abs() / self.weight)
