@@ -984,7 +984,7 @@ impl UnitFrame {
     /// arm on its stop; with the run's forces there (bearings listed).
     fn solve(&self, start: &[f64]) -> Result<(Vec<f64>, RunForces), TrackFailure> {
         let (mut reaches, mut forces) = (Vec::new(), RunForces::default());
-        self.solve_into(start, &mut reaches, &mut forces)?;
+        self.solve_into(start, ARMS_TOLERANCE, &mut reaches, &mut forces)?;
         Ok((reaches, forces))
     }
 
@@ -992,16 +992,17 @@ impl UnitFrame {
     fn solve_into(
         &self,
         start: &[f64],
+        tolerance: f64,
         reaches: &mut Vec<f64>,
         forces: &mut RunForces,
     ) -> Result<(), TrackFailure> {
         let n = self.wheel_count();
-        let first = self.solve_from(start, reaches, forces);
+        let first = self.solve_from(start, tolerance, reaches, forces);
         let solved = if first.is_ok() || start.is_empty() {
             first
         } else {
-            self.solve_from(&vec![self.high; n], reaches, forces)
-                .or_else(|_| self.solve_from(&vec![self.low; n], reaches, forces))
+            self.solve_from(&vec![self.high; n], tolerance, reaches, forces)
+                .or_else(|_| self.solve_from(&vec![self.low; n], tolerance, reaches, forces))
                 .or(first)
         };
         solved?;
@@ -1062,11 +1063,12 @@ impl UnitFrame {
     fn solve_from(
         &self,
         start: &[f64],
+        tolerance: f64,
         s: &mut Vec<f64>,
         forces: &mut RunForces,
     ) -> Result<(), TrackFailure> {
         let mut work = ARMS.with_borrow_mut(std::mem::take);
-        let solved = self.solve_from_with(start, &mut work, s, forces);
+        let solved = self.solve_from_with(start, tolerance, &mut work, s, forces);
         ARMS.with_borrow_mut(|pool| *pool = work);
         solved
     }
@@ -1074,6 +1076,7 @@ impl UnitFrame {
     fn solve_from_with(
         &self,
         start: &[f64],
+        tolerance: f64,
         pool: &mut ArmsWork,
         s: &mut Vec<f64>,
         forces: &mut RunForces,
@@ -1104,7 +1107,8 @@ impl UnitFrame {
             direction,
         } = pool;
         self.residual_with_bars(s, scale, true, r, bars, forces);
-        let tolerance = 1e-13;
+        // A stalled line search still ends well within round-off of the balance.
+        let acceptable = tolerance.max(1e-10);
         for _ in 0..60 {
             let current = norm(r);
             if current <= tolerance {
@@ -1152,7 +1156,7 @@ impl UnitFrame {
                 alpha *= 0.5;
             }
             if !accepted {
-                return if current <= 1e-10 {
+                return if current <= acceptable {
                     Ok(())
                 } else {
                     Err(TrackFailure::Arms { norm: current })
@@ -1160,7 +1164,7 @@ impl UnitFrame {
             }
         }
         let current = norm(r);
-        if current <= 1e-10 {
+        if current <= acceptable {
             Ok(())
         } else {
             Err(TrackFailure::Arms { norm: current })
@@ -1504,6 +1508,10 @@ impl Assembly<'_> {
 /// vehicle's arms).
 const MAX_REACH_STEP: f64 = 0.003;
 
+/// The arms' balance is solved to this residual (reach units): a wheel's load to about
+/// 3e-11 W on the paper vehicle, below the pose's tolerance.
+const ARMS_TOLERANCE: f64 = 1e-13;
+
 /// Converged when every scaled residual is below this (force / W, moment / (W l_p)).
 const TRACK_TOLERANCE: f64 = 1e-10;
 
@@ -1658,6 +1666,7 @@ impl Assembly<'_> {
         placement: &Placement<'_>,
         x: &[f64; 3],
         starts: &[Vec<f64>],
+        arms_tolerance: f64,
         reaches: &mut Vec<Vec<f64>>,
     ) -> Option<([f64; 3], f64)> {
         let pose = self.pose(&rigid.shape, x[0], x[1])?;
@@ -1670,7 +1679,9 @@ impl Assembly<'_> {
             for (unit, reaches) in reaches.iter_mut().enumerate() {
                 let start = starts.get(unit).map_or(&[][..], Vec::as_slice);
                 let frame = self.unit_frame(&pose, &ground, unit).ok()?;
-                frame.solve_into(start, reaches, forces).ok()?;
+                frame
+                    .solve_into(start, arms_tolerance, reaches, forces)
+                    .ok()?;
                 for (part, touch, normal_force) in &forces.bearings {
                     balance.bear(&frame.bearing(*part, touch, *normal_force), traction);
                 }
@@ -1821,7 +1832,8 @@ impl Assembly<'_> {
         let evaluate = |x: &[f64; 3]| {
             let mut carried = carried.borrow_mut();
             let CarriedReaches { reaches, solved } = &mut *carried;
-            let (residual, _) = self.track_residual(rigid, placement, x, reaches, solved)?;
+            let (residual, _) =
+                self.track_residual(rigid, placement, x, reaches, ARMS_TOLERANCE, solved)?;
             carried.update();
             latest.set(Some(*x));
             Some(residual)
@@ -1884,7 +1896,7 @@ impl Assembly<'_> {
             }
             _ => {
                 let CarriedReaches { reaches, solved } = &mut carried;
-                self.track_residual(rigid, placement, &x, reaches, solved)
+                self.track_residual(rigid, placement, &x, reaches, ARMS_TOLERANCE, solved)
                     .and_then(|_| self.track_state(rigid, placement, &x, solved))
             }
         };
@@ -2075,7 +2087,14 @@ impl Assembly<'_> {
                         && let x = [mid, z_mid, traction]
                         && let mut solved = Vec::new()
                         && self
-                            .track_residual(rigid, placement, &x, &reaches, &mut solved)
+                            .track_residual(
+                                rigid,
+                                placement,
+                                &x,
+                                &reaches,
+                                ARMS_TOLERANCE,
+                                &mut solved,
+                            )
                             .is_some()
                         && let Some(TrackState {
                             residual: residuals,

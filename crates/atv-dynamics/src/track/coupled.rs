@@ -12,13 +12,16 @@
 use atv_numeric::{solve_small, solve_tridiagonal_into};
 
 use super::{
-    ArmBands, Balance, BarAt, MAX_REACH_STEP, Placement, PoseJacobian, RunForces, TRACK_TOLERANCE,
-    TrackSolution, TrackState,
+    ARMS_TOLERANCE, ArmBands, Balance, BarAt, MAX_REACH_STEP, Placement, PoseJacobian, RunForces,
+    TRACK_TOLERANCE, TrackSolution, TrackState,
 };
 use crate::assembly::{Assembly, Rigid};
 
-/// The arms' residual (reach units) a converged solve leaves, as the nested solve's.
-const ARMS_TOLERANCE: f64 = 1e-13;
+/// How far the arms are balanced at the start before the coupled Newton takes over
+/// (reach units): measured on the 400 mm wall replay, the fewest force runs in all
+/// (1e-13, the nested solve's, costs 3 % more; 1e-4 as much; 1e-2 leaves the Newton too
+/// far out).
+const PRESOLVE_TOLERANCE: f64 = 1e-6;
 /// The arms' residual weighed against the pose's scaled one in the line search's merit.
 const ARMS_WEIGHT: f64 = 1e3;
 /// Forward-difference steps in ψ (rad) and Z_A (m).
@@ -40,15 +43,15 @@ enum Pin {
     Stop,
 }
 
-/// The columns of the Jacobian in ψ and Z_A at fixed reaches: the pose's rows and every
-/// unit's arms' rows.
+/// The columns of the coupled Jacobian in ψ and Z_A at fixed reaches: the pose's rows and
+/// every unit's arms' rows.
 #[derive(Default)]
-struct XColumns {
+struct PoseColumns {
     pose: [[f64; 3]; 2],
     arms: Vec<Vec<[f64; 2]>>,
 }
 
-impl XColumns {
+impl PoseColumns {
     /// Broyden's update with the step from (x, s) (evaluated as `before`) to (xt, st)
     /// (`after`): the change the analytic columns (reaches, λ) do not explain is charged
     /// to the ψ and Z_A columns. Wheels held at a bound take no part (their reach follows
@@ -140,7 +143,7 @@ struct CoupledWork {
     st: Vec<Vec<f64>>,
     ds: Vec<Vec<f64>>,
     responses: Vec<[Vec<f64>; 3]>,
-    columns: XColumns,
+    columns: PoseColumns,
     work: Vec<f64>,
     y: Vec<f64>,
     column: Vec<f64>,
@@ -288,6 +291,47 @@ impl Assembly<'_> {
         Some(())
     }
 
+    /// The ψ and Z_A columns at (x, s) (evaluated as `here`) by forward differences at
+    /// fixed reaches (pinned wheels following their bounds), into `columns`.
+    #[allow(clippy::too_many_arguments)]
+    fn difference_columns(
+        &self,
+        rigid: &Rigid<'_>,
+        placement: &Placement<'_>,
+        x: &[f64; 3],
+        s: &[Vec<f64>],
+        pins: &[Vec<Pin>],
+        here: &Evaluated,
+        held: &mut Vec<Vec<f64>>,
+        shifted: &mut Evaluated,
+        columns: &mut PoseColumns,
+    ) -> Option<()> {
+        columns.pose = [[0.0; 3]; 2];
+        columns.arms.resize_with(here.units.len(), Vec::new);
+        for (unit, arms) in columns.arms.iter_mut().enumerate() {
+            arms.clear();
+            arms.resize(here.units[unit].residual.len(), [0.0; 2]);
+        }
+        for (i, step) in STEPS.iter().enumerate() {
+            let mut moved = *x;
+            moved[i] += step;
+            held.resize_with(s.len(), Vec::new);
+            for (h, s) in held.iter_mut().zip(s) {
+                h.clone_from(s);
+            }
+            self.coupled_evaluate(rigid, placement, &moved, held, pins, false, shifted)?;
+            for row in 0..3 {
+                columns.pose[i][row] = (shifted.residual[row] - here.residual[row]) / step;
+            }
+            for ((arms, a), b) in columns.arms.iter_mut().zip(&shifted.units).zip(&here.units) {
+                for ((column, a), b) in arms.iter_mut().zip(&a.residual).zip(&b.residual) {
+                    column[i] = (a - b) / step;
+                }
+            }
+        }
+        Some(())
+    }
+
     /// The equilibrium from (ψ, Z_A, λ) = `start` and the arms' `reaches`, pose and arms
     /// solved together; `None` where this Newton does not converge (the nested solve is
     /// the fallback).
@@ -333,7 +377,7 @@ impl Assembly<'_> {
         let origin = x;
         // The arms balanced at the start first: held at a nearby pose's reaches, a wheel
         // a millimetre into the ground carries the weight of the vehicle.
-        self.track_residual(rigid, placement, &x, reaches, s)?;
+        self.track_residual(rigid, placement, &x, reaches, PRESOLVE_TOLERANCE, s)?;
         self.coupled_evaluate(rigid, placement, &x, s, &[], true, here)?;
         let mut pins = here.pins(s);
         let (mut merit, mut converged) = here.merit(&scales);
@@ -341,6 +385,11 @@ impl Assembly<'_> {
         for buffer in [&mut *held, &mut *st, &mut *ds] {
             buffer.clone_from(s);
         }
+        // The ψ and Z_A columns differenced at the start. (Carried from the step before,
+        // as the pose's Jacobian is, they cost more than they save: measured, 5 % more
+        // instructions on the 400 mm replay.)
+        self.difference_columns(rigid, placement, &x, s, &pins, here, held, shifted, columns)?;
+        let mut fresh = true;
         let mut last_norm = f64::INFINITY;
         let mut iterations = 0;
         while !converged {
@@ -348,34 +397,14 @@ impl Assembly<'_> {
                 return None;
             }
             iterations += 1;
-            // ∂/∂ψ and ∂/∂Z_A at fixed reaches: forward differences at first and where
-            // Broyden's columns stop cutting the pose's residual fivefold a step.
+            // Differenced afresh where Broyden's columns stop cutting the pose's residual
+            // fivefold a step.
             let norm = here.pose_norm(&scales);
-            if iterations == 1 || norm > 0.2 * last_norm {
-                columns.pose = [[0.0; 3]; 2];
-                columns.arms.resize_with(here.units.len(), Vec::new);
-                for (unit, arms) in columns.arms.iter_mut().enumerate() {
-                    arms.clear();
-                    arms.resize(here.units[unit].residual.len(), [0.0; 2]);
-                }
-                for (i, step) in STEPS.iter().enumerate() {
-                    let mut moved = x;
-                    moved[i] += step;
-                    for (h, s) in held.iter_mut().zip(s.iter()) {
-                        h.clone_from(s);
-                    }
-                    self.coupled_evaluate(rigid, placement, &moved, held, &pins, false, shifted)?;
-                    for row in 0..3 {
-                        columns.pose[i][row] = (shifted.residual[row] - here.residual[row]) / step;
-                    }
-                    for ((arms, a), b) in
-                        columns.arms.iter_mut().zip(&shifted.units).zip(&here.units)
-                    {
-                        for ((column, a), b) in arms.iter_mut().zip(&a.residual).zip(&b.residual) {
-                            column[i] = (a - b) / step;
-                        }
-                    }
-                }
+            if !fresh && norm > 0.2 * last_norm {
+                self.difference_columns(
+                    rigid, placement, &x, s, &pins, here, held, shifted, columns,
+                )?;
+                fresh = true;
             }
             last_norm = norm;
             // The Schur complement S = A − B T⁻¹ C and its right-hand side −R + B T⁻¹ g,
@@ -472,7 +501,19 @@ impl Assembly<'_> {
                 }
                 alpha *= 0.5;
             }
-            let (xt, m, c) = accepted?;
+            let Some((xt, m, c)) = accepted else {
+                // Carried or updated columns that lead nowhere are differenced once more.
+                if fresh {
+                    return None;
+                }
+                self.difference_columns(
+                    rigid, placement, &x, s, &pins, here, held, shifted, columns,
+                )?;
+                fresh = true;
+                last_norm = f64::INFINITY;
+                continue;
+            };
+            fresh = false;
             // A local solve: an equilibrium further than one largest step from the start
             // is another branch's (the nested solve, with its settling, decides there).
             if (0..3).any(|i| (xt[i] - origin[i]).abs() > max_step[i]) {
