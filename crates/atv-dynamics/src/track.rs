@@ -36,9 +36,9 @@
 use atv_kinematics::geometry::Point;
 use atv_kinematics::{ChainPose, PitchedBar};
 use atv_numeric::{
-    Evaluation, NewtonOptions, Stop, bisect_sign_change, broyden_update,
-    central_difference_jacobian, damped_newton, forward_difference_jacobian, solve_dense,
-    solve_tridiagonal_into,
+    Evaluation, NewtonOptions, SafeguardedOptions, Sample, Stop, bisect_sign_change,
+    broyden_update, central_difference_jacobian, damped_newton, forward_difference_jacobian,
+    safeguarded_newton_1d, solve_dense, solve_tridiagonal_into,
 };
 use nalgebra::Vector2;
 
@@ -1953,7 +1953,8 @@ impl Assembly<'_> {
     }
 
     /// The hitch height at which the vertical forces balance at link angle ψ (raising the
-    /// chain unloads every contact): a bracket stepped out from `near`, then bisection.
+    /// chain unloads every contact): a bracket stepped out from `near`, then secant steps
+    /// safeguarded by it.
     fn height_for(
         &self,
         rigid: &Rigid<'_>,
@@ -1967,35 +1968,55 @@ impl Assembly<'_> {
         };
         let (mut low, mut high) = (near, near);
         let mut f = force_at(near, reaches)?.1;
+        let (mut f_low, mut f_high) = (f, f);
         let mut step = 1e-3;
         let too_low = f > 0.0;
         // Step until the vertical residual changes sign: positive is too low.
         while f > 0.0 {
+            (low, f_low) = (high, f);
             high += step;
             step *= 2.0;
             f = force_at(high, reaches)?.1;
+            f_high = f;
             if step > 2.0 {
                 return None;
             }
         }
         if !too_low {
             while f <= 0.0 {
+                (high, f_high) = (low, f);
                 low -= step;
                 step *= 2.0;
                 f = force_at(low, reaches)?.1;
+                f_low = f;
                 if step > 2.0 {
                     return None;
                 }
             }
-        } else {
-            low = high - step / 2.0;
         }
-        // The vertical residual is positive at `low` (only its sign matters to the search).
-        let bracket = bisect_sign_change(low, high, 1.0, Stop::Width(1e-10), false, |z| {
-            force_at(z, reaches).map(|(_, force, _)| force).ok_or(())
+        // The vertical residual is positive at `low`, not at `high`: secant steps inside
+        // the bracket (halving it where a step would leave it), to a residual of 1e-8 W or
+        // a bracket 1e-10 m wide.
+        let secant = |a: (f64, f64), b: (f64, f64)| (b.1 - a.1) / (b.0 - a.0);
+        let last = std::cell::Cell::new((high, f_high));
+        let options = SafeguardedOptions {
+            value_tolerance: 1e-8 * self.weight,
+            width: 1e-10,
+            max_iterations: 80,
+        };
+        let start = Sample {
+            x: high,
+            value: f_high,
+            slope: secant((low, f_low), (high, f_high)),
+        };
+        let root = safeguarded_newton_1d(low, high, start, &options, |z| {
+            let value = force_at(z, reaches).map(|(_, force, _)| force).ok_or(())?;
+            let slope = secant(last.get(), (z, value));
+            last.set((z, value));
+            Ok::<_, ()>((value, slope))
         })
         .ok()?;
-        let z = bracket.midpoint();
+        let z = root.last.x;
         let (traction, _, moment) = force_at(z, reaches)?;
         Some((z, traction, moment))
     }
