@@ -184,6 +184,10 @@ impl Ground for Shifted<'_> {
 pub struct Profile {
     name: String,
     points: Vec<Point>,
+    /// Each segment's length (`points[i]` to `points[i + 1]`): the circle test of
+    /// [`Ground::centre_height`], asked for every wheel at every iteration of the static
+    /// solver, needs it.
+    lengths: Vec<f64>,
 }
 
 impl Profile {
@@ -222,9 +226,14 @@ impl Profile {
     /// The points that matter within `[low, high]`: from the last one before it to the
     /// first one after it.
     fn window(&self, low: f64, high: f64) -> &[Point] {
+        &self.points[self.window_range(low, high)]
+    }
+
+    /// The indices of [`Self::window`]'s points.
+    fn window_range(&self, low: f64, high: f64) -> std::ops::Range<usize> {
         let start = self.first_at_or_after(low).saturating_sub(1);
         let end = (self.points.partition_point(|p| p.x <= high) + 1).min(self.points.len());
-        &self.points[start..end]
+        start..end
     }
 }
 
@@ -293,14 +302,15 @@ impl Ground for Profile {
         if x >= end.x {
             height = height.max(end.y + radius);
         }
-        let window = self.window(x - radius, x + radius);
+        let range = self.window_range(x - radius, x + radius);
+        let window = &self.points[range.clone()];
         for point in window {
             let dx = point.x - x;
             if dx.abs() <= radius {
                 height = height.max(point.y + (radius * radius - dx * dx).sqrt());
             }
         }
-        for pair in window.windows(2) {
+        for (pair, &length) in window.windows(2).zip(&self.lengths[range.start..]) {
             let (a, b) = (pair[0], pair[1]);
             let run = b.x - a.x;
             if run <= 0.0 {
@@ -316,7 +326,6 @@ impl Ground for Profile {
             }
             // The circle touches the line where its outward normal (−sin α, cos α) meets
             // the centre: at u = x + r sin α.
-            let length = run.hypot(rise);
             let (sin, cos) = (rise / length, run / length);
             let u = x + radius * sin;
             if (a.x..=b.x).contains(&u) {
@@ -491,14 +500,22 @@ impl TryFrom<&RawTerrain> for Profile {
         }
         match ValidationErrors::new("terrain", problems) {
             Some(errors) => Err(errors),
-            None => Ok(Profile {
-                name: raw.name.clone(),
-                points: raw
+            None => {
+                let points: Vec<Point> = raw
                     .points_mm
                     .iter()
                     .map(|[x, z]| Point::new(x * 1e-3, z * 1e-3))
-                    .collect(),
-            }),
+                    .collect();
+                let lengths = points
+                    .windows(2)
+                    .map(|pair| (pair[1].x - pair[0].x).hypot(pair[1].y - pair[0].y))
+                    .collect();
+                Ok(Profile {
+                    name: raw.name.clone(),
+                    points,
+                    lengths,
+                })
+            }
         }
     }
 }
