@@ -692,7 +692,7 @@ mod driving {
 /// moved from its balance by 0.1 mm of wheel travel down, and by 0.5 mm either way (not
 /// at the balance itself: there the static solver's wheels on level ground touch it at
 /// depth 0, where a difference of 1e-9 sees the contact start and the derivative does
-/// not; see `arm_jacobian_mismatch` for the rows left out).
+/// not; see `jacobian_mismatches` for the rows left out).
 #[test]
 fn the_arms_analytic_jacobian_is_the_differenced_one() {
     let vehicle = Vehicle::paper();
@@ -721,9 +721,9 @@ fn the_arms_analytic_jacobian_is_the_differenced_one() {
             let reaches: Vec<f64> = body.wheels.iter().map(|w| w.arm_angle.sin()).collect();
             for shift in [0.0003, -0.0017, 0.0017] {
                 let moved: Vec<f64> = reaches.iter().map(|s| s + shift).collect();
-                let (mismatch, rows) = solver
+                let [(mismatch, rows), (rates_mismatch, wheels)] = solver
                     .assembly
-                    .arm_jacobian_mismatch(
+                    .jacobian_mismatches(
                         &rigid,
                         (hint.link_angle, hint.hitch_height),
                         &ground,
@@ -733,17 +733,7 @@ fn the_arms_analytic_jacobian_is_the_differenced_one() {
                     .unwrap();
                 worst = worst.max(mismatch);
                 checked += rows;
-                let (mismatch, wheels) = solver
-                    .assembly
-                    .reach_rate_mismatch(
-                        &rigid,
-                        (hint.link_angle, hint.hitch_height),
-                        &ground,
-                        unit,
-                        &moved,
-                    )
-                    .unwrap();
-                worst_rates = worst_rates.max(mismatch);
+                worst_rates = worst_rates.max(rates_mismatch);
                 rated += wheels;
             }
         }

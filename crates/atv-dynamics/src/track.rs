@@ -1357,36 +1357,54 @@ impl UnitFrame {
 
 #[cfg(test)]
 impl Assembly<'_> {
-    /// How far the arms' analytic residual Jacobian of `unit` at `reaches`, in the pose
-    /// (ψ, Z_A) over `ground` (frame x; the reaches held to the arms' range), is from
-    /// forward differences: the largest
-    /// difference relative to its row's largest entry, with the number of rows compared.
-    /// Left out, where a difference of 1e-9 in reach straddles a kink the derivative does
-    /// not see: rows whose clamp is within 1e-6 of a bound (and wheels hanging free with
-    /// nothing to carry, whose residual is zero either way), and every row while a
-    /// contact is starting (cut less than 10 nm in). `None` outside the model.
-    pub(crate) fn arm_jacobian_mismatch(
+    /// The arms' Jacobian's and the reach rates' mismatches against forward differences
+    /// ([`UnitFrame::arm_jacobian_mismatch`], [`UnitFrame::reach_rate_mismatch`]) for
+    /// `unit` at `reaches` in the pose (ψ, Z_A) over `ground` (frame x). `None` outside
+    /// the model.
+    pub(crate) fn jacobian_mismatches(
         &self,
         rigid: &Rigid<'_>,
         (link_angle, hitch_height): (f64, f64),
         ground: &dyn Ground,
         unit: usize,
         reaches: &[f64],
-    ) -> Option<(f64, usize)> {
+    ) -> Option<[(f64, usize); 2]> {
         let pose = self.pose(&rigid.shape, link_angle, hitch_height)?;
         let frame = self.unit_frame(&pose, ground, unit).ok()?;
+        Some([
+            frame.arm_jacobian_mismatch(reaches),
+            frame.reach_rate_mismatch(reaches),
+        ])
+    }
+}
+
+#[cfg(test)]
+impl RunForces {
+    /// Whether a contact is starting (cut less than 10 nm in): a difference of 1e-9 in
+    /// reach sees it start, the derivative does not.
+    fn contact_starting(&self) -> bool {
+        self.bearings.iter().any(|(_, touch, _)| touch.depth < 1e-8)
+    }
+}
+
+#[cfg(test)]
+impl UnitFrame {
+    /// How far the arms' analytic residual Jacobian at `reaches` (held to the arms'
+    /// range) is from forward differences: the largest difference relative to its row's
+    /// largest entry, with the number of rows compared. Left out, where a difference of
+    /// 1e-9 in reach straddles a kink the derivative does not see: rows whose clamp is
+    /// within 1e-6 of a bound (and wheels hanging free with nothing to carry, whose
+    /// residual is zero either way), and every row while a contact is starting.
+    fn arm_jacobian_mismatch(&self, reaches: &[f64]) -> (f64, usize) {
+        let frame = self;
         let scale = frame.law.stiffness * frame.arm_length;
         let reaches: Vec<f64> = reaches
             .iter()
             .map(|s| s.clamp(frame.low, frame.high))
             .collect();
         let (r, forces) = frame.residual(&reaches, scale, true);
-        if forces
-            .bearings
-            .iter()
-            .any(|(_, touch, _)| touch.depth < 1e-8)
-        {
-            return Some((0.0, 0));
+        if forces.contact_starting() {
+            return (0.0, 0);
         }
         let analytic = frame.residual_bands(&reaches, &forces, scale);
         let differenced = frame.differenced_bands(&reaches, &r, scale);
@@ -1411,35 +1429,23 @@ impl Assembly<'_> {
             }
             rows += 1;
         }
-        Some((worst, rows))
+        (worst, rows)
     }
 
-    /// How far the run's reach rates ([`ReachRate`]: the total ground force and moment
-    /// of `unit` against each wheel's reach) are from forward differences of the totals
-    /// at `reaches` in the pose (ψ, Z_A) over `ground`: the largest difference relative to
-    /// the largest rate of its kind (force or moment, normal or friction part), with the
-    /// number of wheels compared. Left out as [`Self::arm_jacobian_mismatch`] leaves them.
-    pub(crate) fn reach_rate_mismatch(
-        &self,
-        rigid: &Rigid<'_>,
-        (link_angle, hitch_height): (f64, f64),
-        ground: &dyn Ground,
-        unit: usize,
-        reaches: &[f64],
-    ) -> Option<(f64, usize)> {
-        let pose = self.pose(&rigid.shape, link_angle, hitch_height)?;
-        let frame = self.unit_frame(&pose, ground, unit).ok()?;
+    /// How far the run's reach rates ([`ReachRate`]: its total ground force and moment
+    /// against each wheel's reach) at `reaches` are from forward differences of the
+    /// totals: the largest difference relative to the largest rate of its kind (force or
+    /// moment, normal or friction part), with the number of wheels compared; none while a
+    /// contact is starting or a contact changes under a difference.
+    fn reach_rate_mismatch(&self, reaches: &[f64]) -> (f64, usize) {
+        let frame = self;
         let reaches: Vec<f64> = reaches
             .iter()
             .map(|s| s.clamp(frame.low, frame.high - 1e-6))
             .collect();
         let forces = frame.forces(&reaches, true);
-        if forces
-            .bearings
-            .iter()
-            .any(|(_, touch, _)| touch.depth < 1e-8)
-        {
-            return Some((0.0, 0));
+        if forces.contact_starting() {
+            return (0.0, 0);
         }
         // (normal force, normal moment, friction force, friction moment) summed.
         let totals = |forces: &RunForces| {
@@ -1465,7 +1471,7 @@ impl Assembly<'_> {
             moved[j] += step;
             let there = totals(&frame.forces(&moved, true));
             if forces.bearings.len() != frame.forces(&moved, true).bearings.len() {
-                return Some((0.0, 0));
+                return (0.0, 0);
             }
             differenced.push(std::array::from_fn::<f64, 6, _>(|i| {
                 (there[i] - at[i]) / step
@@ -1498,7 +1504,7 @@ impl Assembly<'_> {
                 }
             }
         }
-        Some((worst, reaches.len()))
+        (worst, reaches.len())
     }
 }
 
@@ -1700,13 +1706,15 @@ impl Assembly<'_> {
     }
 
     /// Every unit's track at x = (ψ, Z_A, μ) with its arms at balanced `reaches` (from
-    /// [`Self::track_residual`], which this one's residuals repeat), and the residuals.
+    /// [`Self::track_residual`], which this one's residuals repeat), and the residuals;
+    /// the runs of the units `known` lists are those already evaluated there.
     fn track_state(
         &self,
         rigid: &Rigid<'_>,
         placement: &Placement<'_>,
         x: &[f64; 3],
         reaches: &[Vec<f64>],
+        known: &[&RunForces],
     ) -> Option<TrackState> {
         let pose = self.pose(&rigid.shape, x[0], x[1])?;
         let offset = placement.offset(&pose, self.envelope_radius);
@@ -1718,8 +1726,14 @@ impl Assembly<'_> {
                 let frame = self.unit_frame(&pose, &ground, unit).ok()?;
                 let reaches = reaches.get(unit)?;
                 (reaches.len() == frame.wheel_count()).then_some(())?;
-                frame.forces_into(reaches, true, &mut forces);
-                Some(frame.track(reaches.clone(), &forces, traction))
+                let run = match known.get(unit) {
+                    Some(run) => *run,
+                    None => {
+                        frame.forces_into(reaches, true, &mut forces);
+                        &forces
+                    }
+                };
+                Some(frame.track(reaches.clone(), run, traction))
             })
             .collect::<Option<Vec<_>>>()?;
         let residual = self.residual_of(&pose, &tracks, traction);
@@ -1892,12 +1906,12 @@ impl Assembly<'_> {
         let state = match latest.get() {
             // The same point bit for bit: its evaluation's reaches stand.
             Some(at) if at.iter().zip(&x).all(|(a, b)| a.to_bits() == b.to_bits()) => {
-                self.track_state(rigid, placement, &x, &carried.reaches)
+                self.track_state(rigid, placement, &x, &carried.reaches, &[])
             }
             _ => {
                 let CarriedReaches { reaches, solved } = &mut carried;
                 self.track_residual(rigid, placement, &x, reaches, ARMS_TOLERANCE, solved)
-                    .and_then(|_| self.track_state(rigid, placement, &x, solved))
+                    .and_then(|_| self.track_state(rigid, placement, &x, solved, &[]))
             }
         };
         let TrackState {
@@ -2121,7 +2135,7 @@ impl Assembly<'_> {
                             residual: residuals,
                             tracks,
                             offset,
-                        }) = self.track_state(rigid, placement, &x, &solved)
+                        }) = self.track_state(rigid, placement, &x, &solved, &[])
                     {
                         let span = self.vehicle.units()[0].pivot_span;
                         let norm = (residuals[0].abs() / self.weight)

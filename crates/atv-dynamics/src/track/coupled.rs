@@ -528,20 +528,31 @@ impl Assembly<'_> {
             pins = here.pins(s);
         }
         // An arm within round-off of a bound is on it (hanging free, or on its stop).
+        let mut moved = false;
         for (reaches, unit) in s.iter_mut().zip(&here.units) {
             for r in reaches.iter_mut() {
-                if *r > unit.high - 1e-12 {
-                    *r = unit.high;
+                let snapped = if *r > unit.high - 1e-12 {
+                    unit.high
                 } else if *r < unit.low + 1e-12 {
-                    *r = unit.low;
-                }
+                    unit.low
+                } else {
+                    *r
+                };
+                moved |= snapped.to_bits() != r.to_bits();
+                *r = snapped;
             }
         }
+        // The last evaluation's runs are the tracks' where no arm moved.
+        let known: Vec<&RunForces> = if moved {
+            Vec::new()
+        } else {
+            here.units.iter().map(|u| &u.forces).collect()
+        };
         let TrackState {
             residual,
             tracks,
             offset,
-        } = self.track_state(rigid, placement, &x, s)?;
+        } = self.track_state(rigid, placement, &x, s, &known)?;
         Some(TrackSolution {
             link_angle: x[0],
             hitch_height: x[1],
