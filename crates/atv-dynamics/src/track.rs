@@ -1006,20 +1006,7 @@ impl UnitFrame {
                 .or(first)
         };
         solved?;
-        // An arm within round-off of a bound is on it (hanging free, or on its stop).
-        let mut moved = false;
-        for s in reaches.iter_mut() {
-            let snapped = if *s > self.high - 1e-12 {
-                self.high
-            } else if *s < self.low + 1e-12 {
-                self.low
-            } else {
-                *s
-            };
-            moved |= snapped.to_bits() != s.to_bits();
-            *s = snapped;
-        }
-        if moved {
+        if snap_to_bounds(reaches, self.low, self.high) {
             self.forces_into(reaches, true, forces);
         }
         Ok(())
@@ -1170,6 +1157,24 @@ impl UnitFrame {
             Err(TrackFailure::Arms { norm: current })
         }
     }
+}
+
+/// An arm within round-off (1e-12) of a bound of its range is on it (hanging free, or on
+/// its stop): `reaches` moved there; whether any moved.
+fn snap_to_bounds(reaches: &mut [f64], low: f64, high: f64) -> bool {
+    let mut moved = false;
+    for s in reaches.iter_mut() {
+        let snapped = if *s > high - 1e-12 {
+            high
+        } else if *s < low + 1e-12 {
+            low
+        } else {
+            *s
+        };
+        moved |= snapped.to_bits() != s.to_bits();
+        *s = snapped;
+    }
+    moved
 }
 
 /// The bar law at one wheel of a point of the arms' Newton.

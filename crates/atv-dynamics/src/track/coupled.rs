@@ -13,7 +13,7 @@ use atv_numeric::{solve_small, solve_tridiagonal_into};
 
 use super::{
     ARMS_TOLERANCE, ArmBands, Balance, BarAt, MAX_REACH_STEP, Placement, PoseJacobian, RunForces,
-    TRACK_TOLERANCE, TrackSolution, TrackState,
+    TRACK_TOLERANCE, TrackSolution, TrackState, snap_to_bounds,
 };
 use crate::assembly::{Assembly, Rigid};
 
@@ -527,20 +527,9 @@ impl Assembly<'_> {
             std::mem::swap(here, trial);
             pins = here.pins(s);
         }
-        // An arm within round-off of a bound is on it (hanging free, or on its stop).
         let mut moved = false;
         for (reaches, unit) in s.iter_mut().zip(&here.units) {
-            for r in reaches.iter_mut() {
-                let snapped = if *r > unit.high - 1e-12 {
-                    unit.high
-                } else if *r < unit.low + 1e-12 {
-                    unit.low
-                } else {
-                    *r
-                };
-                moved |= snapped.to_bits() != r.to_bits();
-                *r = snapped;
-            }
+            moved |= snap_to_bounds(reaches, unit.low, unit.high);
         }
         // The last evaluation's runs are the tracks' where no arm moved.
         let known: Vec<&RunForces> = if moved {
