@@ -555,8 +555,9 @@ impl UnitFrame {
         out
     }
 
-    /// [`Self::forces`] into `out` (its buffers reused: this runs for every evaluation of
-    /// every arm), with the working buffers of this thread's [`SCRATCH`].
+    /// The run's forces at `reaches` into `out` (its buffers reused: this runs for every
+    /// evaluation of every arm; the bearings listed only when `record`), with the working
+    /// buffers of this thread's [`SCRATCH`].
     fn forces_into(&self, reaches: &[f64], record: bool, out: &mut RunForces) {
         SCRATCH.with_borrow_mut(|scratch| self.forces_with(reaches, record, out, scratch));
     }
@@ -918,7 +919,8 @@ impl UnitFrame {
         self.residual_with_bars(reaches, scale, record, residual, &mut bars, forces);
     }
 
-    /// [`Self::residual_into`], with the bar law at each wheel into `bars` (for
+    /// The complementarity residual of the arms' balance at `reaches` (as `residual_into`
+    /// in the tests), with the bar law at each wheel into `bars` (for
     /// [`Self::residual_bands_into`]: the bar law evaluated once per wheel and point).
     fn residual_with_bars(
         &self,

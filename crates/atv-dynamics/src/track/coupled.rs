@@ -3,11 +3,17 @@
 //! ([`Assembly::solve_tracks_with`]) balances every arm afresh at each pose it tries.
 //!
 //! The Jacobian: the arms' rows in their reaches are the run's tridiagonal bands and the
-//! pose's rows in the reaches the runs' [`ReachRate`]s (both analytic), the column in λ
-//! is the friction's (the residual is linear in λ), and the columns in ψ and Z_A forward
-//! differences at fixed reaches. The step eliminates the reaches (a tridiagonal solve per
-//! unit); the 3 × 3 Schur complement left is the pose's Jacobian with the arms balanced,
-//! handed on as the nested solve's carried Jacobian.
+//! pose's rows in the reaches the runs' reach rates ([`super::ReachRate`]; both
+//! analytic), the column in λ is the friction's (the residual is linear in λ), and the
+//! columns in ψ and Z_A forward differences at fixed reaches at the start, carried by
+//! Broyden's update after (and differenced afresh where a step does not cut the pose's
+//! residual fivefold, or leads nowhere). The step eliminates the reaches (a tridiagonal solve per unit); the 3 × 3
+//! Schur complement left is the pose's Jacobian with the arms balanced, handed on as the
+//! nested solve's carried Jacobian. A wheel the clamp holds at a bound of its range is
+//! pinned to the bound, which moves with the unit's pitch. The arms are balanced (to
+//! [`PRESOLVE_TOLERANCE`]) before the first step; the solve gives up — the nested one
+//! decides — after [`MAX_ITERATIONS`], on a line search that fails with fresh columns, or
+//! beyond one largest step from its start.
 
 use atv_numeric::{solve_small, solve_tridiagonal_into};
 
