@@ -815,34 +815,38 @@ impl UnitFrame {
                                 d_t * force * normal + t * d_force * normal - t * force * d_normal;
                             (d_front_share, d_back_share, d_force, d_normal)
                         };
-                        // The whole contact's force (both shares) for the run's total: the
-                        // touch's normal is −n_s.
+                        // Each end's wheel moved in turn: its own share's change on its
+                        // diagonal, the other end's share's on that wheel's band towards it
+                        // (lower for the rear end, upper for the front), and the whole
+                        // contact's force (both shares; the touch's normal is −n_s) for the
+                        // run's total.
                         let friction = self.friction(true);
-                        if (1..=n).contains(&front) {
-                            let (on_front, on_back, d_force, d_normal) =
-                                share_change(moves(front), Vector2::zeros());
-                            dcarried[front - 1][1] += on_front;
-                            if (1..=n).contains(&back) {
-                                dcarried[back - 1][0] += on_back;
+                        for moved_front in [true, false] {
+                            let (moved, other, band) = if moved_front {
+                                (front, back, 0)
+                            } else {
+                                (back, front, 2)
+                            };
+                            if !(1..=n).contains(&moved) {
+                                continue;
                             }
-                            reach_rates[front - 1].add(
-                                *v,
-                                normal,
-                                force,
-                                friction,
-                                d_force,
-                                -d_normal,
-                                Vector2::zeros(),
-                            );
-                        }
-                        if (1..=n).contains(&back) {
+                            let (d_front, d_back) = if moved_front {
+                                (moves(front), Vector2::zeros())
+                            } else {
+                                (Vector2::zeros(), moves(back))
+                            };
                             let (on_front, on_back, d_force, d_normal) =
-                                share_change(Vector2::zeros(), moves(back));
-                            dcarried[back - 1][1] += on_back;
-                            if (1..=n).contains(&front) {
-                                dcarried[front - 1][2] += on_front;
+                                share_change(d_front, d_back);
+                            let (on_moved, on_other) = if moved_front {
+                                (on_front, on_back)
+                            } else {
+                                (on_back, on_front)
+                            };
+                            dcarried[moved - 1][1] += on_moved;
+                            if (1..=n).contains(&other) {
+                                dcarried[other - 1][band] += on_other;
                             }
-                            reach_rates[back - 1].add(
+                            reach_rates[moved - 1].add(
                                 *v,
                                 normal,
                                 force,
