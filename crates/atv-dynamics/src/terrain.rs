@@ -427,12 +427,25 @@ fn solve_placed(
         terrain: ground,
         at: PlacedAt::Anchor(anchor, position),
     };
+    // Back on ground level under the whole vehicle after an obstacle, the static solver's
+    // answer stands again, as it did before the vehicle met the obstacle: the track
+    // model's start is handed on as a level one.
+    let level_again = near
+        .filter(|n| {
+            n.start.track_model
+                && level_height_under(vehicle, &anchored.ground(-n.origin_x), &n.attitude).is_some()
+        })
+        .map(|n| TerrainStart {
+            track_model: false,
+            jacobian: None,
+            ..n.start.clone()
+        });
     let solved = solve_placed_at(
         vehicle,
         &anchored,
         offset,
         stroke_changes,
-        near.map(|n| &n.start),
+        level_again.as_ref().or(near.map(|n| &n.start)),
         position,
         settle,
     );

@@ -1,8 +1,12 @@
 //! A wall replayed under its plan at 1 mm steps, timed: a profiling aid
 //! (`perf record target/release/examples/wall_replay`); the benchmark is `benches/crossing.rs`.
-//! Arguments: runs (3), wall height in mm (400), a vehicle file (the paper's).
+//! Arguments: runs (3), wall height in mm (400), a vehicle file (the paper's). Environment:
+//! `STEP_MM` (1), `TERRAIN` (a terrain file crossed at neutral strokes instead of the wall),
+//! `DUMP` (a file to write every sample to).
 
-use atv_planning::{CrossRequest, PlanRequest, plan_wall_crossing, replay_wall_plan};
+use atv_planning::{
+    CrossRequest, PlanRequest, Schedule, plan_wall_crossing, replay_wall_plan, simulate_crossing,
+};
 use atv_vehicle::Vehicle;
 
 fn main() {
@@ -25,9 +29,46 @@ fn main() {
         step: step_mm * 1e-3,
         ..CrossRequest::default()
     };
+    let terrain = std::env::var("TERRAIN").ok().map(|path| {
+        let text = std::fs::read_to_string(path).expect("the terrain file");
+        atv_terrain::load(&text).expect("a valid terrain")
+    });
+    let neutral = Schedule::Fixed(vec![0.0; vehicle.cylinder_count()]);
     for _ in 0..runs {
         let started = std::time::Instant::now();
-        let crossing = replay_wall_plan(&vehicle, &plan, &request).expect("a replay");
+        let crossing = match &terrain {
+            Some(terrain) => {
+                simulate_crossing(&vehicle, terrain, &neutral, &request).map_err(|e| e.to_string())
+            }
+            None => replay_wall_plan(&vehicle, &plan, &request).map_err(|e| e.to_string()),
+        }
+        .expect("a crossing");
+        // DUMP=FILE: every sample's position, unit pitches, clearance, required friction,
+        // origin and contact count, to compare two builds' answers.
+        if let Some(path) = std::env::var_os("DUMP") {
+            use std::io::Write;
+            let mut out = std::fs::File::create(path).expect("the dump file");
+            for c in &crossing.samples {
+                let a = &c.attitude;
+                let pitches: Vec<String> = a
+                    .attitude
+                    .units
+                    .iter()
+                    .map(|u| format!("{:.12e}", u.pitch))
+                    .collect();
+                writeln!(
+                    out,
+                    "{:.12e} {} {:.12e} {:.12e} {:.12e} {}",
+                    c.position,
+                    pitches.join(" "),
+                    a.clearance.distance,
+                    c.required_friction,
+                    a.origin_x,
+                    a.contacts.len()
+                )
+                .expect("the dump written");
+            }
+        }
         println!(
             "{} samples, crosses {}, {:.1} ms, failure {:?}",
             crossing.samples.len(),
