@@ -319,6 +319,15 @@ impl Anchor {
         }
     }
 
+    /// ∂[`Anchor::pose_x`]/∂ψ: the leading edge moves with the sprocket's centre.
+    pub(crate) fn pose_x_rate(self, pose: &atv_kinematics::ChainPose<'_, '_>) -> f64 {
+        let point = match self {
+            Anchor::LeadingEdge => pose.body(0).sprocket(),
+            Anchor::FrontPivot => pose.pivot_line(0).0,
+        };
+        pose.turn_rate(point).x
+    }
+
     /// The anchor's x in the frame of `attitude`.
     fn x(self, vehicle: &Vehicle, attitude: &StaticAttitude) -> f64 {
         match self {

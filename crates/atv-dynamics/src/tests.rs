@@ -747,3 +747,68 @@ fn the_arms_analytic_jacobian_is_the_differenced_one() {
         "reach rates: worst relative difference {worst_rates:e}"
     );
 }
+
+/// The coupled Newton's ψ and Z_A columns (the runs' pose rates, the bar law's pitch rate,
+/// wheels at a bound following it) are forward differences of its evaluation: along the
+/// paper vehicle's climb of the 400 mm wall at neutral, at the balanced reaches and with
+/// every reach moved off them, at traction utilisations 0 and 0.5. (Measured: 42,036
+/// entries, the worst 5.3e-5 of its kind's largest — round-off in the arms' rows of a unit
+/// in the air, whose entries are all below 2e-3.)
+#[test]
+fn the_coupled_pose_columns_are_the_differenced_ones() {
+    use crate::track::{PlacedAt, Placement};
+    let vehicle = Vehicle::paper();
+    let wall = atv_terrain::load(
+        r#"{"name": "400 mm wall", "points_mm": [[0, 0], [1000, 0], [1000, 400], [1600, 400], [1600, 0]]}"#,
+    )
+    .unwrap();
+    let strokes = [0.0, 0.0];
+    let mut near: Option<TerrainAttitude> = None;
+    let (mut compared, mut worst) = (0, 0.0_f64);
+    for step in 0..=240 {
+        let position = 0.9 + 0.005 * f64::from(step);
+        let Ok(on) = solve_on_terrain_from(&vehicle, &wall, &strokes, position, near.as_ref())
+        else {
+            break;
+        };
+        let ground = atv_terrain::Shifted {
+            ground: &wall,
+            offset: -on.origin_x,
+        };
+        let solver = StaticSolver::on_ground(&vehicle, &ground);
+        let rigid = solver.rigid(&strokes).unwrap();
+        let placement = Placement {
+            terrain: &wall,
+            at: PlacedAt::Anchor(Anchor::LeadingEdge, position),
+        };
+        let hint = on.attitude.hint();
+        let balanced: Vec<Vec<f64>> = on
+            .attitude
+            .units
+            .iter()
+            .map(|body| body.wheels.iter().map(|w| w.arm_angle.sin()).collect())
+            .collect();
+        for shift in [0.0, 0.0003, -0.0017] {
+            let reaches: Vec<Vec<f64>> = balanced
+                .iter()
+                .map(|unit| unit.iter().map(|s| s + shift).collect())
+                .collect();
+            for lambda in [0.0, 0.5] {
+                let (mismatch, entries) = solver
+                    .assembly
+                    .pose_column_mismatch(
+                        &rigid,
+                        &placement,
+                        [hint.link_angle, hint.hitch_height, lambda],
+                        &reaches,
+                    )
+                    .unwrap();
+                worst = worst.max(mismatch);
+                compared += entries;
+            }
+        }
+        near = Some(on);
+    }
+    assert!(compared > 10_000, "{compared} entries compared");
+    assert!(worst < 1e-4, "worst relative difference {worst:e}");
+}

@@ -375,6 +375,12 @@ struct UnitFrame {
     /// Reach bounds (sin of the stop and free arm angles).
     low: f64,
     high: f64,
+    /// With the pose's rates asked for ([`Self::with_pose_rates`]): how each envelope's
+    /// centre (0 the sprocket, k + 1 wheel k at its fixed reach, n + 1 the idler) moves
+    /// against the ground with ψ and with Z_A, and how the ground moves in the frame (its
+    /// x; the placement's shift). Empty otherwise.
+    pose_moves: Vec<[Vector2<f64>; 2]>,
+    ground_moves: [Vector2<f64>; 2],
 }
 
 /// The buffers of a [`UnitFrame`], handed back to this thread's [`FRAMES`] when it is
@@ -385,6 +391,7 @@ struct FrameBuffers {
     ground: GroundNear,
     sprocket_touches: Vec<Touch>,
     idler_touches: Vec<Touch>,
+    pose_moves: Vec<[Vector2<f64>; 2]>,
 }
 
 impl Drop for UnitFrame {
@@ -394,6 +401,7 @@ impl Drop for UnitFrame {
             ground: std::mem::take(&mut self.ground),
             sprocket_touches: std::mem::take(&mut self.sprocket_touches),
             idler_touches: std::mem::take(&mut self.idler_touches),
+            pose_moves: std::mem::take(&mut self.pose_moves),
         };
         // At most a few frames live at once; at a thread's exit the pool may be gone.
         let _ = FRAMES.try_with(|pool| {
@@ -465,6 +473,11 @@ struct RunForces {
     load_bands: ArmBands,
     /// How the run's total ground force and moment change with each wheel's reach.
     reach_rates: Vec<ReachRate>,
+    /// With the frame's pose moves ([`UnitFrame::with_pose_rates`]): ∂carried_k/∂ψ and
+    /// ∂carried_k/∂Z_A at fixed reaches, and the run's total force and moment rates in ψ
+    /// and Z_A. Empty and zero otherwise.
+    pose_carried: Vec<[Vector2<f64>; 2]>,
+    pose_rates: [ReachRate; 2],
 }
 
 /// How the ground's total force and moment (about the frame origin) on one track side of
@@ -524,6 +537,27 @@ impl UnitFrame {
         self.pivots.len()
     }
 
+    /// Asks this frame's force runs for the pose's rates too ([`RunForces::pose_rates`]):
+    /// `pose` is the frame's, `offset_rate` ∂(placement offset)/∂ψ (the ground moves in
+    /// the frame by it; not with Z_A). The chain turns about the frame origin with ψ and
+    /// rises with Z_A; a wheel at a fixed reach moves with its pivot.
+    fn with_pose_rates(&mut self, pose: &ChainPose<'_, '_>, offset_rate: f64) {
+        let ground = [Vector2::new(offset_rate, 0.0), Vector2::zeros()];
+        let relative = |p: Point| {
+            [
+                pose.turn_rate(p) - ground[0],
+                Vector2::new(0.0, 1.0) - ground[1],
+            ]
+        };
+        let mut moves = std::mem::take(&mut self.pose_moves);
+        moves.clear();
+        moves.push(relative(self.sprocket));
+        moves.extend(self.pivots.iter().map(|&pivot| relative(pivot)));
+        moves.push(relative(self.idler));
+        self.pose_moves = moves;
+        self.ground_moves = ground;
+    }
+
     /// The friction coefficient a contact offers.
     fn friction(&self, on_edge: bool) -> f64 {
         if on_edge {
@@ -578,7 +612,16 @@ impl UnitFrame {
             carried_friction,
             load_bands,
             reach_rates,
+            pose_carried,
+            pose_rates,
         } = out;
+        // The pose's rates at fixed reaches, where asked for: every envelope moves.
+        let posed = !self.pose_moves.is_empty();
+        pose_carried.clear();
+        *pose_rates = [ReachRate::default(); 2];
+        if posed {
+            pose_carried.resize(n, [Vector2::zeros(); 2]);
+        }
         centres.clear();
         centres.extend((0..n).map(|k| self.centre(k, reaches[k])));
         let centres = &*centres;
@@ -682,23 +725,46 @@ impl UnitFrame {
                 let force = self.law.force(touch.depth);
                 if force > 0.0 {
                     // On a straight stretch the normal is fixed; the depth falls as the
-                    // centre moves along it.
-                    if (1..=n).contains(&e) {
-                        let centre_move = moves(e);
+                    // centre moves along it, and the centre's foot slides along it: the
+                    // force's and the point's changes for a move of the centre.
+                    let along = Vector2::new(touch.normal.y, -touch.normal.x);
+                    let rate = |centre_move: Vector2<f64>| {
                         let depth_rate = -touch.normal.dot(&centre_move);
-                        let d_force = self.law.slope(touch.depth) * depth_rate;
+                        (
+                            self.law.slope(touch.depth) * depth_rate,
+                            along * along.dot(&centre_move),
+                        )
+                    };
+                    let mu = self.friction(touch.on_edge);
+                    if (1..=n).contains(&e) {
+                        let (d_force, d_point) = rate(moves(e));
                         dcarried[e - 1][1] += d_force * touch.normal;
-                        // The foot of the centre slides along the stretch with it.
-                        let along = Vector2::new(touch.normal.y, -touch.normal.x);
                         reach_rates[e - 1].add(
                             touch.point,
                             touch.normal,
                             force,
-                            self.friction(touch.on_edge),
+                            mu,
                             d_force,
                             Vector2::zeros(),
-                            along * along.dot(&centre_move),
+                            d_point,
                         );
+                    }
+                    if posed {
+                        for q in 0..2 {
+                            let (d_force, d_point) = rate(self.pose_moves[e][q]);
+                            if (1..=n).contains(&e) {
+                                pose_carried[e - 1][q] += d_force * touch.normal;
+                            }
+                            pose_rates[q].add(
+                                touch.point,
+                                touch.normal,
+                                force,
+                                mu,
+                                d_force,
+                                Vector2::zeros(),
+                                d_point + self.ground_moves[q],
+                            );
+                        }
                     }
                     push(e, *touch, force, own, carried_friction, bearings);
                 }
@@ -758,25 +824,47 @@ impl UnitFrame {
                 };
                 match piece {
                     Piece::Envelope(e) => {
-                        if (1..=n).contains(&e) {
-                            // Along the line from the corner to the centre: the depth falls
-                            // with the centre's move along it, the normal turns with the
-                            // move across it.
-                            let centre_move = moves(e);
-                            let distance = (envelope(e) - v).norm();
+                        // Along the line from the corner to the centre: the depth falls
+                        // with the centre's move along it, the normal turns with the
+                        // move across it (the force's and the normal's changes).
+                        let distance = (envelope(e) - v).norm();
+                        let rate = |centre_move: Vector2<f64>| {
                             let along = normal.dot(&centre_move);
-                            let turn = (centre_move - along * normal) / distance;
-                            dcarried[e - 1][1] +=
-                                -self.law.slope(depth) * along * normal + force * turn;
+                            (
+                                -self.law.slope(depth) * along,
+                                (centre_move - along * normal) / distance,
+                            )
+                        };
+                        if (1..=n).contains(&e) {
+                            let (d_force, turn) = rate(moves(e));
+                            dcarried[e - 1][1] += d_force * normal + force * turn;
                             reach_rates[e - 1].add(
                                 *v,
                                 normal,
                                 force,
                                 self.friction(true),
-                                -self.law.slope(depth) * along,
+                                d_force,
                                 turn,
                                 Vector2::zeros(),
                             );
+                        }
+                        if posed {
+                            for q in 0..2 {
+                                let (d_force, turn) = rate(self.pose_moves[e][q]);
+                                if (1..=n).contains(&e) {
+                                    pose_carried[e - 1][q] += d_force * normal + force * turn;
+                                }
+                                // The corner moves with the ground.
+                                pose_rates[q].add(
+                                    *v,
+                                    normal,
+                                    force,
+                                    self.friction(true),
+                                    d_force,
+                                    turn,
+                                    self.ground_moves[q],
+                                );
+                            }
                         }
                         push(e, touch, force, own, carried_friction, bearings)
                     }
@@ -855,6 +943,30 @@ impl UnitFrame {
                                 -d_normal,
                                 Vector2::zeros(),
                             );
+                        }
+                        // Both ends move with the pose; the corner with the ground.
+                        if posed {
+                            for q in 0..2 {
+                                let (on_front, on_back, d_force, d_normal) = share_change(
+                                    self.pose_moves[front][q],
+                                    self.pose_moves[back][q],
+                                );
+                                if (1..=n).contains(&front) {
+                                    pose_carried[front - 1][q] += on_front;
+                                }
+                                if (1..=n).contains(&back) {
+                                    pose_carried[back - 1][q] += on_back;
+                                }
+                                pose_rates[q].add(
+                                    *v,
+                                    normal,
+                                    force,
+                                    friction,
+                                    d_force,
+                                    -d_normal,
+                                    self.ground_moves[q],
+                                );
+                            }
                         }
                         if (1..=n).contains(&front) {
                             shares[front - 1] += (1.0 - t) * force * normal;
@@ -949,7 +1061,11 @@ impl UnitFrame {
             } else {
                 arm.dload.1
             };
-            bars.push(BarAt { free, slope });
+            bars.push(BarAt {
+                free,
+                slope,
+                pitch_rate: arm.dload.0,
+            });
         }
     }
 
@@ -1190,6 +1306,8 @@ struct BarAt {
     free: f64,
     /// ∂(bar load)/∂reach.
     slope: f64,
+    /// ∂(bar load)/∂(unit pitch) at the reach.
+    pitch_rate: f64,
 }
 
 /// A tridiagonal matrix over a unit's wheels (row k: ∂/∂reach of wheels k − 1, k, k + 1).
@@ -1295,6 +1413,12 @@ impl Assembly<'_> {
             edge_friction: self.vehicle.ground().edge_friction_coefficient,
             low: stop_angle.sin(),
             high: free_angle.sin(),
+            pose_moves: {
+                let mut moves = reused.pose_moves;
+                moves.clear();
+                moves
+            },
+            ground_moves: [Vector2::zeros(); 2],
         })
     }
 
@@ -1576,6 +1700,14 @@ impl<'g> Placement<'g> {
         match self.at {
             PlacedAt::Anchor(anchor, position) => anchor.pose_x(pose, radius) - position,
             PlacedAt::Offset(offset) => offset,
+        }
+    }
+
+    /// ∂[`Self::offset`]/∂ψ (the anchor is rigid on the first unit; Z_A moves no x).
+    fn offset_rate(&self, pose: &ChainPose<'_, '_>) -> f64 {
+        match self.at {
+            PlacedAt::Anchor(anchor, _) => anchor.pose_x_rate(pose),
+            PlacedAt::Offset(_) => 0.0,
         }
     }
 

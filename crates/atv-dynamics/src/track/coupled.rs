@@ -2,18 +2,21 @@
 //! evaluation is one run of each unit's forces at fixed reaches, where the nested solve
 //! ([`Assembly::solve_tracks_with`]) balances every arm afresh at each pose it tries.
 //!
-//! The Jacobian: the arms' rows in their reaches are the run's tridiagonal bands and the
-//! pose's rows in the reaches the runs' reach rates ([`super::ReachRate`]; both
-//! analytic), the column in λ is the friction's (the residual is linear in λ), and the
-//! columns in ψ and Z_A forward differences at fixed reaches at the start, carried by
-//! Broyden's update after (and differenced afresh where a step does not cut the pose's
-//! residual fivefold, or leads nowhere). The step eliminates the reaches (a tridiagonal solve per unit); the 3 × 3
-//! Schur complement left is the pose's Jacobian with the arms balanced, handed on as the
-//! nested solve's carried Jacobian. A wheel the clamp holds at a bound of its range is
-//! pinned to the bound, which moves with the unit's pitch. The arms are balanced (to
-//! [`PRESOLVE_TOLERANCE`]) before the first step; the solve gives up — the nested one
-//! decides — after [`MAX_ITERATIONS`], on a line search that fails with fresh columns, or
-//! beyond one largest step from its start.
+//! The Jacobian, all analytic: the arms' rows in their reaches are the run's tridiagonal
+//! bands and the pose's rows in the reaches the runs' reach rates ([`super::ReachRate`]),
+//! the column in λ is the friction's (the residual is linear in λ), and the columns in ψ
+//! and Z_A at fixed reaches ([`Evaluated::columns_into`]) the runs' pose rates (every
+//! envelope moving with the rigid chain against the ground, which moves with the
+//! placement), the bar law's pitch rate and the arm bounds' (wheels pinned at a bound
+//! following it). (Forward-differenced once per solve and carried by Broyden's update,
+//! 2026-12-21, these columns cost two evaluations a solve and, stale, a third step: 14 %
+//! more instructions on the 400 mm replay.) The step eliminates the reaches (a
+//! tridiagonal solve per unit); the 3 × 3 Schur complement left is the pose's Jacobian
+//! with the arms balanced, handed on as the nested solve's carried Jacobian. A wheel the
+//! clamp holds at a bound of its range is pinned to the bound, which moves with the unit's
+//! pitch. The arms are balanced (to [`PRESOLVE_TOLERANCE`]) before the first step; the
+//! solve gives up — the nested one decides — after [`MAX_ITERATIONS`], on a line search
+//! that fails, or beyond one largest step from its start.
 
 use atv_numeric::{solve_small, solve_tridiagonal_into};
 
@@ -30,8 +33,6 @@ use crate::assembly::{Assembly, Rigid};
 const PRESOLVE_TOLERANCE: f64 = 1e-6;
 /// The arms' residual weighed against the pose's scaled one in the line search's merit.
 const ARMS_WEIGHT: f64 = 1e3;
-/// Forward-difference steps in ψ (rad) and Z_A (m).
-const STEPS: [f64; 2] = [1e-8, 1e-8];
 /// The largest reach (sin of the arm angle) a step may take an arm to: inside the arm
 /// law's domain.
 const MAX_REACH: f64 = 0.999;
@@ -49,93 +50,12 @@ enum Pin {
     Stop,
 }
 
-/// The columns of the coupled Jacobian in ψ and Z_A at fixed reaches: the pose's rows and
-/// every unit's arms' rows.
+/// The columns of the coupled Jacobian in ψ and Z_A at fixed reaches (pinned wheels
+/// following their bounds): the pose's rows and every unit's arms' rows.
 #[derive(Default)]
 struct PoseColumns {
     pose: [[f64; 3]; 2],
     arms: Vec<Vec<[f64; 2]>>,
-}
-
-impl PoseColumns {
-    /// Broyden's update with the step from (x, s) (evaluated as `before`) to (xt, st)
-    /// (`after`): the change the analytic columns (reaches, λ) do not explain is charged
-    /// to the ψ and Z_A columns. Wheels held at a bound take no part (their reach follows
-    /// the bound).
-    #[allow(clippy::too_many_arguments)]
-    fn broyden(
-        &mut self,
-        x: &[f64; 3],
-        xt: &[f64; 3],
-        s: &[Vec<f64>],
-        st: &[Vec<f64>],
-        pins: &[Vec<Pin>],
-        before: &Evaluated,
-        after: &Evaluated,
-    ) {
-        let step = [xt[0] - x[0], xt[1] - x[1]];
-        let squared = step[0] * step[0] + step[1] * step[1];
-        if squared <= 0.0 {
-            return;
-        }
-        let lambda_step = xt[2] - x[2];
-        let reach_step = |unit: usize, k: usize| {
-            let pinned = pins
-                .get(unit)
-                .and_then(|p| p.get(k))
-                .is_some_and(|p| *p != Pin::None);
-            if pinned {
-                0.0
-            } else {
-                st[unit][k] - s[unit][k]
-            }
-        };
-        let mut explained: [f64; 3] = std::array::from_fn(|row| {
-            before.traction_column[row] * lambda_step
-                + self.pose[0][row] * step[0]
-                + self.pose[1][row] * step[1]
-        });
-        for (unit, work) in before.units.iter().enumerate() {
-            for (k, rate) in work.forces.reach_rates.iter().enumerate() {
-                let b = rate.pose_rows(x[2]);
-                let d = reach_step(unit, k);
-                for (explained, b) in explained.iter_mut().zip(b) {
-                    *explained += b * d;
-                }
-            }
-        }
-        for (row, explained) in explained.iter().enumerate() {
-            let miss = after.residual[row] - before.residual[row] - explained;
-            self.pose[0][row] += miss * step[0] / squared;
-            self.pose[1][row] += miss * step[1] / squared;
-        }
-        for (unit, (arms, (b, a))) in self
-            .arms
-            .iter_mut()
-            .zip(before.units.iter().zip(&after.units))
-            .enumerate()
-        {
-            let n = arms.len();
-            for (k, column) in arms.iter_mut().enumerate() {
-                if pins[unit][k] != Pin::None {
-                    continue;
-                }
-                let bands = &b.bands;
-                let mut explained = bands.diagonal[k] * reach_step(unit, k)
-                    + column[0] * step[0]
-                    + column[1] * step[1];
-                if k > 0 {
-                    explained += bands.lower[k] * reach_step(unit, k - 1);
-                }
-                if k + 1 < n {
-                    explained += bands.upper[k] * reach_step(unit, k + 1);
-                }
-                let miss = a.residual[k] - b.residual[k] - explained;
-                column[0] += miss * step[0] / squared;
-                column[1] += miss * step[1] / squared;
-            }
-        }
-    }
 }
 
 /// The coupled Newton's buffers, one set per thread (a solve at every step of a crossing).
@@ -144,8 +64,6 @@ struct CoupledWork {
     s: Vec<Vec<f64>>,
     here: Evaluated,
     trial: Evaluated,
-    shifted: Evaluated,
-    held: Vec<Vec<f64>>,
     st: Vec<Vec<f64>>,
     ds: Vec<Vec<f64>>,
     responses: Vec<[Vec<f64>; 3]>,
@@ -171,6 +89,11 @@ struct UnitWork {
     high: f64,
     /// c, the arms' residual scale.
     scale: f64,
+    /// ∂(stop bound)/∂(unit pitch) and ∂(free bound)/∂(unit pitch): cos of each angle.
+    stop_rate: f64,
+    free_rate: f64,
+    /// ∂(the unit's weight's moment about the frame origin)/∂ψ.
+    weight_moment_rate: f64,
 }
 
 /// An evaluation at (x, reaches): the pose's residual, ∂/∂λ of it, and every unit's.
@@ -204,12 +127,78 @@ impl Evaluated {
             .collect()
     }
 
-    /// The pose's scaled residual, max-norm.
-    fn pose_norm(&self, scales: &[f64; 3]) -> f64 {
-        self.residual
-            .iter()
-            .zip(scales)
-            .fold(0.0_f64, |m, (r, s)| m.max((r / s).abs()))
+    /// The columns in ψ and Z_A at the reaches `reaches` it was evaluated at, wheels held
+    /// at a bound by `pins` following it, at traction utilisation `lambda`, into
+    /// `columns`: from the runs' pose rates, the bar law's pitch rate and the bounds'.
+    fn columns_into(
+        &self,
+        reaches: &[Vec<f64>],
+        pins: &[Vec<Pin>],
+        lambda: f64,
+        columns: &mut PoseColumns,
+    ) {
+        // The unit's pitch turns with ψ, not with Z_A.
+        const PITCH_RATE: [f64; 2] = [1.0, 0.0];
+        columns.pose = [[0.0; 3]; 2];
+        columns.arms.resize_with(self.units.len(), Vec::new);
+        for (unit, (work, arms)) in self.units.iter().zip(columns.arms.iter_mut()).enumerate() {
+            let n = work.residual.len();
+            arms.clear();
+            arms.resize(n, [0.0; 2]);
+            let forces = &work.forces;
+            for (column, rate) in columns.pose.iter_mut().zip(&forces.pose_rates) {
+                for (entry, row) in column.iter_mut().zip(rate.pose_rows(lambda)) {
+                    *entry += row;
+                }
+            }
+            columns.pose[0][1] += work.weight_moment_rate;
+            for k in 0..n {
+                let pin = pins
+                    .get(unit)
+                    .and_then(|p| p.get(k))
+                    .copied()
+                    .unwrap_or(Pin::None);
+                let bar = &work.bars[k];
+                let bound_rate = match pin {
+                    Pin::Free => Some(work.free_rate),
+                    Pin::Stop => Some(work.stop_rate),
+                    Pin::None => None,
+                };
+                for q in 0..2 {
+                    if let Some(bound_rate) = bound_rate {
+                        // The reach follows its bound (its own row stays zero): the
+                        // neighbours' rows and the pose's move with it.
+                        let ds = bound_rate * PITCH_RATE[q];
+                        for (entry, row) in columns.pose[q]
+                            .iter_mut()
+                            .zip(forces.reach_rates[k].pose_rows(lambda))
+                        {
+                            *entry += row * ds;
+                        }
+                        if k > 0 {
+                            arms[k - 1][q] += work.bands.upper[k - 1] * ds;
+                        }
+                        if k + 1 < n {
+                            arms[k + 1][q] += work.bands.lower[k + 1] * ds;
+                        }
+                        continue;
+                    }
+                    // r = s − clamp(s + (bar load − ground load) / c, stop, free).
+                    arms[k][q] += if bar.free >= work.high {
+                        -work.free_rate * PITCH_RATE[q]
+                    } else if bar.free <= work.low {
+                        -work.stop_rate * PITCH_RATE[q]
+                    } else {
+                        let reach = reaches[unit][k];
+                        let cos = (1.0 - reach * reach).max(f64::MIN_POSITIVE).sqrt();
+                        let carried = forces.pose_carried[k][q];
+                        // The load is F_z − F_x tan θ, θ fixed with the reach.
+                        let load_rate = carried.y - carried.x * reach / cos;
+                        -(bar.pitch_rate * PITCH_RATE[q] - load_rate) / work.scale
+                    };
+                }
+            }
+        }
     }
 
     /// The line search's merit and whether it has converged.
@@ -248,12 +237,16 @@ impl Assembly<'_> {
     ) -> Option<()> {
         let pose = self.pose(&rigid.shape, x[0], x[1])?;
         let ground = placement.ground(placement.offset(&pose, self.envelope_radius));
+        let offset_rate = placement.offset_rate(&pose);
         let traction = x[2];
         let mut balance = Balance::new(self.weight);
         let mut by_traction = Balance::new(0.0);
         out.units.resize_with(self.unit_count(), UnitWork::default);
         for (unit, work) in out.units.iter_mut().enumerate() {
-            let frame = self.unit_frame(&pose, &ground, unit).ok()?;
+            let mut frame = self.unit_frame(&pose, &ground, unit).ok()?;
+            if jacobian {
+                frame.with_pose_rates(&pose, offset_rate);
+            }
             let s = reaches.get_mut(unit)?;
             (s.len() == frame.wheel_count()).then_some(())?;
             // A wheel held at a bound stays on it: the bound moves with the unit's pitch.
@@ -269,6 +262,8 @@ impl Assembly<'_> {
             work.scale = frame.law.stiffness * frame.arm_length;
             work.low = frame.low;
             work.high = frame.high;
+            work.stop_rate = frame.pitched.stop_sin_cos().1;
+            work.free_rate = frame.pitched.free_sin_cos().1;
             frame.residual_with_bars(
                 s,
                 work.scale,
@@ -290,51 +285,12 @@ impl Assembly<'_> {
             self.bear_weight(&mut balance, &pose, unit);
             if jacobian {
                 frame.residual_bands_into(&work.bars, &work.forces, work.scale, &mut work.bands);
+                let weight = self.vehicle.units()[unit].mass * self.vehicle.gravity();
+                work.weight_moment_rate = -weight * self.centre_of_mass(&pose, unit).1;
             }
         }
         out.residual = balance.residual();
         out.traction_column = by_traction.residual();
-        Some(())
-    }
-
-    /// The ψ and Z_A columns at (x, s) (evaluated as `here`) by forward differences at
-    /// fixed reaches (pinned wheels following their bounds), into `columns`.
-    #[allow(clippy::too_many_arguments)]
-    fn difference_columns(
-        &self,
-        rigid: &Rigid<'_>,
-        placement: &Placement<'_>,
-        x: &[f64; 3],
-        s: &[Vec<f64>],
-        pins: &[Vec<Pin>],
-        here: &Evaluated,
-        held: &mut Vec<Vec<f64>>,
-        shifted: &mut Evaluated,
-        columns: &mut PoseColumns,
-    ) -> Option<()> {
-        columns.pose = [[0.0; 3]; 2];
-        columns.arms.resize_with(here.units.len(), Vec::new);
-        for (unit, arms) in columns.arms.iter_mut().enumerate() {
-            arms.clear();
-            arms.resize(here.units[unit].residual.len(), [0.0; 2]);
-        }
-        for (i, step) in STEPS.iter().enumerate() {
-            let mut moved = *x;
-            moved[i] += step;
-            held.resize_with(s.len(), Vec::new);
-            for (h, s) in held.iter_mut().zip(s) {
-                h.clone_from(s);
-            }
-            self.coupled_evaluate(rigid, placement, &moved, held, pins, false, shifted)?;
-            for row in 0..3 {
-                columns.pose[i][row] = (shifted.residual[row] - here.residual[row]) / step;
-            }
-            for ((arms, a), b) in columns.arms.iter_mut().zip(&shifted.units).zip(&here.units) {
-                for ((column, a), b) in arms.iter_mut().zip(&a.residual).zip(&b.residual) {
-                    column[i] = (a - b) / step;
-                }
-            }
-        }
         Some(())
     }
 
@@ -366,8 +322,6 @@ impl Assembly<'_> {
             s,
             here,
             trial,
-            shifted,
-            held,
             st,
             ds,
             responses,
@@ -388,31 +342,16 @@ impl Assembly<'_> {
         let mut pins = here.pins(s);
         let (mut merit, mut converged) = here.merit(&scales);
         let mut reduced: Option<PoseJacobian> = None;
-        for buffer in [&mut *held, &mut *st, &mut *ds] {
+        for buffer in [&mut *st, &mut *ds] {
             buffer.clone_from(s);
         }
-        // The ψ and Z_A columns are differenced at the first step (not before: one start
-        // in 20 on the 400 mm replay needs no step). (Carried from the step before, as the
-        // pose's Jacobian is, they cost more than they save: measured, 5 % more
-        // instructions on the 400 mm replay.)
-        let mut fresh = false;
-        let mut last_norm = f64::INFINITY;
         let mut iterations = 0;
         while !converged {
             if iterations == MAX_ITERATIONS {
                 return None;
             }
             iterations += 1;
-            // Differenced afresh where Broyden's columns stop cutting the pose's residual
-            // fivefold a step.
-            let norm = here.pose_norm(&scales);
-            if iterations == 1 || (!fresh && norm > 0.2 * last_norm) {
-                self.difference_columns(
-                    rigid, placement, &x, s, &pins, here, held, shifted, columns,
-                )?;
-                fresh = true;
-            }
-            last_norm = norm;
+            here.columns_into(s, &pins, x[2], columns);
             // The Schur complement S = A − B T⁻¹ C and its right-hand side −R + B T⁻¹ g,
             // with the reaches' responses T⁻¹ g and T⁻¹ C kept for the step.
             let mut schur = [[0.0; 3]; 3];
@@ -507,25 +446,13 @@ impl Assembly<'_> {
                 }
                 alpha *= 0.5;
             }
-            let Some((xt, m, c)) = accepted else {
-                // Carried or updated columns that lead nowhere are differenced once more.
-                if fresh {
-                    return None;
-                }
-                self.difference_columns(
-                    rigid, placement, &x, s, &pins, here, held, shifted, columns,
-                )?;
-                fresh = true;
-                last_norm = f64::INFINITY;
-                continue;
-            };
-            fresh = false;
+            // A line search that leads nowhere: the nested solve decides.
+            let (xt, m, c) = accepted?;
             // A local solve: an equilibrium further than one largest step from the start
             // is another branch's (the nested solve, with its settling, decides there).
             if (0..3).any(|i| (xt[i] - origin[i]).abs() > max_step[i]) {
                 return None;
             }
-            columns.broyden(&x, &xt, s, st, &pins, here, trial);
             x = xt;
             std::mem::swap(s, st);
             merit = m;
@@ -558,5 +485,85 @@ impl Assembly<'_> {
             iterations,
             jacobian: reduced,
         })
+    }
+}
+
+#[cfg(test)]
+impl Assembly<'_> {
+    /// How far the coupled Newton's ψ and Z_A columns at (x, reaches) are from central
+    /// differences (steps of 1e-9 rad and 1e-9 m, wheels the clamp holds at a bound
+    /// following it): the largest difference relative to the largest entry of its kind
+    /// (force rows, the moment row, the arms' rows), with the number of entries compared.
+    /// `None` outside the model; none compared while a contact is starting or the contacts
+    /// change under a difference, nor the rows of wheels whose clamp is within 1e-6 of a
+    /// bound (a difference straddles the kink).
+    pub(crate) fn pose_column_mismatch(
+        &self,
+        rigid: &Rigid<'_>,
+        placement: &Placement<'_>,
+        x: [f64; 3],
+        reaches: &[Vec<f64>],
+    ) -> Option<(f64, usize)> {
+        let mut s = reaches.to_vec();
+        let mut here = Evaluated::default();
+        self.coupled_evaluate(rigid, placement, &x, &mut s, &[], true, &mut here)?;
+        let pins = here.pins(&s);
+        self.coupled_evaluate(rigid, placement, &x, &mut s, &pins, true, &mut here)?;
+        let contacts = |e: &Evaluated| -> Vec<usize> {
+            e.units.iter().map(|u| u.forces.bearings.len()).collect()
+        };
+        if here.units.iter().any(|u| u.forces.contact_starting()) {
+            return Some((0.0, 0));
+        }
+        let mut analytic = PoseColumns::default();
+        here.columns_into(&s, &pins, x[2], &mut analytic);
+        // Central differences: a contact a few micrometres in is inside the contact law's
+        // smoothing, where a forward difference's error is a few per cent.
+        let step = 1e-9;
+        // (force rows, moment row, arms' rows) of each column: analytic, differenced.
+        let mut pairs: [Vec<(f64, f64)>; 3] = Default::default();
+        for q in 0..2 {
+            let mut sides: [Evaluated; 2] = Default::default();
+            for (side, sign) in sides.iter_mut().zip([1.0, -1.0]) {
+                let mut moved = x;
+                moved[q] += sign * step;
+                let mut held = s.clone();
+                self.coupled_evaluate(rigid, placement, &moved, &mut held, &pins, false, side)?;
+                if contacts(side) != contacts(&here) {
+                    return Some((0.0, 0));
+                }
+            }
+            let [up, down] = &sides;
+            for row in 0..3 {
+                let kind = if row == 1 { 1 } else { 0 };
+                let differenced = (up.residual[row] - down.residual[row]) / (2.0 * step);
+                pairs[kind].push((analytic.pose[q][row], differenced));
+            }
+            for (unit, (a, b)) in up.units.iter().zip(&down.units).enumerate() {
+                let work = &here.units[unit];
+                for (k, (a, b)) in a.residual.iter().zip(&b.residual).enumerate() {
+                    // A clamp within 1e-6 of a bound: the difference straddles its kink.
+                    let free = work.bars[k].free;
+                    if pins[unit][k] == Pin::None
+                        && ((free - work.low).abs() < 1e-6 || (free - work.high).abs() < 1e-6)
+                    {
+                        continue;
+                    }
+                    pairs[2].push((analytic.arms[unit][k][q], (a - b) / (2.0 * step)));
+                }
+            }
+        }
+        let mut worst = 0.0_f64;
+        let mut compared = 0;
+        for kind in &pairs {
+            let largest = kind
+                .iter()
+                .fold(f64::MIN_POSITIVE, |m, (a, d)| m.max(a.abs()).max(d.abs()));
+            for (a, d) in kind {
+                worst = worst.max((a - d).abs() / largest);
+                compared += 1;
+            }
+        }
+        Some((worst, compared))
     }
 }
