@@ -204,9 +204,11 @@ impl TerrainAttitude {
             } else {
                 0.0
             };
-            // Equal within round-off: the same utilisation.
+            // Equal within round-off: the same utilisation; then the one needing more, and
+            // of those needing as much (within round-off) the first listed, so that the
+            // part named does not turn on the last bit of a solve.
             let nearer = ratio > worst_ratio + 1e-12
-                || (ratio >= worst_ratio - 1e-12 && required > worst.required);
+                || (ratio >= worst_ratio - 1e-12 && required > worst.required + 1e-12);
             if nearer {
                 worst_ratio = worst_ratio.max(ratio);
                 worst = FrictionCheck {

@@ -222,8 +222,10 @@ impl Evaluated {
 
 impl Assembly<'_> {
     /// Every unit's run at x with its reaches held at `reaches` into `out`: the residuals,
-    /// and with `jacobian` the bands, reach rates and the λ column. `None` outside the
-    /// model or when the reaches do not fit the units.
+    /// and with `jacobian` the bands, reach rates and the λ column. Wheels `pins` holds at
+    /// a bound are put on it, and with `project` every reach is held to the pose's range
+    /// (both in `reaches`). `None` outside the model or when the reaches do not fit the
+    /// units.
     #[allow(clippy::too_many_arguments)]
     fn coupled_evaluate(
         &self,
@@ -232,6 +234,7 @@ impl Assembly<'_> {
         x: &[f64; 3],
         reaches: &mut [Vec<f64>],
         pins: &[Vec<Pin>],
+        project: bool,
         jacobian: bool,
         out: &mut Evaluated,
     ) -> Option<()> {
@@ -257,6 +260,14 @@ impl Assembly<'_> {
                         Pin::Stop => *s = frame.low,
                         Pin::None => {}
                     }
+                }
+            }
+            // A step's reaches are held to this pose's range: no balance lies outside it,
+            // and a wheel stepped past its stop (or its free hang) lands on it, where the
+            // clamp holds it, instead of stalling the line search against the kink.
+            if project {
+                for s in s.iter_mut() {
+                    *s = s.clamp(frame.low, frame.high);
                 }
             }
             work.scale = frame.law.stiffness * frame.arm_length;
@@ -338,7 +349,7 @@ impl Assembly<'_> {
         // The arms balanced at the start first: held at a nearby pose's reaches, a wheel
         // a millimetre into the ground carries the weight of the vehicle.
         self.track_residual(rigid, placement, &x, reaches, PRESOLVE_TOLERANCE, s)?;
-        self.coupled_evaluate(rigid, placement, &x, s, &[], true, here)?;
+        self.coupled_evaluate(rigid, placement, &x, s, &[], false, true, here)?;
         let mut pins = here.pins(s);
         let (mut merit, mut converged) = here.merit(&scales);
         let mut reduced: Option<PoseJacobian> = None;
@@ -424,8 +435,8 @@ impl Assembly<'_> {
                     x[1] + alpha * dx[1],
                     x[2] + alpha * dx[2],
                 ];
-                // Not held to this pose's bounds: they move with the unit's pitch (a wheel
-                // on its stop follows it), and the residual pulls a reach back inside.
+                // Held to the trial pose's range in the evaluation, not to this one's: the
+                // bounds move with the unit's pitch (a wheel on its stop follows it).
                 for ((t, s), d) in st.iter_mut().zip(s.iter()).zip(ds.iter()) {
                     t.clear();
                     t.extend(
@@ -435,7 +446,7 @@ impl Assembly<'_> {
                     );
                 }
                 if self
-                    .coupled_evaluate(rigid, placement, &xt, st, &pins, true, trial)
+                    .coupled_evaluate(rigid, placement, &xt, st, &pins, true, true, trial)
                     .is_some()
                 {
                     let (m, c) = trial.merit(&scales);
@@ -506,9 +517,9 @@ impl Assembly<'_> {
     ) -> Option<(f64, usize)> {
         let mut s = reaches.to_vec();
         let mut here = Evaluated::default();
-        self.coupled_evaluate(rigid, placement, &x, &mut s, &[], true, &mut here)?;
+        self.coupled_evaluate(rigid, placement, &x, &mut s, &[], false, true, &mut here)?;
         let pins = here.pins(&s);
-        self.coupled_evaluate(rigid, placement, &x, &mut s, &pins, true, &mut here)?;
+        self.coupled_evaluate(rigid, placement, &x, &mut s, &pins, false, true, &mut here)?;
         let contacts = |e: &Evaluated| -> Vec<usize> {
             e.units.iter().map(|u| u.forces.bearings.len()).collect()
         };
@@ -528,7 +539,9 @@ impl Assembly<'_> {
                 let mut moved = x;
                 moved[q] += sign * step;
                 let mut held = s.clone();
-                self.coupled_evaluate(rigid, placement, &moved, &mut held, &pins, false, side)?;
+                self.coupled_evaluate(
+                    rigid, placement, &moved, &mut held, &pins, false, false, side,
+                )?;
                 if contacts(side) != contacts(&here) {
                     return Some((0.0, 0));
                 }
