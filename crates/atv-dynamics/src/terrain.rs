@@ -451,6 +451,7 @@ fn solve_placed(
             jacobian: None,
             ..n.start.clone()
         });
+    let mut memo = StaticMemo::default();
     let solved = solve_placed_at(
         vehicle,
         &anchored,
@@ -459,6 +460,7 @@ fn solve_placed(
         level_again.as_ref().or(near.map(|n| &n.start)),
         position,
         settle,
+        &mut memo,
     );
     let mut solved = match solved {
         Ok(solved) => solved,
@@ -473,6 +475,7 @@ fn solve_placed(
             (anchor, position),
             offset,
             near.map(|n| &n.start),
+            &mut memo,
         )
         .map_err(|_| error)?,
         Err(error) => return Err(error),
@@ -512,6 +515,7 @@ fn placed_by_frame(
     (anchor, position): (Anchor, f64),
     start: f64,
     near: Option<&TerrainStart>,
+    memo: &mut StaticMemo,
 ) -> Result<Solved, TerrainSolveError> {
     let mut solves = 0;
     let mut last: Option<Solved> = None;
@@ -530,6 +534,7 @@ fn placed_by_frame(
             from,
             position,
             false,
+            memo,
         ) {
             Ok(solved) => solved,
             Err(TerrainSolveError::Solve(error)) => return Err(error),
@@ -604,6 +609,13 @@ fn placed_by_frame(
     Ok(solved)
 }
 
+/// The static solver's answer from no start at one frame offset (its bits), kept through
+/// one placement: a fresh start's frame-held placement ([`placed_by_frame`]) begins at
+/// the offset the anchored solve was tried at, and on ground that is not level the
+/// static solver can take milliseconds (every stop set, the bracketed scan) to give it.
+#[derive(Default)]
+struct StaticMemo(Option<(u64, Result<StaticAttitude, SolveError>)>);
+
 /// One placed solve.
 struct Solved {
     attitude: StaticAttitude,
@@ -671,6 +683,7 @@ fn solve_placed_at(
     start: Option<&TerrainStart>,
     position: f64,
     settle: bool,
+    memo: &mut StaticMemo,
 ) -> Result<Solved, TerrainSolveError> {
     let mut solves = 0;
     // The static solver where the start was not the track model's, placed where the
@@ -681,7 +694,13 @@ fn solve_placed_at(
         for _ in 0..2 {
             let shifted = placement.ground(offset);
             let solver = StaticSolver::on_ground(vehicle, &shifted);
-            let solved = solver.solve_from(stroke_changes, start.map(|s| &s.hint));
+            let solved = match (start, &memo.0) {
+                (None, Some((at, known))) if *at == offset.to_bits() => known.clone(),
+                _ => solver.solve_from(stroke_changes, start.map(|s| &s.hint)),
+            };
+            if start.is_none() {
+                memo.0 = Some((offset.to_bits(), solved.clone()));
+            }
             solves += 1;
             let placed = match &solved {
                 Ok(attitude) => level_placed(vehicle, placement, offset, attitude),
