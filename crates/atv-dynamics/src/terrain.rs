@@ -674,7 +674,9 @@ fn placed_offset(vehicle: &Vehicle, placement: &Placement<'_>, attitude: &Static
 }
 
 /// The attitude placed by `placement`, the static solver tried first with the terrain's
-/// x = 0 at frame x = `offset`; `position` is the position asked for (to report).
+/// x = 0 at frame x = `offset`; `position` is the position asked for (to report); `memo`
+/// keeps the static solver's answer from no start for another solve at the same offset.
+#[allow(clippy::too_many_arguments)]
 fn solve_placed_at(
     vehicle: &Vehicle,
     placement: &Placement<'_>,

@@ -332,19 +332,21 @@ fn blocked(result: &Result<TerrainAttitude, TerrainSolveError>) -> bool {
 }
 
 /// Solves at `travel` by smaller steps from the attitude `near` at travel `from`: 4, 16
-/// then 64 sub-steps, each warm-started from the last, with `solve_at(travel, near)`,
-/// while the branch is lost or an envelope runs into a face; with the furthest attitude
-/// the sub-steps reached (where the branch was last followed).
+/// then 64 sub-steps, each warm-started from the last, while `direct` (the solve in one
+/// step, `solve_at(travel, near)`, already made) and then each sub-stepped one loses the
+/// branch or runs an envelope into a face; with the furthest attitude the sub-steps
+/// reached (where the branch was last followed).
 fn approach(
     solve_at: &dyn Fn(f64, &TerrainAttitude) -> Result<TerrainAttitude, TerrainSolveError>,
     near: &TerrainAttitude,
     from: f64,
     travel: f64,
+    direct: Result<TerrainAttitude, TerrainSolveError>,
 ) -> (
     Result<TerrainAttitude, TerrainSolveError>,
     Option<TerrainAttitude>,
 ) {
-    let mut last = solve_at(travel, near);
+    let mut last = direct;
     let mut furthest: Option<(f64, TerrainAttitude)> = None;
     for pieces in [4usize, 16, 64] {
         if !lost(&last) && !blocked(&last) {
@@ -477,8 +479,13 @@ pub fn simulate_crossing(
         let solved = match near {
             Some(near) if lost(&solved) || blocked(&solved) => {
                 let previous = samples.last().map_or(0.0, |s| s.position - request.start);
-                let (approached, furthest) =
-                    approach(&|at, near| solve_at(at, Some(near)), near, previous, travel);
+                let (approached, furthest) = approach(
+                    &|at, near| solve_at(at, Some(near)),
+                    near,
+                    previous,
+                    travel,
+                    solved,
+                );
                 if lost(&approached) {
                     // The branch ends here: the vehicle settles into the next one, turning
                     // from where the branch was last followed, else from the last sample.
