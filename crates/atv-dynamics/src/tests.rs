@@ -684,17 +684,20 @@ mod driving {
     }
 }
 
-/// The arms' analytic Jacobian (wheel envelopes on stretches and corners, corners on the
-/// spans between wheels, the lever rule's shares), and the runs' reach rates (their total
-/// ground force and moment against each reach: the coupled Newton's rows of the pose in
-/// the reaches), agree with forward differences at
-/// every pose of the paper vehicle climbing the 400 mm wall at neutral, with every arm
-/// moved from its balance by 0.1 mm of wheel travel down, and by 0.5 mm either way (not
-/// at the balance itself: there the static solver's wheels on level ground touch it at
-/// depth 0, where a difference of 1e-9 sees the contact start and the derivative does
-/// not; see `jacobian_mismatches` for the rows left out).
-#[test]
-fn the_arms_analytic_jacobian_is_the_differenced_one() {
+/// Each pose of the paper vehicle climbing a 400 mm wall (600 mm thick) at neutral, from
+/// 900 mm in 5 mm steps, each solved from the last, handed to `each` with its position, the
+/// terrain (terrain x; the attitude's `origin_x` places the pose's frame on it), the static
+/// solver over the terrain seen from that frame and the rigid chain: the poses the
+/// Jacobian tests check.
+fn along_the_wall_climb(
+    mut each: impl FnMut(
+        f64,
+        &TerrainAttitude,
+        &atv_terrain::Profile,
+        &StaticSolver<'_>,
+        &crate::assembly::Rigid<'_>,
+    ),
+) {
     let vehicle = Vehicle::paper();
     let wall = atv_terrain::load(
         r#"{"name": "400 mm wall", "points_mm": [[0, 0], [1000, 0], [1000, 400], [1600, 400], [1600, 0]]}"#,
@@ -702,8 +705,6 @@ fn the_arms_analytic_jacobian_is_the_differenced_one() {
     .unwrap();
     let strokes = [0.0, 0.0];
     let mut near: Option<TerrainAttitude> = None;
-    let (mut checked, mut worst) = (0, 0.0_f64);
-    let (mut rated, mut worst_rates) = (0, 0.0_f64);
     for step in 0..=240 {
         let position = 0.9 + 0.005 * f64::from(step);
         let Ok(on) = solve_on_terrain_from(&vehicle, &wall, &strokes, position, near.as_ref())
@@ -716,6 +717,29 @@ fn the_arms_analytic_jacobian_is_the_differenced_one() {
         };
         let solver = StaticSolver::on_ground(&vehicle, &ground);
         let rigid = solver.rigid(&strokes).unwrap();
+        each(position, &on, &wall, &solver, &rigid);
+        near = Some(on);
+    }
+}
+
+/// The arms' analytic Jacobian (wheel envelopes on stretches and corners, corners on the
+/// spans between wheels, the lever rule's shares), and the runs' reach rates (their total
+/// ground force and moment against each reach: the coupled Newton's rows of the pose in
+/// the reaches), agree with forward differences at
+/// every pose of the paper vehicle climbing the 400 mm wall at neutral, with every arm
+/// moved from its balance by 0.1 mm of wheel travel down, and by 0.5 mm either way (not
+/// at the balance itself: there the static solver's wheels on level ground touch it at
+/// depth 0, where a difference of 1e-9 sees the contact start and the derivative does
+/// not; see `jacobian_mismatches` for the rows left out).
+#[test]
+fn the_arms_analytic_jacobian_is_the_differenced_one() {
+    let (mut checked, mut worst) = (0, 0.0_f64);
+    let (mut rated, mut worst_rates) = (0, 0.0_f64);
+    along_the_wall_climb(|_, on, wall, solver, rigid| {
+        let ground = atv_terrain::Shifted {
+            ground: wall,
+            offset: -on.origin_x,
+        };
         let hint = on.attitude.hint();
         for (unit, body) in on.attitude.units.iter().enumerate() {
             let reaches: Vec<f64> = body.wheels.iter().map(|w| w.arm_angle.sin()).collect();
@@ -724,7 +748,7 @@ fn the_arms_analytic_jacobian_is_the_differenced_one() {
                 let [(mismatch, rows), (rates_mismatch, wheels)] = solver
                     .assembly
                     .jacobian_mismatches(
-                        &rigid,
+                        rigid,
                         (hint.link_angle, hint.hitch_height),
                         &ground,
                         unit,
@@ -737,8 +761,7 @@ fn the_arms_analytic_jacobian_is_the_differenced_one() {
                 rated += wheels;
             }
         }
-        near = Some(on);
-    }
+    });
     assert!(checked > 3000, "{checked} rows checked");
     assert!(worst < 1e-3, "worst relative difference {worst:e}");
     assert!(rated > 3000, "{rated} wheels' reach rates checked");
@@ -749,7 +772,7 @@ fn the_arms_analytic_jacobian_is_the_differenced_one() {
 }
 
 /// The coupled Newton's ψ and Z_A columns (the runs' pose rates, the bar law's pitch rate,
-/// wheels at a bound following it) are forward differences of its evaluation: along the
+/// wheels at a bound following it) are central differences of its evaluation: along the
 /// paper vehicle's climb of the 400 mm wall at neutral, at the balanced reaches and with
 /// every reach moved off them, at traction utilisations 0 and 0.5. (Measured: 42,036
 /// entries, the worst 5.3e-5 of its kind's largest — round-off in the arms' rows of a unit
@@ -757,28 +780,10 @@ fn the_arms_analytic_jacobian_is_the_differenced_one() {
 #[test]
 fn the_coupled_pose_columns_are_the_differenced_ones() {
     use crate::track::{PlacedAt, Placement};
-    let vehicle = Vehicle::paper();
-    let wall = atv_terrain::load(
-        r#"{"name": "400 mm wall", "points_mm": [[0, 0], [1000, 0], [1000, 400], [1600, 400], [1600, 0]]}"#,
-    )
-    .unwrap();
-    let strokes = [0.0, 0.0];
-    let mut near: Option<TerrainAttitude> = None;
     let (mut compared, mut worst) = (0, 0.0_f64);
-    for step in 0..=240 {
-        let position = 0.9 + 0.005 * f64::from(step);
-        let Ok(on) = solve_on_terrain_from(&vehicle, &wall, &strokes, position, near.as_ref())
-        else {
-            break;
-        };
-        let ground = atv_terrain::Shifted {
-            ground: &wall,
-            offset: -on.origin_x,
-        };
-        let solver = StaticSolver::on_ground(&vehicle, &ground);
-        let rigid = solver.rigid(&strokes).unwrap();
+    along_the_wall_climb(|position, on, wall, solver, rigid| {
         let placement = Placement {
-            terrain: &wall,
+            terrain: wall,
             at: PlacedAt::Anchor(Anchor::LeadingEdge, position),
         };
         let hint = on.attitude.hint();
@@ -797,7 +802,7 @@ fn the_coupled_pose_columns_are_the_differenced_ones() {
                 let (mismatch, entries) = solver
                     .assembly
                     .pose_column_mismatch(
-                        &rigid,
+                        rigid,
                         &placement,
                         [hint.link_angle, hint.hitch_height, lambda],
                         &reaches,
@@ -807,8 +812,7 @@ fn the_coupled_pose_columns_are_the_differenced_ones() {
                 compared += entries;
             }
         }
-        near = Some(on);
-    }
+    });
     assert!(compared > 10_000, "{compared} entries compared");
     assert!(worst < 1e-4, "worst relative difference {worst:e}");
 }

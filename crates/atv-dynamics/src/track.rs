@@ -736,33 +736,41 @@ impl UnitFrame {
                         )
                     };
                     let mu = self.friction(touch.on_edge);
-                    if (1..=n).contains(&e) {
-                        let (d_force, d_point) = rate(moves(e));
-                        dcarried[e - 1][1] += d_force * touch.normal;
-                        reach_rates[e - 1].add(
+                    // For a move of the centre (and of the ground, which carries the
+                    // point): into the wheel's carried change and a run's rate.
+                    let into = |centre_move: Vector2<f64>,
+                                ground_move: Vector2<f64>,
+                                carried: Option<&mut Vector2<f64>>,
+                                run: &mut ReachRate| {
+                        let (d_force, d_point) = rate(centre_move);
+                        if let Some(carried) = carried {
+                            *carried += d_force * touch.normal;
+                        }
+                        run.add(
                             touch.point,
                             touch.normal,
                             force,
                             mu,
                             d_force,
                             Vector2::zeros(),
-                            d_point,
+                            d_point + ground_move,
+                        );
+                    };
+                    if (1..=n).contains(&e) {
+                        into(
+                            moves(e),
+                            Vector2::zeros(),
+                            Some(&mut dcarried[e - 1][1]),
+                            &mut reach_rates[e - 1],
                         );
                     }
                     if posed {
                         for q in 0..2 {
-                            let (d_force, d_point) = rate(self.pose_moves[e][q]);
-                            if (1..=n).contains(&e) {
-                                pose_carried[e - 1][q] += d_force * touch.normal;
-                            }
-                            pose_rates[q].add(
-                                touch.point,
-                                touch.normal,
-                                force,
-                                mu,
-                                d_force,
-                                Vector2::zeros(),
-                                d_point + self.ground_moves[q],
+                            into(
+                                self.pose_moves[e][q],
+                                self.ground_moves[q],
+                                (1..=n).contains(&e).then(|| &mut pose_carried[e - 1][q]),
+                                &mut pose_rates[q],
                             );
                         }
                     }
@@ -835,34 +843,41 @@ impl UnitFrame {
                                 (centre_move - along * normal) / distance,
                             )
                         };
-                        if (1..=n).contains(&e) {
-                            let (d_force, turn) = rate(moves(e));
-                            dcarried[e - 1][1] += d_force * normal + force * turn;
-                            reach_rates[e - 1].add(
+                        // For a move of the centre (the corner moves with the ground): into
+                        // the wheel's carried change and a run's rate.
+                        let into = |centre_move: Vector2<f64>,
+                                    ground_move: Vector2<f64>,
+                                    carried: Option<&mut Vector2<f64>>,
+                                    run: &mut ReachRate| {
+                            let (d_force, turn) = rate(centre_move);
+                            if let Some(carried) = carried {
+                                *carried += d_force * normal + force * turn;
+                            }
+                            run.add(
                                 *v,
                                 normal,
                                 force,
                                 self.friction(true),
                                 d_force,
                                 turn,
+                                ground_move,
+                            );
+                        };
+                        if (1..=n).contains(&e) {
+                            into(
+                                moves(e),
                                 Vector2::zeros(),
+                                Some(&mut dcarried[e - 1][1]),
+                                &mut reach_rates[e - 1],
                             );
                         }
                         if posed {
                             for q in 0..2 {
-                                let (d_force, turn) = rate(self.pose_moves[e][q]);
-                                if (1..=n).contains(&e) {
-                                    pose_carried[e - 1][q] += d_force * normal + force * turn;
-                                }
-                                // The corner moves with the ground.
-                                pose_rates[q].add(
-                                    *v,
-                                    normal,
-                                    force,
-                                    self.friction(true),
-                                    d_force,
-                                    turn,
+                                into(
+                                    self.pose_moves[e][q],
                                     self.ground_moves[q],
+                                    (1..=n).contains(&e).then(|| &mut pose_carried[e - 1][q]),
+                                    &mut pose_rates[q],
                                 );
                             }
                         }
