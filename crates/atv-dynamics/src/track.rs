@@ -1920,8 +1920,10 @@ impl Assembly<'_> {
     }
 
     /// The equilibrium on the terrain from a start (ψ, Z_A, μ) and the arms' reaches
-    /// (per unit; empty: hanging free): damped Newton on (ψ, Z_A, μ), each evaluation
-    /// placed on the terrain and balancing every arm. The Jacobian is first a nearby
+    /// (per unit; empty: hanging free): pose and arms in one Newton first
+    /// (`track/coupled.rs`); where that gives up, the nested solve: damped Newton on
+    /// (ψ, Z_A, μ), each evaluation placed on the terrain and balancing every arm. Its
+    /// Jacobian is first a nearby
     /// pose's (`jacobian`), carried from iterate to iterate by Broyden's update (one
     /// evaluation a step) and differenced afresh where it stops contracting; where that
     /// fails, or without one, central differences at every iterate — unless `thorough`
