@@ -462,6 +462,8 @@ pub fn simulate_crossing(
     let mut drops: Vec<(f64, f64)> = Vec::new();
     // Where the vehicle slid off its last equilibrium with no next one found yet.
     let mut dropping: Option<f64> = None;
+    // Where the approach into the current drop last followed the branch (see below).
+    let mut branch_end: Option<Option<TerrainAttitude>> = None;
     for k in 0..=steps {
         let travel = (k as f64 * request.step).min(distance);
         let time = schedule.time_at(travel, request.speed);
@@ -479,14 +481,21 @@ pub fn simulate_crossing(
         let solved = match near {
             Some(near) if lost(&solved) || blocked(&solved) => {
                 let previous = samples.last().map_or(0.0, |s| s.position - request.start);
-                let (approached, furthest) = approach(
-                    &|at, near| solve_at(at, Some(near)),
-                    near,
-                    previous,
-                    travel,
-                    solved,
-                );
+                // In a drop the last sample is the one before it, whose branch the drop's
+                // first step approached to its end: from the same sample the sub-steps
+                // would walk the same branch to the same end, step after step.
+                let (approached, furthest) = match (dropping, &branch_end) {
+                    (Some(_), Some(end)) if lost(&solved) => (solved, end.clone()),
+                    _ => approach(
+                        &|at, near| solve_at(at, Some(near)),
+                        near,
+                        previous,
+                        travel,
+                        solved,
+                    ),
+                };
                 if lost(&approached) {
+                    branch_end = Some(furthest.clone());
                     // The branch ends here: the vehicle settles into the next one, turning
                     // from where the branch was last followed, else from the last sample.
                     let settled = furthest.map(|f| settle_at(travel, &f));
