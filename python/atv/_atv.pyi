@@ -202,6 +202,7 @@ class Vehicle:
         max_deg: float | None = None,
         resolution_mm: float | None = None,
         resolution_deg: float | None = None,
+        every_schedule: bool = False,
     ) -> ObstacleCapability:
         """The largest obstacle of `kind` crossed, with and without pitch; GIL released."""
     def plan(

@@ -12,7 +12,11 @@
 //!
 //! Each search runs under one [`ScheduleChoice`]: without pitch adjustment every cylinder
 //! at neutral; with it the best of the wall planner's schedule for each size (a wall or a
-//! step up) and a few fixed common strokes across the cylinders' range.
+//! step up) and a few fixed common strokes across the cylinders' range. The plan and
+//! neutral are searched first; every other schedule only above the best of those two
+//! (it must cross one resolution more to win), so that one failing crossing there settles
+//! it ([`Reach::Outdone`]) unless [`SearchRequest::every_schedule`] asks for each one's own
+//! bracket.
 
 use atv_kinematics::mechanism::common_stroke_change_range;
 use atv_numeric::{Stop, bisect_predicate, by_count, by_step};
@@ -176,6 +180,10 @@ pub struct SearchRequest {
     /// The crossing simulated at each size (its `start`, the leading edge, is 0 m by
     /// default: the obstacle 1 m ahead).
     pub cross: CrossRequest,
+    /// Search every candidate schedule to its own bracket; `false` (the default): a
+    /// schedule after the plan and neutral is searched only above the best of them, which
+    /// is all the answer needs.
+    pub every_schedule: bool,
 }
 
 impl SearchRequest {
@@ -192,6 +200,7 @@ impl SearchRequest {
             resolution,
             coarse_intervals: DEFAULT_COARSE_INTERVALS,
             cross: CrossRequest::default(),
+            every_schedule: false,
         }
     }
 }
@@ -278,6 +287,16 @@ pub enum Reach {
         /// The largest size tried.
         largest: f64,
     },
+    /// Not searched through: to beat a schedule earlier in the list it must cross
+    /// `needed`, one resolution above that one's answer, and it fails there (so, crossing
+    /// being monotone in the size, its own answer is below `needed`).
+    Outdone {
+        /// The size it would have to cross, m or rad.
+        needed: f64,
+        /// What stops it there; `None`: not simulated, as the earlier schedule crosses the
+        /// largest size tried (a tie goes to the earlier).
+        event: Option<LimitingEvent>,
+    },
 }
 
 impl Reach {
@@ -286,7 +305,7 @@ impl Reach {
         match self {
             Reach::Bracketed { crosses, .. } => Some(*crosses),
             Reach::AllCross { largest } => Some(*largest),
-            Reach::NoneCrosses { .. } => None,
+            Reach::NoneCrosses { .. } | Reach::Outdone { .. } => None,
         }
     }
 
@@ -295,7 +314,11 @@ impl Reach {
         match self {
             Reach::Bracketed { fails, .. } => Some(*fails),
             Reach::NoneCrosses { smallest, .. } => Some(*smallest),
-            Reach::AllCross { .. } => None,
+            Reach::Outdone {
+                needed,
+                event: Some(_),
+            } => Some(*needed),
+            Reach::AllCross { .. } | Reach::Outdone { event: None, .. } => None,
         }
     }
 
@@ -303,6 +326,7 @@ impl Reach {
     pub fn event(&self) -> Option<&LimitingEvent> {
         match self {
             Reach::Bracketed { event, .. } | Reach::NoneCrosses { event, .. } => Some(event),
+            Reach::Outdone { event, .. } => event.as_ref(),
             Reach::AllCross { .. } => None,
         }
     }
@@ -310,7 +334,7 @@ impl Reach {
     /// Ordering for "best": anything crossing beats nothing; larger beats smaller.
     fn rank(&self) -> (u8, f64) {
         match self {
-            Reach::NoneCrosses { .. } => (0, 0.0),
+            Reach::NoneCrosses { .. } | Reach::Outdone { .. } => (0, 0.0),
             Reach::Bracketed { crosses, .. } => (1, *crosses),
             Reach::AllCross { largest } => (2, *largest),
         }
@@ -468,10 +492,22 @@ pub fn search(
     request: &SearchRequest,
 ) -> Result<ScheduleReach, ObstacleCapabilityError> {
     check(request)?;
+    search_from(vehicle, kind, schedule, request, 0.0)
+}
+
+/// [`search`] knowing that the schedule crosses `known` resolutions (0: nothing known):
+/// the scan's sizes at or below it count as crossing unsimulated (the monotone
+/// assumption), and the bisection starts no lower.
+fn search_from(
+    vehicle: &Vehicle,
+    kind: &ObstacleKind,
+    schedule: ScheduleChoice,
+    request: &SearchRequest,
+    known: f64,
+) -> Result<ScheduleReach, ObstacleCapabilityError> {
     let size = |k: f64| k * request.resolution;
     let trial = |k: f64| try_size(vehicle, kind, size(k), schedule, &request.cross);
-    // The slack forgives round-off in max / resolution (1 m over 1 mm is 1000, not 999).
-    let top = (request.max / request.resolution + 1e-9).floor();
+    let top = top_count(request);
     let step = ((top - 1.0) / request.coarse_intervals as f64)
         .ceil()
         .max(1.0);
@@ -487,7 +523,9 @@ pub fn search(
     }
     // The smallest size first, alone: where even it fails (today's model, often) the
     // scan above it would be wasted.
-    if let Some(event) = trial(grid[0])? {
+    if grid[0] > known
+        && let Some(event) = trial(grid[0])?
+    {
         return Ok(ScheduleReach {
             schedule,
             reach: Reach::NoneCrosses {
@@ -498,14 +536,15 @@ pub fn search(
             simulations: 1,
         });
     }
+    let unknown = |k: f64| k > known;
     let mut scanned: Vec<Option<LimitingEvent>> = vec![None];
     scanned.extend(
         grid[1..]
             .par_iter()
-            .map(|&k| trial(k))
+            .map(|&k| if unknown(k) { trial(k) } else { Ok(None) })
             .collect::<Result<Vec<_>, _>>()?,
     );
-    let mut simulations = grid.len();
+    let mut simulations = grid.iter().filter(|&&k| unknown(k)).count();
     let first_fail = scanned
         .iter()
         .enumerate()
@@ -522,7 +561,7 @@ pub fn search(
             event,
         },
         Some((first, mut event)) => {
-            let (crossing, failing) = (grid[first - 1], grid[first]);
+            let (crossing, failing) = (grid[first - 1].max(known), grid[first]);
             let padded = crossing + (failing - crossing).log2().ceil().exp2();
             // a: crosses (the predicate "fails" false), b: fails.
             let bracket = bisect_predicate(crossing, padded, Stop::Width(1.0), |k| {
@@ -556,6 +595,43 @@ pub fn search(
     })
 }
 
+/// The largest size counted in resolutions (the slack forgives round-off in
+/// max / resolution: 1 m over 1 mm is 1000, not 999).
+fn top_count(request: &SearchRequest) -> f64 {
+    (request.max / request.resolution + 1e-9).floor()
+}
+
+/// [`search`] for a schedule that must cross `needed` resolutions (a whole number ≥ 1)
+/// to beat the best so far: one crossing there first, and where it fails the schedule is
+/// [`Reach::Outdone`]; where it crosses, the search on [`search`]'s scan sizes above it
+/// (so that, crossing being monotone, its answer does not depend on the best it beat).
+fn search_to_beat(
+    vehicle: &Vehicle,
+    kind: &ObstacleKind,
+    schedule: ScheduleChoice,
+    request: &SearchRequest,
+    needed: f64,
+) -> Result<ScheduleReach, ObstacleCapabilityError> {
+    if needed > 1.0 {
+        let size = needed * request.resolution;
+        if let Some(event) = try_size(vehicle, kind, size, schedule, &request.cross)? {
+            return Ok(ScheduleReach {
+                schedule,
+                reach: Reach::Outdone {
+                    needed: size,
+                    event: Some(event),
+                },
+                crosses_again: None,
+                simulations: 1,
+            });
+        }
+        let mut found = search_from(vehicle, kind, schedule, request, needed)?;
+        found.simulations += 1;
+        return Ok(found);
+    }
+    search_from(vehicle, kind, schedule, request, 0.0)
+}
+
 /// The schedules tried with pitch adjustment: the plan (for a wall or a step up), neutral,
 /// then [`FIXED_STROKES`] common strokes evenly over the cylinders' common range.
 pub fn candidate_schedules(vehicle: &Vehicle, kind: &ObstacleKind) -> Vec<ScheduleChoice> {
@@ -578,6 +654,12 @@ pub fn candidate_schedules(vehicle: &Vehicle, kind: &ObstacleKind) -> Vec<Schedu
 /// of [`candidate_schedules`]; a tie goes to the earlier, so the plan before a fixed
 /// stroke and neutral before the others).
 ///
+/// The plan and neutral, first in the list, are searched in full (in parallel); then
+/// every other schedule (in parallel) at one resolution above the best of them, the
+/// least it must cross to win: one crossing that fails there settles it
+/// ([`Reach::Outdone`]), and one that crosses is searched in full. With
+/// [`SearchRequest::every_schedule`], every schedule in full.
+///
 /// # Errors
 ///
 /// As [`search`].
@@ -588,10 +670,44 @@ pub fn obstacle_capability(
 ) -> Result<ObstacleCapability, ObstacleCapabilityError> {
     check(request)?;
     let schedules = candidate_schedules(vehicle, kind);
-    let candidates: Vec<ScheduleReach> = schedules
+    let leading = if request.every_schedule {
+        schedules.len()
+    } else {
+        schedules
+            .iter()
+            .take_while(|s| matches!(s, ScheduleChoice::Plan | ScheduleChoice::Fixed(0.0)))
+            .count()
+    };
+    let (first, rest) = schedules.split_at(leading);
+    let mut candidates: Vec<ScheduleReach> = first
         .par_iter()
         .map(|&schedule| search(vehicle, kind, schedule, request))
         .collect::<Result<_, _>>()?;
+    // The least count of resolutions a later schedule must cross to beat the best so far;
+    // `None`: none can (the best crosses the top, and a tie goes to the earlier).
+    let top = top_count(request);
+    let floor = match &best_of(&candidates).reach {
+        Reach::Bracketed { crosses, .. } => Some((crosses / request.resolution).round() + 1.0),
+        Reach::AllCross { .. } => None,
+        Reach::NoneCrosses { .. } | Reach::Outdone { .. } => Some(1.0),
+    }
+    .filter(|&floor| floor <= top);
+    let later: Vec<ScheduleReach> = rest
+        .par_iter()
+        .map(|&schedule| match floor {
+            Some(floor) => search_to_beat(vehicle, kind, schedule, request, floor),
+            None => Ok(ScheduleReach {
+                schedule,
+                reach: Reach::Outdone {
+                    needed: top * request.resolution,
+                    event: None,
+                },
+                crosses_again: None,
+                simulations: 0,
+            }),
+        })
+        .collect::<Result<_, _>>()?;
+    candidates.extend(later);
     let without_pitch = candidates
         .iter()
         .find(|c| c.schedule == ScheduleChoice::Fixed(0.0))
@@ -601,6 +717,18 @@ pub fn obstacle_capability(
             value: 0.0,
             rule: "neutral is always a candidate".to_string(),
         })?;
+    let with_pitch = best_of(&candidates).clone();
+    Ok(ObstacleCapability {
+        kind: *kind,
+        request: request.clone(),
+        with_pitch,
+        without_pitch,
+        candidates,
+    })
+}
+
+/// The best of `candidates` (not empty: neutral is always one), a tie to the earlier.
+fn best_of(candidates: &[ScheduleReach]) -> &ScheduleReach {
     let mut best = &candidates[0];
     for candidate in &candidates[1..] {
         if candidate.reach.rank().0 > best.reach.rank().0
@@ -610,11 +738,5 @@ pub fn obstacle_capability(
             best = candidate;
         }
     }
-    Ok(ObstacleCapability {
-        kind: *kind,
-        request: request.clone(),
-        with_pitch: best.clone(),
-        without_pitch,
-        candidates,
-    })
+    best
 }

@@ -144,3 +144,49 @@ fn a_search_out_of_range_is_an_error_not_an_answer() {
     };
     assert!(search(&vehicle, &kind, ScheduleChoice::Fixed(0.0), &bad).is_err());
 }
+
+#[test]
+fn a_schedule_tried_only_where_it_could_win_gives_the_same_answers() {
+    // A step down, where a fixed stroke (+25 mm) beats neutral: searched only above
+    // neutral's answer, every other schedule fails there at once (outdone), and the
+    // answers are those of every schedule searched to its own bracket.
+    let vehicle = Vehicle::paper();
+    let kind = ObstacleKind::StepDown;
+    let pruned = request(&kind, 0.1, 8.0);
+    let every = SearchRequest {
+        every_schedule: true,
+        ..pruned.clone()
+    };
+    let fast = obstacle_capability(&vehicle, &kind, &pruned).expect("a capability");
+    let full = obstacle_capability(&vehicle, &kind, &every).expect("a capability");
+    assert_eq!(fast.without_pitch, full.without_pitch);
+    assert_eq!(fast.with_pitch.schedule, full.with_pitch.schedule);
+    assert_eq!(fast.with_pitch.reach, full.with_pitch.reach);
+    assert_ne!(fast.with_pitch.schedule, ScheduleChoice::Fixed(0.0));
+    let best = fast
+        .with_pitch
+        .reach
+        .crosses()
+        .expect("it crosses some drop");
+    let mut outdone = 0;
+    for (quick, thorough) in fast.candidates.iter().zip(&full.candidates) {
+        assert_eq!(quick.schedule, thorough.schedule);
+        match &quick.reach {
+            Reach::Outdone {
+                needed,
+                event: Some(event),
+            } => {
+                outdone += 1;
+                assert_eq!(quick.simulations, 1);
+                assert!(*needed <= best + pruned.resolution * (1.0 + 1e-9));
+                let again = try_size(&vehicle, &kind, *needed, quick.schedule, &pruned.cross)
+                    .expect("a simulation")
+                    .expect("it fails where it would have to cross to win");
+                assert_eq!(describe(&again), describe(event));
+                assert!(thorough.reach.crosses().unwrap_or(0.0) < *needed);
+            }
+            _ => assert_eq!(quick.reach, thorough.reach),
+        }
+    }
+    assert!(outdone >= 2, "{:?}", fast.candidates);
+}

@@ -701,8 +701,9 @@ impl Vehicle {
     /// Each size argument applies to its kinds only (`width_mm` a wall's thickness,
     /// `depth_mm` a trench's depth, `run_mm` and `count` the stairs', `length_mm` a
     /// slope's; `max_deg` / `resolution_deg` for a slope, `max_mm` / `resolution_mm` for
-    /// the rest). Solved with the GIL released; it takes as long as the command.
-    #[pyo3(signature = (kind, *, width_mm=None, depth_mm=None, run_mm=None, count=None, length_mm=None, max_mm=None, max_deg=None, resolution_mm=None, resolution_deg=None))]
+    /// the rest; `every_schedule` as `--every-schedule`). Solved with the GIL released; it
+    /// takes as long as the command.
+    #[pyo3(signature = (kind, *, width_mm=None, depth_mm=None, run_mm=None, count=None, length_mm=None, max_mm=None, max_deg=None, resolution_mm=None, resolution_deg=None, every_schedule=false))]
     #[allow(clippy::too_many_arguments)]
     fn obstacle_capability(
         &self,
@@ -717,6 +718,7 @@ impl Vehicle {
         max_deg: Option<f64>,
         resolution_mm: Option<f64>,
         resolution_deg: Option<f64>,
+        every_schedule: bool,
     ) -> PyResult<ObstacleCapabilityResult> {
         use atv::planning::obstacle_capability::{
             DEFAULT_SLOPE_LENGTH, DEFAULT_STAIR_COUNT, DEFAULT_STAIR_RUN, DEFAULT_TRENCH_DEPTH,
@@ -834,6 +836,7 @@ impl Vehicle {
         if let Some(deg) = resolution_deg {
             request.resolution = in_range("resolution_deg", deg, 0.01, 10.0)?.to_radians();
         }
+        request.every_schedule = every_schedule;
         let vehicle = &self.inner;
         let record = py
             .detach(|| {

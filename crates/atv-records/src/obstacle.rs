@@ -18,8 +18,11 @@ pub struct ObstacleReachRecord {
     /// `plan` or `fixed stroke_change_mm = X`.
     pub schedule: String,
     /// `bracketed` (crosses at the size, fails one resolution above), `none_crosses`
-    /// (even the smallest size tried fails) or `all_cross` (the largest size tried
-    /// crosses: the capability is at least that).
+    /// (even the smallest size tried fails), `all_cross` (the largest size tried
+    /// crosses: the capability is at least that) or `outdone` (a candidate searched only
+    /// where it could beat the best: it fails at `first_failing`, one resolution above
+    /// the best's answer; `null` there when not simulated, the best crossing the largest
+    /// size tried).
     pub outcome: &'static str,
     /// The largest size found to cross (`null` when none does), under `size_key`.
     pub size: Option<f64>,
@@ -48,6 +51,7 @@ impl ObstacleReachRecord {
             outcome: match found.reach {
                 Reach::Bracketed { .. } => "bracketed",
                 Reach::NoneCrosses { .. } => "none_crosses",
+                Reach::Outdone { .. } => "outdone",
                 _ => "all_cross",
             },
             size: found.reach.crosses().map(file),

@@ -53,7 +53,10 @@ the output says so (outcome none_crosses / all_cross) instead of a number.
 Without pitch adjustment every cylinder stays at neutral. With it, the best of: the wall
 planner's schedule for each size (`atv cross --plan`; a wall and a step up only), neutral,
 and 5 fixed common strokes across the cylinders' range (`schedule` names the one that won;
-every one is listed under with_pitch_candidates). Checks: `atv terrain KIND --SIZE X >
+every one is listed under with_pitch_candidates). The plan and neutral are searched
+first; each other schedule only from one resolution above the best of them, the least it
+must cross to win: where it fails there it is outdone (one crossing; --every-schedule
+searches each to its own answer). Checks: `atv terrain KIND --SIZE X >
 t.json && atv cross --terrain t.json [--plan]` crosses at the answer and fails one
 resolution above. A search simulates up to a few dozen crossings, each up to a few
 seconds: a coarser --resolution-mm or a lower --max-mm makes it quicker.
@@ -112,6 +115,12 @@ pub struct CapabilityArgs {
     /// With --obstacle slope: the search's resolution and smallest angle, degrees [default: 0.1].
     #[arg(long, value_name = "DEG", value_parser = crate::flags::Range::between(0.01, 10.0, "°").parser())]
     resolution_deg: Option<f64>,
+
+    /// With --obstacle: search every fixed-stroke schedule to its own answer (by default
+    /// one after the plan and neutral is tried only above the best of those, where it could
+    /// win, and listed as outdone when it fails there).
+    #[arg(long)]
+    every_schedule: bool,
 
     /// Search grid over the stroke range, mm (each best is then refined between grid points).
     #[arg(value_parser = crate::flags::STEP_MM.parser(),
@@ -293,6 +302,7 @@ pub fn run(source: &VehicleSource, args: &CapabilityArgs) -> Result<String, Fail
         ("--max-deg", args.max_deg.is_some()),
         ("--resolution-mm", args.resolution_mm.is_some()),
         ("--resolution-deg", args.resolution_deg.is_some()),
+        ("--every-schedule", args.every_schedule),
         ("--format csv", args.format == RowsFormat::Csv),
     ];
     if let Some((flag, _)) = obstacle_only.iter().find(|(_, given)| *given) {
@@ -430,6 +440,7 @@ fn obstacle_request(
             request.resolution = resolution / MM;
         }
     }
+    request.every_schedule = args.every_schedule;
     if request.max < request.resolution {
         let (max, resolution) = if is_slope {
             ("--max-deg", "--resolution-deg")
@@ -506,6 +517,10 @@ fn obstacle_table(record: &ObstacleCapabilityRecord) -> String {
         let crosses = match (r.outcome, r.size) {
             ("all_cross", Some(size)) => format!("≥ {} (the largest tried)", typed(size)),
             (_, Some(size)) => typed(size),
+            ("outdone", _) => match r.first_failing {
+                Some(needed) => format!("< {} (not the best)", typed(needed)),
+                None => "not tried (the best crosses the largest)".to_string(),
+            },
             _ => "none (the smallest tried fails)".to_string(),
         };
         let event = match (&r.limiting_event, r.limiting_position_mm) {
