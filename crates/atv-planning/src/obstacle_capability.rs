@@ -13,9 +13,9 @@
 //! Each search runs under one [`ScheduleChoice`]: without pitch adjustment every cylinder
 //! at neutral; with it the best of the wall planner's schedule for each size (a wall or a
 //! step up) and a few fixed common strokes across the cylinders' range. The plan and
-//! neutral are searched first; every other schedule only above the best of those two
-//! (it must cross one resolution more to win), so that one failing crossing there settles
-//! it ([`Reach::Outdone`]) unless [`SearchRequest::every_schedule`] asks for each one's own
+//! neutral are searched first; every other schedule only above what their scans crossed
+//! (it must cross more to win), so that one failing crossing there settles it
+//! ([`Reach::Outdone`]) unless [`SearchRequest::every_schedule`] asks for each one's own
 //! bracket.
 
 use atv_kinematics::mechanism::common_stroke_change_range;
@@ -287,11 +287,12 @@ pub enum Reach {
         /// The largest size tried.
         largest: f64,
     },
-    /// Not searched through: to beat a schedule earlier in the list it must cross
-    /// `needed`, one resolution above that one's answer, and it fails there (so, crossing
-    /// being monotone in the size, its own answer is below `needed`).
+    /// Not searched through: to beat the schedules earlier in the list it must cross
+    /// `needed` (one resolution above the most their coarse scans crossed, so at most one
+    /// above their best answer), and it fails there (so, crossing being monotone in the
+    /// size, its own answer is below `needed` and does not win).
     Outdone {
-        /// The size it would have to cross, m or rad.
+        /// The size it was tried at, m or rad.
         needed: f64,
         /// What stops it there; `None`: not simulated, as the earlier schedule crosses the
         /// largest size tried (a tie goes to the earlier).
@@ -505,6 +506,46 @@ fn search_from(
     request: &SearchRequest,
     known: f64,
 ) -> Result<ScheduleReach, ObstacleCapabilityError> {
+    let scanned = scan(vehicle, kind, schedule, request, known)?;
+    finish(vehicle, kind, request, scanned)
+}
+
+/// A search after its coarse scan: answered, or the bracket bisection narrows.
+enum Scanned {
+    /// No bisection needed (none crosses, or all do).
+    Answered(ScheduleReach),
+    /// The scan crosses at `crossing` resolutions and first fails at `failing`.
+    Bracket {
+        schedule: ScheduleChoice,
+        crossing: f64,
+        failing: f64,
+        event: LimitingEvent,
+        crosses_again: Option<f64>,
+        simulations: usize,
+    },
+}
+
+impl Scanned {
+    /// The most resolutions the schedule is known to cross, if any.
+    fn crosses(&self, request: &SearchRequest) -> Option<f64> {
+        match self {
+            Scanned::Answered(found) => found
+                .reach
+                .crosses()
+                .map(|size| (size / request.resolution).round()),
+            Scanned::Bracket { crossing, .. } => Some(*crossing),
+        }
+    }
+}
+
+/// [`search_from`]'s smallest size and coarse scan.
+fn scan(
+    vehicle: &Vehicle,
+    kind: &ObstacleKind,
+    schedule: ScheduleChoice,
+    request: &SearchRequest,
+    known: f64,
+) -> Result<Scanned, ObstacleCapabilityError> {
     let size = |k: f64| k * request.resolution;
     let trial = |k: f64| try_size(vehicle, kind, size(k), schedule, &request.cross);
     let top = top_count(request);
@@ -521,20 +562,21 @@ fn search_from(
     if grid.last().is_some_and(|&last| last < top) {
         grid.push(top);
     }
+    let answered = |reach, crosses_again, simulations| {
+        Ok(Scanned::Answered(ScheduleReach {
+            schedule,
+            reach,
+            crosses_again,
+            simulations,
+        }))
+    };
     // The smallest size first, alone: where even it fails (today's model, often) the
     // scan above it would be wasted.
     if grid[0] > known
         && let Some(event) = trial(grid[0])?
     {
-        return Ok(ScheduleReach {
-            schedule,
-            reach: Reach::NoneCrosses {
-                smallest: size(grid[0]),
-                event,
-            },
-            crosses_again: None,
-            simulations: 1,
-        });
+        let smallest = size(grid[0]);
+        return answered(Reach::NoneCrosses { smallest, event }, None, 1);
     }
     let unknown = |k: f64| k > known;
     let mut scanned: Vec<Option<LimitingEvent>> = vec![None];
@@ -544,7 +586,7 @@ fn search_from(
             .map(|&k| if unknown(k) { trial(k) } else { Ok(None) })
             .collect::<Result<Vec<_>, _>>()?,
     );
-    let mut simulations = grid.iter().filter(|&&k| unknown(k)).count();
+    let simulations = grid.iter().filter(|&&k| unknown(k)).count();
     let first_fail = scanned
         .iter()
         .enumerate()
@@ -554,42 +596,80 @@ fn search_from(
             .find(|&i| scanned[i].is_none())
             .map(|i| size(grid[i]))
     });
-    let reach = match first_fail {
-        None => Reach::AllCross { largest: size(top) },
-        Some((0, event)) => Reach::NoneCrosses {
-            smallest: size(grid[0]),
-            event,
-        },
-        Some((first, mut event)) => {
-            let (crossing, failing) = (grid[first - 1].max(known), grid[first]);
-            let padded = crossing + (failing - crossing).log2().ceil().exp2();
-            // a: crosses (the predicate "fails" false), b: fails.
-            let bracket = bisect_predicate(crossing, padded, Stop::Width(1.0), |k| {
-                if k >= failing {
-                    return Ok(true);
-                }
-                simulations += 1;
-                Ok(match trial(k)? {
-                    Some(failed) => {
-                        event = failed;
-                        true
-                    }
-                    None => false,
-                })
-            })
-            .map_err(|interrupted| interrupted.error)?;
-            // The last failing midpoint is the bracket's b unless none failed (b stayed
-            // at the scan's failing size, whose event `event` still holds).
-            Reach::Bracketed {
-                crosses: size(bracket.a),
-                fails: size(bracket.b.min(failing)),
-                event,
-            }
+    match first_fail {
+        None => answered(Reach::AllCross { largest: size(top) }, None, simulations),
+        Some((0, event)) => {
+            let smallest = size(grid[0]);
+            answered(
+                Reach::NoneCrosses { smallest, event },
+                crosses_again,
+                simulations,
+            )
         }
+        Some((first, event)) => Ok(Scanned::Bracket {
+            schedule,
+            crossing: grid[first - 1].max(known),
+            failing: grid[first],
+            event,
+            crosses_again,
+            simulations,
+        }),
+    }
+}
+
+/// [`search_from`]'s bisection of the scan's bracket.
+fn finish(
+    vehicle: &Vehicle,
+    kind: &ObstacleKind,
+    request: &SearchRequest,
+    scanned: Scanned,
+) -> Result<ScheduleReach, ObstacleCapabilityError> {
+    let (schedule, crossing, failing, mut event, crosses_again, mut simulations) = match scanned {
+        Scanned::Answered(found) => return Ok(found),
+        Scanned::Bracket {
+            schedule,
+            crossing,
+            failing,
+            event,
+            crosses_again,
+            simulations,
+        } => (
+            schedule,
+            crossing,
+            failing,
+            event,
+            crosses_again,
+            simulations,
+        ),
     };
+    let size = |k: f64| k * request.resolution;
+    let padded = crossing + (failing - crossing).log2().ceil().exp2();
+    // a: crosses (the predicate "fails" false), b: fails.
+    let bracket = bisect_predicate(crossing, padded, Stop::Width(1.0), |k| {
+        if k >= failing {
+            return Ok(true);
+        }
+        simulations += 1;
+        Ok(
+            match try_size(vehicle, kind, size(k), schedule, &request.cross)? {
+                Some(failed) => {
+                    event = failed;
+                    true
+                }
+                None => false,
+            },
+        )
+    })
+    .map_err(|interrupted| interrupted.error)?;
+    // The last failing midpoint is the bracket's b unless none failed (b stayed at the
+    // scan's failing size, whose event `event` still holds).
     Ok(ScheduleReach {
         schedule,
-        reach,
+        reach: Reach::Bracketed {
+            crosses: size(bracket.a),
+            fails: size(bracket.b.min(failing)),
+            event,
+        },
         crosses_again,
         simulations,
     })
@@ -654,9 +734,10 @@ pub fn candidate_schedules(vehicle: &Vehicle, kind: &ObstacleKind) -> Vec<Schedu
 /// of [`candidate_schedules`]; a tie goes to the earlier, so the plan before a fixed
 /// stroke and neutral before the others).
 ///
-/// The plan and neutral, first in the list, are searched in full (in parallel); then
-/// every other schedule (in parallel) at one resolution above the best of them, the
-/// least it must cross to win: one crossing that fails there settles it
+/// The plan and neutral, first in the list, are searched in full (in parallel); every
+/// other schedule, once their coarse scans are done and alongside their bisections, is
+/// tried at one resolution above the most those scans crossed (at most one above their
+/// best answer, the least it must cross to win): one crossing that fails there settles it
 /// ([`Reach::Outdone`]), and one that crosses is searched in full. With
 /// [`SearchRequest::every_schedule`], every schedule in full.
 ///
@@ -679,35 +760,47 @@ pub fn obstacle_capability(
             .count()
     };
     let (first, rest) = schedules.split_at(leading);
-    let mut candidates: Vec<ScheduleReach> = first
+    let scans: Vec<Scanned> = first
         .par_iter()
-        .map(|&schedule| search(vehicle, kind, schedule, request))
+        .map(|&schedule| scan(vehicle, kind, schedule, request, 0.0))
         .collect::<Result<_, _>>()?;
-    // The least count of resolutions a later schedule must cross to beat the best so far;
-    // `None`: none can (the best crosses the top, and a tie goes to the earlier).
+    // A later schedule must cross one resolution more than the most the leading scans
+    // crossed (their answers are no lower) to have a chance; none can when one crosses the
+    // top (a tie goes to the earlier).
     let top = top_count(request);
-    let floor = match &best_of(&candidates).reach {
-        Reach::Bracketed { crosses, .. } => Some((crosses / request.resolution).round() + 1.0),
-        Reach::AllCross { .. } => None,
-        Reach::NoneCrosses { .. } | Reach::Outdone { .. } => Some(1.0),
-    }
-    .filter(|&floor| floor <= top);
-    let later: Vec<ScheduleReach> = rest
-        .par_iter()
-        .map(|&schedule| match floor {
-            Some(floor) => search_to_beat(vehicle, kind, schedule, request, floor),
-            None => Ok(ScheduleReach {
-                schedule,
-                reach: Reach::Outdone {
-                    needed: top * request.resolution,
-                    event: None,
-                },
-                crosses_again: None,
-                simulations: 0,
-            }),
-        })
-        .collect::<Result<_, _>>()?;
-    candidates.extend(later);
+    let most = scans
+        .iter()
+        .filter_map(|scanned| scanned.crosses(request))
+        .fold(0.0, f64::max);
+    let floor = (most < top).then_some(most + 1.0);
+    // The leading bisections and the later schedules side by side: a bisection is one
+    // crossing after another.
+    let (leading, later) = rayon::join(
+        || {
+            scans
+                .into_par_iter()
+                .map(|scanned| finish(vehicle, kind, request, scanned))
+                .collect::<Result<Vec<_>, _>>()
+        },
+        || {
+            rest.par_iter()
+                .map(|&schedule| match floor {
+                    Some(floor) => search_to_beat(vehicle, kind, schedule, request, floor),
+                    None => Ok(ScheduleReach {
+                        schedule,
+                        reach: Reach::Outdone {
+                            needed: top * request.resolution,
+                            event: None,
+                        },
+                        crosses_again: None,
+                        simulations: 0,
+                    }),
+                })
+                .collect::<Result<Vec<_>, _>>()
+        },
+    );
+    let mut candidates = leading?;
+    candidates.extend(later?);
     let without_pitch = candidates
         .iter()
         .find(|c| c.schedule == ScheduleChoice::Fixed(0.0))

@@ -19,10 +19,10 @@ pub struct ObstacleReachRecord {
     pub schedule: String,
     /// `bracketed` (crosses at the size, fails one resolution above), `none_crosses`
     /// (even the smallest size tried fails), `all_cross` (the largest size tried
-    /// crosses: the capability is at least that) or `outdone` (a candidate searched only
-    /// where it could beat the best: it fails at `first_failing`, one resolution above
-    /// the best's answer; `null` there when not simulated, the best crossing the largest
-    /// size tried).
+    /// crosses: the capability is at least that) or `outdone` (a candidate tried only
+    /// where it could beat the plan and neutral: it fails at `first_failing`, at most one
+    /// resolution above their best answer; `null` there when not simulated, one of them
+    /// crossing the largest size tried).
     pub outcome: &'static str,
     /// The largest size found to cross (`null` when none does), under `size_key`.
     pub size: Option<f64>,

@@ -54,9 +54,9 @@ Without pitch adjustment every cylinder stays at neutral. With it, the best of: 
 planner's schedule for each size (`atv cross --plan`; a wall and a step up only), neutral,
 and 5 fixed common strokes across the cylinders' range (`schedule` names the one that won;
 every one is listed under with_pitch_candidates). The plan and neutral are searched
-first; each other schedule only from one resolution above the best of them, the least it
-must cross to win: where it fails there it is outdone (one crossing; --every-schedule
-searches each to its own answer). Checks: `atv terrain KIND --SIZE X >
+first; each other schedule is tried at one resolution above the most their scans
+crossed (no more than it must cross to win): where it fails there it is outdone (one
+crossing; --every-schedule searches each to its own answer). Checks: `atv terrain KIND --SIZE X >
 t.json && atv cross --terrain t.json [--plan]` crosses at the answer and fails one
 resolution above. A search simulates up to a few dozen crossings, each up to a few
 seconds: a coarser --resolution-mm or a lower --max-mm makes it quicker.
@@ -117,8 +117,8 @@ pub struct CapabilityArgs {
     resolution_deg: Option<f64>,
 
     /// With --obstacle: search every fixed-stroke schedule to its own answer (by default
-    /// one after the plan and neutral is tried only above the best of those, where it could
-    /// win, and listed as outdone when it fails there).
+    /// one after the plan and neutral is tried once, where it could beat them, and listed
+    /// as outdone when it fails there).
     #[arg(long)]
     every_schedule: bool,
 
