@@ -493,21 +493,22 @@ pub fn search(
     request: &SearchRequest,
 ) -> Result<ScheduleReach, ObstacleCapabilityError> {
     check(request)?;
-    search_from(vehicle, kind, schedule, request, 0.0)
+    search_from(vehicle, kind, schedule, request, 0.0, true)
 }
 
 /// [`search`] knowing that the schedule crosses `known` resolutions (0: nothing known):
 /// the scan's sizes at or below it count as crossing unsimulated (the monotone
-/// assumption), and the bisection starts no lower.
+/// assumption), and the bisection starts no lower; `speculate` as [`finish`].
 fn search_from(
     vehicle: &Vehicle,
     kind: &ObstacleKind,
     schedule: ScheduleChoice,
     request: &SearchRequest,
     known: f64,
+    speculate: bool,
 ) -> Result<ScheduleReach, ObstacleCapabilityError> {
     let scanned = scan(vehicle, kind, schedule, request, known)?;
-    finish(vehicle, kind, request, scanned)
+    finish(vehicle, kind, request, scanned, speculate)
 }
 
 /// A search after its coarse scan: answered, or the bracket bisection narrows.
@@ -617,12 +618,15 @@ fn scan(
     }
 }
 
-/// [`search_from`]'s bisection of the scan's bracket.
+/// [`search_from`]'s bisection of the scan's bracket; with `speculate` (a bisection that
+/// runs alone), each midpoint's crossing is simulated together with the next midpoint's
+/// should it fail: the same midpoints and answer, in fewer rounds.
 fn finish(
     vehicle: &Vehicle,
     kind: &ObstacleKind,
     request: &SearchRequest,
     scanned: Scanned,
+    speculate: bool,
 ) -> Result<ScheduleReach, ObstacleCapabilityError> {
     let (schedule, crossing, failing, mut event, crosses_again, mut simulations) = match scanned {
         Scanned::Answered(found) => return Ok(found),
@@ -643,22 +647,45 @@ fn finish(
         ),
     };
     let size = |k: f64| k * request.resolution;
+    let trial = |k: f64| try_size(vehicle, kind, size(k), schedule, &request.cross);
     let padded = crossing + (failing - crossing).log2().ceil().exp2();
+    // The bracket's crossing end as the bisection narrows it, and a crossing simulated
+    // ahead of its turn.
+    let mut a = crossing;
+    let mut ahead: Option<(f64, Result<Option<LimitingEvent>, ObstacleCapabilityError>)> = None;
     // a: crosses (the predicate "fails" false), b: fails.
     let bracket = bisect_predicate(crossing, padded, Stop::Width(1.0), |k| {
         if k >= failing {
             return Ok(true);
         }
-        simulations += 1;
-        Ok(
-            match try_size(vehicle, kind, size(k), schedule, &request.cross)? {
-                Some(failed) => {
-                    event = failed;
-                    true
+        let result = match ahead.take() {
+            Some((at, result)) if at.to_bits() == k.to_bits() => result?,
+            _ => {
+                // The midpoint the bisection takes next if this one fails (at least as
+                // likely as not: the bracket is padded above its failing end), simulated
+                // alongside it on a core the lone bisection leaves idle.
+                let next = 0.5 * (a + k);
+                if speculate && k - a > 1.0 {
+                    let (here, there) = rayon::join(|| trial(k), || trial(next));
+                    simulations += 2;
+                    ahead = Some((next, there));
+                    here?
+                } else {
+                    simulations += 1;
+                    trial(k)?
                 }
-                None => false,
-            },
-        )
+            }
+        };
+        Ok(match result {
+            Some(failed) => {
+                event = failed;
+                true
+            }
+            None => {
+                a = k;
+                false
+            }
+        })
     })
     .map_err(|interrupted| interrupted.error)?;
     // The last failing midpoint is the bracket's b unless none failed (b stayed at the
@@ -705,11 +732,11 @@ fn search_to_beat(
                 simulations: 1,
             });
         }
-        let mut found = search_from(vehicle, kind, schedule, request, needed)?;
+        let mut found = search_from(vehicle, kind, schedule, request, needed, false)?;
         found.simulations += 1;
         return Ok(found);
     }
-    search_from(vehicle, kind, schedule, request, 0.0)
+    search_from(vehicle, kind, schedule, request, 0.0, false)
 }
 
 /// The schedules tried with pitch adjustment: the plan (for a wall or a step up), neutral,
@@ -774,12 +801,13 @@ pub fn obstacle_capability(
         .fold(0.0, f64::max);
     let floor = (most < top).then_some(most + 1.0);
     // The leading bisections and the later schedules side by side: a bisection is one
-    // crossing after another.
+    // crossing after another (a lone one simulates ahead).
+    let speculate = scans.len() == 1;
     let (leading, later) = rayon::join(
         || {
             scans
                 .into_par_iter()
-                .map(|scanned| finish(vehicle, kind, request, scanned))
+                .map(|scanned| finish(vehicle, kind, request, scanned, speculate))
                 .collect::<Result<Vec<_>, _>>()
         },
         || {

@@ -159,7 +159,13 @@ fn a_schedule_tried_only_where_it_could_win_gives_the_same_answers() {
     };
     let fast = obstacle_capability(&vehicle, &kind, &pruned).expect("a capability");
     let full = obstacle_capability(&vehicle, &kind, &every).expect("a capability");
-    assert_eq!(fast.without_pitch, full.without_pitch);
+    // The same answers; the lone bisection of neutral simulates ahead, so its count of
+    // crossings differs.
+    assert_eq!(fast.without_pitch.reach, full.without_pitch.reach);
+    assert_eq!(
+        fast.without_pitch.crosses_again,
+        full.without_pitch.crosses_again
+    );
     assert_eq!(fast.with_pitch.schedule, full.with_pitch.schedule);
     assert_eq!(fast.with_pitch.reach, full.with_pitch.reach);
     assert_ne!(fast.with_pitch.schedule, ScheduleChoice::Fixed(0.0));
@@ -185,7 +191,10 @@ fn a_schedule_tried_only_where_it_could_win_gives_the_same_answers() {
                 assert_eq!(describe(&again), describe(event));
                 assert!(thorough.reach.crosses().unwrap_or(0.0) < *needed);
             }
-            _ => assert_eq!(quick.reach, thorough.reach),
+            _ => {
+                assert_eq!(quick.reach, thorough.reach);
+                assert_eq!(quick.crosses_again, thorough.crosses_again);
+            }
         }
     }
     assert!(outdone >= 2, "{:?}", fast.candidates);
