@@ -746,10 +746,19 @@ fn solve_placed_at(
         ));
     }
     if attempts.is_empty() {
-        // A start on the level attitude, raised to the ground under the leading edge.
+        // A start on the level attitude, raised until no road wheel is below the ground
+        // under it (raised to the ground under the leading edge, a vehicle whose nose is
+        // over a trench would start with its rear unit a trench deep in the ground, and
+        // the track model would climb out of it in short steps and fail).
         let level = StaticSolver::new(vehicle).solve(stroke_changes)?;
         let hint = level.hint();
-        let raise = shifted.height_at(leading_edge(vehicle, &level));
+        let radius = vehicle.track().wheel_centre_height();
+        let raise = level
+            .units
+            .iter()
+            .flat_map(|unit| &unit.wheels)
+            .map(|wheel| shifted.centre_height(wheel.centre.x, radius) - wheel.centre.y)
+            .fold(f64::NEG_INFINITY, f64::max);
         attempts.push(Attempt::new(
             (hint.link_angle, hint.hitch_height + raise, 0.0),
             arm_reaches(&level),
