@@ -911,7 +911,8 @@ impl<'a> StaticSolver<'a> {
             return Ok(self.attitude(&rigid, &done, SolveMethod::Newton));
         }
         let skip = usize::from(hint.is_none());
-        for &angle in &starts[skip..] {
+        let pitched = self.ground_pitched(&rigid, starts[0]);
+        for &angle in starts[skip..].iter().chain(&pitched) {
             if let Some((x, stops)) = self.cold_start(&rigid, angle)
                 && let Some(done) = self.active_set_search(&rigid, x, stops, &mut best)
             {
@@ -1237,6 +1238,28 @@ impl<'a> StaticSolver<'a> {
         }
         let margin = (0.25 * (high - low)).min(0.01);
         guess.clamp(low + margin, high - margin)
+    }
+
+    /// On ground that is not level, `angle` turned by the ground's pitch under the chain
+    /// there (the slope from the ground below the rearmost road-wheel pivot to the ground
+    /// below the foremost), within the reachable range: on a 35° ramp the chain stands
+    /// pitched about 35°, which Newton from a level start does not reach in its steps.
+    fn ground_pitched(&self, rigid: &Rigid<'_>, angle: f64) -> Option<f64> {
+        let asm = &self.assembly;
+        if asm.ground.uniform_height().is_some() {
+            return None;
+        }
+        let pose = asm.pose(&rigid.shape, angle, 0.0)?;
+        let last = asm.unit_count() - 1;
+        let (front, _) = pose.pivot_line(0);
+        let (first, step) = pose.pivot_line(last);
+        let rear = first + step * asm.wheel_count(last).saturating_sub(1) as f64;
+        let run = front.x - rear.x;
+        let pitch = (asm.ground.height_at(front.x) - asm.ground.height_at(rear.x)).atan2(run);
+        let (low, high) = asm.reachable_link_angles(&rigid.shape);
+        let margin = (0.25 * (high - low)).min(0.01);
+        (run > 0.0 && pitch.abs() > 1e-6 && low < high)
+            .then(|| (angle + pitch).clamp(low + margin, high - margin))
     }
 
     /// The first link angles to start from: [`Self::start_angle`] first, then, for a chain
