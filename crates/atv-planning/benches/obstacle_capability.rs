@@ -1,6 +1,7 @@
-//! How long one obstacle capability takes (`atv capability --obstacle`): one search (the
-//! neutral schedule, the coarse scan and bisection to 1 mm) and the whole capability (every
-//! candidate schedule with and without pitch adjustment), on a step up and a trench.
+//! How long one obstacle capability takes (`atv capability --obstacle`): the whole
+//! capability (with and without pitch adjustment, every default) for each kind, and one
+//! search (the neutral schedule, the coarse scan and bisection to 1 mm) on a step up and a
+//! trench.
 
 // criterion_group! defines undocumented functions.
 #![allow(missing_docs)]
@@ -19,9 +20,25 @@ fn capabilities(c: &mut Criterion) {
     group.sample_size(10);
     for (name, kind) in [
         ("step up", ObstacleKind::StepUp),
+        ("step down", ObstacleKind::StepDown),
+        ("wall 100 mm wide", ObstacleKind::Wall { width: 0.1 }),
         ("trench 1000 mm deep", ObstacleKind::Trench { depth: 1.0 }),
+        (
+            "stairs 4 x 290 mm",
+            ObstacleKind::Stairs {
+                run: 0.29,
+                count: 4,
+            },
+        ),
+        ("slope 2000 mm long", ObstacleKind::Slope { length: 2.0 }),
     ] {
         let request = SearchRequest::for_kind(&kind);
+        group.bench_function(format!("{name}, with and without pitch"), |b| {
+            b.iter(|| obstacle_capability(&vehicle, &kind, black_box(&request)).ok())
+        });
+        if !matches!(kind, ObstacleKind::StepUp | ObstacleKind::Trench { .. }) {
+            continue;
+        }
         group.bench_function(format!("{name}, neutral search to 1 mm"), |b| {
             b.iter(|| {
                 search(
@@ -32,9 +49,6 @@ fn capabilities(c: &mut Criterion) {
                 )
                 .ok()
             })
-        });
-        group.bench_function(format!("{name}, with and without pitch"), |b| {
-            b.iter(|| obstacle_capability(&vehicle, &kind, black_box(&request)).ok())
         });
     }
     group.finish();
