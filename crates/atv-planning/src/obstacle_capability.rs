@@ -515,15 +515,19 @@ fn search_from(
 enum Scanned {
     /// No bisection needed (none crosses, or all do).
     Answered(ScheduleReach),
-    /// The scan crosses at `crossing` resolutions and first fails at `failing`.
-    Bracket {
-        schedule: ScheduleChoice,
-        crossing: f64,
-        failing: f64,
-        event: LimitingEvent,
-        crosses_again: Option<f64>,
-        simulations: usize,
-    },
+    /// The bracket to bisect.
+    Bracket(ScanBracket),
+}
+
+/// A scan that crosses at `crossing` resolutions and first fails at `failing`, with that
+/// failure's event, the size above it that crossed again, and the crossings so far.
+struct ScanBracket {
+    schedule: ScheduleChoice,
+    crossing: f64,
+    failing: f64,
+    event: LimitingEvent,
+    crosses_again: Option<f64>,
+    simulations: usize,
 }
 
 impl Scanned {
@@ -534,7 +538,7 @@ impl Scanned {
                 .reach
                 .crosses()
                 .map(|size| (size / request.resolution).round()),
-            Scanned::Bracket { crossing, .. } => Some(*crossing),
+            Scanned::Bracket(bracket) => Some(bracket.crossing),
         }
     }
 }
@@ -607,14 +611,14 @@ fn scan(
                 simulations,
             )
         }
-        Some((first, event)) => Ok(Scanned::Bracket {
+        Some((first, event)) => Ok(Scanned::Bracket(ScanBracket {
             schedule,
             crossing: grid[first - 1].max(known),
             failing: grid[first],
             event,
             crosses_again,
             simulations,
-        }),
+        })),
     }
 }
 
@@ -628,23 +632,16 @@ fn finish(
     scanned: Scanned,
     speculate: bool,
 ) -> Result<ScheduleReach, ObstacleCapabilityError> {
-    let (schedule, crossing, failing, mut event, crosses_again, mut simulations) = match scanned {
+    let ScanBracket {
+        schedule,
+        crossing,
+        failing,
+        mut event,
+        crosses_again,
+        mut simulations,
+    } = match scanned {
         Scanned::Answered(found) => return Ok(found),
-        Scanned::Bracket {
-            schedule,
-            crossing,
-            failing,
-            event,
-            crosses_again,
-            simulations,
-        } => (
-            schedule,
-            crossing,
-            failing,
-            event,
-            crosses_again,
-            simulations,
-        ),
+        Scanned::Bracket(bracket) => bracket,
     };
     let size = |k: f64| k * request.resolution;
     let trial = |k: f64| try_size(vehicle, kind, size(k), schedule, &request.cross);
