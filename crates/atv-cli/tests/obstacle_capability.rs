@@ -76,6 +76,13 @@ fn json_has_the_contract_keys_for_a_step_up() {
     // The plan, neutral and the four other fixed strokes.
     assert_eq!(candidates.len(), 6);
     assert_eq!(candidates[0]["schedule"], "plan");
+    // The plan and neutral cross 100 mm, the largest size tried: no fixed stroke can beat
+    // them (a tie goes to the earlier), so none is simulated.
+    for candidate in &candidates[2..] {
+        assert_eq!(candidate["outcome"], "outdone", "{candidate}");
+        assert_eq!(candidate["simulations"], 0, "{candidate}");
+        assert!(candidate["height_mm"].is_null(), "{candidate}");
+    }
     // With pitch adjustment is never below without: neutral is one of its candidates.
     let size = |v: &Value| v["height_mm"].as_f64().unwrap_or(0.0);
     assert!(size(&out["with_pitch"]) >= size(&out["without_pitch"]));
@@ -130,6 +137,10 @@ fn the_answer_agrees_with_atv_cross_at_both_bracketing_sizes() {
 #[test]
 fn bad_obstacle_input_exits_2_naming_the_flag() {
     assert_bad_input(&["capability", "--obstacle", "moat"], &["--obstacle"]);
+    assert_bad_input(
+        &["capability", "--every-schedule"],
+        &["--every-schedule", "--obstacle"],
+    );
     assert_bad_input(
         &["capability", "--obstacle", "trench", "--width-mm", "300"],
         &["--width-mm", "trench"],
