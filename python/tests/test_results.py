@@ -245,6 +245,13 @@ def test_obstacle_capability_is_the_command_lines(cli):
         assert {"width_mm", "first_failing_width_mm", "limiting_event", "schedule"} <= set(
             found[side]
         )
+    # every_schedule is --every-schedule: each fixed stroke searched to its own answer.
+    every = v.obstacle_capability("trench", resolution_mm=2, max_mm=8, every_schedule=True)
+    same_as_cli(
+        every, cli, "capability", "--obstacle", "trench", "--resolution-mm", "2",
+        "--max-mm", "8", "--every-schedule",
+    )
+    assert all(c["outcome"] != "outdone" for c in every["with_pitch_candidates"])
     with pytest.raises(ValueError, match="kind"):
         v.obstacle_capability("moat")
     with pytest.raises(ValueError, match="width_mm"):
