@@ -146,9 +146,9 @@ struct TerrainStart {
     track_model: bool,
     /// Where it was placed: the anchor and its terrain x, m.
     placed: Option<(Anchor, f64)>,
-    /// The track model's solution the step before, at the same anchor: its position (m)
-    /// and (ψ, Z_A, λ). With this one, the secant predictor of the next.
-    before: Option<(f64, TrackStart)>,
+    /// The track model's solution the step before, at the same anchor: its position (m),
+    /// (ψ, Z_A, λ) and reaches. With this one, the secant predictor of the next.
+    before: Option<(f64, TrackStart, ArmReaches)>,
 }
 
 impl TerrainStart {
@@ -157,12 +157,15 @@ impl TerrainStart {
         (self.hint.link_angle, self.hint.hitch_height, self.traction)
     }
 
-    /// The secant predictor at `anchor`'s terrain x = `position`: (ψ, Z_A, λ) carried on
-    /// along the line through the last two solutions, when both are the track model's and
-    /// the new position is no further from the last than twice their distance.
-    fn predicted(&self, anchor: Anchor, position: f64) -> Option<TrackStart> {
+    /// The secant predictor at `anchor`'s terrain x = `position`: (ψ, Z_A, λ) and the
+    /// reaches carried on along the line through the last two solutions, when both are
+    /// the track model's and the new position is no further from the last than twice
+    /// their distance. (The reaches carried too, not held: at 1 mm steps on the 400 mm
+    /// wall the arms' balance before the coupled Newton then takes fewer force runs.)
+    fn predicted(&self, anchor: Anchor, position: f64) -> Option<(TrackStart, ArmReaches)> {
         let (placed, at) = self.placed?;
-        let (before_at, before) = self.before?;
+        let (before_at, before, before_reaches) = self.before.as_ref()?;
+        let before_at = *before_at;
         let run = at - before_at;
         if placed != anchor || !self.track_model || run.abs() < 1e-12 {
             return None;
@@ -172,11 +175,24 @@ impl TerrainStart {
             return None;
         }
         let now = self.pose();
-        Some((
+        let pose = (
             now.0 + f * (now.0 - before.0),
             now.1 + f * (now.1 - before.1),
             now.2 + f * (now.2 - before.2),
-        ))
+        );
+        let reaches = self
+            .reaches
+            .iter()
+            .zip(before_reaches)
+            .map(|(now, before)| {
+                if now.len() == before.len() {
+                    now.iter().zip(before).map(|(n, b)| n + f * (n - b)).collect()
+                } else {
+                    now.clone()
+                }
+            })
+            .collect();
+        Some((pose, reaches))
     }
 }
 
@@ -486,7 +502,7 @@ fn solve_placed(
         .filter(|s| s.track_model && solved.start.track_model)
         .and_then(|s| {
             let (placed, at) = s.placed?;
-            (placed == anchor).then_some((at, s.pose()))
+            (placed == anchor).then(|| (at, s.pose(), s.reaches.clone()))
         });
     let shifted = anchored.ground(solved.offset);
     let contacts = solved
@@ -731,9 +747,9 @@ fn solve_placed_at(
     let mut attempts: Vec<Attempt> = Vec::new();
     if let Some(start) = start
         && let PlacedAt::Anchor(anchor, at) = placement.at
-        && let Some(predicted) = start.predicted(anchor, at)
+        && let Some((predicted, reaches)) = start.predicted(anchor, at)
     {
-        attempts.push(Attempt::new(predicted, start.reaches.clone()).quick());
+        attempts.push(Attempt::new(predicted, reaches).quick());
     }
     if let Some(start) = start {
         attempts.push(Attempt::new(start.pose(), start.reaches.clone()));
