@@ -186,7 +186,10 @@ impl TerrainStart {
             .zip(before_reaches)
             .map(|(now, before)| {
                 if now.len() == before.len() {
-                    now.iter().zip(before).map(|(n, b)| n + f * (n - b)).collect()
+                    now.iter()
+                        .zip(before)
+                        .map(|(n, b)| n + f * (n - b))
+                        .collect()
                 } else {
                     now.clone()
                 }

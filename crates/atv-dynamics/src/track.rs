@@ -2210,12 +2210,26 @@ impl Assembly<'_> {
             norm: f64::INFINITY,
         };
         let step = 0.5_f64.to_radians();
-        let side = || ScanSide {
-            link_angle: start.0,
-            hitch_height: start.1,
-            reaches: reaches.to_vec(),
-            moment: None,
-            alive: true,
+        // The moment at the start itself too: a stable equilibrium within half a degree
+        // of it (the moment falling through zero between ψ − step and ψ + step) is the
+        // nearest, and without it neither side would see that sign change.
+        let mut carried = reaches.to_vec();
+        let here = self.height_for(rigid, placement, start.0, start.1, &mut carried);
+        let side = || match here {
+            Some((z, _, moment)) => ScanSide {
+                link_angle: start.0,
+                hitch_height: z,
+                reaches: carried.clone(),
+                moment: Some(moment),
+                alive: true,
+            },
+            None => ScanSide {
+                link_angle: start.0,
+                hitch_height: start.1,
+                reaches: reaches.to_vec(),
+                moment: None,
+                alive: true,
+            },
         };
         let mut sides = [side(), side()];
         for k in 1..=60 {

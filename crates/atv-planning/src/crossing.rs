@@ -331,11 +331,14 @@ fn blocked(result: &Result<TerrainAttitude, TerrainSolveError>) -> bool {
     matches!(result, Err(TerrainSolveError::Blocked { .. }))
 }
 
-/// Solves at `travel` by smaller steps from the attitude `near` at travel `from`: 4, 16
-/// then 64 sub-steps, each warm-started from the last, while `direct` (the solve in one
-/// step, `solve_at(travel, near)`, already made) and then each sub-stepped one loses the
-/// branch or runs an envelope into a face; with the furthest attitude the sub-steps
-/// reached (where the branch was last followed).
+/// Solves at `travel` by smaller steps from the attitude `near` at travel `from`: steps of
+/// a quarter, a sixteenth then a sixty-fourth of the way, each warm-started from the
+/// last, while `direct` (the solve in one step, `solve_at(travel, near)`, already made)
+/// and then each sub-stepped march loses the branch or runs an envelope into a face;
+/// with the furthest attitude the sub-steps reached (where the branch was last followed).
+/// A finer march starts where the coarser one last followed the branch (the same points
+/// of its finer grid), not from `near` again: at most 4 + 4 + 4 sub-steps to find where a
+/// branch ends, not 4 + 16 + 64.
 fn approach(
     solve_at: &dyn Fn(f64, &TerrainAttitude) -> Result<TerrainAttitude, TerrainSolveError>,
     near: &TerrainAttitude,
@@ -347,29 +350,30 @@ fn approach(
     Option<TerrainAttitude>,
 ) {
     let mut last = direct;
-    let mut furthest: Option<(f64, TerrainAttitude)> = None;
-    for pieces in [4usize, 16, 64] {
+    // The furthest grid point the branch was followed to (its index on the current
+    // grid) and the attitude there.
+    let mut reached: (usize, Option<TerrainAttitude>) = (0, None);
+    let mut pieces = 1;
+    for _ in 0..3 {
         if !lost(&last) && !blocked(&last) {
             break;
         }
-        let mut current = near.clone();
-        let mut result = Ok(near.clone());
-        for k in 1..=pieces {
+        pieces *= 4;
+        reached.0 *= 4;
+        let mut current = reached.1.clone().unwrap_or_else(|| near.clone());
+        for k in reached.0 + 1..=pieces {
             let at = from + (travel - from) * k as f64 / pieces as f64;
-            result = solve_at(at, &current);
-            match &result {
+            last = solve_at(at, &current);
+            match &last {
                 Ok(attitude) => {
                     current = attitude.clone();
-                    if furthest.as_ref().is_none_or(|(f, _)| at > *f) {
-                        furthest = Some((at, attitude.clone()));
-                    }
+                    reached = (k, Some(attitude.clone()));
                 }
                 Err(_) => break,
             }
         }
-        last = result;
     }
-    (last, furthest.map(|(_, attitude)| attitude))
+    (last, reached.1)
 }
 
 /// Simulates the crossing of `terrain` under `schedule`.
