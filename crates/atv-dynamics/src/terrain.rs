@@ -200,6 +200,16 @@ impl TerrainStart {
 }
 
 impl TerrainAttitude {
+    /// Drops what only the next step's warm start uses (the arms' reaches, the carried
+    /// Jacobian, the predictor's last solution): for an attitude kept as a record once a
+    /// later one is the start (a crossing's every sample but the last). As a start it
+    /// is then a cold one (the pose alone, every arm hanging free).
+    pub fn forget_warm_start(&mut self) {
+        self.start.reaches = Vec::new();
+        self.start.jacobian = None;
+        self.start.before = None;
+    }
+
     /// The contact nearest to slipping against what `ground` offers there: its
     /// `friction_coefficient` on straight stretches, its `edge_friction_coefficient` on
     /// terrain vertices and vertical faces. Every contact uses the same fraction of its
@@ -1149,61 +1159,56 @@ fn clearance(
                 _ => false,
             }
     };
-    let mut best = Clearance {
-        part: String::new(),
-        distance: f64::INFINITY,
-    };
-    let mut consider = |part: &dyn Fn() -> String, centre: Point, radius: f64| {
+    // The closest part is named once, at the end: a name formatted at every part that
+    // came closer than the last was ~2 % of a crossing.
+    #[derive(Clone, Copy)]
+    enum Closest {
+        None,
+        Sprocket(usize),
+        Idler(usize),
+        CentreOfMass(usize),
+        Hitch(usize, &'static str),
+        Pivot(usize, usize),
+        Wheel(usize, usize),
+    }
+    let (mut closest, mut distance) = (Closest::None, f64::INFINITY);
+    let mut consider = |part: Closest, centre: Point, radius: f64| {
         let gap = ground.nearest(centre).distance - radius;
-        if gap < best.distance {
-            best = Clearance {
-                part: part(),
-                distance: gap,
-            };
+        if gap < distance {
+            (closest, distance) = (part, gap);
         }
     };
     for (unit, body) in attitude.units.iter().enumerate() {
         if !bears(ContactPart::Sprocket { unit }) {
-            consider(
-                &|| format!("units[{unit}].sprocket envelope"),
-                body.sprocket,
-                radius,
-            );
+            consider(Closest::Sprocket(unit), body.sprocket, radius);
         }
         if !bears(ContactPart::Idler { unit }) {
-            consider(
-                &|| format!("units[{unit}].idler envelope"),
-                body.idler,
-                radius,
-            );
+            consider(Closest::Idler(unit), body.idler, radius);
         }
-        consider(
-            &|| format!("units[{unit}].centre of mass"),
-            body.centre_of_mass,
-            0.0,
-        );
+        consider(Closest::CentreOfMass(unit), body.centre_of_mass, 0.0);
         for (name, hitch) in [
             ("front hitch", body.front_hitch),
             ("rear hitch", body.rear_hitch),
         ] {
             if let Some(hitch) = hitch {
-                consider(&|| format!("units[{unit}].{name}"), hitch, 0.0);
+                consider(Closest::Hitch(unit, name), hitch, 0.0);
             }
         }
         for (wheel, w) in body.wheels.iter().enumerate() {
-            consider(
-                &|| format!("units[{unit}].wheels[{wheel}] pivot"),
-                w.pivot,
-                0.0,
-            );
+            consider(Closest::Pivot(unit, wheel), w.pivot, 0.0);
             if !bears(ContactPart::Wheel(crate::WheelId { unit, wheel })) {
-                consider(
-                    &|| format!("units[{unit}].wheels[{wheel}] envelope"),
-                    w.centre,
-                    radius,
-                );
+                consider(Closest::Wheel(unit, wheel), w.centre, radius);
             }
         }
     }
-    best
+    let part = match closest {
+        Closest::None => String::new(),
+        Closest::Sprocket(unit) => format!("units[{unit}].sprocket envelope"),
+        Closest::Idler(unit) => format!("units[{unit}].idler envelope"),
+        Closest::CentreOfMass(unit) => format!("units[{unit}].centre of mass"),
+        Closest::Hitch(unit, name) => format!("units[{unit}].{name}"),
+        Closest::Pivot(unit, wheel) => format!("units[{unit}].wheels[{wheel}] pivot"),
+        Closest::Wheel(unit, wheel) => format!("units[{unit}].wheels[{wheel}] envelope"),
+    };
+    Clearance { part, distance }
 }

@@ -575,6 +575,11 @@ pub fn simulate_crossing(
                 } else {
                     None
                 };
+                // Only the last sample starts the next step (and a drop's approach
+                // keeps its own copy): the one before is a record from now on.
+                if let Some(previous) = samples.last_mut() {
+                    previous.attitude.forget_warm_start();
+                }
                 samples.push(sample);
                 if let Some(reason) = verdict {
                     failure = Some(fail(reason));
