@@ -8,7 +8,9 @@
 
 use atv_kinematics::geometry::Point;
 use atv_kinematics::{Arm, ArmKind, ChainPose, ChainShape, MechanismState, PitchedBar, TorsionBar};
-use atv_numeric::{Stop, bisect_sign_change};
+use atv_numeric::{
+    SafeguardedOptions, Sample, Stop, Stopped, bisect_sign_change, safeguarded_newton_1d,
+};
 use atv_terrain::{Flat, Ground};
 use atv_vehicle::Vehicle;
 use std::f64::consts::FRAC_PI_2;
@@ -160,6 +162,41 @@ impl<'a> Assembly<'a> {
             return level_at(stop);
         }
         let (stop_angle, free_angle) = pitched.angle_range();
+        // Secant steps inside the bracket (clearance > 0 at the stop, < 0 free), to a
+        // clearance of 1e-15 m (an arm angle within ~1e-14 rad, as the bisection's
+        // width): ~6 evaluations of the ground under the wheel where bisection to 1e-14
+        // rad took ~47, which made this most of a static solve on uneven ground. Where
+        // they do not get there (a corner under the wheel), the bisection decides.
+        if at_stop > 0.0 {
+            let at_free = clearance(free);
+            let secant = |a: (f64, f64), b: (f64, f64)| (b.1 - a.1) / (b.0 - a.0);
+            let mut last = (free_angle, at_free);
+            let root = safeguarded_newton_1d(
+                stop_angle,
+                free_angle,
+                Sample {
+                    x: free_angle,
+                    value: at_free,
+                    slope: secant((stop_angle, at_stop), last),
+                },
+                &SafeguardedOptions {
+                    value_tolerance: 1e-15,
+                    width: 1e-14,
+                    max_iterations: 30,
+                },
+                |angle: f64| {
+                    let value = clearance(angle.sin_cos());
+                    let slope = secant(last, (angle, value));
+                    last = (angle, value);
+                    Ok::<_, ()>((value, slope))
+                },
+            );
+            if let Ok(root) = root
+                && root.stopped != Stopped::Halvings
+            {
+                return level_at(root.last.x.sin_cos());
+            }
+        }
         let contact = bisect_sign_change(
             stop_angle,
             free_angle,
