@@ -386,16 +386,28 @@ impl Ground for Profile {
         let right = Point::new(point.x.max(end.x), end.y);
         let mut best = left;
         let mut best_distance2 = (point - left).norm_squared();
-        let mut consider = |candidate: Point| {
+        let consider = |candidate: Point, best: &mut Point, best_distance2: &mut f64| {
             let distance2 = (point - candidate).norm_squared();
-            if distance2 < best_distance2 {
-                best = candidate;
-                best_distance2 = distance2;
+            if distance2 < *best_distance2 {
+                *best = candidate;
+                *best_distance2 = distance2;
             }
         };
-        consider(right);
+        consider(right, &mut best, &mut best_distance2);
         for (a, b) in self.segments() {
-            consider(nearest_on_segment(a, b, point));
+            // A segment no nearer in x alone than the best so far cannot be strictly
+            // nearer (the same answer, without its projection).
+            let gap = (a.x.min(b.x) - point.x)
+                .max(point.x - a.x.max(b.x))
+                .max(0.0);
+            if gap * gap >= best_distance2 {
+                continue;
+            }
+            consider(
+                nearest_on_segment(a, b, point),
+                &mut best,
+                &mut best_distance2,
+            );
         }
         let below = point.y < self.height_at(point.x);
         let distance = best_distance2.sqrt();
