@@ -737,7 +737,9 @@ fn solve_placed_at(
                 Ok(attitude) => level_placed(vehicle, placement, offset, attitude),
                 Err(_) => None,
             };
-            if let (Some(placed), Ok(attitude)) = (placed, &solved) {
+            if let Some(placed) = placed
+                && let Ok(attitude) = solved
+            {
                 return Ok(level_solved(vehicle, placement, placed, attitude, solves));
             }
             // Level where it would be placed but not where it was solved: once more there.
@@ -938,7 +940,7 @@ fn level_solved(
     vehicle: &Vehicle,
     placement: &Placement<'_>,
     offset: f64,
-    attitude: &StaticAttitude,
+    attitude: StaticAttitude,
     solves: usize,
 ) -> Solved {
     let shifted = placement.ground(offset);
@@ -963,13 +965,13 @@ fn level_solved(
         start: TerrainStart {
             hint: attitude.hint(),
             traction: 0.0,
-            reaches: arm_reaches(attitude),
+            reaches: arm_reaches(&attitude),
             jacobian: None,
             track_model: false,
             placed: None,
             before: None,
         },
-        attitude: attitude.clone(),
+        attitude,
         bearings,
         offset,
         solves,
