@@ -412,7 +412,7 @@ pub fn solve_on_terrain_at(
         anchor,
         position,
         near,
-        false,
+        Settling::No,
     )
 }
 
@@ -439,8 +439,54 @@ pub fn settle_on_terrain_at(
         anchor,
         position,
         Some(near),
-        true,
+        Settling::AfterNewton,
     )
+}
+
+/// [`settle_on_terrain_at`] once [`solve_on_terrain_at`] from the same `near`, under the
+/// same strokes at the same position, has failed with `failed` (no equilibrium there):
+/// the Newton starts that solve made (the same inputs, the same failure) are not made
+/// again, only the settling. The answer, and the error where none is found, are
+/// [`settle_on_terrain_at`]'s. (Where `near` is not the track model's, or the ground
+/// under it is level again, the starts differ: it is [`settle_on_terrain_at`].)
+///
+/// # Errors
+///
+/// As [`solve_on_terrain`].
+pub fn settle_on_terrain_after(
+    vehicle: &Vehicle,
+    ground: &dyn Ground,
+    stroke_changes: &[f64],
+    anchor: Anchor,
+    position: f64,
+    near: &TerrainAttitude,
+    failed: &TerrainSolveError,
+) -> Result<TerrainAttitude, TerrainSolveError> {
+    let settling = match failed {
+        TerrainSolveError::Solve(SolveError::NoEquilibrium { .. }) => Settling::Only(failed),
+        _ => Settling::AfterNewton,
+    };
+    solve_placed(
+        vehicle,
+        ground,
+        stroke_changes,
+        anchor,
+        position,
+        Some(near),
+        settling,
+    )
+}
+
+/// Whether a solve settles (the scan for the nearest stable attitude) where its Newton
+/// starts find none.
+#[derive(Clone, Copy)]
+enum Settling<'e> {
+    /// The Newton starts only.
+    No,
+    /// The Newton starts, then the settling.
+    AfterNewton,
+    /// The settling only: the Newton starts from the same start failed with this.
+    Only(&'e TerrainSolveError),
 }
 
 fn solve_placed(
@@ -450,7 +496,7 @@ fn solve_placed(
     anchor: Anchor,
     position: f64,
     near: Option<&TerrainAttitude>,
-    settle: bool,
+    settle: Settling<'_>,
 ) -> Result<TerrainAttitude, TerrainSolveError> {
     // Frame x = terrain x + offset (Shifted's offset is where the terrain's x = 0 lies in
     // the frame): the anchor at frame x a stands at terrain a − offset. The static
@@ -480,6 +526,15 @@ fn solve_placed(
             jacobian: None,
             ..n.start.clone()
         });
+    // A known failure of the Newton starts is that of these starts only.
+    let settle = match settle {
+        Settling::Only(_)
+            if level_again.is_some() || !near.is_some_and(|n| n.start.track_model) =>
+        {
+            Settling::AfterNewton
+        }
+        other => other,
+    };
     let mut memo = StaticMemo::default();
     let solved = solve_placed_at(
         vehicle,
@@ -562,7 +617,7 @@ fn placed_by_frame(
             stroke_changes,
             from,
             position,
-            false,
+            Settling::No,
             memo,
         ) {
             Ok(solved) => solved,
@@ -713,7 +768,7 @@ fn solve_placed_at(
     stroke_changes: &[f64],
     start: Option<&TerrainStart>,
     position: f64,
-    settle: bool,
+    settle: Settling<'_>,
     memo: &mut StaticMemo,
 ) -> Result<Solved, TerrainSolveError> {
     let mut solves = 0;
@@ -760,48 +815,55 @@ fn solve_placed_at(
     let rigid = solver.rigid(stroke_changes)?;
     // A prediction is tried once, with the carried Jacobian only.
     let mut attempts: Vec<Attempt> = Vec::new();
-    if let Some(start) = start
-        && let PlacedAt::Anchor(anchor, at) = placement.at
-        && let Some((predicted, reaches)) = start.predicted(anchor, at)
-    {
-        attempts.push(Attempt::new(predicted, reaches).quick());
+    // Where the Newton starts are known to fail, only the settling is tried.
+    if !matches!(settle, Settling::Only(_)) {
+        if let Some(start) = start
+            && let PlacedAt::Anchor(anchor, at) = placement.at
+            && let Some((predicted, reaches)) = start.predicted(anchor, at)
+        {
+            attempts.push(Attempt::new(predicted, reaches).quick());
+        }
+        if let Some(start) = start {
+            attempts.push(Attempt::new(start.pose(), start.reaches.clone()));
+        }
+        if let Some(Ok(attitude)) = &standard {
+            let hint = attitude.hint();
+            attempts.push(Attempt::new(
+                (hint.link_angle, hint.hitch_height, 0.0),
+                arm_reaches(attitude),
+            ));
+        }
+        if attempts.is_empty() {
+            // A start on the level attitude, raised until no road wheel is below the ground
+            // under it (raised to the ground under the leading edge, a vehicle whose nose is
+            // over a trench would start with its rear unit a trench deep in the ground, and
+            // the track model would climb out of it in short steps and fail).
+            let level = StaticSolver::new(vehicle).solve(stroke_changes)?;
+            let hint = level.hint();
+            let radius = vehicle.track().wheel_centre_height();
+            let raise = level
+                .units
+                .iter()
+                .flat_map(|unit| &unit.wheels)
+                .map(|wheel| shifted.centre_height(wheel.centre.x, radius) - wheel.centre.y)
+                .fold(f64::NEG_INFINITY, f64::max);
+            attempts.push(Attempt::new(
+                (hint.link_angle, hint.hitch_height + raise, 0.0),
+                arm_reaches(&level),
+            ));
+        }
     }
-    if let Some(start) = start {
-        attempts.push(Attempt::new(start.pose(), start.reaches.clone()));
-    }
-    if let Some(Ok(attitude)) = &standard {
-        let hint = attitude.hint();
-        attempts.push(Attempt::new(
-            (hint.link_angle, hint.hitch_height, 0.0),
-            arm_reaches(attitude),
-        ));
-    }
-    if attempts.is_empty() {
-        // A start on the level attitude, raised until no road wheel is below the ground
-        // under it (raised to the ground under the leading edge, a vehicle whose nose is
-        // over a trench would start with its rear unit a trench deep in the ground, and
-        // the track model would climb out of it in short steps and fail).
-        let level = StaticSolver::new(vehicle).solve(stroke_changes)?;
-        let hint = level.hint();
-        let radius = vehicle.track().wheel_centre_height();
-        let raise = level
-            .units
-            .iter()
-            .flat_map(|unit| &unit.wheels)
-            .map(|wheel| shifted.centre_height(wheel.centre.x, radius) - wheel.centre.y)
-            .fold(f64::NEG_INFINITY, f64::max);
-        attempts.push(Attempt::new(
-            (hint.link_angle, hint.hitch_height + raise, 0.0),
-            arm_reaches(&level),
-        ));
-    }
-    if let Some(start) = start.filter(|_| settle) {
+    if let Some(start) = start.filter(|_| !matches!(settle, Settling::No)) {
         attempts.push(Attempt {
             settle: true,
             ..Attempt::new(start.pose(), start.reaches.clone())
         });
     }
-    let mut failure = None;
+    // The Newton starts' failure comes first, as it would had they been made here.
+    let mut failure = match settle {
+        Settling::Only(failed) => Some(failed.clone()),
+        _ => None,
+    };
     let mut blocked_at = None;
     let jacobian = start.and_then(|s| s.jacobian);
     for attempt in attempts {

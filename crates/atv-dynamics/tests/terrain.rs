@@ -325,3 +325,66 @@ fn a_wheel_rolls_over_a_corner_without_a_jump() {
     }
     assert!(on_corner > 20, "{on_corner}");
 }
+
+#[test]
+fn settling_after_a_known_failure_is_settling_from_scratch() {
+    // Over a 300 mm step down the front unit tips off the edge: the first 5 mm step whose
+    // Newton loses the branch (p_11 at 2.3 m). Settling there from the last attitude,
+    // told that failure, skips the Newton starts it would repeat and finds the same
+    // attitude bit for bit (the same contacts, the same clearance), in fewer solves.
+    use atv_dynamics::{
+        Anchor, SolveError, TerrainSolveError, settle_on_terrain_after, settle_on_terrain_at,
+        solve_on_terrain_at,
+    };
+    let vehicle = Vehicle::paper();
+    let step = Profile::try_from(
+        &Obstacle::StepDown { height_mm: 300.0 }
+            .terrain(1000.0)
+            .unwrap(),
+    )
+    .unwrap();
+    let strokes = [0.0, 0.0];
+    let mut last: Option<atv_dynamics::TerrainAttitude> = None;
+    let mut compared = false;
+    for k in 0..=600 {
+        let x = 0.5 + 5e-3 * f64::from(k);
+        let solved = solve_on_terrain_at(
+            &vehicle,
+            &step,
+            &strokes,
+            Anchor::FrontPivot,
+            x,
+            last.as_ref(),
+        );
+        match solved {
+            Ok(on) => last = Some(on),
+            Err(failed @ TerrainSolveError::Solve(SolveError::NoEquilibrium { .. })) => {
+                let near = last.as_ref().expect("a first attitude");
+                let full =
+                    settle_on_terrain_at(&vehicle, &step, &strokes, Anchor::FrontPivot, x, near);
+                let after = settle_on_terrain_after(
+                    &vehicle,
+                    &step,
+                    &strokes,
+                    Anchor::FrontPivot,
+                    x,
+                    near,
+                    &failed,
+                );
+                match (&full, &after) {
+                    (Ok(full), Ok(after)) => {
+                        assert_same_bits(&full.attitude, &after.attitude);
+                        assert_eq!(full.contacts, after.contacts);
+                        assert_eq!(full.clearance, after.clearance);
+                        assert!(after.placement_solves < full.placement_solves);
+                    }
+                    _ => panic!("at {x} m: {full:?} against {after:?}"),
+                }
+                compared = true;
+                break;
+            }
+            Err(other) => panic!("at {x} m: {other}"),
+        }
+    }
+    assert!(compared, "the branch never ended");
+}

@@ -13,7 +13,7 @@
 
 use atv_dynamics::{
     Anchor, ContactPart, SolveError, StaticSolver, TerrainAttitude, TerrainSolveError,
-    settle_on_terrain_at, solve_on_terrain_at,
+    settle_on_terrain_after, settle_on_terrain_at, solve_on_terrain_at,
 };
 use atv_terrain::Profile;
 use atv_vehicle::Vehicle;
@@ -461,6 +461,20 @@ pub fn simulate_crossing(
             near,
         )
     };
+    // The same, from the attitude `near` whose direct solve at `travel` failed with
+    // `failed`: only the settling is made again.
+    let settle_after = |travel: f64, near: &TerrainAttitude, failed: &TerrainSolveError| {
+        let (strokes, anchor_x) = placed(travel);
+        settle_on_terrain_after(
+            vehicle,
+            terrain,
+            &strokes,
+            Anchor::FrontPivot,
+            anchor_x,
+            near,
+            failed,
+        )
+    };
     let mut samples: Vec<CrossSample> = Vec::with_capacity(steps + 1);
     let mut failure = None;
     let mut drops: Vec<(f64, f64)> = Vec::new();
@@ -485,6 +499,9 @@ pub fn simulate_crossing(
         let solved = match near {
             Some(near) if lost(&solved) || blocked(&solved) => {
                 let previous = samples.last().map_or(0.0, |s| s.position - request.start);
+                // The direct solve's failure, where it lost the branch: settling from
+                // `near` below need not repeat its Newton starts.
+                let direct_failure = solved.as_ref().err().filter(|_| lost(&solved)).cloned();
                 // In a drop the last sample is the one before it, whose branch the drop's
                 // first step approached to its end: from the same sample the sub-steps
                 // would walk the same branch to the same end, step after step.
@@ -505,7 +522,10 @@ pub fn simulate_crossing(
                     let settled = furthest.map(|f| settle_at(travel, &f));
                     match settled {
                         Some(settled) if !lost(&settled) => settled,
-                        _ => settle_at(travel, near),
+                        _ => match &direct_failure {
+                            Some(failed) => settle_after(travel, near, failed),
+                            None => settle_at(travel, near),
+                        },
                     }
                 } else {
                     approached
