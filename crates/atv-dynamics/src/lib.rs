@@ -64,8 +64,7 @@ pub use sweep::{
 };
 pub use terrain::{
     Anchor, Clearance, Contact, ContactPart, FrictionCheck, TerrainAttitude, TerrainSolveError,
-    settle_on_terrain_after, settle_on_terrain_at, solve_on_terrain, solve_on_terrain_at,
-    solve_on_terrain_from,
+    settle_on_terrain_at, solve_on_terrain, solve_on_terrain_at, solve_on_terrain_from,
 };
 
 #[cfg(test)]

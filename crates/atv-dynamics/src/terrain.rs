@@ -421,6 +421,13 @@ pub fn solve_on_terrain_at(
 /// the equilibrium the vehicle settles into, the nearest stable one found turning the
 /// chain from `near` either way (up to ±30°).
 ///
+/// `failed`: what [`solve_on_terrain_at`] from the same `near`, under the same strokes at
+/// the same position, returned, where the caller has it. A `NoEquilibrium` there says
+/// how the Newton starts this solve begins with end (the same inputs, the same failure):
+/// they are not made again, only the settling, and the answer or error is the one they
+/// would give. (Where `near` is not the track model's, or the ground under it is level
+/// again, this solve's starts differ from that one's, and are made.)
+///
 /// # Errors
 ///
 /// As [`solve_on_terrain`].
@@ -431,39 +438,12 @@ pub fn settle_on_terrain_at(
     anchor: Anchor,
     position: f64,
     near: &TerrainAttitude,
-) -> Result<TerrainAttitude, TerrainSolveError> {
-    solve_placed(
-        vehicle,
-        ground,
-        stroke_changes,
-        anchor,
-        position,
-        Some(near),
-        Settling::AfterNewton,
-    )
-}
-
-/// [`settle_on_terrain_at`] once [`solve_on_terrain_at`] from the same `near`, under the
-/// same strokes at the same position, has failed with `failed` (no equilibrium there):
-/// the Newton starts that solve made (the same inputs, the same failure) are not made
-/// again, only the settling. The answer, and the error where none is found, are
-/// [`settle_on_terrain_at`]'s. (Where `near` is not the track model's, or the ground
-/// under it is level again, the starts differ: it is [`settle_on_terrain_at`].)
-///
-/// # Errors
-///
-/// As [`solve_on_terrain`].
-pub fn settle_on_terrain_after(
-    vehicle: &Vehicle,
-    ground: &dyn Ground,
-    stroke_changes: &[f64],
-    anchor: Anchor,
-    position: f64,
-    near: &TerrainAttitude,
-    failed: &TerrainSolveError,
+    failed: Option<&TerrainSolveError>,
 ) -> Result<TerrainAttitude, TerrainSolveError> {
     let settling = match failed {
-        TerrainSolveError::Solve(SolveError::NoEquilibrium { .. }) => Settling::Only(failed),
+        Some(failed @ TerrainSolveError::Solve(SolveError::NoEquilibrium { .. })) => {
+            Settling::Only(failed)
+        }
         _ => Settling::AfterNewton,
     };
     solve_placed(

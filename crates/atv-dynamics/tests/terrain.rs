@@ -16,6 +16,14 @@ fn profile(text: &str) -> Profile {
     load(text).expect("a valid fixture")
 }
 
+/// The ground stepping down by `height_mm` at x = 1 m.
+fn step_down(height_mm: f64) -> Profile {
+    let raw = Obstacle::StepDown { height_mm }
+        .terrain(1000.0)
+        .expect("a valid step");
+    Profile::try_from(&raw).expect("a valid profile")
+}
+
 /// Every wheel load, pitch and point of two attitudes, compared bit for bit.
 fn assert_same_bits(a: &StaticAttitude, b: &StaticAttitude) {
     for (ua, ub) in a.units.iter().zip(&b.units) {
@@ -291,12 +299,7 @@ fn a_wheel_rolls_over_a_corner_without_a_jump() {
     // 1.273 m, and the pose and every wheel's load (span shares included) change by
     // little per mm (the rigid model lost the equilibrium here).
     let vehicle = Vehicle::paper();
-    let step = Profile::try_from(
-        &Obstacle::StepDown { height_mm: 20.0 }
-            .terrain(1000.0)
-            .unwrap(),
-    )
-    .unwrap();
+    let step = step_down(20.0);
     let mut last: Option<atv_dynamics::TerrainAttitude> = None;
     let mut on_corner = 0;
     for k in 0..=300 {
@@ -327,22 +330,16 @@ fn a_wheel_rolls_over_a_corner_without_a_jump() {
 }
 
 #[test]
-fn settling_after_a_known_failure_is_settling_from_scratch() {
+fn settling_told_the_newton_failure_is_settling_from_scratch() {
     // Over a 300 mm step down the front unit tips off the edge: the first 5 mm step whose
     // Newton loses the branch (p_11 at 2.3 m). Settling there from the last attitude,
     // told that failure, skips the Newton starts it would repeat and finds the same
     // attitude bit for bit (the same contacts, the same clearance), in fewer solves.
     use atv_dynamics::{
-        Anchor, SolveError, TerrainSolveError, settle_on_terrain_after, settle_on_terrain_at,
-        solve_on_terrain_at,
+        Anchor, SolveError, TerrainSolveError, settle_on_terrain_at, solve_on_terrain_at,
     };
     let vehicle = Vehicle::paper();
-    let step = Profile::try_from(
-        &Obstacle::StepDown { height_mm: 300.0 }
-            .terrain(1000.0)
-            .unwrap(),
-    )
-    .unwrap();
+    let step = step_down(300.0);
     let strokes = [0.0, 0.0];
     let mut last: Option<atv_dynamics::TerrainAttitude> = None;
     let mut compared = false;
@@ -360,17 +357,18 @@ fn settling_after_a_known_failure_is_settling_from_scratch() {
             Ok(on) => last = Some(on),
             Err(failed @ TerrainSolveError::Solve(SolveError::NoEquilibrium { .. })) => {
                 let near = last.as_ref().expect("a first attitude");
-                let full =
-                    settle_on_terrain_at(&vehicle, &step, &strokes, Anchor::FrontPivot, x, near);
-                let after = settle_on_terrain_after(
-                    &vehicle,
-                    &step,
-                    &strokes,
-                    Anchor::FrontPivot,
-                    x,
-                    near,
-                    &failed,
-                );
+                let settle = |failed| {
+                    settle_on_terrain_at(
+                        &vehicle,
+                        &step,
+                        &strokes,
+                        Anchor::FrontPivot,
+                        x,
+                        near,
+                        failed,
+                    )
+                };
+                let (full, after) = (settle(None), settle(Some(&failed)));
                 match (&full, &after) {
                     (Ok(full), Ok(after)) => {
                         assert_same_bits(&full.attitude, &after.attitude);

@@ -13,7 +13,7 @@
 
 use atv_dynamics::{
     Anchor, ContactPart, SolveError, StaticSolver, TerrainAttitude, TerrainSolveError,
-    settle_on_terrain_after, settle_on_terrain_at, solve_on_terrain_at,
+    settle_on_terrain_at, solve_on_terrain_at,
 };
 use atv_terrain::Profile;
 use atv_vehicle::Vehicle;
@@ -449,23 +449,11 @@ pub fn simulate_crossing(
             near,
         )
     };
-    // The attitude the vehicle settles into at `travel` when `near`'s branch has ended.
-    let settle_at = |travel: f64, near: &TerrainAttitude| {
+    // The attitude the vehicle settles into at `travel` when `near`'s branch has ended
+    // (`failed`: the direct solve from `near` there, where it was made and lost).
+    let settle_at = |travel: f64, near: &TerrainAttitude, failed: Option<&TerrainSolveError>| {
         let (strokes, anchor_x) = placed(travel);
         settle_on_terrain_at(
-            vehicle,
-            terrain,
-            &strokes,
-            Anchor::FrontPivot,
-            anchor_x,
-            near,
-        )
-    };
-    // The same, from the attitude `near` whose direct solve at `travel` failed with
-    // `failed`: only the settling is made again.
-    let settle_after = |travel: f64, near: &TerrainAttitude, failed: &TerrainSolveError| {
-        let (strokes, anchor_x) = placed(travel);
-        settle_on_terrain_after(
             vehicle,
             terrain,
             &strokes,
@@ -519,13 +507,10 @@ pub fn simulate_crossing(
                     branch_end = Some(furthest.clone());
                     // The branch ends here: the vehicle settles into the next one, turning
                     // from where the branch was last followed, else from the last sample.
-                    let settled = furthest.map(|f| settle_at(travel, &f));
+                    let settled = furthest.map(|f| settle_at(travel, &f, None));
                     match settled {
                         Some(settled) if !lost(&settled) => settled,
-                        _ => match &direct_failure {
-                            Some(failed) => settle_after(travel, near, failed),
-                            None => settle_at(travel, near),
-                        },
+                        _ => settle_at(travel, near, direct_failure.as_ref()),
                     }
                 } else {
                     approached
