@@ -153,7 +153,8 @@ impl<'a> Assembly<'a> {
         let level_at = |(_, cos): (f64, f64)| self.centre_height_at(pivot.x - arm_length * cos);
         let clearance = |(sin, cos): (f64, f64)| pivot.y - arm_length * sin - level_at((sin, cos));
         let free = pitched.free_sin_cos();
-        if clearance(free) >= 0.0 {
+        let at_free = clearance(free);
+        if at_free >= 0.0 {
             return level_at(free);
         }
         let stop = pitched.stop_sin_cos();
@@ -168,7 +169,6 @@ impl<'a> Assembly<'a> {
         // rad took ~47, which made this most of a static solve on uneven ground. Where
         // they do not get there (a corner under the wheel), the bisection decides.
         if at_stop > 0.0 {
-            let at_free = clearance(free);
             let secant = |a: (f64, f64), b: (f64, f64)| (b.1 - a.1) / (b.0 - a.0);
             let mut last = (free_angle, at_free);
             let root = safeguarded_newton_1d(

@@ -1232,12 +1232,15 @@ impl<'a> StaticSolver<'a> {
     fn start_angle(&self, rigid: &Rigid<'_>) -> f64 {
         let units = rigid.shape.units();
         let guess = -units.iter().map(|u| u.pitch_offset).sum::<f64>() / units.len() as f64;
+        self.within_reach(rigid, guess).unwrap_or(guess)
+    }
+
+    /// `angle` moved inside the range where every arm stays within ±90° of the ground, a
+    /// little in from its ends; `None` where there is no such range.
+    fn within_reach(&self, rigid: &Rigid<'_>, angle: f64) -> Option<f64> {
         let (low, high) = self.assembly.reachable_link_angles(&rigid.shape);
-        if low >= high {
-            return guess;
-        }
         let margin = (0.25 * (high - low)).min(0.01);
-        guess.clamp(low + margin, high - margin)
+        (low < high).then(|| angle.clamp(low + margin, high - margin))
     }
 
     /// On ground that is not level, `angle` turned by the ground's pitch under the chain
@@ -1256,10 +1259,11 @@ impl<'a> StaticSolver<'a> {
         let rear = first + step * asm.wheel_count(last).saturating_sub(1) as f64;
         let run = front.x - rear.x;
         let pitch = (asm.ground.height_at(front.x) - asm.ground.height_at(rear.x)).atan2(run);
-        let (low, high) = asm.reachable_link_angles(&rigid.shape);
-        let margin = (0.25 * (high - low)).min(0.01);
-        (run > 0.0 && pitch.abs() > 1e-6 && low < high)
-            .then(|| (angle + pitch).clamp(low + margin, high - margin))
+        // Under a micro-radian of pitch it would be the level start again.
+        if !(run > 0.0 && pitch.abs() > 1e-6) {
+            return None;
+        }
+        self.within_reach(rigid, angle + pitch)
     }
 
     /// The first link angles to start from: [`Self::start_angle`] first, then, for a chain
