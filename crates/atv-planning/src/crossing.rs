@@ -11,6 +11,10 @@
 //! tracked for up to [`MAX_DROP`] of travel. Braking beyond the ground's friction is
 //! sliding forward ([`CrossSample::slides`]), not a failure.
 
+use std::ops::ControlFlow;
+use std::sync::OnceLock;
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use atv_dynamics::{
     Anchor, ContactPart, SolveError, StaticSolver, TerrainAttitude, TerrainSolveError,
     settle_on_terrain_at, solve_on_terrain_at,
@@ -388,6 +392,18 @@ pub fn simulate_crossing(
     schedule: &Schedule,
     request: &CrossRequest,
 ) -> Result<Crossing, CrossError> {
+    simulate_with(vehicle, terrain, schedule, request, true)
+}
+
+/// [`simulate_crossing`]; `split`: whether a long crossing may be simulated in two parts
+/// at once ([`Course::simulate`]).
+fn simulate_with(
+    vehicle: &Vehicle,
+    terrain: &Profile,
+    schedule: &Schedule,
+    request: &CrossRequest,
+    split: bool,
+) -> Result<Crossing, CrossError> {
     let bad = |field, value, rule| Err(CrossError::BadRequest { field, value, rule });
     if !(request.step > 0.0 && request.step <= MAX_STEP) {
         return bad("step", request.step, "0 < step ≤ 5 mm");
@@ -432,71 +448,332 @@ pub fn simulate_crossing(
         return bad("distance", distance, "a travel ≥ 0");
     }
     let steps = (distance / request.step).ceil() as usize;
-    // The strokes at `travel` and where p_11 stands then.
-    let placed = |travel: f64| {
-        let strokes = schedule.strokes_at(travel, schedule.time_at(travel, request.speed));
-        (strokes, request.start + (pivot0 - edge0) + travel)
+    let course = Course {
+        vehicle,
+        terrain,
+        schedule,
+        request,
+        distance,
+        step: request.step,
+        steps,
+        anchor_offset: pivot0 - edge0,
+        split,
     };
-    // The attitude at `travel` from a nearby one.
-    let solve_at = |travel: f64, near: Option<&TerrainAttitude>| {
-        let (strokes, anchor_x) = placed(travel);
+    let run = course.simulate();
+    Ok(Crossing {
+        samples: run.samples,
+        failure: run.failure,
+        drops: run.drops,
+    })
+}
+
+/// Fewest steps of a crossing simulated in two parts at once ([`Course::simulate`]):
+/// more than the obstacle capability's crossings take at their 5 mm steps.
+const MIN_SPLIT_STEPS: usize = 2500;
+/// Where the second part of a long crossing may start, as fractions of its steps, in
+/// the order tried: a little past halfway first, as the later part of a climb costs more
+/// a step (the rear unit on the obstacle): on the 400 mm wall replay the 45 % of the
+/// steps after 0.55 take about as long as the 55 % before.
+const SPLIT_CANDIDATES: [f64; 5] = [0.55, 0.5, 0.6, 0.45, 0.65];
+/// How near (rad, m) two attitudes at the same place must be to be the same equilibrium:
+/// two Newton solves of one root differ by their tolerance, far less than this; two
+/// roots, far more.
+const SAME_EQUILIBRIUM: f64 = 1e-7;
+
+/// A crossing being simulated: who drives over what, and the steps of travel.
+struct Course<'a> {
+    vehicle: &'a Vehicle,
+    terrain: &'a Profile,
+    schedule: &'a Schedule,
+    request: &'a CrossRequest,
+    /// Travel simulated, m, in `steps` steps of `step`.
+    distance: f64,
+    step: f64,
+    steps: usize,
+    /// p_11's terrain x less the leading edge's at the start, m.
+    anchor_offset: f64,
+    /// Whether a long crossing may be simulated in two parts at once.
+    split: bool,
+}
+
+/// A crossing simulated so far, and the state its next step starts from.
+struct Run {
+    samples: Vec<CrossSample>,
+    failure: Option<CrossFailure>,
+    drops: Vec<(f64, f64)>,
+    /// Where the vehicle slid off its last equilibrium with no next one found yet.
+    dropping: Option<f64>,
+    /// Where the approach into the current drop last followed the branch (see
+    /// [`Course::step`]).
+    branch_end: Option<Option<TerrainAttitude>>,
+}
+
+impl Run {
+    fn new(steps: usize) -> Self {
+        Run {
+            samples: Vec::with_capacity(steps),
+            failure: None,
+            drops: Vec::new(),
+            dropping: None,
+            branch_end: None,
+        }
+    }
+}
+
+impl Course<'_> {
+    /// The strokes at `travel` and where p_11 stands then.
+    fn placed(&self, travel: f64) -> (Vec<f64>, f64) {
+        let strokes = self
+            .schedule
+            .strokes_at(travel, self.schedule.time_at(travel, self.request.speed));
+        (strokes, self.request.start + self.anchor_offset + travel)
+    }
+
+    /// The attitude at `travel` from a nearby one.
+    fn solve_at(
+        &self,
+        travel: f64,
+        near: Option<&TerrainAttitude>,
+    ) -> Result<TerrainAttitude, TerrainSolveError> {
+        let (strokes, anchor_x) = self.placed(travel);
         solve_on_terrain_at(
-            vehicle,
-            terrain,
+            self.vehicle,
+            self.terrain,
             &strokes,
             Anchor::FrontPivot,
             anchor_x,
             near,
         )
-    };
-    // The attitude the vehicle settles into at `travel` when `near`'s branch has ended
-    // (`failed`: the direct solve from `near` there, where it was made and lost).
-    let settle_at = |travel: f64, near: &TerrainAttitude, failed: Option<&TerrainSolveError>| {
-        let (strokes, anchor_x) = placed(travel);
+    }
+
+    /// The attitude the vehicle settles into at `travel` when `near`'s branch has ended
+    /// (`failed`: the direct solve from `near` there, where it was made and lost).
+    fn settle_at(
+        &self,
+        travel: f64,
+        near: &TerrainAttitude,
+        failed: Option<&TerrainSolveError>,
+    ) -> Result<TerrainAttitude, TerrainSolveError> {
+        let (strokes, anchor_x) = self.placed(travel);
         settle_on_terrain_at(
-            vehicle,
-            terrain,
+            self.vehicle,
+            self.terrain,
             &strokes,
             Anchor::FrontPivot,
             anchor_x,
             near,
             failed,
         )
-    };
-    let mut samples: Vec<CrossSample> = Vec::with_capacity(steps + 1);
-    let mut failure = None;
-    let mut drops: Vec<(f64, f64)> = Vec::new();
-    // Where the vehicle slid off its last equilibrium with no next one found yet.
-    let mut dropping: Option<f64> = None;
-    // Where the approach into the current drop last followed the branch (see below).
-    let mut branch_end: Option<Option<TerrainAttitude>> = None;
-    for k in 0..=steps {
-        let travel = (k as f64 * request.step).min(distance);
-        let time = schedule.time_at(travel, request.speed);
-        let position = request.start + travel;
-        let strokes = schedule.strokes_at(travel, time);
-        let near = samples.last().map(|s| &s.attitude);
+    }
+
+    /// The steps `steps` of `run`, in order, until one stops the crossing.
+    fn steps_over(&self, run: &mut Run, steps: std::ops::RangeInclusive<usize>) -> ControlFlow<()> {
+        for k in steps {
+            self.step(run, k)?;
+        }
+        ControlFlow::Continue(())
+    }
+
+    /// Travel (m) and time (s) at step `k`.
+    fn travel_time(&self, k: usize) -> (f64, f64) {
+        let travel = (k as f64 * self.step).min(self.distance);
+        (travel, self.schedule.time_at(travel, self.request.speed))
+    }
+
+    /// The whole crossing. A long one is simulated in two parts at once (a rayon join):
+    /// one thread steps on from the start while the other finds where a fresh start
+    /// stands ([`Course::split`]) and steps on from there. The parts join only where the
+    /// first arrives there on the fresh start's equilibrium ([`same_equilibrium`]);
+    /// otherwise the first goes on alone, as one run would. Which thread gets where first
+    /// never matters: the answer depends on the attitudes alone (the split is found once,
+    /// by whichever thread asks first, and the second part, where its thread had not
+    /// begun, is stepped then).
+    fn simulate(&self) -> Run {
+        let steps = self.steps;
+        let mut first = Run::new(steps + 1);
+        if steps < MIN_SPLIT_STEPS || !self.split {
+            let _ = self.steps_over(&mut first, 0..=steps);
+            return first;
+        }
+        let split: OnceLock<Option<(usize, CrossSample)>> = OnceLock::new();
+        let give_up = AtomicBool::new(false);
+        // The rest of the crossing from the split's fresh start, until the first part's
+        // thread gives up on joining it (`None` then).
+        let second_part = |(k, start): (usize, CrossSample)| {
+            let mut second = Run::new(steps - k + 1);
+            second.samples.push(start);
+            for k in k + 1..=steps {
+                if give_up.load(Ordering::Acquire) {
+                    return None;
+                }
+                if self.step(&mut second, k).is_break() {
+                    break;
+                }
+            }
+            Some(second)
+        };
+        let earliest = SPLIT_CANDIDATES
+            .iter()
+            .map(|&f| self.candidate(f))
+            .min()
+            .unwrap_or(steps);
+        let ((joins, next), second) = rayon::join(
+            || {
+                // The first part to the earliest split there could be, then to the split.
+                let mut next = earliest + 1;
+                let mut joins = false;
+                if self.steps_over(&mut first, 0..=earliest).is_continue()
+                    && let Some((k, start)) = split.get_or_init(|| self.split())
+                {
+                    next = k + 1;
+                    joins = self.steps_over(&mut first, earliest + 1..=*k).is_continue()
+                        && first.dropping.is_none()
+                        && first
+                            .samples
+                            .last()
+                            .is_some_and(|last| same_equilibrium(last, start));
+                }
+                if !joins {
+                    give_up.store(true, Ordering::Release);
+                }
+                (joins, next)
+            },
+            || {
+                split
+                    .get_or_init(|| self.split())
+                    .clone()
+                    .and_then(second_part)
+            },
+        );
+        match (joins, second) {
+            // The second part's thread gives up only where the parts do not join.
+            (true, Some(mut second)) => {
+                if let Some(last) = first.samples.last_mut() {
+                    last.attitude.forget_warm_start();
+                }
+                first.samples.extend(second.samples.drain(1..));
+                first.failure = second.failure;
+                first.drops.append(&mut second.drops);
+            }
+            _ => {
+                if first.failure.is_none() {
+                    let _ = self.steps_over(&mut first, next..=steps);
+                }
+            }
+        }
+        first
+    }
+
+    /// The step at `fraction` of the crossing.
+    fn candidate(&self, fraction: f64) -> usize {
+        ((self.steps as f64 * fraction) as usize).min(self.steps)
+    }
+
+    /// Where a long crossing splits ([`Course::simulate`]): the first of
+    /// [`SPLIT_CANDIDATES`] where a fresh start stands (an attitude found with no nearby
+    /// one, passing the crossing's checks), with that attitude.
+    fn split(&self) -> Option<(usize, CrossSample)> {
+        SPLIT_CANDIDATES.iter().find_map(|&fraction| {
+            let k = self.candidate(fraction);
+            let attitude = self.solve_at(self.travel_time(k).0, None).ok()?;
+            let mut run = Run::new(1);
+            self.record(&mut run, k, attitude)
+                .is_continue()
+                .then_some(())?;
+            run.samples.pop().map(|start| (k, start))
+        })
+    }
+
+    /// Records the attitude found at step `k` in `run`, with its verdict: `Break` where
+    /// the crossing fails there.
+    fn record(&self, run: &mut Run, k: usize, attitude: TerrainAttitude) -> ControlFlow<()> {
+        let (travel, time) = self.travel_time(k);
+        let position = self.request.start + travel;
+        let strokes = self.schedule.strokes_at(travel, time);
         let fail = |reason| CrossFailure {
             time,
             position,
             reason,
         };
-        let solved = solve_at(travel, near);
+        let friction = attitude.friction_check(self.vehicle.ground());
+        // Tangential forces pointing back: the tracks brake to hold the vehicle.
+        let braking = attitude
+            .contacts
+            .iter()
+            .map(|c| c.tangential_force)
+            .sum::<f64>()
+            < 0.0;
+        let slides = braking && !friction.holds();
+        let sample = CrossSample {
+            time,
+            position,
+            stroke_changes: strokes,
+            required_friction: friction.required,
+            available_friction: friction.available,
+            slides,
+            attitude,
+        };
+        let clearance = &sample.attitude.clearance;
+        let verdict = if clearance.distance < -INTERFERENCE {
+            Some(CrossFailureReason::Interference {
+                part: clearance.part.clone(),
+                detail: format!("cuts {:.2} mm into the terrain", -clearance.distance * 1e3),
+            })
+        } else if !friction.holds() && !slides {
+            Some(CrossFailureReason::Traction {
+                part: friction
+                    .part
+                    .map_or_else(String::new, |p: ContactPart| p.to_string()),
+                required: friction.required,
+                available: friction.available,
+            })
+        } else {
+            None
+        };
+        // Only the last sample starts the next step (and a drop's approach
+        // keeps its own copy): the one before is a record from now on.
+        if let Some(previous) = run.samples.last_mut() {
+            previous.attitude.forget_warm_start();
+        }
+        run.samples.push(sample);
+        match verdict {
+            Some(reason) => {
+                run.failure = Some(fail(reason));
+                ControlFlow::Break(())
+            }
+            None => ControlFlow::Continue(()),
+        }
+    }
+
+    /// Step `k` of the crossing, from `run`'s state: `Break` where the crossing stops.
+    fn step(&self, run: &mut Run, k: usize) -> ControlFlow<()> {
+        let (travel, time) = self.travel_time(k);
+        let position = self.request.start + travel;
+        let near = run.samples.last().map(|s| &s.attitude);
+        let fail = |reason| CrossFailure {
+            time,
+            position,
+            reason,
+        };
+        let solved = self.solve_at(travel, near);
         // Where Newton loses the branch (a contact appearing or leaving), approach the
         // position in smaller steps from the last attitude: continuation, not a new start.
         let solved = match near {
             Some(near) if lost(&solved) || blocked(&solved) => {
-                let previous = samples.last().map_or(0.0, |s| s.position - request.start);
+                let previous = run
+                    .samples
+                    .last()
+                    .map_or(0.0, |s| s.position - self.request.start);
                 // The direct solve's failure, where it lost the branch: settling from
                 // `near` below need not repeat its Newton starts.
                 let direct_failure = solved.as_ref().err().filter(|_| lost(&solved)).cloned();
                 // In a drop the last sample is the one before it, whose branch the drop's
                 // first step approached to its end: from the same sample the sub-steps
                 // would walk the same branch to the same end, step after step.
-                let (approached, furthest) = match (dropping, &branch_end) {
+                let (approached, furthest) = match (run.dropping, &run.branch_end) {
                     (Some(_), Some(end)) if lost(&solved) => (solved, end.clone()),
                     _ => approach(
-                        &|at, near| solve_at(at, Some(near)),
+                        &|at, near| self.solve_at(at, Some(near)),
                         near,
                         previous,
                         travel,
@@ -504,13 +781,13 @@ pub fn simulate_crossing(
                     ),
                 };
                 if lost(&approached) {
-                    branch_end = Some(furthest.clone());
+                    run.branch_end = Some(furthest.clone());
                     // The branch ends here: the vehicle settles into the next one, turning
                     // from where the branch was last followed, else from the last sample.
-                    let settled = furthest.map(|f| settle_at(travel, &f, None));
+                    let settled = furthest.map(|f| self.settle_at(travel, &f, None));
                     match settled {
                         Some(settled) if !lost(&settled) => settled,
-                        _ => settle_at(travel, near, direct_failure.as_ref()),
+                        _ => self.settle_at(travel, near, direct_failure.as_ref()),
                     }
                 } else {
                     approached
@@ -523,7 +800,7 @@ pub fn simulate_crossing(
         // idler in a face has only the level pose to say so (not where the vehicle is): no
         // equilibrium yet, and the drop below goes on looking.
         let solved = if k > 0 && lost(&solved) {
-            match solve_at(travel, None) {
+            match self.solve_at(travel, None) {
                 Err(TerrainSolveError::Blocked { .. }) => solved,
                 other => other,
             }
@@ -531,66 +808,17 @@ pub fn simulate_crossing(
             solved
         };
         if k > 0 && lost(&solved) {
-            let from = *dropping.get_or_insert(position);
-            if position - from < MAX_DROP && k < steps {
-                continue;
+            let from = *run.dropping.get_or_insert(position);
+            if position - from < MAX_DROP && k < self.steps {
+                return ControlFlow::Continue(());
             }
         }
-        if let (Some(from), Ok(_)) = (dropping, &solved) {
-            drops.push((from, position));
-            dropping = None;
+        if let (Some(from), Ok(_)) = (run.dropping, &solved) {
+            run.drops.push((from, position));
+            run.dropping = None;
         }
         match solved {
-            Ok(attitude) => {
-                let friction = attitude.friction_check(vehicle.ground());
-                // Tangential forces pointing back: the tracks brake to hold the vehicle.
-                let braking = attitude
-                    .contacts
-                    .iter()
-                    .map(|c| c.tangential_force)
-                    .sum::<f64>()
-                    < 0.0;
-                let slides = braking && !friction.holds();
-                let sample = CrossSample {
-                    time,
-                    position,
-                    stroke_changes: strokes,
-                    required_friction: friction.required,
-                    available_friction: friction.available,
-                    slides,
-                    attitude,
-                };
-                let clearance = &sample.attitude.clearance;
-                let verdict = if clearance.distance < -INTERFERENCE {
-                    Some(CrossFailureReason::Interference {
-                        part: clearance.part.clone(),
-                        detail: format!(
-                            "cuts {:.2} mm into the terrain",
-                            -clearance.distance * 1e3
-                        ),
-                    })
-                } else if !friction.holds() && !slides {
-                    Some(CrossFailureReason::Traction {
-                        part: friction
-                            .part
-                            .map_or_else(String::new, |p: ContactPart| p.to_string()),
-                        required: friction.required,
-                        available: friction.available,
-                    })
-                } else {
-                    None
-                };
-                // Only the last sample starts the next step (and a drop's approach
-                // keeps its own copy): the one before is a record from now on.
-                if let Some(previous) = samples.last_mut() {
-                    previous.attitude.forget_warm_start();
-                }
-                samples.push(sample);
-                if let Some(reason) = verdict {
-                    failure = Some(fail(reason));
-                    break;
-                }
-            }
+            Ok(attitude) => self.record(run, k, attitude),
             Err(error) => {
                 let reason = match error {
                     TerrainSolveError::Solve(SolveError::CannotStand { .. }) => {
@@ -616,14 +844,98 @@ pub fn simulate_crossing(
                     },
                     other => CrossFailureReason::NoEquilibrium(other.to_string()),
                 };
-                failure = Some(fail(reason));
-                break;
+                run.failure = Some(fail(reason));
+                ControlFlow::Break(())
             }
         }
     }
-    Ok(Crossing {
-        samples,
-        failure,
-        drops,
-    })
+}
+
+/// Whether two attitudes at the same place are the same equilibrium: the same contacts,
+/// every unit's pitch and the frame's place within [`SAME_EQUILIBRIUM`].
+fn same_equilibrium(a: &CrossSample, b: &CrossSample) -> bool {
+    let near = |p: f64, q: f64| (p - q).abs() <= SAME_EQUILIBRIUM;
+    let same_place = a.position.to_bits() == b.position.to_bits();
+    let (a, b) = (&a.attitude, &b.attitude);
+    same_place
+        && a.contacts.len() == b.contacts.len()
+        && a.contacts
+            .iter()
+            .zip(&b.contacts)
+            .all(|(p, q)| p.part == q.part)
+        && a.attitude.units.len() == b.attitude.units.len()
+        && a.attitude
+            .units
+            .iter()
+            .zip(&b.attitude.units)
+            .all(|(p, q)| {
+                near(p.pitch, q.pitch)
+                    && near(p.sprocket.x, q.sprocket.x)
+                    && near(p.sprocket.y, q.sprocket.y)
+            })
+        && near(a.origin_x, b.origin_x)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn wall_replay(split: bool) -> Crossing {
+        let vehicle = Vehicle::paper();
+        let plan = crate::plan_wall_crossing(&vehicle, &crate::PlanRequest::paper(0.4))
+            .expect("the paper's plan");
+        let terrain = crate::replay::wall_terrain(&plan).expect("its wall");
+        let request = CrossRequest {
+            step: 0.001,
+            ..CrossRequest::default()
+        };
+        let schedule = Schedule::Plan(Box::new(plan));
+        simulate_with(&vehicle, &terrain, &schedule, &request, split).expect("a crossing")
+    }
+
+    /// The wall replay at 1 mm steps (5,039) splits at 0.55 (a fresh start stands there,
+    /// front unit on the wall, rear on the ground): the same crossing as one run, the
+    /// first part bit for bit and the second within the solvers' tolerance.
+    #[test]
+    fn a_long_crossing_in_two_parts_is_the_crossing_in_one() {
+        let one = wall_replay(false);
+        let two = wall_replay(true);
+        assert!(one.crosses() && two.crosses());
+        assert_eq!(one.samples.len(), 5039);
+        assert_eq!(two.samples.len(), one.samples.len());
+        assert_eq!(two.drops, one.drops);
+        let split = (5038.0 * SPLIT_CANDIDATES[0]) as usize;
+        let mut differ = 0;
+        for (k, (a, b)) in one.samples.iter().zip(&two.samples).enumerate() {
+            assert_eq!(a.position.to_bits(), b.position.to_bits());
+            if k <= split {
+                assert_eq!(a, b, "step {k}, before the split");
+                continue;
+            }
+            assert!(same_equilibrium(a, b), "step {k}");
+            let (p, q) = (&a.attitude, &b.attitude);
+            for (u, v) in p.attitude.units.iter().zip(&q.attitude.units) {
+                assert!((u.pitch - v.pitch).abs() < 1e-11, "step {k}");
+            }
+            assert!((p.clearance.distance - q.clearance.distance).abs() < 1e-10);
+            differ += usize::from(a != b);
+        }
+        // The second part is its own run (from the fresh start): not the same bits.
+        assert!(differ > 0);
+    }
+
+    /// Which thread finds the split, and whether the second part's thread ever runs
+    /// beside the first, does not change a bit of the answer.
+    #[test]
+    fn the_split_crossing_is_the_same_on_one_thread() {
+        let pool = |threads| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .expect("a thread pool")
+        };
+        let alone = pool(1).install(|| wall_replay(true));
+        let beside = pool(2).install(|| wall_replay(true));
+        assert_eq!(alone, beside);
+    }
 }
