@@ -1121,30 +1121,43 @@ impl UnitFrame {
     /// arm on its stop; with the run's forces there (bearings listed).
     fn solve(&self, start: &[f64]) -> Result<(Vec<f64>, RunForces), TrackFailure> {
         let (mut reaches, mut forces) = (Vec::new(), RunForces::default());
-        self.solve_into(start, ARMS_TOLERANCE, &mut reaches, &mut forces)?;
+        self.solve_into(start, ARMS_TOLERANCE, &mut reaches, &mut forces, None)?;
         Ok((reaches, forces))
     }
 
-    /// [`Self::solve`] into `reaches` and `forces` (their buffers reused).
+    /// [`Self::solve`] into `reaches` and `forces` (their buffers reused); with `kept`,
+    /// the residual and the bar law at each wheel at the answer too, as
+    /// [`Self::residual_with_bars`] gives them there (the run is not made again).
     fn solve_into(
         &self,
         start: &[f64],
         tolerance: f64,
         reaches: &mut Vec<f64>,
         forces: &mut RunForces,
+        mut kept: Option<(&mut Vec<f64>, &mut Vec<BarAt>)>,
     ) -> Result<(), TrackFailure> {
         let n = self.wheel_count();
-        let first = self.solve_from(start, tolerance, reaches, forces);
+        let mut solve = |start: &[f64], reaches: &mut Vec<f64>, forces: &mut RunForces| {
+            let kept = kept.as_mut().map(|(r, b)| (&mut **r, &mut **b));
+            self.solve_from(start, tolerance, reaches, forces, kept)
+        };
+        let first = solve(start, reaches, forces);
         let solved = if first.is_ok() || start.is_empty() {
             first
         } else {
-            self.solve_from(&vec![self.high; n], tolerance, reaches, forces)
-                .or_else(|_| self.solve_from(&vec![self.low; n], tolerance, reaches, forces))
+            solve(&vec![self.high; n], reaches, forces)
+                .or_else(|_| solve(&vec![self.low; n], reaches, forces))
                 .or(first)
         };
         solved?;
         if snap_to_bounds(reaches, self.low, self.high) {
-            self.forces_into(reaches, true, forces);
+            match kept {
+                Some((residual, bars)) => {
+                    let scale = self.law.stiffness * self.arm_length;
+                    self.residual_with_bars(reaches, scale, true, residual, bars, forces);
+                }
+                None => self.forces_into(reaches, true, forces),
+            }
         }
         Ok(())
     }
@@ -1184,15 +1197,24 @@ impl UnitFrame {
     /// The arms' balance from `start` into `s` and `forces`: semismooth Newton on the
     /// complementarity residual with its analytic tridiagonal Jacobian
     /// ([`Self::residual_bands_into`]) and backtracking.
+    /// With `kept`, the residual and bar laws of the run at the answer as well (the
+    /// line search swaps them in with the reaches and forces they belong to).
     fn solve_from(
         &self,
         start: &[f64],
         tolerance: f64,
         s: &mut Vec<f64>,
         forces: &mut RunForces,
+        kept: Option<(&mut Vec<f64>, &mut Vec<BarAt>)>,
     ) -> Result<(), TrackFailure> {
         let mut work = ARMS.with_borrow_mut(std::mem::take);
         let solved = self.solve_from_with(start, tolerance, &mut work, s, forces);
+        if solved.is_ok()
+            && let Some((residual, bars)) = kept
+        {
+            residual.clone_from(&work.r);
+            bars.clone_from(&work.bars);
+        }
         ARMS.with_borrow_mut(|pool| *pool = work);
         solved
     }
@@ -1844,7 +1866,7 @@ impl Assembly<'_> {
                 let start = starts.get(unit).map_or(&[][..], Vec::as_slice);
                 let frame = self.unit_frame(&pose, &ground, unit).ok()?;
                 frame
-                    .solve_into(start, arms_tolerance, reaches, forces)
+                    .solve_into(start, arms_tolerance, reaches, forces, None)
                     .ok()?;
                 for (part, touch, normal_force) in &forces.bearings {
                     balance.bear(&frame.bearing(*part, touch, *normal_force), traction);

@@ -220,12 +220,24 @@ impl Evaluated {
     }
 }
 
+/// Where an evaluation takes the arms' reaches from.
+#[derive(Clone, Copy)]
+enum Arms<'a> {
+    /// Held where they are: wheels `pins` holds at a bound put on it, and with `project`
+    /// every reach held to the pose's range.
+    Held { pins: &'a [Vec<Pin>], project: bool },
+    /// Balanced first, from `starts`, to `tolerance` (the start's presolve): the
+    /// evaluation is the balance's last run.
+    Balanced {
+        starts: &'a [Vec<f64>],
+        tolerance: f64,
+    },
+}
+
 impl Assembly<'_> {
-    /// Every unit's run at x with its reaches held at `reaches` into `out`: the residuals,
-    /// and with `jacobian` the bands, reach rates and the λ column. Wheels `pins` holds at
-    /// a bound are put on it, and with `project` every reach is held to the pose's range
-    /// (both in `reaches`). `None` outside the model or when the reaches do not fit the
-    /// units.
+    /// Every unit's run at x with its reaches from `arms` into `reaches` and `out`: the
+    /// residuals, and with `jacobian` the bands, reach rates and the λ column. `None`
+    /// outside the model, when the reaches do not fit the units or an arm balance fails.
     #[allow(clippy::too_many_arguments)]
     fn coupled_evaluate(
         &self,
@@ -233,8 +245,7 @@ impl Assembly<'_> {
         placement: &Placement<'_>,
         x: &[f64; 3],
         reaches: &mut [Vec<f64>],
-        pins: &[Vec<Pin>],
-        project: bool,
+        arms: Arms<'_>,
         jacobian: bool,
         out: &mut Evaluated,
     ) -> Option<()> {
@@ -251,38 +262,56 @@ impl Assembly<'_> {
                 frame.with_pose_rates(&pose, offset_rate);
             }
             let s = reaches.get_mut(unit)?;
-            (s.len() == frame.wheel_count()).then_some(())?;
-            // A wheel held at a bound stays on it: the bound moves with the unit's pitch.
-            if let Some(pins) = pins.get(unit) {
-                for (s, pin) in s.iter_mut().zip(pins) {
-                    match pin {
-                        Pin::Free => *s = frame.high,
-                        Pin::Stop => *s = frame.low,
-                        Pin::None => {}
-                    }
-                }
-            }
-            // A step's reaches are held to this pose's range: no balance lies outside it,
-            // and a wheel stepped past its stop (or its free hang) lands on it, where the
-            // clamp holds it, instead of stalling the line search against the kink.
-            if project {
-                for s in s.iter_mut() {
-                    *s = s.clamp(frame.low, frame.high);
-                }
-            }
             work.scale = frame.law.stiffness * frame.arm_length;
             work.low = frame.low;
             work.high = frame.high;
             work.stop_rate = frame.pitched.stop_sin_cos().1;
             work.free_rate = frame.pitched.free_sin_cos().1;
-            frame.residual_with_bars(
-                s,
-                work.scale,
-                true,
-                &mut work.residual,
-                &mut work.bars,
-                &mut work.forces,
-            );
+            match arms {
+                Arms::Held { pins, project } => {
+                    (s.len() == frame.wheel_count()).then_some(())?;
+                    // A wheel held at a bound stays on it: the bound moves with the unit's
+                    // pitch.
+                    if let Some(pins) = pins.get(unit) {
+                        for (s, pin) in s.iter_mut().zip(pins) {
+                            match pin {
+                                Pin::Free => *s = frame.high,
+                                Pin::Stop => *s = frame.low,
+                                Pin::None => {}
+                            }
+                        }
+                    }
+                    // A step's reaches are held to this pose's range: no balance lies
+                    // outside it, and a wheel stepped past its stop (or its free hang)
+                    // lands on it, where the clamp holds it, instead of stalling the line
+                    // search against the kink.
+                    if project {
+                        for s in s.iter_mut() {
+                            *s = s.clamp(frame.low, frame.high);
+                        }
+                    }
+                    frame.residual_with_bars(
+                        s,
+                        work.scale,
+                        true,
+                        &mut work.residual,
+                        &mut work.bars,
+                        &mut work.forces,
+                    );
+                }
+                Arms::Balanced { starts, tolerance } => {
+                    let start = starts.get(unit).map_or(&[][..], Vec::as_slice);
+                    frame
+                        .solve_into(
+                            start,
+                            tolerance,
+                            s,
+                            &mut work.forces,
+                            Some((&mut work.residual, &mut work.bars)),
+                        )
+                        .ok()?;
+                }
+            }
             for (part, touch, normal_force) in &work.forces.bearings {
                 let bearing = frame.bearing(*part, touch, *normal_force);
                 balance.bear(&bearing, traction);
@@ -347,9 +376,14 @@ impl Assembly<'_> {
         let mut x = [start.0, start.1, start.2];
         let origin = x;
         // The arms balanced at the start first: held at a nearby pose's reaches, a wheel
-        // a millimetre into the ground carries the weight of the vehicle.
-        self.track_residual(rigid, placement, &x, reaches, PRESOLVE_TOLERANCE, s)?;
-        self.coupled_evaluate(rigid, placement, &x, s, &[], false, true, here)?;
+        // a millimetre into the ground carries the weight of the vehicle. The balance's
+        // last run is the first evaluation.
+        s.resize_with(self.unit_count(), Vec::new);
+        let presolve = Arms::Balanced {
+            starts: reaches,
+            tolerance: PRESOLVE_TOLERANCE,
+        };
+        self.coupled_evaluate(rigid, placement, &x, s, presolve, true, here)?;
         let mut pins = here.pins(s);
         let (mut merit, mut converged) = here.merit(&scales);
         let mut reduced: Option<PoseJacobian> = None;
@@ -446,7 +480,18 @@ impl Assembly<'_> {
                     );
                 }
                 if self
-                    .coupled_evaluate(rigid, placement, &xt, st, &pins, true, true, trial)
+                    .coupled_evaluate(
+                        rigid,
+                        placement,
+                        &xt,
+                        st,
+                        Arms::Held {
+                            pins: &pins,
+                            project: true,
+                        },
+                        true,
+                        trial,
+                    )
                     .is_some()
                 {
                     let (m, c) = trial.merit(&scales);
@@ -517,9 +562,13 @@ impl Assembly<'_> {
     ) -> Option<(f64, usize)> {
         let mut s = reaches.to_vec();
         let mut here = Evaluated::default();
-        self.coupled_evaluate(rigid, placement, &x, &mut s, &[], false, true, &mut here)?;
+        let held = |pins| Arms::Held {
+            pins,
+            project: false,
+        };
+        self.coupled_evaluate(rigid, placement, &x, &mut s, held(&[]), true, &mut here)?;
         let pins = here.pins(&s);
-        self.coupled_evaluate(rigid, placement, &x, &mut s, &pins, false, true, &mut here)?;
+        self.coupled_evaluate(rigid, placement, &x, &mut s, held(&pins), true, &mut here)?;
         let contacts = |e: &Evaluated| -> Vec<usize> {
             e.units.iter().map(|u| u.forces.bearings.len()).collect()
         };
@@ -538,9 +587,15 @@ impl Assembly<'_> {
             for (side, sign) in sides.iter_mut().zip([1.0, -1.0]) {
                 let mut moved = x;
                 moved[q] += sign * step;
-                let mut held = s.clone();
+                let mut reaches = s.clone();
                 self.coupled_evaluate(
-                    rigid, placement, &moved, &mut held, &pins, false, false, side,
+                    rigid,
+                    placement,
+                    &moved,
+                    &mut reaches,
+                    held(&pins),
+                    false,
+                    side,
                 )?;
                 if contacts(side) != contacts(&here) {
                     return Some((0.0, 0));
