@@ -1887,14 +1887,14 @@ impl Assembly<'_> {
 
     /// Every unit's track at x = (ψ, Z_A, μ) with its arms at balanced `reaches` (from
     /// [`Self::track_residual`], which this one's residuals repeat), and the residuals;
-    /// the runs of the units `known` lists are those already evaluated there.
+    /// the units `known` lists have their run and frame already made there.
     fn track_state(
         &self,
         rigid: &Rigid<'_>,
         placement: &Placement<'_>,
         x: &[f64; 3],
         reaches: &[Vec<f64>],
-        known: &[&RunForces],
+        known: &[(&RunForces, &UnitFrame)],
     ) -> Option<TrackState> {
         let pose = self.pose(&rigid.shape, x[0], x[1])?;
         let offset = placement.offset(&pose, self.envelope_radius);
@@ -1903,17 +1903,15 @@ impl Assembly<'_> {
         let mut forces = RunForces::default();
         let tracks = (0..self.unit_count())
             .map(|unit| {
-                let frame = self.unit_frame(&pose, &ground, unit).ok()?;
                 let reaches = reaches.get(unit)?;
+                if let Some((run, frame)) = known.get(unit) {
+                    (reaches.len() == frame.wheel_count()).then_some(())?;
+                    return Some(frame.track(reaches.clone(), run, traction));
+                }
+                let frame = self.unit_frame(&pose, &ground, unit).ok()?;
                 (reaches.len() == frame.wheel_count()).then_some(())?;
-                let run = match known.get(unit) {
-                    Some(run) => *run,
-                    None => {
-                        frame.forces_into(reaches, true, &mut forces);
-                        &forces
-                    }
-                };
-                Some(frame.track(reaches.clone(), run, traction))
+                frame.forces_into(reaches, true, &mut forces);
+                Some(frame.track(reaches.clone(), &forces, traction))
             })
             .collect::<Option<Vec<_>>>()?;
         let residual = self.residual_of(&pose, &tracks, traction);

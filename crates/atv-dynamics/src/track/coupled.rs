@@ -22,7 +22,7 @@ use atv_numeric::{solve_small, solve_tridiagonal_into};
 
 use super::{
     ARMS_TOLERANCE, ArmBands, Balance, BarAt, MAX_REACH_STEP, Placement, PoseJacobian, RunForces,
-    TRACK_TOLERANCE, TrackSolution, TrackState, snap_to_bounds,
+    TRACK_TOLERANCE, TrackSolution, TrackState, UnitFrame, snap_to_bounds,
 };
 use crate::assembly::{Assembly, Rigid};
 
@@ -80,6 +80,8 @@ thread_local! {
 /// One unit's share of an evaluation.
 #[derive(Default)]
 struct UnitWork {
+    /// The unit's frame in the pose evaluated (the tracks are built on it at the end).
+    frame: Option<UnitFrame>,
     forces: RunForces,
     bars: Vec<BarAt>,
     residual: Vec<f64>,
@@ -328,6 +330,7 @@ impl Assembly<'_> {
                 let weight = self.vehicle.units()[unit].mass * self.vehicle.gravity();
                 work.weight_moment_rate = -weight * self.centre_of_mass(&pose, unit).1;
             }
+            work.frame = Some(frame);
         }
         out.residual = balance.residual();
         out.traction_column = by_traction.residual();
@@ -521,10 +524,14 @@ impl Assembly<'_> {
             moved |= snap_to_bounds(reaches, unit.low, unit.high);
         }
         // The last evaluation's runs are the tracks' where no arm moved.
-        let known: Vec<&RunForces> = if moved {
+        let known: Vec<(&RunForces, &UnitFrame)> = if moved {
             Vec::new()
         } else {
-            here.units.iter().map(|u| &u.forces).collect()
+            here.units
+                .iter()
+                .map(|u| Some((&u.forces, u.frame.as_ref()?)))
+                .collect::<Option<_>>()
+                .unwrap_or_default()
         };
         let TrackState {
             residual,
