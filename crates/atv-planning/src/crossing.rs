@@ -454,7 +454,6 @@ fn simulate_with(
         schedule,
         request,
         distance,
-        step: request.step,
         steps,
         anchor_offset: pivot0 - edge0,
         split,
@@ -468,7 +467,8 @@ fn simulate_with(
 }
 
 /// Fewest steps of a crossing simulated in two parts at once ([`Course::simulate`]):
-/// more than the obstacle capability's crossings take at their 5 mm steps.
+/// more than the obstacle capability's default searches take at their 5 mm steps (their
+/// crossings run side by side already, where a split would only add its fresh starts).
 const MIN_SPLIT_STEPS: usize = 2500;
 /// Where the second part of a long crossing may start, as fractions of its steps, in
 /// the order tried: a little past halfway first, as the later part of a climb costs more
@@ -486,9 +486,8 @@ struct Course<'a> {
     terrain: &'a Profile,
     schedule: &'a Schedule,
     request: &'a CrossRequest,
-    /// Travel simulated, m, in `steps` steps of `step`.
+    /// Travel simulated, m, in `steps` steps of the request's step.
     distance: f64,
-    step: f64,
     steps: usize,
     /// p_11's terrain x less the leading edge's at the start, m.
     anchor_offset: f64,
@@ -576,7 +575,7 @@ impl Course<'_> {
 
     /// Travel (m) and time (s) at step `k`.
     fn travel_time(&self, k: usize) -> (f64, f64) {
-        let travel = (k as f64 * self.step).min(self.distance);
+        let travel = (k as f64 * self.request.step).min(self.distance);
         (travel, self.schedule.time_at(travel, self.request.speed))
     }
 
@@ -904,7 +903,7 @@ mod tests {
         assert_eq!(one.samples.len(), 5039);
         assert_eq!(two.samples.len(), one.samples.len());
         assert_eq!(two.drops, one.drops);
-        let split = (5038.0 * SPLIT_CANDIDATES[0]) as usize;
+        let split = ((one.samples.len() - 1) as f64 * SPLIT_CANDIDATES[0]) as usize;
         let mut differ = 0;
         for (k, (a, b)) in one.samples.iter().zip(&two.samples).enumerate() {
             assert_eq!(a.position.to_bits(), b.position.to_bits());
