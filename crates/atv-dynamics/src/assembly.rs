@@ -89,6 +89,16 @@ pub(crate) struct WheelEval {
     pub centre: Point,
 }
 
+/// A wheel resting on ground that is not level under it: the ground's slope there (the
+/// centre-height slope dh/dx; a corner's is the circle's about it) and the arm angle's
+/// (sin, cos) at the contact.
+#[derive(Debug, Clone, Copy)]
+struct Resting {
+    slope: f64,
+    sin: f64,
+    cos: f64,
+}
+
 /// The rigid chain for one set of strokes: the mechanism and the chain's shape.
 #[derive(Debug, Clone)]
 pub(crate) struct Rigid<'a> {
@@ -138,29 +148,43 @@ impl<'a> Assembly<'a> {
     /// the free angle towards the stop, first rests on the ground (found by bisection on
     /// the arm angle), the free angle's level when it hangs clear, and the stop angle's
     /// when even at the stop it would cut into the ground. (The static solver's view of
-    /// a profile; the track model, `crate::track`, has its own contacts.)
-    fn wheel_level(&self, pitched: &PitchedBar, arm_length: f64, pivot: Point) -> f64 {
+    /// a profile; the track model, `crate::track`, has its own contacts.) Where the
+    /// wheel rests on sloping ground or turns about a corner, with the [`Resting`] that
+    /// says how that level moves with the pivot.
+    fn wheel_level(
+        &self,
+        pitched: &PitchedBar,
+        arm_length: f64,
+        pivot: Point,
+    ) -> (f64, Option<Resting>) {
         if let Some(level) = self.uniform_centre_height {
-            return level;
+            return (level, None);
         }
         if let Some(level) = self.ground.level_centre_height(
             pivot.x - arm_length,
             pivot.x + arm_length,
             self.envelope_radius,
         ) {
-            return level;
+            return (level, None);
         }
         let level_at = |(_, cos): (f64, f64)| self.centre_height_at(pivot.x - arm_length * cos);
         let clearance = |(sin, cos): (f64, f64)| pivot.y - arm_length * sin - level_at((sin, cos));
+        // The level where the wheel rests at arm angle (sin, cos), with its slope.
+        let resting = |(sin, cos): (f64, f64)| {
+            let (level, slope) = self
+                .ground
+                .centre_height_and_slope(pivot.x - arm_length * cos, self.envelope_radius);
+            (level, (slope != 0.0).then_some(Resting { slope, sin, cos }))
+        };
         let free = pitched.free_sin_cos();
         let at_free = clearance(free);
         if at_free >= 0.0 {
-            return level_at(free);
+            return (level_at(free), None);
         }
         let stop = pitched.stop_sin_cos();
         let at_stop = clearance(stop);
         if at_stop < 0.0 {
-            return level_at(stop);
+            return (level_at(stop), None);
         }
         let (stop_angle, free_angle) = pitched.angle_range();
         // Secant steps inside the bracket (clearance > 0 at the stop, < 0 free), to a
@@ -194,7 +218,7 @@ impl<'a> Assembly<'a> {
             if let Ok(root) = root
                 && root.stopped != Stopped::Halvings
             {
-                return level_at(root.last.x.sin_cos());
+                return resting(root.last.x.sin_cos());
             }
         }
         let contact = bisect_sign_change(
@@ -206,7 +230,7 @@ impl<'a> Assembly<'a> {
             |angle: f64| Ok::<f64, ()>(clearance(angle.sin_cos())),
         )
         .map_or(stop_angle, |bracket| bracket.midpoint());
-        level_at(contact.sin_cos())
+        resting(contact.sin_cos())
     }
 
     pub fn unit_count(&self) -> usize {
@@ -335,8 +359,19 @@ impl<'a> Assembly<'a> {
         // Pivot motion: rotation about joint 0's front hitch for ψ, translation for Z_A.
         let turn = pose.turn_rate(pivot);
         let dpivot_x = [turn.x, 0.0];
-        let dreach = [turn.y / arm_length, 1.0 / arm_length];
-        let level = self.wheel_level(pitched, arm_length, pivot);
+        let (level, resting) = self.wheel_level(pitched, arm_length, pivot);
+        // The reach u = sin θ of the arm angle θ at which the wheel rests on the ground:
+        // on level ground it moves with the pivot's height alone; where the ground under
+        // it slopes by h′ (a ramp, or a corner the wheel turns about) the contact slides
+        // along the ground as the pivot moves, and from p_z − L sin θ = h(p_x − L cos θ)
+        // du = cos θ (dp_z − h′ dp_x) / (L (cos θ + h′ sin θ)).
+        let dreach = match resting.map(|r| (r, arm_length * (r.cos + r.slope * r.sin))) {
+            Some((r, across)) if across.is_finite() && across.abs() > 1e-9 * arm_length => {
+                [r.cos * (turn.y - r.slope * turn.x) / across, r.cos / across]
+            }
+            // Level ground, or a wheel meeting the ground tangentially (no finite rate).
+            _ => [turn.y / arm_length, 1.0 / arm_length],
+        };
         let reach = (pivot.y - level) / arm_length;
         let penetration = pitched.stop_reach() - reach;
         let arm: Arm = pitched.arm(reach);

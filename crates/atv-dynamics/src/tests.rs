@@ -449,6 +449,73 @@ fn the_analytic_jacobian_matches_central_differences() {
     assert!(checked >= 30, "only {checked} smooth points checked");
 }
 
+#[test]
+fn the_analytic_jacobian_holds_where_wheels_rest_on_slopes_and_corners() {
+    // On uneven ground a wheel's contact slides along the ground as its pivot moves: the
+    // reach rates carry the ground's slope under the wheel (a ramp's, or the circle's about
+    // a corner). The static system against central differences for the paper vehicle
+    // standing across a 15° ramp's foot and on a 60 mm step's corner, at neutral, away
+    // from the solution (where wheels sit exactly at their kinks).
+    use crate::statics::{DIM, StopSet};
+    use atv_numeric::jacobian_mismatch;
+    use atv_terrain::Ground;
+    let vehicle = Vehicle::paper();
+    let rise = 2000.0 * 15f64.to_radians().tan();
+    let ramp = atv_terrain::load(&format!(
+        r#"{{"name": "ramp", "points_mm": [[0, 0], [1000, 0], [3000, {rise}]]}}"#
+    ))
+    .unwrap();
+    let step =
+        atv_terrain::load(r#"{"name": "step", "points_mm": [[0, 0], [1000, 0], [1000, 60]]}"#)
+            .unwrap();
+    let (mut checked, mut on_slope) = (0, 0);
+    for (terrain, offsets) in [
+        (&ramp, [0.3, 0.0, -0.4, -0.9]),
+        (&step, [0.45, 0.2, -0.1, -0.6]),
+    ] {
+        for offset in offsets {
+            let ground = atv_terrain::Shifted {
+                ground: terrain,
+                offset,
+            };
+            let solver = StaticSolver::on_ground(&vehicle, &ground);
+            let Ok(solved) = solver.solve(&[0.0, 0.0]) else {
+                continue;
+            };
+            let rigid = solver.rigid(&[0.0, 0.0]).unwrap();
+            let hint = solved.hint();
+            for (dpsi, dz) in [(0.004, -0.002), (-0.006, 0.003), (0.01, 0.001)] {
+                let x: [f64; DIM] = [hint.link_angle + dpsi, hint.hitch_height + dz, 0.0, 0.0];
+                let Some(system) = solver.evaluate(&rigid, StopSet::default(), &x) else {
+                    continue;
+                };
+                let steps = [1e-7, 1e-8, 1e-4, 1e-4];
+                let mismatch = jacobian_mismatch(&system.jacobian, &x, system.dim, &steps, |p| {
+                    solver
+                        .evaluate(&rigid, StopSet::default(), p)
+                        .map(|s| s.residual)
+                });
+                // A kink inside the stencil (a wheel landing) shows as an O(1) mismatch;
+                // level ground's reach rates, taken on the ramp, were 2 % off.
+                if mismatch > 0.5 {
+                    continue;
+                }
+                assert!(
+                    mismatch < 1e-6,
+                    "{} offset {offset} ({dpsi}, {dz}): mismatch {mismatch:e}",
+                    terrain.name()
+                );
+                checked += 1;
+                on_slope += usize::from(ground.level_centre_height(-3.0, 3.0, 0.1).is_none());
+            }
+        }
+    }
+    assert!(
+        checked >= 16 && on_slope >= 16,
+        "{checked} points checked, {on_slope} uneven"
+    );
+}
+
 /// The driving checks of the drive issue: docs/model.md, "Contact and driving" and the paper's Sections 5.1–5.2.
 mod driving {
     use approx::assert_relative_eq;

@@ -29,6 +29,11 @@ pub trait Ground: fmt::Debug + Sync {
     /// h, h + radius exactly).
     fn centre_height(&self, x: f64, radius: f64) -> f64;
 
+    /// [`Self::centre_height`] (the same bits) with its slope along x, dh/dx: the
+    /// ground's slope under a line, the circle's about a vertex, 0 on level ground (at a
+    /// kink, the slope of one of the two pieces meeting there).
+    fn centre_height_and_slope(&self, x: f64, radius: f64) -> (f64, f64);
+
     /// `Some(h)` when [`Self::centre_height`] is the same h for every x in
     /// `[x_low, x_high]`: a circle anywhere there rests on one level piece of ground, with
     /// a vertical normal. `None` near a change of height or slope.
@@ -95,6 +100,10 @@ impl Ground for Flat {
         self.height + radius
     }
 
+    fn centre_height_and_slope(&self, _x: f64, radius: f64) -> (f64, f64) {
+        (self.height + radius, 0.0)
+    }
+
     fn level_centre_height(&self, _x_low: f64, _x_high: f64, radius: f64) -> Option<f64> {
         Some(self.height + radius)
     }
@@ -139,6 +148,10 @@ impl Ground for Shifted<'_> {
 
     fn centre_height(&self, x: f64, radius: f64) -> f64 {
         self.ground.centre_height(x - self.offset, radius)
+    }
+
+    fn centre_height_and_slope(&self, x: f64, radius: f64) -> (f64, f64) {
+        self.ground.centre_height_and_slope(x - self.offset, radius)
     }
 
     fn level_centre_height(&self, x_low: f64, x_high: f64, radius: f64) -> Option<f64> {
@@ -250,6 +263,78 @@ pub struct Face {
     pub rising: bool,
 }
 
+/// What holds a circle's centre up at some x (the piece of ground it rests on).
+#[derive(Debug, Clone, Copy)]
+enum CentreSupport {
+    /// Level ground (a level segment or the flat beyond an end).
+    Level,
+    /// A vertex: the circle turns about it.
+    Vertex(Point),
+    /// A sloping segment.
+    Line { rise: f64, run: f64 },
+}
+
+impl Profile {
+    /// [`Ground::centre_height`] and the piece of ground that sets it (the first of
+    /// equal heights).
+    fn centre_support(&self, x: f64, radius: f64) -> (f64, CentreSupport) {
+        let points = &self.points;
+        let (start, end) = (first(points), last(points));
+        let mut height = f64::NEG_INFINITY;
+        let mut support = CentreSupport::Level;
+        let mut rest_on = |candidate: f64, on: CentreSupport| {
+            if candidate > height {
+                height = candidate;
+                support = on;
+            }
+        };
+        // The flat ground beyond each end.
+        if x <= start.x {
+            rest_on(start.y + radius, CentreSupport::Level);
+        }
+        if x >= end.x {
+            rest_on(end.y + radius, CentreSupport::Level);
+        }
+        let range = self.window_range(x - radius, x + radius);
+        let window = &self.points[range.clone()];
+        for &point in window {
+            let dx = point.x - x;
+            if dx.abs() <= radius {
+                rest_on(
+                    point.y + (radius * radius - dx * dx).sqrt(),
+                    CentreSupport::Vertex(point),
+                );
+            }
+        }
+        for (pair, &length) in window.windows(2).zip(&self.lengths[range.start..]) {
+            let (a, b) = (pair[0], pair[1]);
+            let run = b.x - a.x;
+            if run <= 0.0 {
+                // A vertical face: its top end (above) bounds every point of it.
+                continue;
+            }
+            let rise = b.y - a.y;
+            if rise.abs() < f64::MIN_POSITIVE {
+                if (a.x..=b.x).contains(&x) {
+                    rest_on(a.y + radius, CentreSupport::Level);
+                }
+                continue;
+            }
+            // The circle touches the line where its outward normal (−sin α, cos α) meets
+            // the centre: at u = x + r sin α.
+            let (sin, cos) = (rise / length, run / length);
+            let u = x + radius * sin;
+            if (a.x..=b.x).contains(&u) {
+                rest_on(
+                    a.y + rise * (u - a.x) / run + radius * cos,
+                    CentreSupport::Line { rise, run },
+                );
+            }
+        }
+        (height, support)
+    }
+}
+
 fn first(points: &[Point]) -> Point {
     points.first().copied().unwrap_or(Point::origin())
 }
@@ -292,47 +377,18 @@ impl Ground for Profile {
     }
 
     fn centre_height(&self, x: f64, radius: f64) -> f64 {
-        let points = &self.points;
-        let (start, end) = (first(points), last(points));
-        let mut height = f64::NEG_INFINITY;
-        // The flat ground beyond each end.
-        if x <= start.x {
-            height = height.max(start.y + radius);
-        }
-        if x >= end.x {
-            height = height.max(end.y + radius);
-        }
-        let range = self.window_range(x - radius, x + radius);
-        let window = &self.points[range.clone()];
-        for point in window {
-            let dx = point.x - x;
-            if dx.abs() <= radius {
-                height = height.max(point.y + (radius * radius - dx * dx).sqrt());
-            }
-        }
-        for (pair, &length) in window.windows(2).zip(&self.lengths[range.start..]) {
-            let (a, b) = (pair[0], pair[1]);
-            let run = b.x - a.x;
-            if run <= 0.0 {
-                // A vertical face: its top end (above) bounds every point of it.
-                continue;
-            }
-            let rise = b.y - a.y;
-            if rise.abs() < f64::MIN_POSITIVE {
-                if (a.x..=b.x).contains(&x) {
-                    height = height.max(a.y + radius);
-                }
-                continue;
-            }
-            // The circle touches the line where its outward normal (−sin α, cos α) meets
-            // the centre: at u = x + r sin α.
-            let (sin, cos) = (rise / length, run / length);
-            let u = x + radius * sin;
-            if (a.x..=b.x).contains(&u) {
-                height = height.max(a.y + rise * (u - a.x) / run + radius * cos);
-            }
-        }
-        height
+        self.centre_support(x, radius).0
+    }
+
+    fn centre_height_and_slope(&self, x: f64, radius: f64) -> (f64, f64) {
+        let (height, support) = self.centre_support(x, radius);
+        let slope = match support {
+            CentreSupport::Level => 0.0,
+            // h = p.y + √(r² − (p.x − x)²): dh/dx = (p.x − x) / (h − p.y).
+            CentreSupport::Vertex(point) => (point.x - x) / (height - point.y),
+            CentreSupport::Line { rise, run } => rise / run,
+        };
+        (height, slope)
     }
 
     fn level_centre_height(&self, x_low: f64, x_high: f64, radius: f64) -> Option<f64> {

@@ -171,6 +171,41 @@ fn centre_height_is_the_profile_dilated_by_the_circle() {
 }
 
 #[test]
+fn the_centre_height_slope_is_its_derivative() {
+    let r = 0.108;
+    let step = profile(&[[0.0, 0.0], [1000.0, 0.0], [1000.0, 200.0]]);
+    let ramp = profile(&[[0.0, 0.0], [1000.0, 0.0], [2000.0, 500.0]]);
+    let trench = profile(&[
+        [0.0, 0.0],
+        [1000.0, 0.0],
+        [1000.0, -300.0],
+        [1600.0, -300.0],
+        [1600.0, 0.0],
+    ]);
+    for ground in [&step, &ramp, &trench] {
+        for x in [0.3, 0.93, 0.95, 1.05, 1.3, 1.55, 1.64, 1.7, 2.5] {
+            let (height, slope) = ground.centre_height_and_slope(x, r);
+            // The same bits as the height alone.
+            assert_eq!(height.to_bits(), ground.centre_height(x, r).to_bits());
+            let h = 1e-7;
+            let difference =
+                (ground.centre_height(x + h, r) - ground.centre_height(x - h, r)) / (2.0 * h);
+            assert_relative_eq!(slope, difference, epsilon = 1e-6, max_relative = 1e-6);
+        }
+    }
+    // Level: 0; the ramp: its rise over run; about the step's corner the circle's slope.
+    assert_eq!(step.centre_height_and_slope(0.5, r).1, 0.0);
+    assert_eq!(ramp.centre_height_and_slope(1.5, r).1, 0.5);
+    let dx: f64 = 0.05;
+    assert_relative_eq!(
+        step.centre_height_and_slope(1.0 - dx, r).1,
+        dx / (r * r - dx * dx).sqrt(),
+        max_relative = 1e-12
+    );
+    assert_eq!(Flat::LEVEL.centre_height_and_slope(3.0, r), (r, 0.0));
+}
+
+#[test]
 fn level_stretches_are_told_from_edges() {
     let r = 0.108;
     let trench = profile(&[
