@@ -471,10 +471,12 @@ fn simulate_with(
 /// crossings run side by side already, where a split would only add its fresh starts).
 const MIN_SPLIT_STEPS: usize = 2500;
 /// Where the second part of a long crossing may start, as fractions of its steps, in
-/// the order tried: a little past halfway first, as the later part of a climb costs more
-/// a step (the rear unit on the obstacle): on the 400 mm wall replay the 45 % of the
-/// steps after 0.55 take about as long as the 55 % before.
-const SPLIT_CANDIDATES: [f64; 5] = [0.55, 0.5, 0.6, 0.45, 0.65];
+/// the order tried: past halfway first, as the later part of a climb costs more a step
+/// (the rear unit on the obstacle): on the 400 mm wall replay the steps after 0.585 take
+/// 366 M instructions, the ones before 335 M (after 0.55: 380 M and 321 M; at 0.595 no
+/// fresh start stands). A fresh start stands at 0.585 on every fixture crossed at 1 mm
+/// (on the stairs 0.55, 0.5 and 0.6 do not).
+const SPLIT_CANDIDATES: [f64; 6] = [0.585, 0.55, 0.5, 0.6, 0.45, 0.65];
 /// How near (rad, m) two attitudes at the same place must be to be the same equilibrium:
 /// two Newton solves of one root differ by their tolerance, far less than this; two
 /// roots, far more.
@@ -892,7 +894,7 @@ mod tests {
         simulate_with(&vehicle, &terrain, &schedule, &request, split).expect("a crossing")
     }
 
-    /// The wall replay at 1 mm steps (5,039) splits at 0.55 (a fresh start stands there,
+    /// The wall replay at 1 mm steps (5,039) splits at 0.585 (a fresh start stands there,
     /// front unit on the wall, rear on the ground): the same crossing as one run, the
     /// first part bit for bit and the second within the solvers' tolerance.
     #[test]
