@@ -13,6 +13,17 @@ fn profile(points_mm: &[[f64; 2]]) -> Profile {
     .expect("a valid test profile")
 }
 
+/// A trench 300 mm deep from 1 m to 1.6 m.
+fn trench_300() -> Profile {
+    profile(&[
+        [0.0, 0.0],
+        [1000.0, 0.0],
+        [1000.0, -300.0],
+        [1600.0, -300.0],
+        [1600.0, 0.0],
+    ])
+}
+
 fn problems(text: &str) -> Vec<String> {
     match load(text) {
         Err(TerrainError::Invalid(errors)) => {
@@ -175,13 +186,7 @@ fn the_centre_height_slope_is_its_derivative() {
     let r = 0.108;
     let step = profile(&[[0.0, 0.0], [1000.0, 0.0], [1000.0, 200.0]]);
     let ramp = profile(&[[0.0, 0.0], [1000.0, 0.0], [2000.0, 500.0]]);
-    let trench = profile(&[
-        [0.0, 0.0],
-        [1000.0, 0.0],
-        [1000.0, -300.0],
-        [1600.0, -300.0],
-        [1600.0, 0.0],
-    ]);
+    let trench = trench_300();
     for ground in [&step, &ramp, &trench] {
         for x in [0.3, 0.93, 0.95, 1.05, 1.3, 1.55, 1.64, 1.7, 2.5] {
             let (height, slope) = ground.centre_height_and_slope(x, r);
@@ -208,13 +213,7 @@ fn the_centre_height_slope_is_its_derivative() {
 #[test]
 fn level_stretches_are_told_from_edges() {
     let r = 0.108;
-    let trench = profile(&[
-        [0.0, 0.0],
-        [1000.0, 0.0],
-        [1000.0, -300.0],
-        [1600.0, -300.0],
-        [1600.0, 0.0],
-    ]);
+    let trench = trench_300();
     assert_eq!(trench.level_centre_height(0.2, 0.5, r), Some(r));
     assert_eq!(trench.level_centre_height(0.2, 0.95, r), None);
     let bottom = trench.level_centre_height(1.2, 1.4, r).unwrap();
