@@ -145,8 +145,9 @@ impl<'a> Assembly<'a> {
     /// The centre height at which the wheel of a pivot at `pivot` meets the ground, m,
     /// for the arm law to take as its level: on a level stretch (always on flat ground)
     /// that level; elsewhere the level where the wheel's envelope, swung on its arm from
-    /// the free angle towards the stop, first rests on the ground (found by bisection on
-    /// the arm angle), the free angle's level when it hangs clear, and the stop angle's
+    /// the free angle towards the stop, first rests on the ground (found by secant steps on
+    /// the arm angle, bisection where they stall), the free angle's level when it hangs
+    /// clear, and the stop angle's
     /// when even at the stop it would cut into the ground. (The static solver's view of
     /// a profile; the track model, `crate::track`, has its own contacts.) Where the
     /// wheel rests on sloping ground or turns about a corner, with the [`Resting`] that

@@ -484,6 +484,14 @@ fn the_analytic_jacobian_holds_where_wheels_rest_on_slopes_and_corners() {
             };
             let rigid = solver.rigid(&[0.0, 0.0]).unwrap();
             let hint = solved.hint();
+            // A loaded wheel whose envelope rests where the dilated ground is not level.
+            let radius = vehicle.track().wheel_centre_height();
+            let uneven = solved.units.iter().flat_map(|u| &u.wheels).any(|w| {
+                w.load > 0.0
+                    && ground
+                        .level_centre_height(w.centre.x, w.centre.x, radius)
+                        .is_none()
+            });
             for (dpsi, dz) in [(0.004, -0.002), (-0.006, 0.003), (0.01, 0.001)] {
                 let x: [f64; DIM] = [hint.link_angle + dpsi, hint.hitch_height + dz, 0.0, 0.0];
                 let Some(system) = solver.evaluate(&rigid, StopSet::default(), &x) else {
@@ -506,13 +514,13 @@ fn the_analytic_jacobian_holds_where_wheels_rest_on_slopes_and_corners() {
                     terrain.name()
                 );
                 checked += 1;
-                on_slope += usize::from(ground.level_centre_height(-3.0, 3.0, 0.1).is_none());
+                on_slope += usize::from(uneven);
             }
         }
     }
     assert!(
         checked >= 16 && on_slope >= 16,
-        "{checked} points checked, {on_slope} uneven"
+        "{checked} points checked, {on_slope} with a wheel on uneven ground"
     );
 }
 

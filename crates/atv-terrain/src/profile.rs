@@ -31,7 +31,9 @@ pub trait Ground: fmt::Debug + Sync {
 
     /// [`Self::centre_height`] (the same bits) with its slope along x, dh/dx: the
     /// ground's slope under a line, the circle's about a vertex, 0 on level ground (at a
-    /// kink, the slope of one of the two pieces meeting there).
+    /// kink, the slope of one of the two pieces meeting there). Infinite where the circle
+    /// rests on a vertex with its side (the vertex exactly `radius` away along x): callers
+    /// check it is finite.
     fn centre_height_and_slope(&self, x: f64, radius: f64) -> (f64, f64);
 
     /// `Some(h)` when [`Self::centre_height`] is the same h for every x in
