@@ -6,11 +6,11 @@
 //! λ per wheel on its bump stop. Equations: total vertical force, total pitch moment, and one
 //! "on the ground at the stop angle" condition per stop wheel. Which wheels sit on their
 //! stops (the active set) is searched: Newton for a set, then add a wheel whose arm would
-//! pass its stop, drop a stop pulling the wheel down (λ < 0); if that does not settle,
-//! every set of at most two end wheels (two per unit) is tried, and as a last resort a
+//! pass its stop, drop a stop pulling the wheel down (λ < 0); if that does not settle, a
 //! bracketed search on ψ alone (the height follows from the force balance, which is
-//! monotone in it). For more than two units the cold start is tried from each unit level
-//! in turn too. An equilibrium is accepted only where the potential energy has a minimum
+//! monotone in it), then every set of at most two end wheels (two per unit) from every
+//! cold start, and last a scan of every reachable ψ. For more than two units the cold
+//! start is tried from each unit level in turn too. An equilibrium is accepted only where the potential energy has a minimum
 //! (not a chain balanced upright on one wheel), and refused as an answer when it puts a
 //! rigid part of a unit below the ground ([`SolveError::BelowGround`]).
 
@@ -369,7 +369,7 @@ impl UnitAttitude {
 pub enum SolveMethod {
     /// Newton on the active set reached from the start.
     Newton,
-    /// Newton after trying every admissible stop set.
+    /// Newton on every admissible stop set in turn (after the bracketed search).
     StopSetSearch,
     /// The bracketed search on the link angle.
     Bracketed,
@@ -920,7 +920,55 @@ impl<'a> StaticSolver<'a> {
             }
         }
 
-        // 2. Every admissible stop set, each from every cold start.
+        // 2. Bracketed search on the link angle: one sign change of the pitch moment,
+        //    bisected (a few hundred evaluations), before the stop sets' Newton runs (one
+        //    per set of at most two of the 2N end wheels, from every start: 88 for three
+        //    units, most of them failing where this finds the attitude; 21 ms against
+        //    0.3 ms a solve on a trench's edge).
+        if let Some(done) = self.bracketed(&rigid, &mut best) {
+            return Ok(self.attitude(&rigid, &done, SolveMethod::Bracketed));
+        }
+
+        // 3. Every admissible stop set, each from every cold start.
+        if let Some(done) = self.stop_set_search(&rigid, &starts, &mut best) {
+            return Ok(self.attitude(&rigid, &done, SolveMethod::StopSetSearch));
+        }
+
+        match self.scan_reachable(&rigid, &mut best) {
+            Ok(done) => Ok(self.attitude(&rigid, &done, SolveMethod::Bracketed)),
+            Err(Some(tipping)) => Err(SolveError::CannotStand {
+                stroke_changes: stroke_changes.to_vec(),
+                unit: tipping.unit,
+                pitch_limit: tipping.pitch_limit,
+                free_arms: tipping.free_arms,
+            }),
+            Err(None) => {
+                let (low, high) = self.assembly.reachable_link_angles(&rigid.shape);
+                let (min_link_angle, max_link_angle) = (low, high);
+                let reason = if best.force.is_finite() {
+                    NoEquilibriumReason::NotConverged {
+                        min_link_angle,
+                        max_link_angle,
+                    }
+                } else {
+                    NoEquilibriumReason::ArmPastVertical {
+                        min_link_angle,
+                        max_link_angle,
+                    }
+                };
+                Err(fail(reason, best))
+            }
+        }
+    }
+
+    /// Newton on every admissible stop set (none, one or two of the 2N end wheels), each
+    /// from the cold start at each of `starts`: the first feasible equilibrium.
+    pub(crate) fn stop_set_search(
+        &self,
+        rigid: &Rigid<'_>,
+        starts: &[f64],
+        best: &mut Residuals,
+    ) -> Option<Converged> {
         let ends: Vec<WheelId> = self.assembly.end_wheels().collect();
         let mut sets = vec![StopSet::default()];
         for (i, &a) in ends.iter().enumerate() {
@@ -929,49 +977,20 @@ impl<'a> StaticSolver<'a> {
                 sets.push(StopSet::default().with(a).with(b));
             }
         }
-        for &angle in &starts {
-            let Some((x, _)) = self.cold_start(&rigid, angle) else {
+        for &angle in starts {
+            let Some((x, _)) = self.cold_start(rigid, angle) else {
                 continue;
             };
             for &stops in &sets {
                 let x = self.seed_reactions(x, stops);
-                if let Some(done) = self.newton(&rigid, stops, x, &mut best)
+                if let Some(done) = self.newton(rigid, stops, x, best)
                     && self.feasible(&done)
                 {
-                    return Ok(self.attitude(&rigid, &done, SolveMethod::StopSetSearch));
+                    return Some(done);
                 }
             }
         }
-
-        // 3. Bracketed search on the link angle.
-        match self.bracketed(&rigid, &mut best) {
-            Some(done) => Ok(self.attitude(&rigid, &done, SolveMethod::Bracketed)),
-            None => match self.scan_reachable(&rigid, &mut best) {
-                Ok(done) => Ok(self.attitude(&rigid, &done, SolveMethod::Bracketed)),
-                Err(Some(tipping)) => Err(SolveError::CannotStand {
-                    stroke_changes: stroke_changes.to_vec(),
-                    unit: tipping.unit,
-                    pitch_limit: tipping.pitch_limit,
-                    free_arms: tipping.free_arms,
-                }),
-                Err(None) => {
-                    let (low, high) = self.assembly.reachable_link_angles(&rigid.shape);
-                    let (min_link_angle, max_link_angle) = (low, high);
-                    let reason = if best.force.is_finite() {
-                        NoEquilibriumReason::NotConverged {
-                            min_link_angle,
-                            max_link_angle,
-                        }
-                    } else {
-                        NoEquilibriumReason::ArmPastVertical {
-                            min_link_angle,
-                            max_link_angle,
-                        }
-                    };
-                    Err(fail(reason, best))
-                }
-            },
-        }
+        None
     }
 
     fn residuals_of(&self, system: &System) -> Residuals {
@@ -1547,7 +1566,8 @@ impl<'a> StaticSolver<'a> {
         })
     }
 
-    /// The last resort: bisection on ψ for the moment balance. A sign change across a
+    /// Bisection on ψ for the moment balance (after the active-set Newton, before the
+    /// stop sets). A sign change across a
     /// jump (the stop moving from one end wheel to another) is the two-stop attitude.
     pub(crate) fn bracketed(&self, rigid: &Rigid<'_>, best: &mut Residuals) -> Option<Converged> {
         let start = self.start_angle(rigid);

@@ -891,3 +891,73 @@ fn the_coupled_pose_columns_are_the_differenced_ones() {
     assert!(compared > 10_000, "{compared} entries compared");
     assert!(worst < 1e-4, "worst relative difference {worst:e}");
 }
+
+#[test]
+fn the_bracketed_search_finds_the_attitude_the_stop_sets_would() {
+    // The static solver bisects the pitch moment on ψ before it runs Newton on every stop
+    // set (88 runs for three units, most failing where the bracket finds the attitude in a
+    // fraction of their time). Where both find one it is the same: chains of three and
+    // four units over every common stroke on flat ground, and a three-unit chain at its
+    // -25 mm strokes over a trench 800 mm wide and 1 m deep (where a crossing drops in).
+    use crate::statics::Residuals;
+    let fixture = |json: &str| load(json, &[]).unwrap();
+    let three = fixture(include_str!("../../../fixtures/vehicles/three-unit.json"));
+    let four = fixture(include_str!("../../../fixtures/vehicles/four-unit.json"));
+    let trench = atv_terrain::load(
+        r#"{"name": "trench", "points_mm": [[0, 0], [1000, 0], [1000, -1000], [1800, -1000], [1800, 0]]}"#,
+    )
+    .unwrap();
+    let flat = atv_terrain::Flat::LEVEL;
+    let mut cases: Vec<(&Vehicle, atv_terrain::Shifted<'_>, Vec<f64>)> = Vec::new();
+    for vehicle in [&three, &four] {
+        for mm in (-50..=50).step_by(10) {
+            let strokes = vec![f64::from(mm) * 1e-3; vehicle.cylinder_count()];
+            let ground = atv_terrain::Shifted {
+                ground: &flat,
+                offset: 0.0,
+            };
+            cases.push((vehicle, ground, strokes));
+        }
+    }
+    for k in 0..=30 {
+        let ground = atv_terrain::Shifted {
+            ground: &trench,
+            offset: -0.6 - 0.1 * f64::from(k),
+        };
+        cases.push((&three, ground, vec![-0.025; three.cylinder_count()]));
+    }
+    let (mut both, mut bracketed) = (0, 0);
+    for (vehicle, ground, strokes) in &cases {
+        let solver = StaticSolver::on_ground(vehicle, ground);
+        let Ok(rigid) = solver.rigid(strokes) else {
+            continue;
+        };
+        let mut best = Residuals::default();
+        let starts = solver.start_angles(&rigid);
+        if let (Some(a), Some(b)) = (
+            solver.bracketed(&rigid, &mut best),
+            solver.stop_set_search(&rigid, &starts, &mut best),
+        ) {
+            both += 1;
+            assert!(
+                (a.x[0] - b.x[0]).abs() < 1e-12 && (a.x[1] - b.x[1]).abs() < 1e-12,
+                "{strokes:?} at {}: bracketed {:?}, stop sets {:?}",
+                ground.offset,
+                a.x,
+                b.x
+            );
+        }
+        if solver
+            .solve(strokes)
+            .is_ok_and(|attitude| attitude.method == SolveMethod::Bracketed)
+        {
+            bracketed += 1;
+        }
+    }
+    // 34 of the 53 cases compared, 18 solved by the bracket (under the old order, none:
+    // it came after the stop sets).
+    assert!(
+        both >= 30 && bracketed >= 15,
+        "{both} compared, {bracketed} bracketed"
+    );
+}
