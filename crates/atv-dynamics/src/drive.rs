@@ -288,6 +288,27 @@ impl DriveState {
             .map(|track| 2.0 * track.external_resistance)
             .sum()
     }
+    /// Every unit's sprocket torque, N·m, front to back, in this state driven at `speed`
+    /// (m/s) instead: the attitude, the slip and the traction do not depend on the speed
+    /// (the rolling resistance's speed term only enters the sprocket's torque), so this
+    /// is what [`solve_drive`] gives at that speed, bit for bit, without solving again.
+    pub fn sprocket_torques_at(&self, vehicle: &Vehicle, speed: f64) -> Vec<f64> {
+        let track = vehicle.track();
+        self.units
+            .iter()
+            .zip(&self.tracks)
+            .map(|(unit, drive)| {
+                sprocket_torque(
+                    track,
+                    drive.traction,
+                    unit.track_load,
+                    unit.wheels.len(),
+                    speed,
+                    self.sprocket_acceleration,
+                )
+            })
+            .collect()
+    }
 }
 
 /// What the tracks of an attitude give at a slip.

@@ -549,6 +549,40 @@ mod driving {
     }
 
     #[test]
+    fn a_state_driven_faster_is_the_state_solved_at_that_speed() {
+        // The speed enters only the sprockets' torque (internal resistance f0 + fs v): a
+        // state's torques at another speed are that speed's solve, bit for bit, steady or
+        // accelerating, for two units and four.
+        let four = atv_vehicle::load(
+            include_str!("../../../fixtures/vehicles/four-unit.json"),
+            &[],
+        )
+        .unwrap();
+        for vehicle in [Vehicle::paper(), four] {
+            for (d, acceleration) in [(0.0, 0.0), (-0.02, 0.5), (0.015, -0.5)] {
+                let mode = DriveMode::active_common(&vehicle, d);
+                let at = |speed| {
+                    solve_drive(
+                        &vehicle,
+                        mode.clone(),
+                        condition(speed, acceleration, PressureModel::Quadratic),
+                    )
+                    .unwrap()
+                };
+                let solved: Vec<f64> = at(1.0).tracks.iter().map(|t| t.sprocket_torque).collect();
+                let moved = at(0.5).sprocket_torques_at(&vehicle, 1.0);
+                assert_eq!(moved, solved);
+                // Not the slower state's own torques: the speed term is there (on every
+                // unit that bears; a unit lifted clear has none).
+                let slow = at(0.5);
+                for (fast, (track, unit)) in moved.iter().zip(slow.tracks.iter().zip(&slow.units)) {
+                    assert_eq!(*fast > track.sprocket_torque, unit.track_load > 0.0);
+                }
+            }
+        }
+    }
+
+    #[test]
     fn level_ground_at_half_a_metre_per_second() {
         let vehicle = Vehicle::paper();
         let state = solve_drive(

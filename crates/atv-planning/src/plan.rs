@@ -37,7 +37,7 @@
 use atv_contact::PressureModel;
 use atv_dynamics::drive::{MAX_SPEED, solve_drive};
 use atv_dynamics::{
-    DriveCondition, DriveError, DriveMode, StaticAttitude, StaticSolver, sweep_strokes,
+    DriveCondition, DriveError, DriveMode, DriveState, StaticAttitude, StaticSolver, sweep_strokes,
 };
 use atv_kinematics::mechanism::common_stroke_change_range;
 use atv_numeric::grid::{by_count, by_step_with_slack, count_for_step};
@@ -1030,14 +1030,15 @@ impl TorqueModel {
     }
 }
 
-fn torques(
+/// The driving state with the cylinders at `changes`.
+fn drive_state(
     vehicle: &Vehicle,
     changes: &[f64],
     speed: f64,
     acceleration: f64,
     pressure: PressureModel,
-) -> Result<(Vec<f64>, f64), DriveError> {
-    let state = solve_drive(
+) -> Result<DriveState, DriveError> {
+    solve_drive(
         vehicle,
         DriveMode::Active {
             stroke_changes: changes.to_vec(),
@@ -1047,7 +1048,18 @@ fn torques(
             acceleration,
             pressure,
         },
-    )?;
+    )
+}
+
+/// Every unit's sprocket torque (N·m) and the sprocket speed (rad/s).
+fn torques(
+    vehicle: &Vehicle,
+    changes: &[f64],
+    speed: f64,
+    acceleration: f64,
+    pressure: PressureModel,
+) -> Result<(Vec<f64>, f64), DriveError> {
+    let state = drive_state(vehicle, changes, speed, acceleration, pressure)?;
     Ok((
         state.tracks.iter().map(|t| t.sprocket_torque).collect(),
         state.sprocket_speed,
@@ -1077,8 +1089,11 @@ fn torque_models(
         .par_iter()
         .map(|&x| {
             let changes = stroke_changes_at(path, x, range);
-            let (base, _) = torques(vehicle, &changes, v, 0.0, request.pressure)?;
-            let (fast, _) = torques(vehicle, &changes, 2.0 * v, 0.0, request.pressure)?;
+            // At twice the speed the state is the same but for the sprockets' speed-
+            // dependent resistance: one solve for both.
+            let steady = drive_state(vehicle, &changes, v, 0.0, request.pressure)?;
+            let base: Vec<f64> = steady.tracks.iter().map(|t| t.sprocket_torque).collect();
+            let fast = steady.sprocket_torques_at(vehicle, 2.0 * v);
             let (push, _) = torques(vehicle, &changes, v, PROBE_ACCELERATION, request.pressure)?;
             let (pull, _) = torques(vehicle, &changes, v, -PROBE_ACCELERATION, request.pressure)?;
             Ok((0..base.len())
