@@ -6,11 +6,12 @@
 //! λ per wheel on its bump stop. Equations: total vertical force, total pitch moment, and one
 //! "on the ground at the stop angle" condition per stop wheel. Which wheels sit on their
 //! stops (the active set) is searched: Newton for a set, then add a wheel whose arm would
-//! pass its stop, drop a stop pulling the wheel down (λ < 0); if that does not settle, a
-//! bracketed search on ψ alone (the height follows from the force balance, which is
-//! monotone in it), then every set of at most two end wheels (two per unit) from every
-//! cold start, and last a scan of every reachable ψ. For more than two units the cold
-//! start is tried from each unit level in turn too. An equilibrium is accepted only where the potential energy has a minimum
+//! pass its stop, drop a stop pulling the wheel down (λ < 0); if that does not settle
+//! from the warm or cold start (or, on ground that is not level, one turned by the
+//! ground's pitch), a bracketed search on ψ alone (the height follows from the force
+//! balance, which is monotone in it), then for more than two units the cold start with
+//! each unit level in turn, then every set of at most two end wheels (two per unit) from
+//! every cold start, and last a scan of every reachable ψ. An equilibrium is accepted only where the potential energy has a minimum
 //! (not a chain balanced upright on one wheel), and refused as an answer when it puts a
 //! rigid part of a unit below the ground ([`SolveError::BelowGround`]).
 
@@ -897,9 +898,10 @@ impl<'a> StaticSolver<'a> {
             residuals: best,
         };
 
-        // 1. Newton with the active-set updates, from the hint or a cold start; for a chain
-        //    that does not settle from the first cold start, from starts with each unit in
-        //    turn level (a chain bent into an arch or a trough stands on some of its units).
+        // 1. Newton with the active-set updates, from the hint or a cold start, then (after
+        //    a hint) from the cold start, and on ground that is not level from a start
+        //    turned by the ground's pitch (on a steep ramp the bracket below takes 10–14 ms
+        //    to find what this start finds in a few iterations).
         let starts = self.start_angles(&rigid);
         let first = match hint {
             Some(hint) => Some(self.start_with(hint)),
@@ -910,26 +912,37 @@ impl<'a> StaticSolver<'a> {
         {
             return Ok(self.attitude(&rigid, &done, SolveMethod::Newton));
         }
+        let newton_from = |angle: f64, best: &mut Residuals| {
+            let (x, stops) = self.cold_start(&rigid, angle)?;
+            self.active_set_search(&rigid, x, stops, best)
+        };
         let skip = usize::from(hint.is_none());
         let pitched = self.ground_pitched(&rigid, starts[0]);
-        for &angle in starts[skip..].iter().chain(&pitched) {
-            if let Some((x, stops)) = self.cold_start(&rigid, angle)
-                && let Some(done) = self.active_set_search(&rigid, x, stops, &mut best)
-            {
+        for &angle in starts[skip..1].iter().chain(&pitched) {
+            if let Some(done) = newton_from(angle, &mut best) {
                 return Ok(self.attitude(&rigid, &done, SolveMethod::Newton));
             }
         }
 
         // 2. Bracketed search on the link angle: one sign change of the pitch moment,
-        //    bisected (a few hundred evaluations), before the stop sets' Newton runs (one
-        //    per set of at most two of the 2N end wheels, from every start: 88 for three
-        //    units, most of them failing where this finds the attitude; 21 ms against
-        //    0.3 ms a solve on a trench's edge).
+        //    bisected (a few hundred evaluations), before the Newton runs from the other
+        //    starts and stop sets below, which mostly fail where this finds the attitude:
+        //    each run up to 60 iterations, the stop sets one per set of at most two of
+        //    the 2N end wheels from every start (88 runs for three units; 21 ms against
+        //    this search's 0.3 ms a solve on a trench's edge).
         if let Some(done) = self.bracketed(&rigid, &mut best) {
             return Ok(self.attitude(&rigid, &done, SolveMethod::Bracketed));
         }
 
-        // 3. Every admissible stop set, each from every cold start.
+        // 3. For a chain of more than two units, starts with each unit in turn level (a
+        //    chain bent into an arch or a trough stands on some of its units).
+        for &angle in &starts[1..] {
+            if let Some(done) = newton_from(angle, &mut best) {
+                return Ok(self.attitude(&rigid, &done, SolveMethod::Newton));
+            }
+        }
+
+        // 4. Every admissible stop set, each from every cold start.
         if let Some(done) = self.stop_set_search(&rigid, &starts, &mut best) {
             return Ok(self.attitude(&rigid, &done, SolveMethod::StopSetSearch));
         }
@@ -1350,6 +1363,10 @@ impl<'a> StaticSolver<'a> {
         // With Z_A = 0 each pivot's height is its offset from the hitch.
         let mut lowest_stop: Option<(WheelId, f64)> = None;
         let mut highest_free = f64::NEG_INFINITY;
+        // On level ground a unit's first wheel to reach its stop is an end wheel (the
+        // pivots lie on a line); on a unit standing level they all reach it at once, and
+        // round-off must not pick a middle one.
+        let level = asm.ground.uniform_height().is_some();
         for unit in 0..asm.unit_count() {
             let bar = &asm.bars[unit];
             let pitch = pose.unit_pitch(unit);
@@ -1366,7 +1383,8 @@ impl<'a> StaticSolver<'a> {
                 let at_free = asm.centre_height_on_arm(pivot.x, bar.arm_length, free)
                     + bar.arm_length * free.sin()
                     - offset;
-                if lowest_stop.is_none_or(|(_, z)| at_stop > z) {
+                let end = wheel == 0 || wheel + 1 == asm.wheel_count(unit);
+                if (end || !level) && lowest_stop.is_none_or(|(_, z)| at_stop > z) {
                     lowest_stop = Some((WheelId { unit, wheel }, at_stop));
                 }
                 highest_free = highest_free.max(at_free);

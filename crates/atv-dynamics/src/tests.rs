@@ -995,3 +995,55 @@ fn the_bracketed_search_finds_the_attitude_the_stop_sets_would() {
         "{both} compared, {bracketed} bracketed"
     );
 }
+
+#[test]
+fn a_unit_standing_level_on_its_stops_bears_on_its_end_wheels_at_any_height() {
+    // Retracted 40 mm, the mirrored three-unit chain is a trough standing on its middle
+    // unit alone, level, every arm at its stop: all its wheels reach their stops at the
+    // same height, and the rigid-stop problem takes two of them. On level ground the
+    // first to reach its stop is an end wheel (the pivots lie on a line); round-off once
+    // picked a middle one on ground raised 250 mm (its loads 1325 N and 1864 N on wheels
+    // 0 and 3, against 1728 N and 1462 N on wheels 0 and 5 at ground level).
+    let vehicle = load(
+        include_str!("../../../fixtures/vehicles/mirror-three-unit.json"),
+        &[],
+    )
+    .unwrap();
+    let strokes = vec![-0.04; vehicle.cylinder_count()];
+    let raised_profile =
+        atv_terrain::load(r#"{"name": "raised", "points_mm": [[0, 250], [5000, 250]]}"#).unwrap();
+    let grounds: [(&dyn atv_terrain::Ground, f64); 4] = [
+        (&atv_terrain::Flat::LEVEL, 0.0),
+        (&atv_terrain::Flat { height: 0.25 }, 0.25),
+        (&atv_terrain::Flat { height: -0.13 }, -0.13),
+        (&raised_profile, 0.25),
+    ];
+    let loads: Vec<(Vec<f64>, f64)> = grounds
+        .iter()
+        .map(|(ground, height)| {
+            let attitude = StaticSolver::on_ground(&vehicle, *ground)
+                .solve(&strokes)
+                .unwrap();
+            let middle = &attitude.units[1];
+            let stops: Vec<usize> = middle
+                .wheels
+                .iter()
+                .enumerate()
+                .filter(|(_, w)| matches!(w.state, WheelState::OnStop { .. }))
+                .map(|(k, _)| k)
+                .collect();
+            assert_eq!(stops, [0, 5], "on ground at {height} m");
+            assert_eq!(middle.wheels_on_stop, stops);
+            assert!(middle.pitch.abs() < 1e-12);
+            let loads = middle.wheels.iter().map(|w| w.load).collect();
+            (loads, middle.centre_of_mass.y - height)
+        })
+        .collect();
+    for (other, hitch) in &loads[1..] {
+        for (a, b) in loads[0].0.iter().zip(other) {
+            assert!((a - b).abs() < 1e-6, "{:?} against {other:?}", loads[0].0);
+        }
+        assert!((hitch - loads[0].1).abs() < 1e-12);
+    }
+    assert!((loads[0].0[0] - 1727.73).abs() < 0.01 && (loads[0].0[5] - 1461.6).abs() < 0.1);
+}
