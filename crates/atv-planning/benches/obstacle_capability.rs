@@ -1,7 +1,8 @@
 //! How long one obstacle capability takes (`atv capability --obstacle`): the whole
 //! capability (with and without pitch adjustment, every default) for each kind, and one
 //! search (the neutral schedule, the coarse scan and bisection to 1 mm) on a step up and a
-//! trench.
+//! trench; and the N-unit chains' slowest capabilities (the three-unit trench, the
+//! four-unit wall and step up: the same 2 s promise for a longer chain).
 
 // criterion_group! defines undocumented functions.
 #![allow(missing_docs)]
@@ -54,5 +55,32 @@ fn capabilities(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, capabilities);
+fn chains(c: &mut Criterion) {
+    let fixture = |json: &str| atv_vehicle::load(json, &[]).expect("a fixture vehicle");
+    let three = fixture(include_str!("../../../fixtures/vehicles/three-unit.json"));
+    let four = fixture(include_str!("../../../fixtures/vehicles/four-unit.json"));
+    let mut group = c.benchmark_group("obstacle capability, N units");
+    group.sample_size(10);
+    for (name, vehicle, kind) in [
+        (
+            "three units, trench 1000 mm deep",
+            &three,
+            ObstacleKind::Trench { depth: 1.0 },
+        ),
+        (
+            "four units, wall 100 mm wide",
+            &four,
+            ObstacleKind::Wall { width: 0.1 },
+        ),
+        ("four units, step up", &four, ObstacleKind::StepUp),
+    ] {
+        let request = SearchRequest::for_kind(&kind);
+        group.bench_function(format!("{name}, with and without pitch"), |b| {
+            b.iter(|| obstacle_capability(vehicle, &kind, black_box(&request)).ok())
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, capabilities, chains);
 criterion_main!(benches);
