@@ -288,10 +288,12 @@ impl DriveState {
             .map(|track| 2.0 * track.external_resistance)
             .sum()
     }
+
     /// Every unit's sprocket torque, N·m, front to back, in this state driven at `speed`
     /// (m/s) instead: the attitude, the slip and the traction do not depend on the speed
-    /// (the rolling resistance's speed term only enters the sprocket's torque), so this
-    /// is what [`solve_drive`] gives at that speed, bit for bit, without solving again.
+    /// (the internal rolling resistance's speed term, f0 + fs v, enters only the
+    /// sprocket's torque), so this is what [`solve_drive`] gives at that speed, bit for
+    /// bit, without solving again.
     pub fn sprocket_torques_at(&self, vehicle: &Vehicle, speed: f64) -> Vec<f64> {
         let track = vehicle.track();
         self.units

@@ -11,9 +11,10 @@
 //! ground's pitch), a bracketed search on ψ alone (the height follows from the force
 //! balance, which is monotone in it), then for more than two units the cold start with
 //! each unit level in turn, then every set of at most two end wheels (two per unit) from
-//! every cold start, and last a scan of every reachable ψ. An equilibrium is accepted only where the potential energy has a minimum
-//! (not a chain balanced upright on one wheel), and refused as an answer when it puts a
-//! rigid part of a unit below the ground ([`SolveError::BelowGround`]).
+//! every cold start, and last a scan of every reachable ψ. An equilibrium is accepted
+//! only where the potential energy has a minimum (not a chain balanced upright on one
+//! wheel), and refused as an answer when it puts a rigid part of a unit below the ground
+//! ([`SolveError::BelowGround`]).
 
 use std::f64::consts::FRAC_PI_2;
 
@@ -1585,8 +1586,8 @@ impl<'a> StaticSolver<'a> {
     }
 
     /// Bisection on ψ for the moment balance (after the active-set Newton, before the
-    /// stop sets). A sign change across a
-    /// jump (the stop moving from one end wheel to another) is the two-stop attitude.
+    /// stop sets). A sign change across a jump (the stop moving from one end wheel to
+    /// another) is the two-stop attitude.
     pub(crate) fn bracketed(&self, rigid: &Rigid<'_>, best: &mut Residuals) -> Option<Converged> {
         let start = self.start_angle(rigid);
         let (m0, _) = self.moment_at(rigid, start)?;

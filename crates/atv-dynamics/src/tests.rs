@@ -988,10 +988,10 @@ fn the_bracketed_search_finds_the_attitude_the_stop_sets_would() {
             bracketed += 1;
         }
     }
-    // 34 of the 53 cases compared, 18 solved by the bracket (under the old order, none:
-    // it came after the stop sets).
+    // 34 of the 53 cases compared, 33 solved by the bracket (18 with the bracket after the
+    // unit-level starts; none with it after the stop sets too).
     assert!(
-        both >= 30 && bracketed >= 15,
+        both >= 30 && bracketed >= 30,
         "{both} compared, {bracketed} bracketed"
     );
 }
@@ -1039,11 +1039,12 @@ fn a_unit_standing_level_on_its_stops_bears_on_its_end_wheels_at_any_height() {
             (loads, middle.centre_of_mass.y - height)
         })
         .collect();
-    for (other, hitch) in &loads[1..] {
+    // The same loads, and the middle unit's centre of mass as high above each ground.
+    for (other, above) in &loads[1..] {
         for (a, b) in loads[0].0.iter().zip(other) {
             assert!((a - b).abs() < 1e-6, "{:?} against {other:?}", loads[0].0);
         }
-        assert!((hitch - loads[0].1).abs() < 1e-12);
+        assert!((above - loads[0].1).abs() < 1e-12);
     }
     assert!((loads[0].0[0] - 1727.73).abs() < 0.01 && (loads[0].0[5] - 1461.6).abs() < 0.1);
 }
