@@ -242,6 +242,11 @@ impl<'a> Assembly<'a> {
         self.vehicle.units()[unit].road_wheels
     }
 
+    /// Whether `id` is one of [`Self::end_wheels`].
+    pub fn is_end_wheel(&self, id: WheelId) -> bool {
+        id.wheel == 0 || id.wheel + 1 == self.wheel_count(id.unit)
+    }
+
     /// The end wheels, two per unit: the only ones whose arms can reach the stop on a
     /// pitched unit (the pivots lie on a line, so the lowest is at an end).
     pub fn end_wheels(&self) -> impl Iterator<Item = WheelId> + '_ {

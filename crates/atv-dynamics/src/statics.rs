@@ -1384,9 +1384,10 @@ impl<'a> StaticSolver<'a> {
                 let at_free = asm.centre_height_on_arm(pivot.x, bar.arm_length, free)
                     + bar.arm_length * free.sin()
                     - offset;
-                let end = wheel == 0 || wheel + 1 == asm.wheel_count(unit);
-                if (end || !level) && lowest_stop.is_none_or(|(_, z)| at_stop > z) {
-                    lowest_stop = Some((WheelId { unit, wheel }, at_stop));
+                let id = WheelId { unit, wheel };
+                if (!level || asm.is_end_wheel(id)) && lowest_stop.is_none_or(|(_, z)| at_stop > z)
+                {
+                    lowest_stop = Some((id, at_stop));
                 }
                 highest_free = highest_free.max(at_free);
             }
