@@ -416,6 +416,39 @@ pub fn solve_on_terrain_at(
     )
 }
 
+/// [`solve_on_terrain_at`] from `near` by the Newton starts that continue its branch
+/// only: the coupled Newton and the nested one with the carried Jacobian, not the
+/// nested Newton with a Jacobian differenced at every iterate that is their last resort.
+/// For a start whose branch has ended, asked again further on (a crossing's drop: each
+/// step tries the attitude before the drop, then settles or starts afresh): over the six
+/// obstacle capabilities of the paper vehicle that last resort failed there every time it
+/// was tried (195 times, 54,700 evaluations; 7 % of the trench capability's instructions).
+/// Where a branch may still go on (a sub-step towards its end) it is no substitute: the
+/// last resort finds the branch again there (without it the three-unit chain's step-down
+/// capability fell from 698 to 110 mm).
+///
+/// # Errors
+///
+/// As [`solve_on_terrain`].
+pub fn continue_on_terrain_at(
+    vehicle: &Vehicle,
+    ground: &dyn Ground,
+    stroke_changes: &[f64],
+    anchor: Anchor,
+    position: f64,
+    near: &TerrainAttitude,
+) -> Result<TerrainAttitude, TerrainSolveError> {
+    solve_placed(
+        vehicle,
+        ground,
+        stroke_changes,
+        anchor,
+        position,
+        Some(near),
+        Settling::Continuing,
+    )
+}
+
 /// [`solve_on_terrain_at`] where the branch of `near` has ended (the pose it stood in
 /// stops existing as the vehicle moves: it tips over an edge, or drops off a corner):
 /// the equilibrium the vehicle settles into, the nearest stable one found turning the
@@ -463,6 +496,8 @@ pub fn settle_on_terrain_at(
 enum Settling<'e> {
     /// The Newton starts only.
     No,
+    /// The Newton starts that continue a branch only ([`continue_on_terrain_at`]).
+    Continuing,
     /// The Newton starts, then the settling.
     AfterNewton,
     /// The settling only: the Newton starts from the same start failed with this.
@@ -793,8 +828,10 @@ fn solve_placed_at(
     let solver = StaticSolver::on_ground(vehicle, &shifted);
     let asm = &solver.assembly;
     let rigid = solver.rigid(stroke_changes)?;
-    // A prediction is tried once, with the carried Jacobian only.
+    // A prediction is tried once, with the carried Jacobian only; a continuing solve tries
+    // every start without the every-iterate Jacobian.
     let mut attempts: Vec<Attempt> = Vec::new();
+    let continuing = matches!(settle, Settling::Continuing);
     // Where the Newton starts are known to fail, only the settling is tried.
     if !matches!(settle, Settling::Only(_)) {
         if let Some(start) = start
@@ -804,14 +841,20 @@ fn solve_placed_at(
             attempts.push(Attempt::new(predicted, reaches).quick());
         }
         if let Some(start) = start {
-            attempts.push(Attempt::new(start.pose(), start.reaches.clone()));
+            attempts.push(Attempt {
+                thorough: !continuing,
+                ..Attempt::new(start.pose(), start.reaches.clone())
+            });
         }
         if let Some(Ok(attitude)) = &standard {
             let hint = attitude.hint();
-            attempts.push(Attempt::new(
-                (hint.link_angle, hint.hitch_height, 0.0),
-                arm_reaches(attitude),
-            ));
+            attempts.push(Attempt {
+                thorough: !continuing,
+                ..Attempt::new(
+                    (hint.link_angle, hint.hitch_height, 0.0),
+                    arm_reaches(attitude),
+                )
+            });
         }
         if attempts.is_empty() {
             // A start on the level attitude, raised until no road wheel is below the ground
@@ -833,7 +876,7 @@ fn solve_placed_at(
             ));
         }
     }
-    if let Some(start) = start.filter(|_| !matches!(settle, Settling::No)) {
+    if let Some(start) = start.filter(|_| !matches!(settle, Settling::No | Settling::Continuing)) {
         attempts.push(Attempt {
             settle: true,
             ..Attempt::new(start.pose(), start.reaches.clone())
@@ -847,7 +890,7 @@ fn solve_placed_at(
     let mut blocked_at = None;
     let jacobian = start.and_then(|s| s.jacobian);
     for attempt in attempts {
-        if !attempt.thorough && jacobian.is_none() {
+        if attempt.predicted && jacobian.is_none() {
             continue;
         }
         solves += 1;
@@ -1027,6 +1070,8 @@ struct Attempt {
     reaches: ArmReaches,
     /// Whether every fallback is tried (not only the carried Jacobian).
     thorough: bool,
+    /// A prediction: tried only with a carried Jacobian.
+    predicted: bool,
     /// Whether it is a settling scan rather than a Newton from the start.
     settle: bool,
 }
@@ -1037,6 +1082,7 @@ impl Attempt {
             start,
             reaches,
             thorough: true,
+            predicted: false,
             settle: false,
         }
     }
@@ -1045,6 +1091,7 @@ impl Attempt {
     fn quick(self) -> Self {
         Attempt {
             thorough: false,
+            predicted: true,
             ..self
         }
     }

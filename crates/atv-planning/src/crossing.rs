@@ -17,7 +17,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use atv_dynamics::{
     Anchor, ContactPart, SolveError, StaticSolver, TerrainAttitude, TerrainSolveError,
-    settle_on_terrain_at, solve_on_terrain_at,
+    continue_on_terrain_at, settle_on_terrain_at, solve_on_terrain_at,
 };
 use atv_terrain::Profile;
 use atv_vehicle::Vehicle;
@@ -547,6 +547,24 @@ impl Course<'_> {
         )
     }
 
+    /// The attitude at `travel` on `near`'s branch, by the Newton starts that continue it
+    /// only ([`continue_on_terrain_at`]): for a drop's step from the attitude before it.
+    fn continue_at(
+        &self,
+        travel: f64,
+        near: &TerrainAttitude,
+    ) -> Result<TerrainAttitude, TerrainSolveError> {
+        let (strokes, anchor_x) = self.placed(travel);
+        continue_on_terrain_at(
+            self.vehicle,
+            self.terrain,
+            &strokes,
+            Anchor::FrontPivot,
+            anchor_x,
+            near,
+        )
+    }
+
     /// The attitude the vehicle settles into at `travel` when `near`'s branch has ended
     /// (`failed`: the direct solve from `near` there, where it was made and lost).
     fn settle_at(
@@ -756,7 +774,13 @@ impl Course<'_> {
             position,
             reason,
         };
-        let solved = self.solve_at(travel, near);
+        // In a drop the last sample is the attitude before it, whose branch has ended: from
+        // it only the continuing starts (the settling and the fresh start below look for
+        // where the vehicle comes to rest).
+        let solved = match (near, run.dropping) {
+            (Some(near), Some(_)) => self.continue_at(travel, near),
+            _ => self.solve_at(travel, near),
+        };
         // Where Newton loses the branch (a contact appearing or leaving), approach the
         // position in smaller steps from the last attitude: continuation, not a new start.
         let solved = match near {
