@@ -38,6 +38,11 @@ const ARMS_WEIGHT: f64 = 1e3;
 const MAX_REACH: f64 = 0.999;
 /// Most Newton steps.
 const MAX_ITERATIONS: usize = 12;
+/// Below this merit the Newton step's trial is evaluated without the Jacobian's parts
+/// first: from there one step usually takes the merit below the tolerance's (~1e-20).
+/// On the 400 mm wall replay the last step of 88 % of the solves starts below it (most at
+/// 1e-13 to 1e-10), their other steps above it.
+const CONVERGING_MERIT: f64 = 1e-9;
 /// Most halvings of a step.
 const MAX_BACKTRACKS: usize = 6;
 
@@ -71,6 +76,7 @@ struct CoupledWork {
     work: Vec<f64>,
     y: Vec<f64>,
     column: Vec<f64>,
+    pins: Vec<Vec<Pin>>,
 }
 
 thread_local! {
@@ -108,25 +114,28 @@ struct Evaluated {
 
 impl Evaluated {
     /// Which wheels the clamp holds at a bound at `reaches`, unit by unit.
+    #[cfg(test)]
     fn pins(&self, reaches: &[Vec<f64>]) -> Vec<Vec<Pin>> {
-        self.units
-            .iter()
-            .zip(reaches)
-            .map(|(unit, s)| {
-                s.iter()
-                    .zip(&unit.bars)
-                    .map(|(s, bar)| {
-                        if s.to_bits() == unit.high.to_bits() && bar.free >= unit.high {
-                            Pin::Free
-                        } else if s.to_bits() == unit.low.to_bits() && bar.free <= unit.low {
-                            Pin::Stop
-                        } else {
-                            Pin::None
-                        }
-                    })
-                    .collect()
-            })
-            .collect()
+        let mut pins = Vec::new();
+        self.pins_into(reaches, &mut pins);
+        pins
+    }
+
+    /// [`Self::pins`] into `pins` (its buffers reused: this runs at every Newton step).
+    fn pins_into(&self, reaches: &[Vec<f64>], pins: &mut Vec<Vec<Pin>>) {
+        pins.resize_with(self.units.len().min(reaches.len()), Vec::new);
+        for ((unit, s), pins) in self.units.iter().zip(reaches).zip(pins.iter_mut()) {
+            pins.clear();
+            pins.extend(s.iter().zip(&unit.bars).map(|(s, bar)| {
+                if s.to_bits() == unit.high.to_bits() && bar.free >= unit.high {
+                    Pin::Free
+                } else if s.to_bits() == unit.low.to_bits() && bar.free <= unit.low {
+                    Pin::Stop
+                } else {
+                    Pin::None
+                }
+            }));
+        }
     }
 
     /// The columns in ψ and Z_A at the reaches `reaches` it was evaluated at, wheels held
@@ -372,6 +381,7 @@ impl Assembly<'_> {
             work,
             y,
             column,
+            pins,
         } = pool;
         let span = self.vehicle.units()[0].pivot_span;
         let scales = [self.weight, self.weight * span, self.weight];
@@ -387,7 +397,7 @@ impl Assembly<'_> {
             tolerance: PRESOLVE_TOLERANCE,
         };
         self.coupled_evaluate(rigid, placement, &x, s, presolve, true, here)?;
-        let mut pins = here.pins(s);
+        here.pins_into(s, pins);
         let (mut merit, mut converged) = here.merit(&scales);
         let mut reduced: Option<PoseJacobian> = None;
         for buffer in [&mut *st, &mut *ds] {
@@ -399,7 +409,7 @@ impl Assembly<'_> {
                 return None;
             }
             iterations += 1;
-            here.columns_into(s, &pins, x[2], columns);
+            here.columns_into(s, pins, x[2], columns);
             // The Schur complement S = A − B T⁻¹ C and its right-hand side −R + B T⁻¹ g,
             // with the reaches' responses T⁻¹ g and T⁻¹ C kept for the step.
             let mut schur = [[0.0; 3]; 3];
@@ -465,6 +475,9 @@ impl Assembly<'_> {
             if longest_reach * alpha > MAX_REACH_STEP {
                 alpha = MAX_REACH_STEP / longest_reach;
             }
+            // Near the root the next trial most likely converges: it is evaluated without
+            // the Jacobian's parts (made at the trial only where it does not).
+            let converging = merit < CONVERGING_MERIT;
             let mut accepted = None;
             for _ in 0..=MAX_BACKTRACKS {
                 let xt = [
@@ -489,10 +502,10 @@ impl Assembly<'_> {
                         &xt,
                         st,
                         Arms::Held {
-                            pins: &pins,
+                            pins,
                             project: true,
                         },
-                        true,
+                        !converging,
                         trial,
                     )
                     .is_some()
@@ -507,6 +520,22 @@ impl Assembly<'_> {
             }
             // A line search that leads nowhere: the nested solve decides.
             let (xt, m, c) = accepted?;
+            if converging && !c {
+                // The same run again, with the Jacobian's parts (the reaches are held
+                // where the first left them: the same residual, bit for bit).
+                self.coupled_evaluate(
+                    rigid,
+                    placement,
+                    &xt,
+                    st,
+                    Arms::Held {
+                        pins,
+                        project: true,
+                    },
+                    true,
+                    trial,
+                )?;
+            }
             // A local solve: an equilibrium further than one largest step from the start
             // is another branch's (the nested solve, with its settling, decides there).
             if (0..3).any(|i| (xt[i] - origin[i]).abs() > max_step[i]) {
@@ -517,7 +546,7 @@ impl Assembly<'_> {
             merit = m;
             converged = c;
             std::mem::swap(here, trial);
-            pins = here.pins(s);
+            here.pins_into(s, pins);
         }
         let mut moved = false;
         for (reaches, unit) in s.iter_mut().zip(&here.units) {
