@@ -37,8 +37,8 @@ use atv_kinematics::geometry::Point;
 use atv_kinematics::{ChainPose, PitchedBar};
 use atv_numeric::{
     Evaluation, NewtonOptions, SafeguardedOptions, Sample, Stop, bisect_sign_change,
-    broyden_update, central_difference_jacobian, damped_newton, forward_difference_jacobian,
-    safeguarded_newton_1d, solve_dense, solve_tridiagonal_into,
+    broyden_update, damped_newton, forward_difference_jacobian, safeguarded_newton_1d, solve_dense,
+    solve_tridiagonal_into,
 };
 use nalgebra::Vector2;
 
@@ -1830,7 +1830,8 @@ enum PoseJacobianStart {
     /// A nearby pose's, then Broyden's update at every step, differenced afresh where
     /// it no longer cuts the residual fivefold a step.
     Carried(PoseJacobian),
-    /// Central differences at every iterate.
+    /// Forward differences at every iterate (from the iterate's own residual: three
+    /// evaluations, where central differences took six; 2026-12-24).
     EveryIterate,
 }
 
@@ -1946,7 +1947,7 @@ impl Assembly<'_> {
     /// Jacobian is first a nearby
     /// pose's (`jacobian`), carried from iterate to iterate by Broyden's update (one
     /// evaluation a step) and differenced afresh where it stops contracting; where that
-    /// fails, or without one, central differences at every iterate — unless `thorough`
+    /// fails, or without one, forward differences at every iterate — unless `thorough`
     /// is false (a predicted start: one quick try, or none).
     pub(crate) fn solve_tracks(
         &self,
@@ -2055,7 +2056,7 @@ impl Assembly<'_> {
             |x, current| {
                 let jacobian = match (mode, last.get()) {
                     (PoseJacobianStart::EveryIterate, _) | (_, None) => {
-                        central_difference_jacobian(x, 3, &steps, evaluate)?
+                        forward_difference_jacobian(x, &current.residual, 3, &steps, evaluate)?
                     }
                     (_, Some((mut jacobian, from, was))) => {
                         // A Jacobian that no longer cuts the residual fivefold a step is
