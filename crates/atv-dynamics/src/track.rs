@@ -2002,12 +2002,15 @@ impl Assembly<'_> {
         let mut options = NewtonOptions::new(3, [self.weight, self.weight * span, self.weight]);
         options.tolerance = TRACK_TOLERANCE;
         options.acceptable = 1e-9;
-        options.max_iterations = 60;
+        // Thirty steps of up to ~3° or 20 mm each (below) walk to another branch, which the
+        // crossing's settling and fresh starts look for: over the obstacle capabilities
+        // the few recoveries past 30 steps (2 of 206 on the trench) changed no answer,
+        // while the failures that ran to 60 were ~40 % of the nested solve's evaluations.
+        options.max_iterations = 30;
         // A step of more than ~3° or 20 mm leaves the neighbourhood the start stands in.
         options.max_step = [0.05, 0.02, 0.5];
         match mode {
             PoseJacobianStart::Carried(_) => {
-                options.max_iterations = 30;
                 options.max_backtracks = 4;
             }
             PoseJacobianStart::EveryIterate => {}
