@@ -478,6 +478,14 @@ impl Assembly<'_> {
             // Near the root the next trial most likely converges: it is evaluated without
             // the Jacobian's parts (made at the trial only where it does not).
             let converging = merit < CONVERGING_MERIT;
+            // A trial at `xt`, its reaches `st` held (wheels pinned at a bound on it).
+            let held = |xt: &[f64; 3], st: &mut [Vec<f64>], jacobian: bool, out: &mut Evaluated| {
+                let arms = Arms::Held {
+                    pins: pins.as_slice(),
+                    project: true,
+                };
+                self.coupled_evaluate(rigid, placement, xt, st, arms, jacobian, out)
+            };
             let mut accepted = None;
             for _ in 0..=MAX_BACKTRACKS {
                 let xt = [
@@ -495,21 +503,7 @@ impl Assembly<'_> {
                             .map(|(s, d)| (s + alpha * d).clamp(-MAX_REACH, MAX_REACH)),
                     );
                 }
-                if self
-                    .coupled_evaluate(
-                        rigid,
-                        placement,
-                        &xt,
-                        st,
-                        Arms::Held {
-                            pins,
-                            project: true,
-                        },
-                        !converging,
-                        trial,
-                    )
-                    .is_some()
-                {
+                if held(&xt, st, !converging, trial).is_some() {
                     let (m, c) = trial.merit(&scales);
                     if m < (1.0 - 2e-4 * alpha) * merit {
                         accepted = Some((xt, m, c));
@@ -523,18 +517,7 @@ impl Assembly<'_> {
             if converging && !c {
                 // The same run again, with the Jacobian's parts (the reaches are held
                 // where the first left them: the same residual, bit for bit).
-                self.coupled_evaluate(
-                    rigid,
-                    placement,
-                    &xt,
-                    st,
-                    Arms::Held {
-                        pins,
-                        project: true,
-                    },
-                    true,
-                    trial,
-                )?;
+                held(&xt, st, true, trial)?;
             }
             // A local solve: an equilibrium further than one largest step from the start
             // is another branch's (the nested solve, with its settling, decides there).
