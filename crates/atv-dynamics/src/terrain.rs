@@ -425,7 +425,9 @@ pub fn solve_on_terrain_at(
 /// was tried (195 times, 54,700 evaluations; 7 % of the trench capability's instructions).
 /// Where a branch may still go on (a sub-step towards its end) it is no substitute: the
 /// last resort finds the branch again there (without it the three-unit chain's step-down
-/// capability fell from 698 to 110 mm).
+/// capability fell from 698 to 110 mm). From an attitude of the static solver's (level
+/// ground under the vehicle) its track-model starts go without the last resort too, and
+/// the frame-held placement that follows where they fail is [`solve_on_terrain_at`]'s.
 ///
 /// # Errors
 ///

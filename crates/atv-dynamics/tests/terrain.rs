@@ -386,3 +386,60 @@ fn settling_told_the_newton_failure_is_settling_from_scratch() {
     }
     assert!(compared, "the branch never ended");
 }
+
+#[test]
+fn continuing_is_the_solve_wherever_it_finds_an_attitude() {
+    // Over a 300 mm step down at 5 mm steps, from each attitude: the continuing starts
+    // (the coupled Newton and the carried Jacobian, which the full solve tries first)
+    // give the next attitude bit for bit wherever they give one, and none where the
+    // branch ends (p_11 at 2.3 m: the front unit tips off the edge).
+    use atv_dynamics::{
+        Anchor, SolveError, TerrainSolveError, continue_on_terrain_at, solve_on_terrain_at,
+    };
+    let vehicle = Vehicle::paper();
+    let step = step_down(300.0);
+    let strokes = [0.0, 0.0];
+    let no_equilibrium = |r: &Result<atv_dynamics::TerrainAttitude, TerrainSolveError>| {
+        matches!(
+            r,
+            Err(TerrainSolveError::Solve(SolveError::NoEquilibrium { .. }))
+        )
+    };
+    let mut last: Option<atv_dynamics::TerrainAttitude> = None;
+    let (mut same, mut last_resort, mut ended) = (0, 0, None);
+    for k in 0..=600 {
+        let x = 0.5 + 5e-3 * f64::from(k);
+        let solved = solve_on_terrain_at(
+            &vehicle,
+            &step,
+            &strokes,
+            Anchor::FrontPivot,
+            x,
+            last.as_ref(),
+        );
+        if let Some(near) = &last {
+            let continued =
+                continue_on_terrain_at(&vehicle, &step, &strokes, Anchor::FrontPivot, x, near);
+            match (&solved, &continued) {
+                (Ok(on), Ok(again)) => {
+                    assert_same_bits(&on.attitude, &again.attitude);
+                    assert_eq!(on.contacts, again.contacts);
+                    assert_eq!(on.clearance, again.clearance);
+                    same += 1;
+                }
+                (Ok(_), Err(_)) => last_resort += 1,
+                _ if no_equilibrium(&solved) && no_equilibrium(&continued) => {
+                    ended = Some(x);
+                    break;
+                }
+                _ => panic!("at {x} m: {solved:?} against {continued:?}"),
+            }
+        }
+        last = solved.ok();
+    }
+    let ended = ended.expect("the branch ends");
+    assert!((ended - 2.3).abs() < 1e-9, "{ended}");
+    // Every step from the second to the last before the end: here the full solve never
+    // needed its last resort.
+    assert_eq!((same, last_resort), (359, 0));
+}
