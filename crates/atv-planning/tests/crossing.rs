@@ -360,3 +360,47 @@ fn the_paper_vehicle_crosses_the_400_mm_wall_under_its_plan() {
         failure.reason
     );
 }
+
+#[test]
+fn a_five_mm_step_follows_the_branch_a_one_mm_step_follows() {
+    // The paper vehicle at +25 mm strokes off a 746 mm step down: as the front unit tips
+    // over the edge (2410–2415 mm) one 5 mm step moves its arms far, and the coupled
+    // Newton takes more than 12 steps to walk them there. Given up at 12, the nested solve
+    // found another root from the same start, with the link's rear hitch 0.01 mm in the
+    // ground: a failure 1 mm steps never meet.
+    let raw = atv_terrain::Obstacle::StepDown { height_mm: 746.0 }
+        .terrain(1000.0)
+        .expect("a valid obstacle");
+    let profile = atv_terrain::Profile::try_from(&raw).expect("a valid profile");
+    let at = |step: f64| {
+        let crossing = simulate_crossing(
+            &Vehicle::paper(),
+            &profile,
+            &Schedule::Fixed(vec![0.025, 0.025]),
+            &CrossRequest {
+                step,
+                distance: Some(2.42),
+                ..CrossRequest::default()
+            },
+        )
+        .expect("a crossing");
+        assert!(crossing.crosses(), "{step} m steps: {:?}", crossing.failure);
+        crossing
+            .samples
+            .iter()
+            .find(|s| (s.position - 2.415).abs() < 1e-9)
+            .expect("a sample at 2415 mm")
+            .clone()
+    };
+    let (coarse, fine) = (at(0.005), at(0.001));
+    for (a, b) in coarse
+        .attitude
+        .attitude
+        .units
+        .iter()
+        .zip(&fine.attitude.attitude.units)
+    {
+        assert!((a.pitch - b.pitch).abs() < 1e-9, "{} {}", a.pitch, b.pitch);
+    }
+    assert!(coarse.attitude.clearance.distance > 3e-3);
+}

@@ -36,8 +36,12 @@ const ARMS_WEIGHT: f64 = 1e3;
 /// The largest reach (sin of the arm angle) a step may take an arm to: inside the arm
 /// law's domain.
 const MAX_REACH: f64 = 0.999;
-/// Most Newton steps.
-const MAX_ITERATIONS: usize = 12;
+/// Most Newton steps: the carried-Jacobian Newton's budget. Where a step moves an arm
+/// far (a 5 mm step as a unit tips over an edge) the reach cap walks it there in 13–30
+/// steps with the merit falling all the way; at 12 the nested solve took over, and from
+/// the same start it can find another root (at a 746 mm step down at +25 mm, one with the
+/// link's rear hitch in the ground, where 1 mm steps and this Newton follow the branch).
+const MAX_ITERATIONS: usize = 30;
 /// Below this merit the Newton step's trial is evaluated without the Jacobian's parts
 /// first: from there one step usually takes the merit below the tolerance's (~1e-20).
 /// On the 400 mm wall replay the last step of 88 % of the solves starts below it (most at
