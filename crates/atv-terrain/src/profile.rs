@@ -395,6 +395,23 @@ impl Ground for Profile {
 
     fn level_centre_height(&self, x_low: f64, x_high: f64, radius: f64) -> Option<f64> {
         let (low, high) = (x_low - radius, x_high + radius);
+        // Most often (every wheel at every iteration of a static solve on level ground)
+        // no point lies in [low, high]: both ends are on one segment (or the flat beyond
+        // an end), and the answer is that of the general test below, from one search.
+        let points = &self.points;
+        let index = self.first_at_or_after(low);
+        if low <= high && (index == points.len() || points[index].x > high) {
+            let at = |x: f64| match index {
+                0 => first(points).y,
+                i if i == points.len() => last(points).y,
+                i => {
+                    let (left, right) = (points[i - 1], points[i]);
+                    left.y + (right.y - left.y) * (x - left.x) / (right.x - left.x)
+                }
+            };
+            let level = at(low);
+            return (at(high).to_bits() == level.to_bits()).then_some(level + radius);
+        }
         let level = self.height_at(low);
         let same = |z: f64| z.to_bits() == level.to_bits();
         let inside = self
