@@ -36,9 +36,9 @@
 use atv_kinematics::geometry::Point;
 use atv_kinematics::{ChainPose, PitchedBar};
 use atv_numeric::{
-    Evaluation, NewtonOptions, SafeguardedOptions, Sample, Stop, bisect_sign_change,
-    broyden_update, damped_newton, forward_difference_jacobian, safeguarded_newton_1d, solve_dense,
-    solve_tridiagonal_into,
+    Evaluation, NewtonOptions, SafeguardedOptions, Sample, Stop, TridiagonalFactors,
+    bisect_sign_change, broyden_update, damped_newton, forward_difference_jacobian,
+    safeguarded_newton_1d, solve_dense, solve_tridiagonal_into,
 };
 use nalgebra::Vector2;
 
@@ -440,7 +440,7 @@ struct ArmsWork {
     trial_forces: RunForces,
     rhs: Vec<f64>,
     jacobian: ArmBands,
-    work: Vec<f64>,
+    factors: TridiagonalFactors,
     direction: Vec<f64>,
 }
 
@@ -1249,7 +1249,7 @@ impl UnitFrame {
             trial_forces,
             rhs,
             jacobian,
-            work,
+            factors,
             direction,
         } = pool;
         self.residual_with_bars(s, scale, true, r, bars, forces);
@@ -1269,7 +1269,7 @@ impl UnitFrame {
                 &jacobian.diagonal,
                 &jacobian.upper,
                 rhs,
-                work,
+                factors,
                 direction,
             );
             if thomas.is_err() {

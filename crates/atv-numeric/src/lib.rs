@@ -51,7 +51,8 @@ pub use bisect::{
 pub use golden::{GoldenSection, maximise_golden, minimise_golden};
 pub use grid::{Grid, GridError, by_count, by_step, count_for_step};
 pub use linear::{
-    LinearError, MAX_DIM, solve_dense, solve_small, solve_tridiagonal, solve_tridiagonal_into,
+    LinearError, MAX_DIM, TridiagonalFactors, solve_dense, solve_small, solve_tridiagonal,
+    solve_tridiagonal_into,
 };
 pub use newton::{
     Evaluation, NewtonError, NewtonOptions, NewtonOutcome, Termination, broyden_update,

@@ -203,13 +203,13 @@ pub fn solve_tridiagonal(
     upper: &[f64],
     rhs: &[f64],
 ) -> Result<Vec<f64>, LinearError> {
-    let (mut work, mut x) = (Vec::new(), Vec::new());
-    solve_tridiagonal_into(lower, diagonal, upper, rhs, &mut work, &mut x)?;
+    let (mut factors, mut x) = (TridiagonalFactors::default(), Vec::new());
+    solve_tridiagonal_into(lower, diagonal, upper, rhs, &mut factors, &mut x)?;
     Ok(x)
 }
 
-/// [`solve_tridiagonal`] into `x`, with `work` for the eliminated super-diagonal: both
-/// buffers reused (a solver in a hot loop allocates nothing).
+/// [`solve_tridiagonal`] into `x`, with `factors` for the elimination: both reused (a
+/// solver in a hot loop allocates nothing).
 ///
 /// # Errors
 ///
@@ -219,7 +219,7 @@ pub fn solve_tridiagonal_into(
     diagonal: &[f64],
     upper: &[f64],
     rhs: &[f64],
-    work: &mut Vec<f64>,
+    factors: &mut TridiagonalFactors,
     x: &mut Vec<f64>,
 ) -> Result<(), LinearError> {
     let n = rhs.len();
@@ -229,41 +229,109 @@ pub fn solve_tridiagonal_into(
             n,
         });
     }
-    let c = work;
-    c.clear();
-    c.resize(n, 0.0);
-    x.clear();
-    x.resize(n, 0.0);
-    let mut previous_c = 0.0;
-    let mut previous_x = 0.0;
-    for i in 0..n {
-        let sub = if i > 0 { lower[i] } else { 0.0 };
-        let pivot = diagonal[i] - sub * previous_c;
-        if pivot.abs() <= f64::MIN_POSITIVE || !pivot.is_finite() {
+    factors.factor(lower, diagonal, upper)?;
+    factors.solve_into(lower, diagonal, upper, rhs, x)
+}
+
+/// A tridiagonal matrix's Thomas elimination (its pivots and eliminated super-diagonal),
+/// kept to solve several right-hand sides: each solve is then [`solve_tridiagonal`]'s,
+/// bit for bit, without eliminating the matrix again.
+#[derive(Debug, Clone, Default)]
+pub struct TridiagonalFactors {
+    pivots: Vec<f64>,
+    eliminated_upper: Vec<f64>,
+}
+
+impl TridiagonalFactors {
+    /// Eliminates the matrix of sub-diagonal `lower`, diagonal `diagonal` and
+    /// super-diagonal `upper` (laid out as [`solve_tridiagonal`]'s), replacing the last.
+    ///
+    /// # Errors
+    ///
+    /// [`LinearError::Shape`] when the three slices differ in length;
+    /// [`LinearError::Singular`] for a zero or non-finite pivot.
+    pub fn factor(
+        &mut self,
+        lower: &[f64],
+        diagonal: &[f64],
+        upper: &[f64],
+    ) -> Result<(), LinearError> {
+        let n = diagonal.len();
+        self.pivots.clear();
+        self.eliminated_upper.clear();
+        if lower.len() != n || upper.len() != n {
+            return Err(LinearError::Shape {
+                entries: lower.len().max(upper.len()),
+                n,
+            });
+        }
+        let mut previous_c = 0.0;
+        for i in 0..n {
+            let sub = if i > 0 { lower[i] } else { 0.0 };
+            let pivot = diagonal[i] - sub * previous_c;
+            if pivot.abs() <= f64::MIN_POSITIVE || !pivot.is_finite() {
+                self.pivots.clear();
+                self.eliminated_upper.clear();
+                return Err(LinearError::Singular { residual: f64::NAN });
+            }
+            let c = if i + 1 < n { upper[i] / pivot } else { 0.0 };
+            self.pivots.push(pivot);
+            self.eliminated_upper.push(c);
+            previous_c = c;
+        }
+        Ok(())
+    }
+
+    /// Solves the eliminated system for `rhs` into `x`, checked against the matrix it was
+    /// made from (`lower`, `diagonal`, `upper`, as given to [`Self::factor`]).
+    ///
+    /// # Errors
+    ///
+    /// [`LinearError::Shape`] when `rhs` or the matrix is not the eliminated one's size;
+    /// [`LinearError::Singular`] for a non-finite answer or one that does not solve the
+    /// system.
+    pub fn solve_into(
+        &self,
+        lower: &[f64],
+        diagonal: &[f64],
+        upper: &[f64],
+        rhs: &[f64],
+        x: &mut Vec<f64>,
+    ) -> Result<(), LinearError> {
+        let n = rhs.len();
+        if self.pivots.len() != n || lower.len() != n || diagonal.len() != n || upper.len() != n {
+            return Err(LinearError::Shape {
+                entries: self.pivots.len(),
+                n,
+            });
+        }
+        let c = &self.eliminated_upper;
+        x.clear();
+        x.resize(n, 0.0);
+        let mut previous_x = 0.0;
+        for i in 0..n {
+            let sub = if i > 0 { lower[i] } else { 0.0 };
+            x[i] = (rhs[i] - sub * previous_x) / self.pivots[i];
+            previous_x = x[i];
+        }
+        for i in (0..n.saturating_sub(1)).rev() {
+            x[i] -= c[i] * x[i + 1];
+        }
+        let mut residual: f64 = 0.0;
+        for i in 0..n {
+            let mut row = diagonal[i] * x[i] - rhs[i];
+            if i > 0 {
+                row += lower[i] * x[i - 1];
+            }
+            if i + 1 < n {
+                row += upper[i] * x[i + 1];
+            }
+            residual = residual.max(row.abs());
+        }
+        if !residual.is_finite() || x.iter().any(|v| !v.is_finite()) {
             return Err(LinearError::Singular { residual: f64::NAN });
         }
-        c[i] = if i + 1 < n { upper[i] / pivot } else { 0.0 };
-        x[i] = (rhs[i] - sub * previous_x) / pivot;
-        previous_c = c[i];
-        previous_x = x[i];
+        let scale = rhs.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        check_residual(residual, scale)
     }
-    for i in (0..n.saturating_sub(1)).rev() {
-        x[i] -= c[i] * x[i + 1];
-    }
-    let mut residual: f64 = 0.0;
-    for i in 0..n {
-        let mut row = diagonal[i] * x[i] - rhs[i];
-        if i > 0 {
-            row += lower[i] * x[i - 1];
-        }
-        if i + 1 < n {
-            row += upper[i] * x[i + 1];
-        }
-        residual = residual.max(row.abs());
-    }
-    if !residual.is_finite() || x.iter().any(|v| !v.is_finite()) {
-        return Err(LinearError::Singular { residual: f64::NAN });
-    }
-    let scale = rhs.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-    check_residual(residual, scale)
 }

@@ -1123,3 +1123,37 @@ fn a_tridiagonal_system_is_the_dense_solve_and_a_zero_pivot_is_singular() {
         Err(LinearError::Shape { .. })
     ));
 }
+
+#[test]
+fn one_elimination_solves_each_right_hand_side_as_the_whole_solve_does() {
+    use crate::linear::{TridiagonalFactors, solve_tridiagonal};
+    let lower = [0.0, -1.0, 0.5, -2.0];
+    let diagonal = [4.0, 3.0, 5.0, 6.0];
+    let upper = [1.0, -0.5, 2.0, 0.0];
+    let mut factors = TridiagonalFactors::default();
+    factors.factor(&lower, &diagonal, &upper).unwrap();
+    let mut x = Vec::new();
+    for rhs in [[1.0, 2.0, -3.0, 4.0], [0.1, -7.0, 1e-3, 2.5], [0.0; 4]] {
+        factors
+            .solve_into(&lower, &diagonal, &upper, &rhs, &mut x)
+            .unwrap();
+        let whole = solve_tridiagonal(&lower, &diagonal, &upper, &rhs).unwrap();
+        assert_eq!(
+            x.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+            whole.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+        );
+    }
+    // A right-hand side of another size, and a matrix needing pivoting.
+    assert!(matches!(
+        factors.solve_into(&lower, &diagonal, &upper, &[1.0; 3], &mut x),
+        Err(LinearError::Shape { .. })
+    ));
+    assert!(matches!(
+        factors.factor(&[0.0, 1.0], &[0.0, 1.0], &[1.0, 0.0]),
+        Err(LinearError::Singular { .. })
+    ));
+    assert!(matches!(
+        factors.solve_into(&[0.0, 1.0], &[0.0, 1.0], &[1.0, 0.0], &[1.0, 1.0], &mut x),
+        Err(LinearError::Shape { .. })
+    ));
+}

@@ -18,7 +18,7 @@
 //! solve gives up — the nested one decides — after [`MAX_ITERATIONS`], on a line search
 //! that fails, or beyond one largest step from its start.
 
-use atv_numeric::{solve_small, solve_tridiagonal_into};
+use atv_numeric::{TridiagonalFactors, solve_small};
 
 use super::{
     ARMS_TOLERANCE, ArmBands, Balance, BarAt, MAX_REACH_STEP, Placement, PoseJacobian, RunForces,
@@ -77,8 +77,7 @@ struct CoupledWork {
     ds: Vec<Vec<f64>>,
     responses: Vec<[Vec<f64>; 3]>,
     columns: PoseColumns,
-    work: Vec<f64>,
-    y: Vec<f64>,
+    factors: TridiagonalFactors,
     column: Vec<f64>,
     pins: Vec<Vec<Pin>>,
 }
@@ -382,8 +381,7 @@ impl Assembly<'_> {
             ds,
             responses,
             columns,
-            work,
-            y,
+            factors,
             column,
             pins,
         } = pool;
@@ -433,7 +431,10 @@ impl Assembly<'_> {
                 .zip(responses.iter_mut())
                 .zip(&columns.arms)
             {
+                // One elimination of the arms' band for its three right-hand sides.
                 let bands = &work_u.bands;
+                let (lower, diagonal, upper) = (&bands.lower, &bands.diagonal, &bands.upper);
+                factors.factor(lower, diagonal, upper).ok()?;
                 for (k, target) in solved.iter_mut().enumerate() {
                     column.clear();
                     if k == 0 {
@@ -441,16 +442,9 @@ impl Assembly<'_> {
                     } else {
                         column.extend(arms.iter().map(|c| c[k - 1]));
                     }
-                    solve_tridiagonal_into(
-                        &bands.lower,
-                        &bands.diagonal,
-                        &bands.upper,
-                        column,
-                        work,
-                        y,
-                    )
-                    .ok()?;
-                    target.clone_from(y);
+                    factors
+                        .solve_into(lower, diagonal, upper, column, target)
+                        .ok()?;
                 }
                 // B: the pose's rows in this unit's reaches, at λ.
                 for (j, rate) in work_u.forces.reach_rates.iter().enumerate() {
