@@ -279,6 +279,23 @@ pub fn shear_traction(
     pressure.width * ground.friction_coefficient * integral
 }
 
+/// ∂[`shear_traction`]/∂slip, N per unit slip: ∫ b μ p(x) (L/2 − x)/K e^{−|J|/K} dx, never
+/// negative (the traction grows with the slip), by the same quadrature.
+pub fn shear_traction_slope(
+    pressure: &Pressure,
+    slip: f64,
+    ground: &Ground,
+    rule: &GaussLegendre,
+) -> f64 {
+    let half = 0.5 * pressure.length;
+    let k = ground.shear_displacement;
+    let integral = rule.integrate(-half, half, |x| {
+        let arm = half - x;
+        pressure.at(x) * arm / k * (-(arm * slip).abs() / k).exp()
+    });
+    pressure.width * ground.friction_coefficient * integral
+}
+
 /// Closed form of [`shear_traction`] for uniform pressure carrying `force` (N) over
 /// `length` (m): μ F sign(i) [1 − K/(L|i|)(1 − e^{−L|i|/K})].
 pub fn uniform_traction(force: f64, length: f64, slip: f64, ground: &Ground) -> f64 {

@@ -131,6 +131,30 @@ fn quadrature_matches_the_uniform_closed_form_for_both_slip_signs() {
 }
 
 #[test]
+fn the_traction_slope_is_the_derivative_of_the_traction_on_both_sides_of_no_slip() {
+    let ground = ground();
+    let rule = GaussLegendre::new(24);
+    let p = Pressure::from_wheels(
+        PressureModel::Quadratic,
+        0.23,
+        &six([300.0, 340.0, 360.0, 380.0, 400.0, 440.0]),
+    )
+    .unwrap();
+    for slip in [0.001_f64, 0.00838, 0.05, 0.4, -0.00838, -0.2] {
+        let h = 1e-6 * slip.abs();
+        let central = (shear_traction(&p, slip + h, &ground, &rule)
+            - shear_traction(&p, slip - h, &ground, &rule))
+            / (2.0 * h);
+        let slope = shear_traction_slope(&p, slip, &ground, &rule);
+        assert!(slope > 0.0);
+        assert_relative_eq!(slope, central, max_relative = 1e-7);
+    }
+    // At no slip, the steepest: μ b ∫ p (L/2 − x)/K dx.
+    let at_zero = shear_traction_slope(&p, 0.0, &ground, &rule);
+    assert!(at_zero > shear_traction_slope(&p, 0.05, &ground, &rule));
+}
+
+#[test]
 fn level_driving_at_half_a_metre_per_second() {
     // docs/model.md, "Contact and driving": on level ground at 0.5 m/s the traction that balances the external
     // resistance needs a slip of 0.838 %, ω = 7.4700 rad/s.

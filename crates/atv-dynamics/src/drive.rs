@@ -17,14 +17,15 @@
 //!   each link then carrying force only along its axis.
 
 use atv_contact::{
-    GaussLegendre, Pressure, PressureModel, external_resistance, shear_traction, sprocket_torque,
+    GaussLegendre, Pressure, PressureModel, external_resistance, shear_traction,
+    shear_traction_slope, sprocket_torque,
 };
 use atv_kinematics::geometry::Point;
 use atv_kinematics::mechanism::stroke_for_mechanism_angle;
 use atv_kinematics::{ChainShape, CylinderSide, CylinderState, KinematicsError, MechanismState};
 use atv_numeric::{
-    Evaluation, NewtonOptions, Stop, Termination, bisect_predicate, bisect_sign_change,
-    central_difference_jacobian, damped_newton,
+    Evaluation, NewtonOptions, SafeguardedOptions, Sample, Stop, Termination, bisect_predicate,
+    bisect_sign_change, central_difference_jacobian, damped_newton, safeguarded_newton_1d,
 };
 use atv_vehicle::MAX_UNITS;
 use atv_vehicle::Vehicle;
@@ -47,6 +48,9 @@ const NEGLIGIBLE_FORCE: f64 = 1e-6;
 /// Gauss–Legendre nodes over each contact: the integrand is smooth (a quadratic times an
 /// exponential), so 24 nodes are exact to round-off.
 const QUADRATURE_POINTS: usize = 24;
+/// The ground balance a balancing slip leaves, relative to the weight: well above the
+/// round-off of the tracks' summed tractions (~1e-16 of it), a slip within ~1e-14.
+const SLIP_BALANCE: f64 = 1e-14;
 
 /// How the pitch mechanism behaves while driving.
 #[derive(Debug, Clone, PartialEq)]
@@ -364,6 +368,15 @@ impl Tracks {
             .collect()
     }
 
+    /// ∂(Σ 2(F_J − F_f))/∂slip: only the shear traction moves with the slip.
+    fn surplus_slope(&self, vehicle: &Vehicle, rule: &GaussLegendre, slip: f64) -> f64 {
+        self.pressures
+            .iter()
+            .flatten()
+            .map(|p| 2.0 * shear_traction_slope(p, slip, vehicle.ground(), rule))
+            .sum()
+    }
+
     /// Σ 2(F_J − F_f) − Σ m a: the ground balance at a slip.
     fn surplus(
         &self,
@@ -406,16 +419,33 @@ fn balancing_slip(
         };
         return Err(DriveError::TractionLimit { needed, available });
     }
-    // Stop below 1e-15 wide (strictly) or at an exact balance.
-    let found = bisect_sign_change(
-        low,
+    // Newton on the slip inside the bracket, from no slip (where the traction's slope is
+    // steepest), to a balance within 1e-14 of the weight: the traction is smooth and
+    // monotone in the slip, and a bisection to 1e-15 wide took ~56 evaluations of every
+    // track's shear integral where this takes ~6 (each with its slope).
+    let options = SafeguardedOptions {
+        value_tolerance: SLIP_BALANCE * vehicle.mass() * vehicle.gravity(),
+        width: 1e-15,
+        max_iterations: 100,
+    };
+    let sample = |slip: f64| (surplus(slip), tracks.surplus_slope(vehicle, rule, slip));
+    let start = 0.0_f64.clamp(low, high);
+    let (value, slope) = sample(start);
+    let found = safeguarded_newton_1d(
         high,
-        g_low,
-        Stop::Width(1e-15_f64.next_down()),
-        true,
-        |slip| Ok::<_, std::convert::Infallible>(surplus(slip)),
+        low,
+        Sample {
+            x: start,
+            value,
+            slope,
+        },
+        &options,
+        |slip| Ok::<_, std::convert::Infallible>(sample(slip)),
     );
-    Ok(found.map_or_else(|stopped| stopped.at, |bracket| bracket.midpoint()))
+    Ok(match found {
+        Ok(root) => root.last.x,
+        Err(never) => match never {},
+    })
 }
 
 fn nonuniformity(unit: &UnitAttitude) -> Option<f64> {
