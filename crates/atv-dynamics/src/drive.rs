@@ -34,8 +34,8 @@ use thiserror::Error;
 use crate::assembly::{ArmMode, Assembly};
 use crate::joints::{JointLoads, UnitForces, joint_loads};
 use crate::statics::{
-    JointAttitude, SolveError, StaticSolver, UnitAttitude, chain_stroke_changes, unit_attitudes,
-    worst_link_balance,
+    Hint, JointAttitude, SolveError, StaticSolver, UnitAttitude, chain_stroke_changes, hint_of,
+    unit_attitudes, worst_link_balance,
 };
 
 /// Fastest speed taken, m/s (180 km/h): far beyond any tracked vehicle, it keeps the
@@ -285,6 +285,15 @@ impl DriveState {
     pub fn link_balance(&self, vehicle: &Vehicle) -> f64 {
         worst_link_balance(&self.joints, vehicle)
     }
+
+    /// This state's attitude as a warm start ([`StaticAttitude::hint`]'s), for a drive
+    /// solve nearby ([`solve_drive_from`]).
+    ///
+    /// [`StaticAttitude::hint`]: crate::StaticAttitude::hint
+    pub fn hint(&self) -> Hint {
+        hint_of(&self.units, &self.joints)
+    }
+
     /// The whole vehicle's external rolling resistance, N: every track, both sides.
     pub fn total_external_resistance(&self) -> f64 {
         self.tracks
@@ -595,47 +604,64 @@ pub fn solve_drive(
     mode: DriveMode,
     condition: DriveCondition,
 ) -> Result<DriveState, DriveError> {
+    solve_drive_from(vehicle, mode, condition, None)
+}
+
+/// [`solve_drive`] with the attitude in active mode started from `hint` (a nearby
+/// attitude's: the same strokes at another acceleration, say) instead of the static
+/// solver's cold start. The other modes, whose strokes the solve sets, ignore it.
+///
+/// # Errors
+///
+/// As [`solve_drive`].
+pub fn solve_drive_from(
+    vehicle: &Vehicle,
+    mode: DriveMode,
+    condition: DriveCondition,
+    hint: Option<&Hint>,
+) -> Result<DriveState, DriveError> {
     check(&condition)?;
     let rule = GaussLegendre::new(QUADRATURE_POINTS);
-    let rigid = |mode: DriveMode, changes: &[f64]| -> Result<DriveState, DriveError> {
-        let attitude = StaticSolver::with_acceleration(vehicle, condition.acceleration)
-            .solve(changes)
-            .map_err(|error| {
-                let at_rest = condition.acceleration != 0.0
-                    && matches!(
-                        error,
-                        SolveError::NoEquilibrium { .. } | SolveError::CannotStand { .. }
-                    )
-                    && StaticSolver::new(vehicle).solve(changes).is_ok();
-                if at_rest {
-                    DriveError::Overturns {
-                        acceleration: condition.acceleration,
+    let rigid =
+        |mode: DriveMode, changes: &[f64], hint: Option<&Hint>| -> Result<DriveState, DriveError> {
+            let attitude = StaticSolver::with_acceleration(vehicle, condition.acceleration)
+                .solve_from(changes, hint)
+                .map_err(|error| {
+                    let at_rest = condition.acceleration != 0.0
+                        && matches!(
+                            error,
+                            SolveError::NoEquilibrium { .. } | SolveError::CannotStand { .. }
+                        )
+                        && StaticSolver::new(vehicle).solve(changes).is_ok();
+                    if at_rest {
+                        DriveError::Overturns {
+                            acceleration: condition.acceleration,
+                        }
+                    } else {
+                        DriveError::Attitude(error)
                     }
-                } else {
-                    DriveError::Attitude(error)
-                }
-            })?;
-        let tracks = Tracks::of(vehicle, &attitude.units, condition.pressure);
-        let slip = balancing_slip(vehicle, &tracks, &rule, condition.acceleration)?;
-        Ok(finish(
-            vehicle,
-            mode,
-            condition,
-            attitude.units,
-            attitude.joints,
-            &tracks,
-            &rule,
-            slip,
-        ))
-    };
+                })?;
+            let tracks = Tracks::of(vehicle, &attitude.units, condition.pressure);
+            let slip = balancing_slip(vehicle, &tracks, &rule, condition.acceleration)?;
+            Ok(finish(
+                vehicle,
+                mode,
+                condition,
+                attitude.units,
+                attitude.joints,
+                &tracks,
+                &rule,
+                slip,
+            ))
+        };
     match mode {
         DriveMode::Active { stroke_changes } => {
             let changes = stroke_changes.clone();
-            rigid(DriveMode::Active { stroke_changes }, &changes)
+            rigid(DriveMode::Active { stroke_changes }, &changes, hint)
         }
-        DriveMode::Locked => rigid(DriveMode::Locked, &locked_stroke_changes(vehicle)),
+        DriveMode::Locked => rigid(DriveMode::Locked, &locked_stroke_changes(vehicle), None),
         DriveMode::Compliant => {
-            let start = rigid(DriveMode::Locked, &locked_stroke_changes(vehicle))?;
+            let start = rigid(DriveMode::Locked, &locked_stroke_changes(vehicle), None)?;
             let locked_start = compliant_unknowns(&start);
             match compliant(vehicle, condition, &rule, &locked_start) {
                 Ok(state) => Ok(state),

@@ -603,17 +603,23 @@ impl StaticAttitude {
 
     /// Where the solve ended, to warm-start the next one.
     pub fn hint(&self) -> Hint {
-        let mut stops = StopSet::default();
-        for (unit, attitude) in self.units.iter().enumerate() {
-            for &wheel in &attitude.wheels_on_stop {
-                stops = stops.with(WheelId { unit, wheel });
-            }
+        hint_of(&self.units, &self.joints)
+    }
+}
+
+/// The warm start an attitude of these units and joints gives: joint 0's link angle and
+/// front hitch height, and every wheel on its stop.
+pub(crate) fn hint_of(units: &[UnitAttitude], joints: &[JointAttitude]) -> Hint {
+    let mut stops = StopSet::default();
+    for (unit, attitude) in units.iter().enumerate() {
+        for &wheel in &attitude.wheels_on_stop {
+            stops = stops.with(WheelId { unit, wheel });
         }
-        Hint {
-            link_angle: self.joints[0].link_angle,
-            hitch_height: self.joints[0].front_hitch.y,
-            stops,
-        }
+    }
+    Hint {
+        link_angle: joints[0].link_angle,
+        hitch_height: joints[0].front_hitch.y,
+        stops,
     }
 }
 

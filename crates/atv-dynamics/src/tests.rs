@@ -534,7 +534,7 @@ mod driving {
         acceleration_sweep, coupling_sign_changes, stroke_change_for_relative_pitch,
         stroke_change_for_unit_pitch,
     };
-    use crate::{DriveCondition, DriveMode, StaticSolver, solve_drive};
+    use crate::{DriveCondition, DriveMode, StaticSolver, solve_drive, solve_drive_from};
 
     fn active(d: f64) -> DriveMode {
         DriveMode::active_common(&Vehicle::paper(), d)
@@ -578,6 +578,44 @@ mod driving {
                 for (fast, (track, unit)) in moved.iter().zip(slow.tracks.iter().zip(&slow.units)) {
                     assert_eq!(*fast > track.sprocket_torque, unit.track_load > 0.0);
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn a_drive_started_from_its_attitude_at_rest_is_the_cold_solve() {
+        // The planner starts each sample's drive from the same strokes' attitude at rest:
+        // the state is the cold start's to the solvers' tolerances, for two units and four,
+        // and the slip balances the ground to 1e-14 of the weight either way.
+        let four = atv_vehicle::load(
+            include_str!("../../../fixtures/vehicles/four-unit.json"),
+            &[],
+        )
+        .unwrap();
+        for vehicle in [Vehicle::paper(), four] {
+            let weight = vehicle.mass() * vehicle.gravity();
+            for (d, acceleration) in [(-0.02, 0.5), (0.015, -0.5), (0.0, 1.5)] {
+                let mode = DriveMode::active_common(&vehicle, d);
+                let at_rest = StaticSolver::new(&vehicle)
+                    .solve(&vec![d; vehicle.cylinder_count()])
+                    .unwrap();
+                let condition = condition(0.5, acceleration, PressureModel::Quadratic);
+                let cold = solve_drive(&vehicle, mode.clone(), condition).unwrap();
+                let warm =
+                    solve_drive_from(&vehicle, mode, condition, Some(&at_rest.hint())).unwrap();
+                assert!(
+                    (warm.slip - cold.slip).abs() < 1e-12,
+                    "{} {}",
+                    warm.slip,
+                    cold.slip
+                );
+                for (w, c) in warm.tracks.iter().zip(&cold.tracks) {
+                    assert_relative_eq!(w.sprocket_torque, c.sprocket_torque, max_relative = 1e-9);
+                }
+                for (w, c) in warm.units.iter().zip(&cold.units) {
+                    assert!((w.pitch - c.pitch).abs() < 1e-10);
+                }
+                assert!(warm.ground_balance.abs() < 1e-12 * weight);
             }
         }
     }

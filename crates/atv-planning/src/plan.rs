@@ -35,9 +35,10 @@
 //!    give is [`Status::Unchecked`], never a pass.
 
 use atv_contact::PressureModel;
-use atv_dynamics::drive::{MAX_SPEED, solve_drive};
+use atv_dynamics::drive::{MAX_SPEED, solve_drive, solve_drive_from};
 use atv_dynamics::{
-    DriveCondition, DriveError, DriveMode, DriveState, StaticAttitude, StaticSolver, sweep_strokes,
+    DriveCondition, DriveError, DriveMode, DriveState, Hint, StaticAttitude, StaticSolver,
+    sweep_strokes,
 };
 use atv_kinematics::mechanism::common_stroke_change_range;
 use atv_numeric::grid::{by_count, by_step_with_slack, count_for_step};
@@ -1030,15 +1031,17 @@ impl TorqueModel {
     }
 }
 
-/// The driving state with the cylinders at `changes`.
+/// The driving state with the cylinders at `changes`, its attitude started from `hint`
+/// (the same strokes' attitude at another acceleration) where one is known.
 fn drive_state(
     vehicle: &Vehicle,
     changes: &[f64],
     speed: f64,
     acceleration: f64,
     pressure: PressureModel,
+    hint: Option<&Hint>,
 ) -> Result<DriveState, DriveError> {
-    solve_drive(
+    solve_drive_from(
         vehicle,
         DriveMode::Active {
             stroke_changes: changes.to_vec(),
@@ -1048,18 +1051,21 @@ fn drive_state(
             acceleration,
             pressure,
         },
+        hint,
     )
 }
 
-/// Every unit's sprocket torque (N·m) and the sprocket speed (rad/s).
+/// Every unit's sprocket torque (N·m) and the sprocket speed (rad/s), the attitude
+/// started from `hint` ([`drive_state`]).
 fn torques(
     vehicle: &Vehicle,
     changes: &[f64],
     speed: f64,
     acceleration: f64,
     pressure: PressureModel,
+    hint: Option<&Hint>,
 ) -> Result<(Vec<f64>, f64), DriveError> {
-    let state = drive_state(vehicle, changes, speed, acceleration, pressure)?;
+    let state = drive_state(vehicle, changes, speed, acceleration, pressure, hint)?;
     Ok((
         state.tracks.iter().map(|t| t.sprocket_torque).collect(),
         state.sprocket_speed,
@@ -1091,11 +1097,14 @@ fn torque_models(
             let changes = stroke_changes_at(path, x, range);
             // At twice the speed the state is the same but for the sprockets' speed-
             // dependent resistance: one solve for both.
-            let steady = drive_state(vehicle, &changes, v, 0.0, request.pressure)?;
+            let steady = drive_state(vehicle, &changes, v, 0.0, request.pressure, None)?;
             let base: Vec<f64> = steady.tracks.iter().map(|t| t.sprocket_torque).collect();
             let fast = steady.sprocket_torques_at(vehicle, 2.0 * v);
-            let (push, _) = torques(vehicle, &changes, v, PROBE_ACCELERATION, request.pressure)?;
-            let (pull, _) = torques(vehicle, &changes, v, -PROBE_ACCELERATION, request.pressure)?;
+            // The probes' attitudes lie a small acceleration from the steady one's.
+            let hint = steady.hint();
+            let probe = |a: f64| torques(vehicle, &changes, v, a, request.pressure, Some(&hint));
+            let (push, _) = probe(PROBE_ACCELERATION)?;
+            let (pull, _) = probe(-PROBE_ACCELERATION)?;
             Ok((0..base.len())
                 .map(|u| {
                     let t_v = (fast[u] - base[u]) / v;
@@ -1435,17 +1444,22 @@ fn assemble(
         .map(|m| stroke_changes_at(path, m.position, range))
         .collect();
     let attitudes = sweep_strokes(vehicle, &points);
+    // Each sample's drive starts from its attitude at rest (the same strokes, no
+    // acceleration), not from the static solver's cold start.
     let drives: Vec<(Vec<f64>, f64)> = motions
         .par_iter()
         .zip(&points)
         .zip(&times)
-        .map(|((m, changes), &time)| {
+        .zip(&attitudes)
+        .map(|(((m, changes), &time), at_rest)| {
+            let hint = at_rest.as_ref().ok().map(StaticAttitude::hint);
             torques(
                 vehicle,
                 changes,
                 m.speed.max(crate::timing::MIN_SPEED),
                 m.acceleration,
                 request.pressure,
+                hint.as_ref(),
             )
             .map_err(|error| PlanError::SampleDrive { time, error })
         })
