@@ -368,7 +368,12 @@ impl Tracks {
 
     /// Net traction F_J − F_f of each track at a slip.
     fn net(&self, vehicle: &Vehicle, rule: &GaussLegendre, slip: f64) -> Vec<UnitForces> {
-        self.traction(vehicle, rule, slip)
+        self.net_of(vehicle, &self.traction(vehicle, rule, slip))
+    }
+
+    /// [`Self::net`] from each track's shear traction `traction` (N) at the slip.
+    fn net_of(&self, vehicle: &Vehicle, traction: &[f64]) -> Vec<UnitForces> {
+        traction
             .iter()
             .zip(&self.forces)
             .map(|(traction, &force)| UnitForces {
@@ -394,12 +399,13 @@ impl Tracks {
         slip: f64,
         acceleration: f64,
     ) -> f64 {
-        self.net(vehicle, rule, slip)
-            .iter()
-            .map(|unit| 2.0 * unit.net_traction)
-            .sum::<f64>()
-            - vehicle.mass() * acceleration
+        surplus_of(&self.net(vehicle, rule, slip), vehicle, acceleration)
     }
+}
+
+/// Σ 2(F_J − F_f) − Σ m a from every track's net traction `net`.
+fn surplus_of(net: &[UnitForces], vehicle: &Vehicle, acceleration: f64) -> f64 {
+    net.iter().map(|unit| 2.0 * unit.net_traction).sum::<f64>() - vehicle.mass() * acceleration
 }
 
 /// The slip at which the ground balance holds (traction grows with the slip).
@@ -533,8 +539,9 @@ fn finish(
     slip: f64,
 ) -> DriveState {
     let track = vehicle.track();
+    // One shear integral per track at the slip: the traction, the net and the balance.
     let traction = tracks.traction(vehicle, rule, slip);
-    let net = tracks.net(vehicle, rule, slip);
+    let net = tracks.net_of(vehicle, &traction);
     let hitches: Vec<(Point, Point)> = joints
         .iter()
         .map(|j| (j.front_hitch, j.rear_hitch))
@@ -569,7 +576,7 @@ fn finish(
     DriveState {
         mode,
         condition,
-        ground_balance: tracks.surplus(vehicle, rule, slip, condition.acceleration),
+        ground_balance: surplus_of(&net, vehicle, condition.acceleration),
         units,
         tracks: tracks_out,
         joints,
