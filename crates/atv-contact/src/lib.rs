@@ -272,11 +272,9 @@ pub fn shear_traction(
     ground: &Ground,
     rule: &GaussLegendre,
 ) -> f64 {
-    let half = 0.5 * pressure.length;
-    let integral = rule.integrate(-half, half, |x| {
-        pressure.at(x) * shear_factor((half - x) * slip, ground.shear_displacement)
-    });
-    pressure.width * ground.friction_coefficient * integral
+    over_contact(pressure, ground, rule, |p, arm| {
+        p * shear_factor(arm * slip, ground.shear_displacement)
+    })
 }
 
 /// ∂[`shear_traction`]/∂slip, N per unit slip: ∫ b μ p(x) (L/2 − x)/K e^{−|J|/K} dx, never
@@ -287,12 +285,22 @@ pub fn shear_traction_slope(
     ground: &Ground,
     rule: &GaussLegendre,
 ) -> f64 {
-    let half = 0.5 * pressure.length;
     let k = ground.shear_displacement;
-    let integral = rule.integrate(-half, half, |x| {
-        let arm = half - x;
-        pressure.at(x) * arm / k * (-(arm * slip).abs() / k).exp()
-    });
+    over_contact(pressure, ground, rule, |p, arm| {
+        p * arm / k * (-(arm * slip).abs() / k).exp()
+    })
+}
+
+/// b μ ∫ f(p(x), L/2 − x) dx over the contact, on `rule`: `f` of the pressure and of the
+/// distance from the contact's front end, where the shear displacement starts.
+fn over_contact(
+    pressure: &Pressure,
+    ground: &Ground,
+    rule: &GaussLegendre,
+    f: impl Fn(f64, f64) -> f64,
+) -> f64 {
+    let half = 0.5 * pressure.length;
+    let integral = rule.integrate(-half, half, |x| f(pressure.at(x), half - x));
     pressure.width * ground.friction_coefficient * integral
 }
 

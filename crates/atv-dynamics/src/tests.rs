@@ -548,17 +548,22 @@ mod driving {
         }
     }
 
-    #[test]
-    fn a_state_driven_faster_is_the_state_solved_at_that_speed() {
-        // The speed enters only the sprockets' torque (internal resistance f0 + fs v): a
-        // state's torques at another speed are that speed's solve, bit for bit, steady or
-        // accelerating, for two units and four.
+    /// The paper vehicle and the four-unit fixture.
+    fn two_and_four_units() -> [Vehicle; 2] {
         let four = atv_vehicle::load(
             include_str!("../../../fixtures/vehicles/four-unit.json"),
             &[],
         )
         .unwrap();
-        for vehicle in [Vehicle::paper(), four] {
+        [Vehicle::paper(), four]
+    }
+
+    #[test]
+    fn a_state_driven_faster_is_the_state_solved_at_that_speed() {
+        // The speed enters only the sprockets' torque (internal resistance f0 + fs v): a
+        // state's torques at another speed are that speed's solve, bit for bit, steady or
+        // accelerating, for two units and four.
+        for vehicle in two_and_four_units() {
             for (d, acceleration) in [(0.0, 0.0), (-0.02, 0.5), (0.015, -0.5)] {
                 let mode = DriveMode::active_common(&vehicle, d);
                 let at = |speed| {
@@ -587,12 +592,7 @@ mod driving {
         // The planner starts each sample's drive from the same strokes' attitude at rest:
         // the state is the cold start's to the solvers' tolerances, for two units and four,
         // and the slip balances the ground to 1e-14 of the weight either way.
-        let four = atv_vehicle::load(
-            include_str!("../../../fixtures/vehicles/four-unit.json"),
-            &[],
-        )
-        .unwrap();
-        for vehicle in [Vehicle::paper(), four] {
+        for vehicle in two_and_four_units() {
             let weight = vehicle.mass() * vehicle.gravity();
             for (d, acceleration) in [(-0.02, 0.5), (0.015, -0.5), (0.0, 1.5)] {
                 let mode = DriveMode::active_common(&vehicle, d);
