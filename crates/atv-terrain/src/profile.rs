@@ -345,6 +345,11 @@ fn last(points: &[Point]) -> Point {
     points.last().copied().unwrap_or(Point::origin())
 }
 
+/// The height at `x` of the segment from `left` to `right` (left.x < x < right.x).
+fn along(left: Point, right: Point, x: f64) -> f64 {
+    left.y + (right.y - left.y) * (x - left.x) / (right.x - left.x)
+}
+
 /// The point of segment `a`–`b` nearest to `p`.
 fn nearest_on_segment(a: Point, b: Point, p: Point) -> Point {
     let along = b - a;
@@ -374,8 +379,7 @@ impl Ground for Profile {
         if index == 0 {
             return right.y;
         }
-        let left = points[index - 1];
-        left.y + (right.y - left.y) * (x - left.x) / (right.x - left.x)
+        along(points[index - 1], right, x)
     }
 
     fn centre_height(&self, x: f64, radius: f64) -> f64 {
@@ -404,10 +408,7 @@ impl Ground for Profile {
             let at = |x: f64| match index {
                 0 => first(points).y,
                 i if i == points.len() => last(points).y,
-                i => {
-                    let (left, right) = (points[i - 1], points[i]);
-                    left.y + (right.y - left.y) * (x - left.x) / (right.x - left.x)
-                }
+                i => along(points[i - 1], points[i], x),
             };
             let level = at(low);
             return (at(high).to_bits() == level.to_bits()).then_some(level + radius);
