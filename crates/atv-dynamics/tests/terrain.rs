@@ -2,7 +2,12 @@
 //! flat-ground answer bit for bit, level ground raised by h the same pose raised by h, the
 //! printed contacts balance the weights, and contacts the model lacks are refused by name.
 
-use atv_dynamics::{StaticAttitude, StaticSolver, solve_on_terrain};
+use std::ops::ControlFlow;
+
+use atv_dynamics::{
+    Anchor, SolveError, StaticAttitude, StaticSolver, TerrainAttitude, TerrainSolveError,
+    continue_on_terrain_at, settle_on_terrain_at, solve_on_terrain, solve_on_terrain_at,
+};
 use atv_terrain::{Ground, Obstacle, Profile, load};
 use atv_vehicle::{Vehicle, load as load_vehicle};
 
@@ -329,61 +334,82 @@ fn a_wheel_rolls_over_a_corner_without_a_jump() {
     assert!(on_corner > 20, "{on_corner}");
 }
 
+/// The paper vehicle at neutral strokes walked off a 300 mm step down in 5 mm steps of
+/// p_11 from 0.5 m, each solved from the attitude before it: `visit` sees each position,
+/// that attitude and the solve there, and stops the walk with `Break`. The walk stops by
+/// itself at the first position without an attitude.
+fn walk_off_a_300_mm_step(
+    mut visit: impl FnMut(
+        f64,
+        Option<&TerrainAttitude>,
+        &Result<TerrainAttitude, TerrainSolveError>,
+    ) -> ControlFlow<()>,
+) {
+    let vehicle = Vehicle::paper();
+    let step = step_down(300.0);
+    let mut last: Option<TerrainAttitude> = None;
+    for k in 0..=600 {
+        let x = 0.5 + 5e-3 * f64::from(k);
+        let solved = solve_on_terrain_at(
+            &vehicle,
+            &step,
+            &[0.0, 0.0],
+            Anchor::FrontPivot,
+            x,
+            last.as_ref(),
+        );
+        if visit(x, last.as_ref(), &solved).is_break() {
+            return;
+        }
+        match solved {
+            Ok(on) => last = Some(on),
+            Err(_) => return,
+        }
+    }
+}
+
+/// Two terrain attitudes the same bit for bit: pose, loads, contacts and clearance.
+fn assert_same_terrain_attitude(a: &TerrainAttitude, b: &TerrainAttitude) {
+    assert_same_bits(&a.attitude, &b.attitude);
+    assert_eq!(a.contacts, b.contacts);
+    assert_eq!(a.clearance, b.clearance);
+}
+
 #[test]
 fn settling_told_the_newton_failure_is_settling_from_scratch() {
     // Over a 300 mm step down the front unit tips off the edge: the first 5 mm step whose
     // Newton loses the branch (p_11 at 2.3 m). Settling there from the last attitude,
     // told that failure, skips the Newton starts it would repeat and finds the same
     // attitude bit for bit (the same contacts, the same clearance), in fewer solves.
-    use atv_dynamics::{
-        Anchor, SolveError, TerrainSolveError, settle_on_terrain_at, solve_on_terrain_at,
-    };
-    let vehicle = Vehicle::paper();
-    let step = step_down(300.0);
-    let strokes = [0.0, 0.0];
-    let mut last: Option<atv_dynamics::TerrainAttitude> = None;
+    let (vehicle, step) = (Vehicle::paper(), step_down(300.0));
     let mut compared = false;
-    for k in 0..=600 {
-        let x = 0.5 + 5e-3 * f64::from(k);
-        let solved = solve_on_terrain_at(
-            &vehicle,
-            &step,
-            &strokes,
-            Anchor::FrontPivot,
-            x,
-            last.as_ref(),
-        );
-        match solved {
-            Ok(on) => last = Some(on),
-            Err(failed @ TerrainSolveError::Solve(SolveError::NoEquilibrium { .. })) => {
-                let near = last.as_ref().expect("a first attitude");
-                let settle = |failed| {
-                    settle_on_terrain_at(
-                        &vehicle,
-                        &step,
-                        &strokes,
-                        Anchor::FrontPivot,
-                        x,
-                        near,
-                        failed,
-                    )
-                };
-                let (full, after) = (settle(None), settle(Some(&failed)));
-                match (&full, &after) {
-                    (Ok(full), Ok(after)) => {
-                        assert_same_bits(&full.attitude, &after.attitude);
-                        assert_eq!(full.contacts, after.contacts);
-                        assert_eq!(full.clearance, after.clearance);
-                        assert!(after.placement_solves < full.placement_solves);
-                    }
-                    _ => panic!("at {x} m: {full:?} against {after:?}"),
+    walk_off_a_300_mm_step(|x, last, solved| match solved {
+        Ok(_) => ControlFlow::Continue(()),
+        Err(failed @ TerrainSolveError::Solve(SolveError::NoEquilibrium { .. })) => {
+            let near = last.expect("a first attitude");
+            let settle = |failed| {
+                settle_on_terrain_at(
+                    &vehicle,
+                    &step,
+                    &[0.0, 0.0],
+                    Anchor::FrontPivot,
+                    x,
+                    near,
+                    failed,
+                )
+            };
+            match (settle(None), settle(Some(failed))) {
+                (Ok(full), Ok(after)) => {
+                    assert_same_terrain_attitude(&full, &after);
+                    assert!(after.placement_solves < full.placement_solves);
                 }
-                compared = true;
-                break;
+                (full, after) => panic!("at {x} m: {full:?} against {after:?}"),
             }
-            Err(other) => panic!("at {x} m: {other}"),
+            compared = true;
+            ControlFlow::Break(())
         }
-    }
+        Err(other) => panic!("at {x} m: {other}"),
+    });
     assert!(compared, "the branch never ended");
 }
 
@@ -393,50 +419,34 @@ fn continuing_is_the_solve_wherever_it_finds_an_attitude() {
     // (the coupled Newton and the carried Jacobian, which the full solve tries first)
     // give the next attitude bit for bit wherever they give one, and none where the
     // branch ends (p_11 at 2.3 m: the front unit tips off the edge).
-    use atv_dynamics::{
-        Anchor, SolveError, TerrainSolveError, continue_on_terrain_at, solve_on_terrain_at,
-    };
-    let vehicle = Vehicle::paper();
-    let step = step_down(300.0);
-    let strokes = [0.0, 0.0];
-    let no_equilibrium = |r: &Result<atv_dynamics::TerrainAttitude, TerrainSolveError>| {
+    let (vehicle, step) = (Vehicle::paper(), step_down(300.0));
+    let no_equilibrium = |r: &Result<TerrainAttitude, TerrainSolveError>| {
         matches!(
             r,
             Err(TerrainSolveError::Solve(SolveError::NoEquilibrium { .. }))
         )
     };
-    let mut last: Option<atv_dynamics::TerrainAttitude> = None;
     let (mut same, mut last_resort, mut ended) = (0, 0, None);
-    for k in 0..=600 {
-        let x = 0.5 + 5e-3 * f64::from(k);
-        let solved = solve_on_terrain_at(
-            &vehicle,
-            &step,
-            &strokes,
-            Anchor::FrontPivot,
-            x,
-            last.as_ref(),
-        );
-        if let Some(near) = &last {
-            let continued =
-                continue_on_terrain_at(&vehicle, &step, &strokes, Anchor::FrontPivot, x, near);
-            match (&solved, &continued) {
-                (Ok(on), Ok(again)) => {
-                    assert_same_bits(&on.attitude, &again.attitude);
-                    assert_eq!(on.contacts, again.contacts);
-                    assert_eq!(on.clearance, again.clearance);
-                    same += 1;
-                }
-                (Ok(_), Err(_)) => last_resort += 1,
-                _ if no_equilibrium(&solved) && no_equilibrium(&continued) => {
-                    ended = Some(x);
-                    break;
-                }
-                _ => panic!("at {x} m: {solved:?} against {continued:?}"),
+    walk_off_a_300_mm_step(|x, last, solved| {
+        let Some(near) = last else {
+            return ControlFlow::Continue(());
+        };
+        let continued =
+            continue_on_terrain_at(&vehicle, &step, &[0.0, 0.0], Anchor::FrontPivot, x, near);
+        match (solved, &continued) {
+            (Ok(on), Ok(again)) => {
+                assert_same_terrain_attitude(on, again);
+                same += 1;
             }
+            (Ok(_), Err(_)) => last_resort += 1,
+            _ if no_equilibrium(solved) && no_equilibrium(&continued) => {
+                ended = Some(x);
+                return ControlFlow::Break(());
+            }
+            _ => panic!("at {x} m: {solved:?} against {continued:?}"),
         }
-        last = solved.ok();
-    }
+        ControlFlow::Continue(())
+    });
     let ended = ended.expect("the branch ends");
     assert!((ended - 2.3).abs() < 1e-9, "{ended}");
     // Every step from the second to the last before the end: here the full solve never
