@@ -417,6 +417,8 @@ impl Drop for UnitFrame {
 /// The working buffers of [`UnitFrame::forces_into`], one set per thread.
 #[derive(Default)]
 struct Scratch {
+    /// Every envelope's centre, front to back: the sprocket, the wheels, the idler.
+    envelopes: Vec<Point>,
     spans: Vec<(Vector2<f64>, Vector2<f64>)>,
     own: Vec<Vector2<f64>>,
     shares: Vec<Vector2<f64>>,
@@ -624,18 +626,8 @@ impl UnitFrame {
         }
         centres.clear();
         centres.extend((0..n).map(|k| self.centre(k, reaches[k])));
-        let centres = &*centres;
-        // Envelopes front to back: sprocket, wheels, idler.
-        let envelope = |e: usize| -> Point {
-            if e == 0 {
-                self.sprocket
-            } else if e == n + 1 {
-                self.idler
-            } else {
-                centres[e - 1]
-            }
-        };
         let Scratch {
+            envelopes,
             spans,
             own,
             shares,
@@ -643,6 +635,13 @@ impl UnitFrame {
             touches,
             pieces,
         } = scratch;
+        // Envelopes front to back: sprocket, wheels, idler.
+        envelopes.clear();
+        envelopes.push(self.sprocket);
+        envelopes.extend_from_slice(centres);
+        envelopes.push(self.idler);
+        let envelopes = &*envelopes;
+        let envelope = |e: usize| -> Point { envelopes[e] };
         // Each span's direction (front end to rear end) and down normal, front to back.
         spans.clear();
         spans.extend((0..=n).map(|j| {

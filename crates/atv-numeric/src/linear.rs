@@ -305,28 +305,44 @@ impl TridiagonalFactors {
                 n,
             });
         }
-        let c = &self.eliminated_upper;
+        if n == 0 {
+            x.clear();
+            return Ok(());
+        }
+        // The loops run over zipped slices (no index checks: this solve runs three times
+        // an arm band at every step of the coupled Newton); the arithmetic, and its
+        // order, are the indexed loops'.
         x.clear();
-        x.resize(n, 0.0);
         let mut previous_x = 0.0;
-        for i in 0..n {
-            let sub = if i > 0 { lower[i] } else { 0.0 };
-            x[i] = (rhs[i] - sub * previous_x) / self.pivots[i];
-            previous_x = x[i];
+        x.extend(
+            rhs.iter()
+                .zip(&self.pivots)
+                .enumerate()
+                .map(|(i, (&r, &pivot))| {
+                    let sub = if i > 0 { lower[i] } else { 0.0 };
+                    previous_x = (r - sub * previous_x) / pivot;
+                    previous_x
+                }),
+        );
+        let mut next = x[n - 1];
+        for (value, &c) in x[..n - 1].iter_mut().zip(&self.eliminated_upper).rev() {
+            *value -= c * next;
+            next = *value;
         }
-        for i in (0..n.saturating_sub(1)).rev() {
-            x[i] -= c[i] * x[i + 1];
-        }
+        // Row i: d_i x_i − r_i, then + l_i x_{i−1}, then + u_i x_{i+1}.
+        let row = |i: usize| diagonal[i] * x[i] - rhs[i];
         let mut residual: f64 = 0.0;
-        for i in 0..n {
-            let mut row = diagonal[i] * x[i] - rhs[i];
-            if i > 0 {
-                row += lower[i] * x[i - 1];
+        if n == 1 {
+            residual = row(0).abs();
+        } else {
+            residual = residual.max((row(0) + upper[0] * x[1]).abs());
+            for (i, window) in x.windows(3).enumerate() {
+                let i = i + 1;
+                let middle = diagonal[i] * window[1] - rhs[i] + lower[i] * window[0];
+                residual = residual.max((middle + upper[i] * window[2]).abs());
             }
-            if i + 1 < n {
-                row += upper[i] * x[i + 1];
-            }
-            residual = residual.max(row.abs());
+            let last = n - 1;
+            residual = residual.max((row(last) + lower[last] * x[last - 1]).abs());
         }
         if !residual.is_finite() || x.iter().any(|v| !v.is_finite()) {
             return Err(LinearError::Singular { residual: f64::NAN });
