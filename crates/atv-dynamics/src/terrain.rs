@@ -24,6 +24,8 @@
 //! but road wheels bears, the attitude is the static solver's, bit for bit; elsewhere the
 //! track model's Newton ([`crate::track`]) starts from it (or from a warm start).
 
+use std::borrow::Cow;
+
 use atv_kinematics::geometry::Point;
 use atv_numeric::{SafeguardedOptions, Sample, Stopped, safeguarded_newton_1d};
 use atv_terrain::{Ground, Shifted};
@@ -832,7 +834,7 @@ fn solve_placed_at(
     let rigid = solver.rigid(stroke_changes)?;
     // A prediction is tried once, with the carried Jacobian only; a continuing solve tries
     // every start without the every-iterate Jacobian.
-    let mut attempts: Vec<Attempt> = Vec::new();
+    let mut attempts: Vec<Attempt<'_>> = Vec::new();
     let continuing = matches!(settle, Settling::Continuing);
     // Where the Newton starts are known to fail, only the settling is tried.
     if !matches!(settle, Settling::Only(_)) {
@@ -840,12 +842,12 @@ fn solve_placed_at(
             && let PlacedAt::Anchor(anchor, at) = placement.at
             && let Some((predicted, reaches)) = start.predicted(anchor, at)
         {
-            attempts.push(Attempt::new(predicted, reaches).quick());
+            attempts.push(Attempt::new(predicted, Cow::Owned(reaches)).quick());
         }
         if let Some(start) = start {
             attempts.push(Attempt {
                 thorough: !continuing,
-                ..Attempt::new(start.pose(), start.reaches.clone())
+                ..Attempt::new(start.pose(), Cow::Borrowed(&start.reaches))
             });
         }
         if let Some(Ok(attitude)) = &standard {
@@ -854,7 +856,7 @@ fn solve_placed_at(
                 thorough: !continuing,
                 ..Attempt::new(
                     (hint.link_angle, hint.hitch_height, 0.0),
-                    arm_reaches(attitude),
+                    Cow::Owned(arm_reaches(attitude)),
                 )
             });
         }
@@ -874,14 +876,14 @@ fn solve_placed_at(
                 .fold(f64::NEG_INFINITY, f64::max);
             attempts.push(Attempt::new(
                 (hint.link_angle, hint.hitch_height + raise, 0.0),
-                arm_reaches(&level),
+                Cow::Owned(arm_reaches(&level)),
             ));
         }
     }
     if let Some(start) = start.filter(|_| !matches!(settle, Settling::No | Settling::Continuing)) {
         attempts.push(Attempt {
             settle: true,
-            ..Attempt::new(start.pose(), start.reaches.clone())
+            ..Attempt::new(start.pose(), Cow::Borrowed(&start.reaches))
         });
     }
     // The Newton starts' failure comes first, as it would had they been made here.
@@ -1066,10 +1068,12 @@ fn level_solved(
 }
 
 /// One start of the track model.
-struct Attempt {
+struct Attempt<'a> {
     /// (ψ, Z_A, λ).
     start: TrackStart,
-    reaches: ArmReaches,
+    /// Borrowed from the nearby attitude's warm start where they are its (every step
+    /// lists that start after the prediction, which usually stands).
+    reaches: Cow<'a, [Vec<f64>]>,
     /// Whether every fallback is tried (not only the carried Jacobian).
     thorough: bool,
     /// A prediction: tried only with a carried Jacobian.
@@ -1078,8 +1082,8 @@ struct Attempt {
     settle: bool,
 }
 
-impl Attempt {
-    fn new(start: TrackStart, reaches: ArmReaches) -> Self {
+impl<'a> Attempt<'a> {
+    fn new(start: TrackStart, reaches: Cow<'a, [Vec<f64>]>) -> Self {
         Attempt {
             start,
             reaches,
