@@ -1,7 +1,8 @@
 //! How long a simulated crossing takes (`atv cross`), at 1 mm steps: flat ground (every
 //! step the static solver's answer), the stairs fixture at neutral (the compliant track
 //! model over every edge), and the paper's 400 mm wall under its plan (issue 15's
-//! target: ≤ 50 ms; the replay crosses, 5,039 steps).
+//! target: ≤ 50 ms; the replay crosses, 5,039 steps), with and without the freeing of its
+//! samples in the timing.
 
 // criterion_group! defines undocumented functions.
 #![allow(missing_docs)]
@@ -41,6 +42,17 @@ fn crossings(c: &mut Criterion) {
     group.bench_function("400 mm wall under its plan at 1 mm steps", |b| {
         b.iter(|| atv_planning::replay_wall_plan(&vehicle, black_box(&plan), &request).ok())
     });
+    // The same replay with its 5,039 samples freed outside the timing: what the crossing
+    // itself takes (the drop, ~11 heap blocks a sample freed on the calling thread, is
+    // ~4 ms of the one above).
+    group.bench_function(
+        "400 mm wall under its plan at 1 mm steps, samples freed untimed",
+        |b| {
+            b.iter_with_large_drop(|| {
+                atv_planning::replay_wall_plan(&vehicle, black_box(&plan), &request).ok()
+            })
+        },
+    );
     group.finish();
 }
 
