@@ -48,6 +48,10 @@ const NEGLIGIBLE_FORCE: f64 = 1e-6;
 /// Gauss–Legendre nodes over each contact: the integrand is smooth (a quadratic times an
 /// exponential), so 24 nodes are exact to round-off.
 const QUADRATURE_POINTS: usize = 24;
+/// The rule, found once: its Newton on the Legendre polynomial costs more than a drive
+/// solve's static attitude (the wall planner's torque models solve ~1,800 drives a plan).
+static RULE: std::sync::LazyLock<GaussLegendre> =
+    std::sync::LazyLock::new(|| GaussLegendre::new(QUADRATURE_POINTS));
 /// The ground balance a balancing slip leaves, relative to the weight: well above the
 /// round-off of the tracks' summed tractions (~1e-16 of it), a slip within ~1e-14.
 const SLIP_BALANCE: f64 = 1e-14;
@@ -628,7 +632,7 @@ pub fn solve_drive_from(
     hint: Option<&Hint>,
 ) -> Result<DriveState, DriveError> {
     check(&condition)?;
-    let rule = GaussLegendre::new(QUADRATURE_POINTS);
+    let rule: &GaussLegendre = &RULE;
     let rigid =
         |mode: DriveMode, changes: &[f64], hint: Option<&Hint>| -> Result<DriveState, DriveError> {
             let attitude = StaticSolver::with_acceleration(vehicle, condition.acceleration)
@@ -649,7 +653,7 @@ pub fn solve_drive_from(
                     }
                 })?;
             let tracks = Tracks::of(vehicle, &attitude.units, condition.pressure);
-            let slip = balancing_slip(vehicle, &tracks, &rule, condition.acceleration)?;
+            let slip = balancing_slip(vehicle, &tracks, rule, condition.acceleration)?;
             Ok(finish(
                 vehicle,
                 mode,
@@ -657,7 +661,7 @@ pub fn solve_drive_from(
                 attitude.units,
                 attitude.joints,
                 &tracks,
-                &rule,
+                rule,
                 slip,
             ))
         };
@@ -670,7 +674,7 @@ pub fn solve_drive_from(
         DriveMode::Compliant => {
             let start = rigid(DriveMode::Locked, &locked_stroke_changes(vehicle), None)?;
             let locked_start = compliant_unknowns(&start);
-            match compliant(vehicle, condition, &rule, &locked_start) {
+            match compliant(vehicle, condition, rule, &locked_start) {
                 Ok(state) => Ok(state),
                 // From the locked attitude the floating units may have far to go (the
                 // link tilts ~4° per m/s²); walk the acceleration up from zero instead.
@@ -683,7 +687,7 @@ pub fn solve_drive_from(
                             acceleration: condition.acceleration * k as f64 / steps as f64,
                             ..condition
                         };
-                        match compliant(vehicle, step, &rule, &x) {
+                        match compliant(vehicle, step, rule, &x) {
                             Ok(state) => {
                                 x = compliant_unknowns(&state);
                                 last = Some(state);
