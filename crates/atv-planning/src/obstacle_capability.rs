@@ -23,6 +23,7 @@ use atv_numeric::{Stop, bisect_predicate, by_count, by_step};
 use atv_terrain::{Obstacle, Profile};
 use atv_vehicle::{ValidationErrors, Vehicle};
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use thiserror::Error;
 
 use crate::crossing::{CrossError, CrossFailure, CrossRequest, Schedule, simulate_crossing};
@@ -352,7 +353,8 @@ pub struct ScheduleReach {
     /// A size above the first failing grid size that crosses again (the search assumes
     /// crossing is monotone in the size; this says where the scan saw otherwise).
     pub crosses_again: Option<f64>,
-    /// Crossings simulated.
+    /// Crossings whose outcome the search used (one simulated ahead of its turn and not
+    /// needed is not counted: whether it ran can depend on the timing).
     pub simulations: usize,
 }
 
@@ -493,22 +495,51 @@ pub fn search(
     request: &SearchRequest,
 ) -> Result<ScheduleReach, ObstacleCapabilityError> {
     check(request)?;
-    search_from(vehicle, kind, schedule, request, 0.0, true)
+    search_from(vehicle, kind, schedule, request, 0.0, Speculation::Always)
 }
 
 /// [`search`] knowing that the schedule crosses `known` resolutions (0: nothing known):
 /// the scan's sizes at or below it count as crossing unsimulated (the monotone
-/// assumption), and the bisection starts no lower; `speculate` as [`finish`].
+/// assumption), and the bisection starts no lower; `speculation` as [`finish`].
 fn search_from(
     vehicle: &Vehicle,
     kind: &ObstacleKind,
     schedule: ScheduleChoice,
     request: &SearchRequest,
     known: f64,
-    speculate: bool,
+    speculation: Speculation<'_>,
 ) -> Result<ScheduleReach, ObstacleCapabilityError> {
     let scanned = scan(vehicle, kind, schedule, request, known)?;
-    finish(vehicle, kind, request, scanned, speculate)
+    finish(vehicle, kind, request, scanned, speculation)
+}
+
+/// When a bisection simulates the midpoint after next alongside the next ([`finish`]).
+#[derive(Clone, Copy)]
+enum Speculation<'a> {
+    /// Always: the bisection runs alone.
+    Always,
+    /// Once the searches counted here (this one among them) are down to this one: before,
+    /// they keep the cores busy; after, its rounds would leave one idle.
+    WhenAlone(&'a AtomicUsize),
+}
+
+impl Speculation<'_> {
+    fn now(self) -> bool {
+        match self {
+            Speculation::Always => true,
+            Speculation::WhenAlone(running) => running.load(Ordering::Acquire) == 1,
+        }
+    }
+}
+
+/// Counts a search done (its [`Speculation::WhenAlone`] counter down by one) when dropped,
+/// however it ends.
+struct Done<'a>(&'a AtomicUsize);
+
+impl Drop for Done<'_> {
+    fn drop(&mut self) {
+        self.0.fetch_sub(1, Ordering::AcqRel);
+    }
 }
 
 /// A search after its coarse scan: answered, or the bracket bisection narrows.
@@ -622,15 +653,16 @@ fn scan(
     }
 }
 
-/// [`search_from`]'s bisection of the scan's bracket; with `speculate` (a bisection that
-/// runs alone), each midpoint's crossing is simulated together with the next midpoint's
-/// should it fail: the same midpoints and answer, in fewer rounds.
+/// [`search_from`]'s bisection of the scan's bracket. Where `speculation` says so, each
+/// midpoint's crossing is simulated together with the next midpoint's should it fail: the
+/// same midpoints and answer, in fewer rounds. The simulations counted are those whose
+/// outcome the bisection used (whether a guess ran may depend on the timing).
 fn finish(
     vehicle: &Vehicle,
     kind: &ObstacleKind,
     request: &SearchRequest,
     scanned: Scanned,
-    speculate: bool,
+    speculation: Speculation<'_>,
 ) -> Result<ScheduleReach, ObstacleCapabilityError> {
     let ScanBracket {
         schedule,
@@ -656,19 +688,21 @@ fn finish(
             return Ok(true);
         }
         let result = match ahead.take() {
-            Some((at, result)) if at.to_bits() == k.to_bits() => result?,
+            Some((at, result)) if at.to_bits() == k.to_bits() => {
+                simulations += 1;
+                result?
+            }
             _ => {
                 // The midpoint the bisection takes next if this one fails (at least as
                 // likely as not: the bracket is padded above its failing end), simulated
-                // alongside it on a core the lone bisection leaves idle.
+                // alongside it on a core the bisection would leave idle.
                 let next = 0.5 * (a + k);
-                if speculate && k - a > 1.0 {
+                simulations += 1;
+                if k - a > 1.0 && speculation.now() {
                     let (here, there) = rayon::join(|| trial(k), || trial(next));
-                    simulations += 2;
                     ahead = Some((next, there));
                     here?
                 } else {
-                    simulations += 1;
                     trial(k)?
                 }
             }
@@ -715,6 +749,7 @@ fn search_to_beat(
     schedule: ScheduleChoice,
     request: &SearchRequest,
     needed: f64,
+    speculation: Speculation<'_>,
 ) -> Result<ScheduleReach, ObstacleCapabilityError> {
     if needed > 1.0 {
         let size = needed * request.resolution;
@@ -729,11 +764,11 @@ fn search_to_beat(
                 simulations: 1,
             });
         }
-        let mut found = search_from(vehicle, kind, schedule, request, needed, false)?;
+        let mut found = search_from(vehicle, kind, schedule, request, needed, speculation)?;
         found.simulations += 1;
         return Ok(found);
     }
-    search_from(vehicle, kind, schedule, request, 0.0, false)
+    search_from(vehicle, kind, schedule, request, 0.0, speculation)
 }
 
 /// The schedules tried with pitch adjustment: the plan (for a wall or a step up), neutral,
@@ -798,28 +833,37 @@ pub fn obstacle_capability(
         .fold(0.0, f64::max);
     let floor = (most < top).then_some(most + 1.0);
     // The leading bisections and the later schedules side by side: a bisection is one
-    // crossing after another (a lone one simulates ahead).
-    let speculate = scans.len() == 1;
+    // crossing after another, so the last search running simulates ahead.
+    let running = AtomicUsize::new(scans.len() + rest.len());
+    let speculation = Speculation::WhenAlone(&running);
     let (leading, later) = rayon::join(
         || {
             scans
                 .into_par_iter()
-                .map(|scanned| finish(vehicle, kind, request, scanned, speculate))
+                .map(|scanned| {
+                    let _done = Done(&running);
+                    finish(vehicle, kind, request, scanned, speculation)
+                })
                 .collect::<Result<Vec<_>, _>>()
         },
         || {
             rest.par_iter()
-                .map(|&schedule| match floor {
-                    Some(floor) => search_to_beat(vehicle, kind, schedule, request, floor),
-                    None => Ok(ScheduleReach {
-                        schedule,
-                        reach: Reach::Outdone {
-                            needed: top * request.resolution,
-                            event: None,
-                        },
-                        crosses_again: None,
-                        simulations: 0,
-                    }),
+                .map(|&schedule| {
+                    let _done = Done(&running);
+                    match floor {
+                        Some(floor) => {
+                            search_to_beat(vehicle, kind, schedule, request, floor, speculation)
+                        }
+                        None => Ok(ScheduleReach {
+                            schedule,
+                            reach: Reach::Outdone {
+                                needed: top * request.resolution,
+                                event: None,
+                            },
+                            crosses_again: None,
+                            simulations: 0,
+                        }),
+                    }
                 })
                 .collect::<Result<Vec<_>, _>>()
         },

@@ -159,9 +159,17 @@ fn a_schedule_tried_only_where_it_could_win_gives_the_same_answers() {
     };
     let fast = obstacle_capability(&vehicle, &kind, &pruned).expect("a capability");
     let full = obstacle_capability(&vehicle, &kind, &every).expect("a capability");
-    // The same answers; the lone bisection of neutral simulates ahead, so its count of
-    // crossings differs.
+    // The same answers, and the same count of crossings for neutral's full search (a
+    // crossing simulated ahead of its turn counts only where the search uses it).
     assert_eq!(fast.without_pitch.reach, full.without_pitch.reach);
+    assert_eq!(
+        fast.without_pitch.simulations,
+        full.without_pitch.simulations
+    );
+    // Alone (`search` always simulates the next midpoint ahead) it counts the same too.
+    let alone = search(&vehicle, &kind, ScheduleChoice::Fixed(0.0), &pruned).expect("a search");
+    assert_eq!(alone.reach, fast.without_pitch.reach);
+    assert_eq!(alone.simulations, fast.without_pitch.simulations);
     assert_eq!(
         fast.without_pitch.crosses_again,
         full.without_pitch.crosses_again

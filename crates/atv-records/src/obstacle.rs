@@ -36,7 +36,7 @@ pub struct ObstacleReachRecord {
     /// A size above the first failing scan size that crosses again (the search assumes
     /// crossing is monotone in the size), under `crosses_again_<size_key>`.
     pub crosses_again: Option<f64>,
-    /// Crossings simulated.
+    /// Crossings whose outcome the search used.
     pub simulations: usize,
 }
 
