@@ -16,6 +16,7 @@
 //! anywhere in its joint's stroke range.
 
 use std::fmt;
+use std::sync::{Arc, Mutex};
 
 use atv_dynamics::{SolveError, StaticAttitude, StaticSolver, sweep_strokes};
 use atv_kinematics::level_attitude;
@@ -319,7 +320,37 @@ fn standing(
     }
 }
 
-fn grid(vehicle: &Vehicle, step: f64) -> Result<Grid, CapabilityError> {
+/// The grid for `vehicle` at `step`, from [`GRIDS`] when made already: it does not
+/// depend on the wall, and a capability search plans every wall height it tries with
+/// the same vehicle and step (one grid is ~3 % of the four-unit wall capability, 16 plans).
+fn grid(vehicle: &Vehicle, step: f64) -> Result<Arc<Grid>, CapabilityError> {
+    let made =
+        |(v, s, _): &&(Vehicle, f64, Arc<Grid>)| s.to_bits() == step.to_bits() && v == vehicle;
+    if let Some((_, _, grid)) = GRIDS
+        .lock()
+        .ok()
+        .and_then(|grids| grids.iter().find(made).cloned())
+    {
+        return Ok(grid);
+    }
+    let grid = Arc::new(make_grid(vehicle, step)?);
+    if let Ok(mut grids) = GRIDS.lock() {
+        if grids.len() >= KEPT_GRIDS {
+            grids.remove(0);
+        }
+        grids.push((vehicle.clone(), step, Arc::clone(&grid)));
+    }
+    Ok(grid)
+}
+
+/// The last grids made (the vehicle, the step and the grid), oldest first.
+static GRIDS: Mutex<Vec<(Vehicle, f64, Arc<Grid>)>> = Mutex::new(Vec::new());
+
+/// How many grids [`GRIDS`] keeps (each a static attitude at every grid point of every
+/// driving joint).
+const KEPT_GRIDS: usize = 4;
+
+fn make_grid(vehicle: &Vehicle, step: f64) -> Result<Grid, CapabilityError> {
     let (low, high) = stroke_range(vehicle);
     let intervals =
         count_for_step(low, high, step, MAX_GRID_POINTS).map_err(|error| match error {

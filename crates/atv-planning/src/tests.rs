@@ -81,6 +81,39 @@ fn a_400_mm_wall_needs_minus_19_22_26_minus_26() {
     );
 }
 
+/// The clearance grid is kept between calls (a capability search plans every wall height
+/// it tries with the same vehicle and step): a vehicle that differs gets its own, and the
+/// paper vehicle's needs are the same before it, after it and from a fresh grid.
+#[test]
+fn a_kept_clearance_grid_serves_only_its_vehicle() {
+    let paper = Vehicle::paper();
+    let stiffer: atv_vehicle::Override = "units[*].suspension.torsion_stiffness_n_m_per_rad=246"
+        .parse()
+        .unwrap();
+    let stiffer = atv_vehicle::load(atv_vehicle::PAPER_VEHICLE_JSON, &[stiffer]).unwrap();
+    let needs = |vehicle: &Vehicle| -> Vec<f64> {
+        clearances(vehicle, 400.0 * MM, 0.5 * MM)
+            .unwrap()
+            .iter()
+            .map(|p| p.stroke_change)
+            .collect()
+    };
+    let before = needs(&paper);
+    let other = needs(&stiffer);
+    assert_ne!(before, other);
+    assert_eq!(needs(&paper), before);
+    // From a fresh grid (a step no call has used): the same needs to round-off of the
+    // bisection on a finer grid.
+    let fresh: Vec<f64> = clearances(&paper, 400.0 * MM, 0.25 * MM)
+        .unwrap()
+        .iter()
+        .map(|p| p.stroke_change)
+        .collect();
+    for (kept, fresh) in before.iter().zip(&fresh) {
+        assert!((kept - fresh).abs() < 1e-6, "{kept} {fresh}");
+    }
+}
+
 #[test]
 fn a_wall_above_the_limit_names_the_phase() {
     let vehicle = Vehicle::paper();
