@@ -18,12 +18,13 @@
 //! ([`Reach::Outdone`]) unless [`SearchRequest::every_schedule`] asks for each one's own
 //! bracket.
 
+use std::sync::atomic::{AtomicUsize, Ordering};
+
 use atv_kinematics::mechanism::common_stroke_change_range;
 use atv_numeric::{Stop, bisect_predicate, by_count, by_step};
 use atv_terrain::{Obstacle, Profile};
 use atv_vehicle::{ValidationErrors, Vehicle};
 use rayon::prelude::*;
-use std::sync::atomic::{AtomicUsize, Ordering};
 use thiserror::Error;
 
 use crate::crossing::{CrossError, CrossFailure, CrossRequest, Schedule, simulate_crossing};

@@ -102,15 +102,14 @@ fn a_kept_clearance_grid_serves_only_its_vehicle() {
     let other = needs(&stiffer);
     assert_ne!(before, other);
     assert_eq!(needs(&paper), before);
-    // From a fresh grid (a step no call has used): the same needs to round-off of the
-    // bisection on a finer grid.
+    // From another grid (another step): the same roots, to the bisection's 1e-10 m.
     let fresh: Vec<f64> = clearances(&paper, 400.0 * MM, 0.25 * MM)
         .unwrap()
         .iter()
         .map(|p| p.stroke_change)
         .collect();
     for (kept, fresh) in before.iter().zip(&fresh) {
-        assert!((kept - fresh).abs() < 1e-6, "{kept} {fresh}");
+        assert!((kept - fresh).abs() < 1e-9, "{kept} {fresh}");
     }
 }
 
