@@ -1275,12 +1275,20 @@ impl UnitFrame {
                 *direction = solve_dense(&jacobian.dense(), rhs)
                     .map_err(|_| TrackFailure::Arms { norm: current })?;
             }
-            let longest = norm(direction);
-            let mut alpha: f64 = if longest > MAX_REACH_STEP {
-                MAX_REACH_STEP / longest
-            } else {
-                1.0
-            };
+            // A loaded wheel rising (its reach falling) may move further than one
+            // coming down: it unloads on the way and cannot overshoot into the ground.
+            let mut alpha: f64 = direction
+                .iter()
+                .zip(&forces.loads)
+                .map(|(&d, &load)| {
+                    let cap = if d < 0.0 && load > 0.0 {
+                        MAX_RISE_STEP
+                    } else {
+                        MAX_REACH_STEP
+                    };
+                    if d.abs() > cap { cap / d.abs() } else { 1.0 }
+                })
+                .fold(1.0, f64::min);
             let mut accepted = false;
             for _ in 0..30 {
                 trial.clear();
@@ -1684,6 +1692,12 @@ impl UnitFrame {
 /// Newton would send it far past the ground (about 1 mm of wheel travel on the paper
 /// vehicle's arms).
 const MAX_REACH_STEP: f64 = 0.003;
+
+/// The longest rise of a loaded wheel a Newton step tries first (its reach falling), ten
+/// times [`MAX_REACH_STEP`]: a wheel a 5 mm step of travel, or a restart from every arm
+/// hanging, puts tens of millimetres into the ground rose at that cap too, and ran out of
+/// the balance's 60 steps (most of the failed balances in the trench capabilities).
+const MAX_RISE_STEP: f64 = 0.03;
 
 /// The arms' balance is solved to this residual (reach units): a wheel's load to about
 /// 3e-11 W on the paper vehicle, below the pose's tolerance.

@@ -504,9 +504,6 @@ struct Run {
     drops: Vec<(f64, f64)>,
     /// Where the vehicle slid off its last equilibrium with no next one found yet.
     dropping: Option<f64>,
-    /// Where the approach into the current drop last followed the branch (see
-    /// [`Course::step`]).
-    branch_end: Option<Option<TerrainAttitude>>,
 }
 
 impl Run {
@@ -516,7 +513,6 @@ impl Run {
             failure: None,
             drops: Vec::new(),
             dropping: None,
-            branch_end: None,
         }
     }
 }
@@ -775,16 +771,23 @@ impl Course<'_> {
             reason,
         };
         // In a drop the last sample is the attitude before it, whose branch has ended: from
-        // it only the continuing starts (the settling and the fresh start below look for
-        // where the vehicle comes to rest).
+        // it only the continuing starts (the fresh start below looks for where the vehicle
+        // comes to rest).
         let solved = match (near, run.dropping) {
             (Some(near), Some(_)) => self.continue_at(travel, near),
             _ => self.solve_at(travel, near),
         };
         // Where Newton loses the branch (a contact appearing or leaving), approach the
-        // position in smaller steps from the last attitude: continuation, not a new start.
+        // position in smaller steps from the last attitude: continuation, not a new start;
+        // where the branch ends, settle into the next. Only at a drop's first step: after
+        // it the last sample is still the one before the drop, whose branch that step
+        // approached to its end and settled from, and the sub-steps would walk the same
+        // branch to the same end step after step (the settles, from the same attitudes,
+        // ended a drop in 11 of its 2,726 later steps over the obstacle capabilities, at
+        // up to two settling scans a step: docs/model.md, "A drop").
+        let drop_goes_on = run.dropping.is_some() && lost(&solved);
         let solved = match near {
-            Some(near) if lost(&solved) || blocked(&solved) => {
+            Some(near) if (lost(&solved) || blocked(&solved)) && !drop_goes_on => {
                 let previous = run
                     .samples
                     .last()
@@ -792,21 +795,14 @@ impl Course<'_> {
                 // The direct solve's failure, where it lost the branch: settling from
                 // `near` below need not repeat its Newton starts.
                 let direct_failure = solved.as_ref().err().filter(|_| lost(&solved)).cloned();
-                // In a drop the last sample is the one before it, whose branch the drop's
-                // first step approached to its end: from the same sample the sub-steps
-                // would walk the same branch to the same end, step after step.
-                let (approached, furthest) = match (run.dropping, &run.branch_end) {
-                    (Some(_), Some(end)) if lost(&solved) => (solved, end.clone()),
-                    _ => approach(
-                        &|at, near| self.solve_at(at, Some(near)),
-                        near,
-                        previous,
-                        travel,
-                        solved,
-                    ),
-                };
+                let (approached, furthest) = approach(
+                    &|at, near| self.solve_at(at, Some(near)),
+                    near,
+                    previous,
+                    travel,
+                    solved,
+                );
                 if lost(&approached) {
-                    run.branch_end = Some(furthest.clone());
                     // The branch ends here: the vehicle settles into the next one, turning
                     // from where the branch was last followed, else from the last sample.
                     let settled = furthest.map(|f| self.settle_at(travel, &f, None));

@@ -404,3 +404,80 @@ fn a_five_mm_step_follows_the_branch_a_one_mm_step_follows() {
     }
     assert!(coarse.attitude.clearance.distance > 3e-3);
 }
+
+/// A trench `width` m wide and 1 m deep at 1 m, as `atv terrain trench` makes it.
+fn trench(width: f64) -> atv_terrain::Profile {
+    let raw = atv_terrain::Obstacle::Trench {
+        width_mm: width * 1e3,
+        depth_mm: 1000.0,
+    }
+    .terrain(1000.0)
+    .expect("a valid obstacle");
+    atv_terrain::Profile::try_from(&raw).expect("a valid profile")
+}
+
+#[test]
+fn over_a_trench_a_five_mm_step_fails_where_a_one_mm_step_does() {
+    // The paper vehicle at neutral over a 1507 mm trench: its front unit rides down its rear
+    // span over the near edge, pitching ever faster (−7.4° at 2480 mm, −10.8° at 2489 mm),
+    // until at 2490 mm its rear hitch is in the near bank. The 5 mm step from 2485 mm moves
+    // loaded wheels far up; at the 0.003 reach cap that once held every wheel their balance
+    // ran out of Newton steps, the crossing lost its branch, dropped and crossed: the
+    // trench capability's old 1513 mm.
+    let profile = trench(1.507);
+    for step in [0.005, 0.001] {
+        let crossing = simulate_crossing(
+            &Vehicle::paper(),
+            &profile,
+            &Schedule::Fixed(vec![0.0, 0.0]),
+            &CrossRequest {
+                step,
+                distance: Some(2.6),
+                ..CrossRequest::default()
+            },
+        )
+        .expect("a crossing");
+        let failure = crossing.failure.expect("it does not cross");
+        assert!(
+            (failure.position - 2.49).abs() < 1e-9,
+            "{step}: {failure:?}"
+        );
+        match failure.reason {
+            CrossFailureReason::Interference { ref part, .. } => {
+                assert_eq!(part, "units[0] rear hitch", "{step}: {failure:?}")
+            }
+            ref other => panic!("{step} m steps: {other:?}"),
+        }
+        assert!(crossing.drops.is_empty(), "{step}: {:?}", crossing.drops);
+    }
+}
+
+#[test]
+fn a_three_unit_chain_crosses_a_metre_wide_trench_at_neutral() {
+    // Level over the trench (−0.50° at 2415 mm, 118.8 mm of clearance), the chain once
+    // "tipped over" at 2430 mm: a wheel hanging clear walked towards its hang at the
+    // reach cap, the arms ran out of steps and the crossing lost its branch.
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/vehicles/three-unit.json"
+    );
+    let vehicle =
+        atv_vehicle::load(&std::fs::read_to_string(path).expect("fixture"), &[]).expect("valid");
+    let crossing = simulate_crossing(
+        &vehicle,
+        &trench(1.0),
+        &Schedule::Fixed(vec![0.0; vehicle.cylinder_count()]),
+        &CrossRequest::default(),
+    )
+    .expect("a crossing");
+    assert!(crossing.crosses(), "{:?}", crossing.failure);
+    let least = crossing
+        .samples
+        .iter()
+        .map(|s| s.attitude.clearance.distance)
+        .fold(f64::INFINITY, f64::min);
+    assert!((least - 1.0911e-3).abs() < 1e-6, "{least}");
+    for s in &crossing.samples {
+        assert!(imbalance(&vehicle, s) < 1e-6, "at {} m", s.position);
+    }
+}
