@@ -141,14 +141,18 @@ fn climbing_a_step_the_front_span_bears_on_its_edge_in_balance() {
     assert!(s.required_friction > 0.1 && s.required_friction < 0.68);
 }
 
-#[test]
-fn a_three_unit_chain_crosses_flat_ground_and_the_stairs_and_stops_at_the_wall() {
+/// The three-unit fixture vehicle.
+fn three_unit() -> Vehicle {
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../fixtures/vehicles/three-unit.json"
     );
-    let vehicle =
-        atv_vehicle::load(&std::fs::read_to_string(path).expect("fixture"), &[]).expect("valid");
+    atv_vehicle::load(&std::fs::read_to_string(path).expect("fixture"), &[]).expect("valid")
+}
+
+#[test]
+fn a_three_unit_chain_crosses_flat_ground_and_the_stairs_and_stops_at_the_wall() {
+    let vehicle = three_unit();
     let neutral = Schedule::Fixed(vec![0.0; vehicle.cylinder_count()]);
     let flat = simulate_crossing(
         &vehicle,
@@ -250,10 +254,31 @@ fn a_bad_schedule_is_an_error_naming_the_row_not_a_panic() {
     assert!((at(20) + 0.01).abs() < 1e-15);
 }
 
+/// The profile of `obstacle` placed at x = 1 m, as `atv terrain` makes it.
+fn placed(obstacle: atv_terrain::Obstacle) -> atv_terrain::Profile {
+    let raw = obstacle.terrain(1000.0).expect("a valid obstacle");
+    atv_terrain::Profile::try_from(&raw).expect("a valid profile")
+}
+
+/// The paper vehicle's crossing of `profile` under fixed `strokes`, in steps of `step`
+/// over `distance` of travel.
+fn paper_over(profile: &atv_terrain::Profile, strokes: f64, step: f64, distance: f64) -> Crossing {
+    simulate_crossing(
+        &Vehicle::paper(),
+        profile,
+        &Schedule::Fixed(vec![strokes; 2]),
+        &CrossRequest {
+            step,
+            distance: Some(distance),
+            ..CrossRequest::default()
+        },
+    )
+    .expect("a crossing")
+}
+
 /// A crossing of `obstacle` (placed at x = 1 m) at neutral strokes.
 fn cross_obstacle(obstacle: atv_terrain::Obstacle) -> (atv_terrain::Profile, Crossing) {
-    let raw = obstacle.terrain(1000.0).expect("a valid obstacle");
-    let profile = atv_terrain::Profile::try_from(&raw).expect("a valid profile");
+    let profile = placed(obstacle);
     let crossing = simulate_crossing(
         &Vehicle::paper(),
         &profile,
@@ -368,22 +393,9 @@ fn a_five_mm_step_follows_the_branch_a_one_mm_step_follows() {
     // Newton takes more than 12 steps to walk them there. Given up at 12, the nested solve
     // found another root from the same start, with the link's rear hitch 0.01 mm in the
     // ground: a failure 1 mm steps never meet.
-    let raw = atv_terrain::Obstacle::StepDown { height_mm: 746.0 }
-        .terrain(1000.0)
-        .expect("a valid obstacle");
-    let profile = atv_terrain::Profile::try_from(&raw).expect("a valid profile");
+    let profile = placed(atv_terrain::Obstacle::StepDown { height_mm: 746.0 });
     let at = |step: f64| {
-        let crossing = simulate_crossing(
-            &Vehicle::paper(),
-            &profile,
-            &Schedule::Fixed(vec![0.025, 0.025]),
-            &CrossRequest {
-                step,
-                distance: Some(2.42),
-                ..CrossRequest::default()
-            },
-        )
-        .expect("a crossing");
+        let crossing = paper_over(&profile, 0.025, step, 2.42);
         assert!(crossing.crosses(), "{step} m steps: {:?}", crossing.failure);
         crossing
             .samples
@@ -405,15 +417,12 @@ fn a_five_mm_step_follows_the_branch_a_one_mm_step_follows() {
     assert!(coarse.attitude.clearance.distance > 3e-3);
 }
 
-/// A trench `width` m wide and 1 m deep at 1 m, as `atv terrain trench` makes it.
+/// A trench `width` m wide and 1 m deep at 1 m.
 fn trench(width: f64) -> atv_terrain::Profile {
-    let raw = atv_terrain::Obstacle::Trench {
+    placed(atv_terrain::Obstacle::Trench {
         width_mm: width * 1e3,
         depth_mm: 1000.0,
-    }
-    .terrain(1000.0)
-    .expect("a valid obstacle");
-    atv_terrain::Profile::try_from(&raw).expect("a valid profile")
+    })
 }
 
 #[test]
@@ -426,17 +435,7 @@ fn over_a_trench_a_five_mm_step_fails_where_a_one_mm_step_does() {
     // trench capability's old 1513 mm.
     let profile = trench(1.507);
     for step in [0.005, 0.001] {
-        let crossing = simulate_crossing(
-            &Vehicle::paper(),
-            &profile,
-            &Schedule::Fixed(vec![0.0, 0.0]),
-            &CrossRequest {
-                step,
-                distance: Some(2.6),
-                ..CrossRequest::default()
-            },
-        )
-        .expect("a crossing");
+        let crossing = paper_over(&profile, 0.0, step, 2.6);
         let failure = crossing.failure.expect("it does not cross");
         assert!(
             (failure.position - 2.49).abs() < 1e-9,
@@ -455,14 +454,10 @@ fn over_a_trench_a_five_mm_step_fails_where_a_one_mm_step_does() {
 #[test]
 fn a_three_unit_chain_crosses_a_metre_wide_trench_at_neutral() {
     // Level over the trench (−0.50° at 2415 mm, 118.8 mm of clearance), the chain once
-    // "tipped over" at 2430 mm: a wheel hanging clear walked towards its hang at the
-    // reach cap, the arms ran out of steps and the crossing lost its branch.
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../fixtures/vehicles/three-unit.json"
-    );
-    let vehicle =
-        atv_vehicle::load(&std::fs::read_to_string(path).expect("fixture"), &[]).expect("valid");
+    // "tipped over" at 2430 mm: the arms' balance ran out of Newton steps (a wheel hanging
+    // clear walking towards its hang, then the restart from every arm hanging with deep
+    // wheels rising at the 0.003 reach cap) and the crossing lost its branch.
+    let vehicle = three_unit();
     let crossing = simulate_crossing(
         &vehicle,
         &trench(1.0),
