@@ -64,8 +64,8 @@ pub use sweep::{
 };
 pub use terrain::{
     Anchor, Clearance, Contact, ContactPart, FrictionCheck, TerrainAttitude, TerrainSolveError,
-    continue_on_terrain_at, settle_on_terrain_at, solve_on_terrain, solve_on_terrain_at,
-    solve_on_terrain_from,
+    continue_on_terrain_at, remembering_failed_solves, settle_on_terrain_at, solve_on_terrain,
+    solve_on_terrain_at, solve_on_terrain_from,
 };
 
 #[cfg(test)]

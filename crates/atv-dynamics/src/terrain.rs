@@ -43,6 +43,79 @@ use crate::track::{
 };
 use crate::track::{COMPLIANCE_DEPTH, CONTACT_TOLERANCE};
 
+/// How many failed pose solves [`remembering_failed_solves`] keeps (the latest).
+const REMEMBERED_FAILURES: usize = 32;
+
+/// Failed pose solves, each with every input it was made from ([`solve_key`]).
+type FailedSolves = Vec<(Vec<u64>, TrackSolveFailure)>;
+
+thread_local! {
+    /// The failed track-model pose solves of the current [`remembering_failed_solves`]
+    /// scope on this thread; `None` outside one.
+    static FAILED_SOLVES: std::cell::RefCell<Option<FailedSolves>> =
+        const { std::cell::RefCell::new(None) };
+}
+
+/// Runs `f` with the track model's failed pose solves remembered: inside it, a pose
+/// solve made again from every input the same bit for bit (strokes, where the ground
+/// lies, the placement, the start, the arms' reaches, the carried Jacobian) returns the
+/// failure it gave, without being made again. A crossing's step makes some twice: where
+/// the last sample is the static solver's attitude (as the vehicle meets an obstacle),
+/// the direct solve, the settle from that attitude and the fresh start all begin with
+/// the same Newton from the same level pose. The answers are those without it.
+///
+/// For one vehicle on one ground (the caller's scope: a crossing's step): the vehicle
+/// and the ground are not part of what is compared.
+pub fn remembering_failed_solves<R>(f: impl FnOnce() -> R) -> R {
+    /// Puts the enclosing scope's memo (or none) back, however `f` ends: a memo must not
+    /// outlive its scope, where another vehicle or ground may be solved.
+    struct Restore(Option<FailedSolves>);
+    impl Drop for Restore {
+        fn drop(&mut self) {
+            let outer = self.0.take();
+            let _ = FAILED_SOLVES.try_with(|memo| {
+                if let Ok(mut memo) = memo.try_borrow_mut() {
+                    *memo = outer;
+                }
+            });
+        }
+    }
+    let _restore = Restore(FAILED_SOLVES.with_borrow_mut(|memo| memo.replace(Vec::new())));
+    f()
+}
+
+/// Every input of a pose solve but the vehicle and the ground, as bits.
+fn solve_key(
+    stroke_changes: &[f64],
+    offset: f64,
+    placement: &Placement<'_>,
+    attempt: &Attempt<'_>,
+    jacobian: Option<&PoseJacobian>,
+) -> Vec<u64> {
+    let mut key = Vec::with_capacity(48);
+    key.extend(stroke_changes.iter().map(|v| v.to_bits()));
+    key.push(offset.to_bits());
+    match placement.at {
+        PlacedAt::Anchor(anchor, at) => key.extend([anchor as u64, at.to_bits()]),
+        PlacedAt::Offset(at) => key.extend([u64::MAX, at.to_bits()]),
+    }
+    let (psi, z, lambda) = attempt.start;
+    key.extend([psi.to_bits(), z.to_bits(), lambda.to_bits()]);
+    key.push(u64::from(attempt.thorough));
+    match jacobian {
+        Some(rows) => {
+            key.push(1);
+            key.extend(rows.iter().flatten().map(|v| v.to_bits()));
+        }
+        None => key.push(0),
+    }
+    for unit in attempt.reaches.iter() {
+        key.push(unit.len() as u64);
+        key.extend(unit.iter().map(|v| v.to_bits()));
+    }
+    key
+}
+
 /// A placement by a frame held still ([`placed_by_frame`]) converges when the anchor is
 /// within this of the position, m.
 const PLACEMENT_TOLERANCE: f64 = 1e-7;
@@ -901,14 +974,47 @@ fn solve_placed_at(
         let solution = if attempt.settle {
             asm.settle_tracks(&rigid, placement, attempt.start, &attempt.reaches)
         } else {
-            asm.solve_tracks(
-                &rigid,
-                placement,
-                attempt.start,
-                &attempt.reaches,
-                jacobian.as_ref(),
-                attempt.thorough,
-            )
+            let key = FAILED_SOLVES.with_borrow(Option::is_some).then(|| {
+                solve_key(
+                    stroke_changes,
+                    offset,
+                    placement,
+                    &attempt,
+                    jacobian.as_ref(),
+                )
+            });
+            let known = key.as_ref().and_then(|key| {
+                FAILED_SOLVES.with_borrow(|memo| {
+                    memo.as_ref()?
+                        .iter()
+                        .find(|(made, _)| made == key)
+                        .map(|(_, failure)| failure.clone())
+                })
+            });
+            match known {
+                Some(failure) => Err(failure),
+                None => {
+                    let solved = asm.solve_tracks(
+                        &rigid,
+                        placement,
+                        attempt.start,
+                        &attempt.reaches,
+                        jacobian.as_ref(),
+                        attempt.thorough,
+                    );
+                    if let (Some(key), Err(failure)) = (key, &solved) {
+                        FAILED_SOLVES.with_borrow_mut(|memo| {
+                            if let Some(memo) = memo {
+                                if memo.len() == REMEMBERED_FAILURES {
+                                    memo.remove(0);
+                                }
+                                memo.push((key, failure.clone()));
+                            }
+                        });
+                    }
+                    solved
+                }
+            }
         };
         match solution {
             Ok(solution) => {

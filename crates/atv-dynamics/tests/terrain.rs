@@ -6,7 +6,8 @@ use std::ops::ControlFlow;
 
 use atv_dynamics::{
     Anchor, SolveError, StaticAttitude, StaticSolver, TerrainAttitude, TerrainSolveError,
-    continue_on_terrain_at, settle_on_terrain_at, solve_on_terrain, solve_on_terrain_at,
+    continue_on_terrain_at, remembering_failed_solves, settle_on_terrain_at, solve_on_terrain,
+    solve_on_terrain_at,
 };
 use atv_terrain::{Ground, Obstacle, Profile, load};
 use atv_vehicle::{Vehicle, load as load_vehicle};
@@ -452,4 +453,56 @@ fn continuing_is_the_solve_wherever_it_finds_an_attitude() {
     // Every step from the second to the last before the end: here the full solve never
     // needed its last resort.
     assert_eq!((same, last_resort), (359, 0));
+}
+
+#[test]
+fn a_remembered_failure_is_the_solve_made_again() {
+    // Where the front unit tips off the 300 mm step's edge (p_11 at 2.3 m) the solve from
+    // the last attitude fails, and the settle from it begins with the same Newton starts.
+    // Inside `remembering_failed_solves` those are not made again: the solve's failure
+    // and the settled attitude are the ones made without it, bit for bit.
+    let (vehicle, step) = (Vehicle::paper(), step_down(300.0));
+    let mut compared = false;
+    walk_off_a_300_mm_step(|x, last, solved| match solved {
+        Ok(_) => ControlFlow::Continue(()),
+        Err(failed) => {
+            let near = last.expect("a first attitude");
+            let solve = || {
+                solve_on_terrain_at(
+                    &vehicle,
+                    &step,
+                    &[0.0, 0.0],
+                    Anchor::FrontPivot,
+                    x,
+                    Some(near),
+                )
+            };
+            let settle = || {
+                settle_on_terrain_at(
+                    &vehicle,
+                    &step,
+                    &[0.0, 0.0],
+                    Anchor::FrontPivot,
+                    x,
+                    near,
+                    None,
+                )
+            };
+            let made = settle();
+            let (again, remembered, settled) =
+                remembering_failed_solves(|| (solve(), solve(), settle()));
+            assert_eq!(again.as_ref().err(), Some(failed));
+            assert_eq!(remembered.as_ref().err(), Some(failed));
+            match (made, settled) {
+                (Ok(made), Ok(settled)) => {
+                    assert_same_terrain_attitude(&made, &settled);
+                    assert_eq!(made.placement_solves, settled.placement_solves);
+                }
+                (made, settled) => panic!("at {x} m: {made:?} against {settled:?}"),
+            }
+            compared = true;
+            ControlFlow::Break(())
+        }
+    });
+    assert!(compared, "the branch never ended");
 }

@@ -17,7 +17,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use atv_dynamics::{
     Anchor, ContactPart, SolveError, StaticSolver, TerrainAttitude, TerrainSolveError,
-    continue_on_terrain_at, settle_on_terrain_at, solve_on_terrain_at,
+    continue_on_terrain_at, remembering_failed_solves, settle_on_terrain_at, solve_on_terrain_at,
 };
 use atv_terrain::Profile;
 use atv_vehicle::Vehicle;
@@ -760,8 +760,17 @@ impl Course<'_> {
         }
     }
 
-    /// Step `k` of the crossing, from `run`'s state: `Break` where the crossing stops.
+    /// Step `k` of the crossing, from `run`'s state: `Break` where the crossing stops. A
+    /// pose solve the step makes again from the same inputs is not made again
+    /// ([`remembering_failed_solves`]).
     fn step(&self, run: &mut Run, k: usize) -> ControlFlow<()> {
+        // One vehicle on one terrain, and no parallel work inside a step (nothing of
+        // another crossing can run on this thread within the scope).
+        remembering_failed_solves(|| self.step_at(run, k))
+    }
+
+    /// [`Self::step`].
+    fn step_at(&self, run: &mut Run, k: usize) -> ControlFlow<()> {
         let (travel, time) = self.travel_time(k);
         let position = self.request.start + travel;
         let near = run.samples.last().map(|s| &s.attitude);
