@@ -376,42 +376,65 @@ fn assert_same_terrain_attitude(a: &TerrainAttitude, b: &TerrainAttitude) {
     assert_eq!(a.clearance, b.clearance);
 }
 
+/// [`walk_off_a_300_mm_step`] to where the branch ends (the first position with no
+/// attitude, p_11 at 2.3 m: the front unit tips off the edge): `at_end` gets that
+/// position, the attitude before it and the solve's failure.
+fn at_the_branch_end(mut at_end: impl FnMut(f64, &TerrainAttitude, &TerrainSolveError)) {
+    let mut reached = false;
+    walk_off_a_300_mm_step(|x, last, solved| match solved {
+        Ok(_) => ControlFlow::Continue(()),
+        Err(failed) => {
+            at_end(x, last.expect("a first attitude"), failed);
+            reached = true;
+            ControlFlow::Break(())
+        }
+    });
+    assert!(reached, "the branch never ended");
+}
+
+/// The paper vehicle's settle at neutral strokes off the 300 mm step at `x` from `near`
+/// (told the direct solve's failure, or not).
+fn settle_off_the_step(
+    x: f64,
+    near: &TerrainAttitude,
+    failed: Option<&TerrainSolveError>,
+) -> Result<TerrainAttitude, TerrainSolveError> {
+    settle_on_terrain_at(
+        &Vehicle::paper(),
+        &step_down(300.0),
+        &[0.0, 0.0],
+        Anchor::FrontPivot,
+        x,
+        near,
+        failed,
+    )
+}
+
 #[test]
 fn settling_told_the_newton_failure_is_settling_from_scratch() {
     // Over a 300 mm step down the front unit tips off the edge: the first 5 mm step whose
     // Newton loses the branch (p_11 at 2.3 m). Settling there from the last attitude,
     // told that failure, skips the Newton starts it would repeat and finds the same
     // attitude bit for bit (the same contacts, the same clearance), in fewer solves.
-    let (vehicle, step) = (Vehicle::paper(), step_down(300.0));
-    let mut compared = false;
-    walk_off_a_300_mm_step(|x, last, solved| match solved {
-        Ok(_) => ControlFlow::Continue(()),
-        Err(failed @ TerrainSolveError::Solve(SolveError::NoEquilibrium { .. })) => {
-            let near = last.expect("a first attitude");
-            let settle = |failed| {
-                settle_on_terrain_at(
-                    &vehicle,
-                    &step,
-                    &[0.0, 0.0],
-                    Anchor::FrontPivot,
-                    x,
-                    near,
-                    failed,
-                )
-            };
-            match (settle(None), settle(Some(failed))) {
-                (Ok(full), Ok(after)) => {
-                    assert_same_terrain_attitude(&full, &after);
-                    assert!(after.placement_solves < full.placement_solves);
-                }
-                (full, after) => panic!("at {x} m: {full:?} against {after:?}"),
+    at_the_branch_end(|x, near, failed| {
+        assert!(
+            matches!(
+                failed,
+                TerrainSolveError::Solve(SolveError::NoEquilibrium { .. })
+            ),
+            "at {x} m: {failed}"
+        );
+        match (
+            settle_off_the_step(x, near, None),
+            settle_off_the_step(x, near, Some(failed)),
+        ) {
+            (Ok(full), Ok(after)) => {
+                assert_same_terrain_attitude(&full, &after);
+                assert!(after.placement_solves < full.placement_solves);
             }
-            compared = true;
-            ControlFlow::Break(())
+            (full, after) => panic!("at {x} m: {full:?} against {after:?}"),
         }
-        Err(other) => panic!("at {x} m: {other}"),
     });
-    assert!(compared, "the branch never ended");
 }
 
 #[test]
@@ -461,48 +484,28 @@ fn a_remembered_failure_is_the_solve_made_again() {
     // the last attitude fails, and the settle from it begins with the same Newton starts.
     // Inside `remembering_failed_solves` those are not made again: the solve's failure
     // and the settled attitude are the ones made without it, bit for bit.
-    let (vehicle, step) = (Vehicle::paper(), step_down(300.0));
-    let mut compared = false;
-    walk_off_a_300_mm_step(|x, last, solved| match solved {
-        Ok(_) => ControlFlow::Continue(()),
-        Err(failed) => {
-            let near = last.expect("a first attitude");
-            let solve = || {
-                solve_on_terrain_at(
-                    &vehicle,
-                    &step,
-                    &[0.0, 0.0],
-                    Anchor::FrontPivot,
-                    x,
-                    Some(near),
-                )
-            };
-            let settle = || {
-                settle_on_terrain_at(
-                    &vehicle,
-                    &step,
-                    &[0.0, 0.0],
-                    Anchor::FrontPivot,
-                    x,
-                    near,
-                    None,
-                )
-            };
-            let made = settle();
-            let (again, remembered, settled) =
-                remembering_failed_solves(|| (solve(), solve(), settle()));
-            assert_eq!(again.as_ref().err(), Some(failed));
-            assert_eq!(remembered.as_ref().err(), Some(failed));
-            match (made, settled) {
-                (Ok(made), Ok(settled)) => {
-                    assert_same_terrain_attitude(&made, &settled);
-                    assert_eq!(made.placement_solves, settled.placement_solves);
-                }
-                (made, settled) => panic!("at {x} m: {made:?} against {settled:?}"),
+    at_the_branch_end(|x, near, failed| {
+        let solve = || {
+            solve_on_terrain_at(
+                &Vehicle::paper(),
+                &step_down(300.0),
+                &[0.0, 0.0],
+                Anchor::FrontPivot,
+                x,
+                Some(near),
+            )
+        };
+        let made = settle_off_the_step(x, near, None);
+        let (again, remembered, settled) =
+            remembering_failed_solves(|| (solve(), solve(), settle_off_the_step(x, near, None)));
+        assert_eq!(again.as_ref().err(), Some(failed));
+        assert_eq!(remembered.as_ref().err(), Some(failed));
+        match (made, settled) {
+            (Ok(made), Ok(settled)) => {
+                assert_same_terrain_attitude(&made, &settled);
+                assert_eq!(made.placement_solves, settled.placement_solves);
             }
-            compared = true;
-            ControlFlow::Break(())
+            (made, settled) => panic!("at {x} m: {made:?} against {settled:?}"),
         }
     });
-    assert!(compared, "the branch never ended");
 }
