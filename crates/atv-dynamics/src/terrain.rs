@@ -1415,3 +1415,71 @@ fn clearance(
     };
     Clearance { part, distance }
 }
+
+#[cfg(test)]
+mod remembered {
+    use super::*;
+
+    /// The paper vehicle's solve at neutral from `near` with p_11 at `x`, off a 300 mm
+    /// step down at 1 m.
+    fn off_the_step(
+        step: &atv_terrain::Profile,
+        x: f64,
+        near: Option<&TerrainAttitude>,
+    ) -> Result<TerrainAttitude, TerrainSolveError> {
+        solve_on_terrain_at(
+            &Vehicle::paper(),
+            step,
+            &[0.0, 0.0],
+            Anchor::FrontPivot,
+            x,
+            near,
+        )
+    }
+
+    /// The track model's best residual a failure reports.
+    fn norm(error: &TerrainSolveError) -> Option<f64> {
+        match error {
+            TerrainSolveError::Solve(SolveError::NoEquilibrium {
+                reason: NoEquilibriumReason::TrackModel { norm },
+                ..
+            }) => Some(*norm),
+            _ => None,
+        }
+    }
+
+    #[test]
+    fn a_solve_made_again_in_the_scope_is_the_remembered_failure_and_only_there() {
+        // The front unit tips off the edge between 2.295 and 2.3 m (p_11): the solve from
+        // the last attitude fails. Inside the scope it is remembered, and a remembered
+        // failure (here marked) is what the same solve returns; outside, it is solved.
+        let raw = atv_terrain::Obstacle::StepDown { height_mm: 300.0 }
+            .terrain(1000.0)
+            .expect("a valid step");
+        let step = atv_terrain::Profile::try_from(&raw).expect("a valid profile");
+        let mut near = None;
+        for k in 0..=359 {
+            near = Some(
+                off_the_step(&step, 0.5 + 5e-3 * f64::from(k), near.as_ref()).expect("an attitude"),
+            );
+        }
+        let made = off_the_step(&step, 2.3, near.as_ref()).expect_err("the branch ends");
+        let made_norm = norm(&made).expect("the track model's failure");
+        let marked = remembering_failed_solves(|| {
+            let again = off_the_step(&step, 2.3, near.as_ref()).expect_err("the branch ends");
+            assert_eq!(again, made);
+            FAILED_SOLVES.with_borrow_mut(|memo| {
+                let memo = memo.as_mut().expect("inside the scope");
+                assert!(!memo.is_empty());
+                for (_, failure) in memo.iter_mut() {
+                    *failure = TrackSolveFailure::NoEquilibrium { norm: 12345.0 };
+                }
+            });
+            off_the_step(&step, 2.3, near.as_ref()).expect_err("the branch ends")
+        });
+        assert_eq!(norm(&marked), Some(12345.0));
+        assert!(FAILED_SOLVES.with_borrow(Option::is_none));
+        let outside = off_the_step(&step, 2.3, near.as_ref()).expect_err("the branch ends");
+        assert_eq!(norm(&outside), Some(made_norm));
+    }
+}
