@@ -34,8 +34,8 @@ use thiserror::Error;
 use crate::assembly::{ArmMode, Assembly};
 use crate::joints::{JointLoads, UnitForces, joint_loads};
 use crate::statics::{
-    Hint, JointAttitude, SolveError, StaticSolver, UnitAttitude, chain_stroke_changes, hint_of,
-    unit_attitudes, worst_link_balance,
+    Hint, JointAttitude, SolveError, StaticAttitude, StaticSolver, UnitAttitude,
+    chain_stroke_changes, hint_of, unit_attitudes, worst_link_balance,
 };
 
 /// Fastest speed taken, m/s (180 km/h): far beyond any tracked vehicle, it keeps the
@@ -652,18 +652,7 @@ pub fn solve_drive_from(
                         DriveError::Attitude(error)
                     }
                 })?;
-            let tracks = Tracks::of(vehicle, &attitude.units, condition.pressure);
-            let slip = balancing_slip(vehicle, &tracks, rule, condition.acceleration)?;
-            Ok(finish(
-                vehicle,
-                mode,
-                condition,
-                attitude.units,
-                attitude.joints,
-                &tracks,
-                rule,
-                slip,
-            ))
+            rigid_state(vehicle, mode, condition, attitude.units, attitude.joints)
         };
     match mode {
         DriveMode::Active { stroke_changes } => {
@@ -700,6 +689,59 @@ pub fn solve_drive_from(
             }
         }
     }
+}
+
+/// The active-mode driving state with the cylinders at `stroke_changes`, at zero
+/// acceleration from `at_rest`, the attitude at rest under those strokes (the static solver's, on level ground) as it is: at
+/// a = 0 the driving attitude solves the same equations, and solved again from their
+/// solution it moves by one Newton step within the solver's tolerance (in ~65 % of a wall
+/// plan's samples; the torques then differ in their last digits). Under an acceleration
+/// the attitude is solved, started from `at_rest` ([`solve_drive_from`] with its hint).
+///
+/// # Errors
+///
+/// As [`solve_drive`].
+pub fn solve_drive_at_rest(
+    vehicle: &Vehicle,
+    stroke_changes: &[f64],
+    at_rest: &StaticAttitude,
+    condition: DriveCondition,
+) -> Result<DriveState, DriveError> {
+    let stroke_changes = stroke_changes.to_vec();
+    if condition.acceleration != 0.0 {
+        let hint = at_rest.hint();
+        return solve_drive_from(
+            vehicle,
+            DriveMode::Active { stroke_changes },
+            condition,
+            Some(&hint),
+        );
+    }
+    check(&condition)?;
+    rigid_state(
+        vehicle,
+        DriveMode::Active { stroke_changes },
+        condition,
+        at_rest.units.clone(),
+        at_rest.joints.clone(),
+    )
+}
+
+/// The driving state of the vehicle held rigid in an attitude (units and joints) solved
+/// under `condition`'s acceleration: the tracks, the slip that balances them, the rest.
+fn rigid_state(
+    vehicle: &Vehicle,
+    mode: DriveMode,
+    condition: DriveCondition,
+    units: Vec<UnitAttitude>,
+    joints: Vec<JointAttitude>,
+) -> Result<DriveState, DriveError> {
+    let rule: &GaussLegendre = &RULE;
+    let tracks = Tracks::of(vehicle, &units, condition.pressure);
+    let slip = balancing_slip(vehicle, &tracks, rule, condition.acceleration)?;
+    Ok(finish(
+        vehicle, mode, condition, units, joints, &tracks, rule, slip,
+    ))
 }
 
 /// (ψ, Z_A, η_A1 and η_A2 of every joint, slip): the compliant-mode unknowns of a state.

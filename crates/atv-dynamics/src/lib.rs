@@ -51,7 +51,8 @@ pub use design::{
 pub use drive::{
     CompliantFailure, Condition, DriveCondition, DriveError, DriveMode, DriveState, TrackDrive,
     acceleration_sweep, coupling_sign_changes, locked_stroke_changes, solve_drive,
-    solve_drive_from, stroke_change_for_relative_pitch, stroke_change_for_unit_pitch,
+    solve_drive_at_rest, solve_drive_from, stroke_change_for_relative_pitch,
+    stroke_change_for_unit_pitch,
 };
 pub use joints::{JointLoads, UnitForces, joint_loads};
 pub use statics::{

@@ -534,7 +534,9 @@ mod driving {
         acceleration_sweep, coupling_sign_changes, stroke_change_for_relative_pitch,
         stroke_change_for_unit_pitch,
     };
-    use crate::{DriveCondition, DriveMode, StaticSolver, solve_drive, solve_drive_from};
+    use crate::{
+        DriveCondition, DriveMode, StaticSolver, solve_drive, solve_drive_at_rest, solve_drive_from,
+    };
 
     fn active(d: f64) -> DriveMode {
         DriveMode::active_common(&Vehicle::paper(), d)
@@ -616,6 +618,44 @@ mod driving {
                     assert!((w.pitch - c.pitch).abs() < 1e-10);
                 }
                 assert!(warm.ground_balance.abs() < 1e-12 * weight);
+            }
+        }
+    }
+
+    #[test]
+    fn a_steady_drive_at_rest_is_the_drive_solved_again() {
+        // At zero acceleration the driving attitude is the one at rest: the state built on
+        // it is the one whose attitude is solved again from it, to the static solver's
+        // tolerance (that solve takes one more Newton step or none), for two units and
+        // four; under an acceleration it is that solve, bit for bit.
+        for vehicle in two_and_four_units() {
+            let weight = vehicle.mass() * vehicle.gravity();
+            for d in [-0.02, 0.0, 0.015] {
+                let strokes = vec![d; vehicle.cylinder_count()];
+                let mode = DriveMode::active_common(&vehicle, d);
+                let at_rest = StaticSolver::new(&vehicle).solve(&strokes).unwrap();
+                for acceleration in [0.0, 0.5] {
+                    let condition = condition(0.5, acceleration, PressureModel::Quadratic);
+                    let again =
+                        solve_drive_from(&vehicle, mode.clone(), condition, Some(&at_rest.hint()))
+                            .unwrap();
+                    let standing =
+                        solve_drive_at_rest(&vehicle, &strokes, &at_rest, condition).unwrap();
+                    if acceleration != 0.0 {
+                        assert_eq!(standing, again);
+                        continue;
+                    }
+                    assert_eq!(standing.units, at_rest.units);
+                    assert!((standing.slip - again.slip).abs() < 1e-12);
+                    for (s, a) in standing.tracks.iter().zip(&again.tracks) {
+                        assert_relative_eq!(
+                            s.sprocket_torque,
+                            a.sprocket_torque,
+                            max_relative = 1e-9
+                        );
+                    }
+                    assert!(standing.ground_balance.abs() < 1e-12 * weight);
+                }
             }
         }
     }

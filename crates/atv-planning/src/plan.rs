@@ -35,7 +35,7 @@
 //!    give is [`Status::Unchecked`], never a pass.
 
 use atv_contact::PressureModel;
-use atv_dynamics::drive::{MAX_SPEED, solve_drive, solve_drive_from};
+use atv_dynamics::drive::{MAX_SPEED, solve_drive, solve_drive_at_rest, solve_drive_from};
 use atv_dynamics::{
     DriveCondition, DriveError, DriveMode, DriveState, Hint, StaticAttitude, StaticSolver,
     sweep_strokes,
@@ -1452,15 +1452,31 @@ fn assemble(
         .zip(&times)
         .zip(&attitudes)
         .map(|(((m, changes), &time), at_rest)| {
-            let hint = at_rest.as_ref().ok().map(StaticAttitude::hint);
-            torques(
-                vehicle,
-                changes,
-                m.speed.max(crate::timing::MIN_SPEED),
-                m.acceleration,
-                request.pressure,
-                hint.as_ref(),
-            )
+            let speed = m.speed.max(crate::timing::MIN_SPEED);
+            match at_rest {
+                // At zero acceleration the drive stands in the attitude at rest.
+                Ok(at_rest) => {
+                    let condition = DriveCondition {
+                        speed,
+                        acceleration: m.acceleration,
+                        pressure: request.pressure,
+                    };
+                    solve_drive_at_rest(vehicle, changes, at_rest, condition).map(|state| {
+                        (
+                            state.tracks.iter().map(|t| t.sprocket_torque).collect(),
+                            state.sprocket_speed,
+                        )
+                    })
+                }
+                Err(_) => torques(
+                    vehicle,
+                    changes,
+                    speed,
+                    m.acceleration,
+                    request.pressure,
+                    None,
+                ),
+            }
             .map_err(|error| PlanError::SampleDrive { time, error })
         })
         .collect::<Result<_, _>>()?;
