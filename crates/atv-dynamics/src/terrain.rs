@@ -529,7 +529,8 @@ pub fn continue_on_terrain_at(
 /// [`solve_on_terrain_at`] where the branch of `near` has ended (the pose it stood in
 /// stops existing as the vehicle moves: it tips over an edge, or drops off a corner):
 /// the equilibrium the vehicle settles into, the nearest stable one found turning the
-/// chain from `near` either way (up to ±30°).
+/// chain from `near` either way (up to ±30°); none where that nearest one has no
+/// equilibrium to solve (the moment jumps through zero).
 ///
 /// `failed`: what [`solve_on_terrain_at`] from the same `near`, under the same strokes at
 /// the same position, returned, where the caller has it. A `NoEquilibrium` there says
@@ -1414,6 +1415,70 @@ fn clearance(
         Closest::Wheel(unit, wheel) => format!("units[{unit}].wheels[{wheel}] envelope"),
     };
     Clearance { part, distance }
+}
+
+#[cfg(test)]
+mod settling {
+    use super::*;
+    use crate::track::SETTLE_TURNS;
+
+    #[test]
+    fn a_settle_whose_nearest_stable_turn_has_no_equilibrium_looks_no_further() {
+        // The paper vehicle at neutral bridging a 1506 mm trench (at 1 m), p_11 stepped 5
+        // mm at a time, settling where a branch ends. With p_11 at 2.33 m (the front unit
+        // pitched down over the far bank) the nearest stable turn of the chain, within
+        // 1.5°, is a jump of the moment through zero, no equilibrium: the settle fails
+        // having turned to it, six turns in all (the scan that went on turned 95 times
+        // and found none either).
+        let vehicle = Vehicle::paper();
+        let raw = atv_terrain::Obstacle::Trench {
+            width_mm: 1506.0,
+            depth_mm: 1000.0,
+        }
+        .terrain(1000.0)
+        .expect("a valid trench");
+        let trench = atv_terrain::Profile::try_from(&raw).expect("a valid profile");
+        let at = |x: f64, near: Option<&TerrainAttitude>| {
+            solve_on_terrain_at(&vehicle, &trench, &[0.0, 0.0], Anchor::FrontPivot, x, near)
+        };
+        let mut near = at(0.0, None).expect("an attitude at the start");
+        let mut failed_settle = None;
+        for k in 1..=600 {
+            let x = 5e-3 * f64::from(k);
+            match at(x, Some(&near)) {
+                Ok(next) => near = next,
+                Err(failed) => {
+                    SETTLE_TURNS.set(0);
+                    let settled = settle_on_terrain_at(
+                        &vehicle,
+                        &trench,
+                        &[0.0, 0.0],
+                        Anchor::FrontPivot,
+                        x,
+                        &near,
+                        Some(&failed),
+                    );
+                    match settled {
+                        Ok(next) => near = next,
+                        Err(error) => {
+                            failed_settle = Some((x, error, SETTLE_TURNS.get()));
+                            break;
+                        }
+                    }
+                }
+            }
+        }
+        let (x, error, turns) = failed_settle.expect("a settle that fails");
+        assert!((x - 2.33).abs() < 1e-9, "at {x} m");
+        assert!(
+            matches!(
+                error,
+                TerrainSolveError::Solve(SolveError::NoEquilibrium { .. })
+            ),
+            "at {x} m: {error}"
+        );
+        assert_eq!(turns, 6);
+    }
 }
 
 #[cfg(test)]

@@ -454,6 +454,12 @@ thread_local! {
     static ARMS: std::cell::RefCell<ArmsWork> = std::cell::RefCell::new(ArmsWork::default());
 }
 
+#[cfg(test)]
+thread_local! {
+    /// Link angles a settling scan turned to on this thread (for the tests).
+    pub(crate) static SETTLE_TURNS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+}
+
 /// A unit's run at given reaches.
 #[derive(Default)]
 struct RunForces {
@@ -2235,7 +2241,8 @@ impl Assembly<'_> {
     /// The equilibrium a chain settles into from (ψ, Z_A) when the one it stood in has
     /// gone: the link angles out to ±30° either side (nearest first) with the vertical
     /// and horizontal forces balanced, until the moment changes sign the stable way
-    /// (turning further would turn it back); Newton from there.
+    /// (turning further would turn it back); Newton from there, else bisection on the
+    /// moment. Where neither solves that nearest sign change, there is no settling.
     pub(crate) fn settle_tracks(
         &self,
         rigid: &Rigid<'_>,
@@ -2274,6 +2281,8 @@ impl Assembly<'_> {
                 if !sides[side].alive {
                     continue;
                 }
+                #[cfg(test)]
+                SETTLE_TURNS.set(SETTLE_TURNS.get() + 1);
                 let previous = sides[side].moment;
                 let psi = start.0 + sign * step * k as f64;
                 let mut carried = std::mem::take(&mut sides[side].reaches);
@@ -2365,6 +2374,14 @@ impl Assembly<'_> {
                             });
                         }
                     }
+                    // The nearest stable attitude has no equilibrium to solve (the moment
+                    // jumps through zero where a contact appears or leaves): the chain
+                    // turned that way comes to rest there, not at one further out, and
+                    // turned the other way it would be further than this one. No settling:
+                    // over the obstacle capabilities of five vehicles, the scan that went on
+                    // (70 of 328 failed settles) never found another (docs/model.md,
+                    // "Settling").
+                    return Err(failure);
                 }
                 sides[side] = ScanSide {
                     link_angle: psi,
