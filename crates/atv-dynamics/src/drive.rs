@@ -692,11 +692,12 @@ pub fn solve_drive_from(
 }
 
 /// The active-mode driving state with the cylinders at `stroke_changes`, at zero
-/// acceleration from `at_rest`, the attitude at rest under those strokes (the static solver's, on level ground) as it is: at
-/// a = 0 the driving attitude solves the same equations, and solved again from their
-/// solution it moves by one Newton step within the solver's tolerance (in ~65 % of a wall
-/// plan's samples; the torques then differ in their last digits). Under an acceleration
-/// the attitude is solved, started from `at_rest` ([`solve_drive_from`] with its hint).
+/// acceleration from `at_rest` as it is (the static solver's attitude at rest under those
+/// strokes, on level ground): at a = 0 the driving attitude solves the same equations, and
+/// solved again from their solution it moves by one Newton step within the solver's
+/// tolerance (in ~65 % of a wall plan's samples; the torques then differ in their last
+/// digits). Under an acceleration the attitude is solved, started from `at_rest`
+/// ([`solve_drive_from`] with its hint).
 ///
 /// # Errors
 ///

@@ -1065,11 +1065,15 @@ fn torques(
     pressure: PressureModel,
     hint: Option<&Hint>,
 ) -> Result<(Vec<f64>, f64), DriveError> {
-    let state = drive_state(vehicle, changes, speed, acceleration, pressure, hint)?;
-    Ok((
+    drive_state(vehicle, changes, speed, acceleration, pressure, hint).map(torques_of)
+}
+
+/// Every unit's sprocket torque (N·m) and the sprocket speed (rad/s) of a driving state.
+fn torques_of(state: DriveState) -> (Vec<f64>, f64) {
+    (
         state.tracks.iter().map(|t| t.sprocket_torque).collect(),
         state.sprocket_speed,
-    ))
+    )
 }
 
 /// The torque models at every profile node (one Vec of units per node).
@@ -1461,12 +1465,7 @@ fn assemble(
                         acceleration: m.acceleration,
                         pressure: request.pressure,
                     };
-                    solve_drive_at_rest(vehicle, changes, at_rest, condition).map(|state| {
-                        (
-                            state.tracks.iter().map(|t| t.sprocket_torque).collect(),
-                            state.sprocket_speed,
-                        )
-                    })
+                    solve_drive_at_rest(vehicle, changes, at_rest, condition).map(torques_of)
                 }
                 Err(_) => torques(
                     vehicle,
