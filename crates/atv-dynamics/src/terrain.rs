@@ -1417,6 +1417,13 @@ fn clearance(
     Clearance { part, distance }
 }
 
+/// The profile of `obstacle` placed at x = 1 m, as `atv terrain` makes it (the unit tests').
+#[cfg(test)]
+fn placed_at_a_metre(obstacle: atv_terrain::Obstacle) -> atv_terrain::Profile {
+    let raw = obstacle.terrain(1000.0).expect("a valid obstacle");
+    atv_terrain::Profile::try_from(&raw).expect("a valid profile")
+}
+
 #[cfg(test)]
 mod settling {
     use super::*;
@@ -1431,13 +1438,10 @@ mod settling {
         // having turned to it, six turns in all (the scan that went on turned 95 times
         // and found none either).
         let vehicle = Vehicle::paper();
-        let raw = atv_terrain::Obstacle::Trench {
+        let trench = placed_at_a_metre(atv_terrain::Obstacle::Trench {
             width_mm: 1506.0,
             depth_mm: 1000.0,
-        }
-        .terrain(1000.0)
-        .expect("a valid trench");
-        let trench = atv_terrain::Profile::try_from(&raw).expect("a valid profile");
+        });
         let at = |x: f64, near: Option<&TerrainAttitude>| {
             solve_on_terrain_at(&vehicle, &trench, &[0.0, 0.0], Anchor::FrontPivot, x, near)
         };
@@ -1518,10 +1522,7 @@ mod remembered {
         // The front unit tips off the edge between 2.295 and 2.3 m (p_11): the solve from
         // the last attitude fails. Inside the scope it is remembered, and a remembered
         // failure (here marked) is what the same solve returns; outside, it is solved.
-        let raw = atv_terrain::Obstacle::StepDown { height_mm: 300.0 }
-            .terrain(1000.0)
-            .expect("a valid step");
-        let step = atv_terrain::Profile::try_from(&raw).expect("a valid profile");
+        let step = placed_at_a_metre(atv_terrain::Obstacle::StepDown { height_mm: 300.0 });
         let mut near = None;
         for k in 0..=359 {
             near = Some(
